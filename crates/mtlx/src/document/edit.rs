@@ -1,0 +1,726 @@
+//! Mutations of the arena: every change to a document goes through here, so
+//! the name index and the revision counter are always right.
+
+use super::{
+    AttrData, AttrRange, Document, ElementData, ElementId, ElementKind, FLAG_DUPLICATE,
+    FLAG_REMOVED, NO_FILE, TextRef, name_hash,
+};
+use crate::source::{FileId, SourceFile, Span};
+
+/// An edit the document refused.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[non_exhaustive]
+pub enum EditError {
+    /// The id is removed or out of range.
+    #[error("element {0:?} does not exist")]
+    NoSuchElement(ElementId),
+    /// A sibling already has the name.
+    #[error("name '{name}' is already taken in '{scope}'")]
+    NameTaken {
+        /// The name.
+        name: String,
+        /// The path of the scope ("" for the document).
+        scope: String,
+    },
+    /// The name is not a valid MaterialX name.
+    #[error("'{0}' is not a valid element name")]
+    InvalidName(String),
+    /// The element cannot be moved or removed (the document itself, or into
+    /// its own subtree).
+    #[error("{0}")]
+    Refused(String),
+}
+
+/// Where a new child goes among its siblings.
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+pub enum Position {
+    /// After the last child.
+    Last,
+    /// Before the first child.
+    First,
+    /// Just before this sibling.
+    Before(ElementId),
+    /// Just after this sibling.
+    After(ElementId),
+}
+
+impl Document {
+    fn data_mut(&mut self, id: ElementId) -> &mut ElementData {
+        &mut self.elements[id.index()]
+    }
+
+    fn check_live(&self, id: ElementId) -> Result<(), EditError> {
+        if self.is_live(id) { Ok(()) } else { Err(EditError::NoSuchElement(id)) }
+    }
+
+    pub(crate) fn touch(&mut self) {
+        self.revision += 1;
+    }
+
+    /// Registers a source file and returns its id.
+    pub(crate) fn add_file(&mut self, file: SourceFile) -> FileId {
+        self.files.push(file);
+        FileId((self.files.len() - 1) as u32)
+    }
+
+    /// Appends a new element under `parent` with no checks on the name: the
+    /// reader's entry point. A name already taken in the scope marks the new
+    /// element as a duplicate.
+    pub(crate) fn push_raw(
+        &mut self,
+        parent: ElementId,
+        kind: ElementKind,
+        category: &str,
+        name: &str,
+        origin: Option<(FileId, Span)>,
+    ) -> ElementId {
+        let category = self.symbols.intern(category);
+        let name_ref = self.store_text(name);
+        let (file, span) = origin.map_or((NO_FILE, Span::default()), |(f, s)| (f.0, s));
+        let id = ElementId::from_index(self.elements.len());
+        self.elements.push(ElementData {
+            kind,
+            flags: 0,
+            category,
+            name: name_ref,
+            attrs: AttrRange { start: self.attrs.len() as u32, len: 0 },
+            parent: Some(parent),
+            first_child: None,
+            last_child: None,
+            prev: None,
+            next: None,
+            file,
+            span,
+            include: None,
+        });
+        self.link(id, parent, Position::Last);
+        self.index_name(id);
+        id
+    }
+
+    /// Appends an attribute during reading: no look-up for an existing one
+    /// (XML forbids repeated attributes, and the reader checks that).
+    pub(crate) fn push_attr_raw(&mut self, id: ElementId, name: &str, value: &str, span: Span) {
+        let sym = self.symbols.intern(name);
+        let value = self.store_text(value);
+        self.ensure_attrs_at_end(id);
+        self.attrs.push(AttrData { name: sym, value, span });
+        self.data_mut(id).attrs.len += 1;
+    }
+
+    pub(crate) fn set_include_origin(&mut self, id: ElementId, include: ElementId) {
+        self.data_mut(id).include = Some(include);
+    }
+
+    /// Moves an element's attribute records to the end of the attribute
+    /// vector, so one more can be pushed. Amortised O(1) for the element
+    /// being built; the old records become garbage.
+    fn ensure_attrs_at_end(&mut self, id: ElementId) {
+        let r = self.data(id).attrs;
+        if (r.start + r.len) as usize == self.attrs.len() {
+            return;
+        }
+        let start = self.attrs.len() as u32;
+        self.attrs.extend_from_within(r.start as usize..(r.start + r.len) as usize);
+        self.data_mut(id).attrs = AttrRange { start, len: r.len };
+    }
+
+    fn index_name(&mut self, id: ElementId) {
+        let data = self.data(id);
+        if data.kind.is_trivia() || data.name.len == 0 {
+            return;
+        }
+        let Some(parent) = data.parent else { return };
+        let name = self.text_of(data.name);
+        let hash = name_hash(parent, name);
+        let existing = self
+            .child_index
+            .find(hash, |&other| {
+                self.data(other).parent == Some(parent) && self.name(other) == name
+            })
+            .copied();
+        match existing {
+            Some(_) => {
+                self.data_mut(id).flags |= FLAG_DUPLICATE;
+                self.duplicates += 1;
+            }
+            None => {
+                let elements = &self.elements;
+                let text = &self.text;
+                self.child_index.insert_unique(hash, id, |&e| {
+                    let d = &elements[e.index()];
+                    let n = &text[d.name.start as usize..(d.name.start + d.name.len) as usize];
+                    name_hash(d.parent.unwrap_or(ElementId::ROOT), n)
+                });
+            }
+        }
+    }
+
+    /// Removes the element from the name index; if a duplicate sibling of the
+    /// same name exists, the first of them takes its place.
+    fn unindex_name(&mut self, id: ElementId) {
+        self.unindex_name_with(id, true)
+    }
+
+    fn unindex_name_with(&mut self, id: ElementId, promote: bool) {
+        let data = self.data(id);
+        if data.kind.is_trivia() || data.name.len == 0 {
+            return;
+        }
+        let Some(parent) = data.parent else { return };
+        if data.flags & FLAG_DUPLICATE != 0 {
+            self.data_mut(id).flags &= !FLAG_DUPLICATE;
+            self.duplicates -= 1;
+            return;
+        }
+        let name = self.text_of(data.name).to_owned();
+        let hash = name_hash(parent, &name);
+        if let Ok(entry) = self.child_index.find_entry(hash, |&e| e == id) {
+            entry.remove();
+        }
+        // Promote the next sibling of the same name, if any. The scan is
+        // skipped unless the document has duplicates at all, so removing
+        // many elements from one scope stays linear.
+        if !promote || self.duplicates == 0 {
+            return;
+        }
+        let successor = self
+            .children(parent)
+            .find(|&c| c != id && self.name(c) == name && self.data(c).flags & FLAG_DUPLICATE != 0);
+        if let Some(s) = successor {
+            self.data_mut(s).flags &= !FLAG_DUPLICATE;
+            self.duplicates -= 1;
+            let elements = &self.elements;
+            let text = &self.text;
+            self.child_index.insert_unique(hash, s, |&e| {
+                let d = &elements[e.index()];
+                let n = &text[d.name.start as usize..(d.name.start + d.name.len) as usize];
+                name_hash(d.parent.unwrap_or(ElementId::ROOT), n)
+            });
+        }
+    }
+
+    fn link(&mut self, id: ElementId, parent: ElementId, pos: Position) {
+        let (prev, next) = match pos {
+            Position::Last => (self.data(parent).last_child, None),
+            Position::First => (None, self.data(parent).first_child),
+            Position::Before(s) => (self.data(s).prev, Some(s)),
+            Position::After(s) => (Some(s), self.data(s).next),
+        };
+        {
+            let d = self.data_mut(id);
+            d.parent = Some(parent);
+            d.prev = prev;
+            d.next = next;
+        }
+        match prev {
+            Some(p) => self.data_mut(p).next = Some(id),
+            None => self.data_mut(parent).first_child = Some(id),
+        }
+        match next {
+            Some(n) => self.data_mut(n).prev = Some(id),
+            None => self.data_mut(parent).last_child = Some(id),
+        }
+    }
+
+    fn unlink(&mut self, id: ElementId) {
+        let (parent, prev, next) = {
+            let d = self.data(id);
+            (d.parent, d.prev, d.next)
+        };
+        let Some(parent) = parent else { return };
+        match prev {
+            Some(p) => self.data_mut(p).next = next,
+            None => self.data_mut(parent).first_child = next,
+        }
+        match next {
+            Some(n) => self.data_mut(n).prev = prev,
+            None => self.data_mut(parent).last_child = prev,
+        }
+        let d = self.data_mut(id);
+        d.prev = None;
+        d.next = None;
+    }
+
+    fn check_position(&self, parent: ElementId, pos: Position) -> Result<(), EditError> {
+        match pos {
+            Position::Before(s) | Position::After(s) => {
+                self.check_live(s)?;
+                if self.parent(s) != Some(parent) {
+                    return Err(EditError::Refused(format!(
+                        "{s:?} is not a child of {parent:?}"
+                    )));
+                }
+                Ok(())
+            }
+            _ => Ok(()),
+        }
+    }
+
+    fn path_or_document(&self, id: ElementId) -> String {
+        if id == ElementId::ROOT { String::new() } else { self.path(id) }
+    }
+
+    /// Adds a new element `<category name=...>` under `parent` at `pos`.
+    ///
+    /// The kind follows MaterialX's registry ([`ElementKind::classify`]). The
+    /// name must be free in the scope (an empty name is allowed only for
+    /// elements that MaterialX leaves unnamed, which is none here: pass a
+    /// name). Valid-name rules are the validator's business, except that a
+    /// name with a `/` is refused, since it would break paths.
+    pub fn add_element(
+        &mut self,
+        parent: ElementId,
+        category: &str,
+        name: &str,
+        pos: Position,
+    ) -> Result<ElementId, EditError> {
+        self.check_live(parent)?;
+        self.check_position(parent, pos)?;
+        if name.contains('/') {
+            return Err(EditError::InvalidName(name.to_owned()));
+        }
+        if self.child(parent, name).is_some() {
+            return Err(EditError::NameTaken {
+                name: name.to_owned(),
+                scope: self.path_or_document(parent),
+            });
+        }
+        let kind = ElementKind::classify(category, self.kind(parent));
+        let id = self.push_raw(parent, kind, category, name, None);
+        if pos != Position::Last {
+            self.unlink(id);
+            self.link(id, parent, pos);
+        }
+        self.touch();
+        Ok(id)
+    }
+
+    /// Adds a comment (`<!--text-->`) under `parent` at `pos`.
+    pub fn add_comment(
+        &mut self,
+        parent: ElementId,
+        text: &str,
+        pos: Position,
+    ) -> Result<ElementId, EditError> {
+        self.add_trivia(parent, ElementKind::Comment, "comment", text, pos)
+    }
+
+    pub(crate) fn add_trivia(
+        &mut self,
+        parent: ElementId,
+        kind: ElementKind,
+        category: &str,
+        content: &str,
+        pos: Position,
+    ) -> Result<ElementId, EditError> {
+        self.check_live(parent)?;
+        self.check_position(parent, pos)?;
+        let id = self.push_raw(parent, kind, category, content, None);
+        if pos != Position::Last {
+            self.unlink(id);
+            self.link(id, parent, pos);
+        }
+        self.touch();
+        Ok(id)
+    }
+
+    /// Sets attribute `name` to `value`, keeping its place if it exists,
+    /// appending it otherwise. `name` itself is not an attribute: use
+    /// [`Document::rename`].
+    pub fn set_attribute(&mut self, id: ElementId, name: &str, value: &str) -> Result<(), EditError> {
+        self.check_live(id)?;
+        if name == "name" {
+            return self.rename(id, value);
+        }
+        let sym = self.symbols.intern(name);
+        let value_ref = self.store_text(value);
+        let r = self.data(id).attrs;
+        let slice = &mut self.attrs[r.start as usize..(r.start + r.len) as usize];
+        if let Some(a) = slice.iter_mut().find(|a| a.name == sym) {
+            a.value = value_ref;
+            a.span = Span::default();
+        } else {
+            self.ensure_attrs_at_end(id);
+            self.attrs.push(AttrData { name: sym, value: value_ref, span: Span::default() });
+            self.data_mut(id).attrs.len += 1;
+        }
+        self.touch();
+        Ok(())
+    }
+
+    /// Removes attribute `name`; returns whether it was there.
+    pub fn remove_attribute(&mut self, id: ElementId, name: &str) -> Result<bool, EditError> {
+        self.check_live(id)?;
+        let Some(sym) = self.symbols.get(name) else { return Ok(false) };
+        let r = self.data(id).attrs;
+        let slice = &mut self.attrs[r.start as usize..(r.start + r.len) as usize];
+        let Some(pos) = slice.iter().position(|a| a.name == sym) else { return Ok(false) };
+        // Keep source order: shift the rest down by one.
+        slice[pos..].rotate_left(1);
+        self.data_mut(id).attrs.len -= 1;
+        self.touch();
+        Ok(true)
+    }
+
+    /// Renames an element; the new name must be free among its siblings.
+    /// References to the element elsewhere are not touched (that is the
+    /// editing layer's job, through the connections module).
+    pub fn rename(&mut self, id: ElementId, new_name: &str) -> Result<(), EditError> {
+        self.check_live(id)?;
+        if id == ElementId::ROOT {
+            return Err(EditError::Refused("the document has no name".into()));
+        }
+        if self.name(id) == new_name {
+            return Ok(());
+        }
+        if new_name.contains('/') || new_name.is_empty() {
+            return Err(EditError::InvalidName(new_name.to_owned()));
+        }
+        let parent = self.parent(id).unwrap_or(ElementId::ROOT);
+        if self.child(parent, new_name).is_some() {
+            return Err(EditError::NameTaken {
+                name: new_name.to_owned(),
+                scope: self.path_or_document(parent),
+            });
+        }
+        self.unindex_name(id);
+        let r = self.store_text(new_name);
+        self.data_mut(id).name = r;
+        self.index_name(id);
+        self.touch();
+        Ok(())
+    }
+
+    /// Removes an element and its whole subtree. Their ids become tombstones.
+    pub fn remove(&mut self, id: ElementId) -> Result<(), EditError> {
+        self.check_live(id)?;
+        if id == ElementId::ROOT {
+            return Err(EditError::Refused("the document itself cannot be removed".into()));
+        }
+        self.unindex_name(id);
+        self.unlink(id);
+        let mut stack = vec![id];
+        while let Some(cur) = stack.pop() {
+            stack.extend(self.children(cur));
+            if cur != id {
+                // Descendants' own names are keyed by their (removed) parent;
+                // take them out of the index so look-ups never see them.
+                self.unindex_name_with(cur, false);
+            }
+            self.data_mut(cur).flags |= FLAG_REMOVED;
+        }
+        self.touch();
+        Ok(())
+    }
+
+    /// Moves an element (with its subtree) under `new_parent` at `pos`,
+    /// keeping its id and origin. Its name must be free in the new scope.
+    pub fn move_element(
+        &mut self,
+        id: ElementId,
+        new_parent: ElementId,
+        pos: Position,
+    ) -> Result<(), EditError> {
+        self.check_live(id)?;
+        self.check_live(new_parent)?;
+        self.check_position(new_parent, pos)?;
+        if id == ElementId::ROOT {
+            return Err(EditError::Refused("the document cannot be moved".into()));
+        }
+        let mut cur = Some(new_parent);
+        while let Some(c) = cur {
+            if c == id {
+                return Err(EditError::Refused("an element cannot move into itself".into()));
+            }
+            cur = self.parent(c);
+        }
+        if let Position::Before(s) | Position::After(s) = pos {
+            if s == id {
+                return Ok(());
+            }
+        }
+        let same_scope = self.parent(id) == Some(new_parent);
+        if !same_scope && !self.kind(id).is_trivia() {
+            let name = self.name(id);
+            if self.child(new_parent, name).is_some() {
+                return Err(EditError::NameTaken {
+                    name: name.to_owned(),
+                    scope: self.path_or_document(new_parent),
+                });
+            }
+        }
+        if !same_scope {
+            self.unindex_name(id);
+        }
+        self.unlink(id);
+        self.link(id, new_parent, pos);
+        if !same_scope {
+            self.index_name(id);
+        }
+        self.touch();
+        Ok(())
+    }
+
+    /// Copies element `src` of document `from` (possibly another document,
+    /// such as the data library) with its subtree under `parent` at `pos`,
+    /// named `name`. Trivia are copied too. The copies have no source origin.
+    pub fn copy_from(
+        &mut self,
+        from: &Document,
+        src: ElementId,
+        parent: ElementId,
+        name: &str,
+        pos: Position,
+    ) -> Result<ElementId, EditError> {
+        self.copy_with(from, src, parent, name, pos, None)
+    }
+
+    /// As [`Document::copy_from`], but the copies keep their origins: the
+    /// source files of `from` are registered in this document as needed.
+    pub fn copy_from_keeping_origin(
+        &mut self,
+        from: &Document,
+        src: ElementId,
+        parent: ElementId,
+        name: &str,
+        pos: Position,
+    ) -> Result<ElementId, EditError> {
+        let mut map = Vec::with_capacity(from.files.len());
+        for f in &from.files {
+            let existing = self
+                .files
+                .iter()
+                .position(|mine| mine.path() == f.path() && std::ptr::eq(mine.text(), f.text()));
+            let id = match existing {
+                Some(i) => FileId(i as u32),
+                None => self.add_file(f.clone()),
+            };
+            map.push(id);
+        }
+        self.copy_with(from, src, parent, name, pos, Some(&map))
+    }
+
+    fn copy_with(
+        &mut self,
+        from: &Document,
+        src: ElementId,
+        parent: ElementId,
+        name: &str,
+        pos: Position,
+        files: Option<&[FileId]>,
+    ) -> Result<ElementId, EditError> {
+        if !from.is_live(src) {
+            return Err(EditError::NoSuchElement(src));
+        }
+        let top = if from.kind(src).is_trivia() {
+            self.add_trivia(parent, from.kind(src), from.category(src), from.content(src), pos)?
+        } else {
+            self.add_element(parent, from.category(src), name, pos)?
+        };
+        // Keep the source's kind: a copied node stays a node even if its
+        // category would classify differently under the new parent.
+        self.data_mut(top).kind = from.kind(src);
+        // Iterative copy: (source, destination) pairs still to fill.
+        let mut work = vec![(src, top)];
+        while let Some((s, d)) = work.pop() {
+            self.copy_origin(from, s, d, files);
+            for (k, v) in from.attributes(s) {
+                let span = if files.is_some() {
+                    from.attribute_origin(s, k).map_or(Span::default(), |o| o.span)
+                } else {
+                    Span::default()
+                };
+                self.push_attr_raw(d, k, v, span);
+            }
+            for child in from.children(s) {
+                let kind = from.kind(child);
+                let text = if matches!(kind, ElementKind::Comment | ElementKind::Text) {
+                    from.content(child)
+                } else {
+                    from.name(child)
+                };
+                let c = self.push_raw(d, kind, from.category(child), text, None);
+                work.push((child, c));
+            }
+        }
+        self.touch();
+        Ok(top)
+    }
+
+    fn copy_origin(&mut self, from: &Document, s: ElementId, d: ElementId, files: Option<&[FileId]>) {
+        let Some(map) = files else { return };
+        let sd = from.data(s);
+        if sd.file == NO_FILE {
+            return;
+        }
+        if let Some(&f) = map.get(sd.file as usize) {
+            let span = sd.span;
+            let dd = self.data_mut(d);
+            dd.file = f.0;
+            dd.span = span;
+        }
+    }
+
+    /// A name not yet taken among `parent`'s children, made from `base` as
+    /// MaterialX's `createValidChildName` does: invalid characters become
+    /// `_`, and a taken name has its trailing number incremented (`add1` →
+    /// `add2`) or `2` appended.
+    pub fn unique_child_name(&self, parent: ElementId, base: &str) -> String {
+        let mut name: String = base
+            .chars()
+            .map(|c| if c.is_ascii_alphanumeric() || c == '_' || c == ':' { c } else { '_' })
+            .collect();
+        if name.is_empty() {
+            name.push('_');
+        }
+        while self.child(parent, &name).is_some() {
+            name = increment_name(&name);
+        }
+        name
+    }
+
+    /// Marks the element as coming from `file` at `span` (used by readers
+    /// that build elements themselves).
+    pub(crate) fn set_origin(&mut self, id: ElementId, file: FileId, span: Span) {
+        let d = self.data_mut(id);
+        d.file = file.0;
+        d.span = span;
+    }
+
+    /// Replaces the text of a comment or text element.
+    pub fn set_content(&mut self, id: ElementId, content: &str) -> Result<(), EditError> {
+        self.check_live(id)?;
+        if !matches!(self.kind(id), ElementKind::Comment | ElementKind::Text) {
+            return Err(EditError::Refused("only comments and text have content".into()));
+        }
+        let r: TextRef = self.store_text(content);
+        self.data_mut(id).name = r;
+        self.touch();
+        Ok(())
+    }
+}
+
+/// MaterialX's `incrementName`: bump the trailing digits, or append `2`.
+pub fn increment_name(name: &str) -> String {
+    let digits = name.len() - name.trim_end_matches(|c: char| c.is_ascii_digit()).len();
+    if digits == 0 {
+        return format!("{name}2");
+    }
+    let (stem, number) = name.split_at(name.len() - digits);
+    match number.parse::<u64>() {
+        Ok(n) => format!("{stem}{}", n + 1),
+        Err(_) => format!("{name}2"),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn doc_with_graph() -> (Document, ElementId) {
+        let mut doc = Document::new();
+        let g = doc.add_element(ElementId::ROOT, "nodegraph", "g", Position::Last).unwrap();
+        (doc, g)
+    }
+
+    #[test]
+    fn unknown_tag_in_graph_is_a_node() {
+        let (mut doc, g) = doc_with_graph();
+        let n = doc.add_element(g, "image", "img", Position::Last).unwrap();
+        assert_eq!(doc.kind(n), ElementKind::Node);
+        let look = doc.add_element(ElementId::ROOT, "look", "l", Position::Last).unwrap();
+        let other = doc.add_element(look, "image", "x", Position::Last).unwrap();
+        assert_eq!(doc.kind(other), ElementKind::Generic);
+    }
+
+    #[test]
+    fn names_are_unique_per_scope_and_found_by_hash() {
+        let (mut doc, g) = doc_with_graph();
+        let a = doc.add_element(g, "add", "a", Position::Last).unwrap();
+        assert_eq!(doc.child(g, "a"), Some(a));
+        assert!(matches!(
+            doc.add_element(g, "add", "a", Position::Last),
+            Err(EditError::NameTaken { .. })
+        ));
+        // The same name in another scope is fine.
+        let top = doc.add_element(ElementId::ROOT, "add", "a", Position::Last).unwrap();
+        assert_eq!(doc.child(ElementId::ROOT, "a"), Some(top));
+        doc.rename(a, "b").unwrap();
+        assert_eq!(doc.child(g, "a"), None);
+        assert_eq!(doc.child(g, "b"), Some(a));
+    }
+
+    #[test]
+    fn duplicates_are_kept_and_promoted_on_removal() {
+        let (mut doc, g) = doc_with_graph();
+        let first = doc.push_raw(g, ElementKind::Node, "add", "a", None);
+        let second = doc.push_raw(g, ElementKind::Node, "add", "a", None);
+        assert!(!doc.is_duplicate(first));
+        assert!(doc.is_duplicate(second));
+        assert_eq!(doc.child(g, "a"), Some(first));
+        doc.remove(first).unwrap();
+        assert_eq!(doc.child(g, "a"), Some(second));
+        assert!(!doc.is_duplicate(second));
+    }
+
+    #[test]
+    fn attributes_keep_source_order_across_edits() {
+        let (mut doc, g) = doc_with_graph();
+        let n = doc.add_element(g, "add", "n", Position::Last).unwrap();
+        doc.set_attribute(n, "type", "float").unwrap();
+        let m = doc.add_element(g, "add", "m", Position::Last).unwrap();
+        doc.set_attribute(m, "type", "color3").unwrap();
+        // n's records are no longer last: adding one relocates them.
+        doc.set_attribute(n, "xpos", "1").unwrap();
+        doc.set_attribute(n, "ypos", "2").unwrap();
+        doc.set_attribute(n, "type", "vector3").unwrap();
+        let attrs: Vec<_> = doc.attributes(n).collect();
+        assert_eq!(attrs, vec![("type", "vector3"), ("xpos", "1"), ("ypos", "2")]);
+        assert!(doc.remove_attribute(n, "xpos").unwrap());
+        let attrs: Vec<_> = doc.attributes(n).collect();
+        assert_eq!(attrs, vec![("type", "vector3"), ("ypos", "2")]);
+        assert_eq!(doc.attribute(m, "type"), Some("color3"));
+    }
+
+    #[test]
+    fn removal_leaves_tombstones_and_unlinks() {
+        let (mut doc, g) = doc_with_graph();
+        let a = doc.add_element(g, "add", "a", Position::Last).unwrap();
+        let i = doc.add_element(a, "input", "in1", Position::Last).unwrap();
+        let b = doc.add_element(g, "add", "b", Position::Last).unwrap();
+        doc.remove(a).unwrap();
+        assert!(!doc.is_live(a));
+        assert!(!doc.is_live(i));
+        assert_eq!(doc.children(g).collect::<Vec<_>>(), vec![b]);
+        assert_eq!(doc.child(g, "a"), None);
+        assert_eq!(doc.set_attribute(a, "x", "1"), Err(EditError::NoSuchElement(a)));
+    }
+
+    #[test]
+    fn positions_and_moves() {
+        let (mut doc, g) = doc_with_graph();
+        let a = doc.add_element(g, "add", "a", Position::Last).unwrap();
+        let c = doc.add_element(g, "add", "c", Position::Last).unwrap();
+        let b = doc.add_element(g, "add", "b", Position::Before(c)).unwrap();
+        let z = doc.add_element(g, "add", "z", Position::First).unwrap();
+        assert_eq!(doc.children(g).collect::<Vec<_>>(), vec![z, a, b, c]);
+        doc.move_element(b, ElementId::ROOT, Position::Last).unwrap();
+        assert_eq!(doc.children(g).collect::<Vec<_>>(), vec![z, a, c]);
+        assert_eq!(doc.child(ElementId::ROOT, "b"), Some(b));
+        assert_eq!(doc.child(g, "b"), None);
+        assert!(doc.move_element(g, g, Position::Last).is_err());
+    }
+
+    #[test]
+    fn increment_name_follows_materialx() {
+        assert_eq!(increment_name("add1"), "add2");
+        assert_eq!(increment_name("add"), "add2");
+        assert_eq!(increment_name("n09"), "n10");
+        let (mut doc, g) = doc_with_graph();
+        doc.add_element(g, "add", "add1", Position::Last).unwrap();
+        doc.add_element(g, "add", "add2", Position::Last).unwrap();
+        assert_eq!(doc.unique_child_name(g, "add1"), "add3");
+        assert_eq!(doc.unique_child_name(g, "a b"), "a_b");
+    }
+}

@@ -1,0 +1,494 @@
+//! The document model: every element of a MaterialX document in one arena.
+//!
+//! A [`Document`] owns a `Vec` of element records addressed by [`ElementId`],
+//! a flat `Vec` of attribute records, and one text buffer that holds every
+//! name, attribute value and comment. Each element knows its kind, category
+//! (the XML tag), name, attributes in source order, parent, children (a linked
+//! list of siblings, so insertion and removal are O(1)) and where it came from.
+//!
+//! Invariants:
+//! - [`ElementId::ROOT`] is the document element; every other live element
+//!   has a live parent.
+//! - Removal leaves a tombstone; slots are never reused, so ids stay stable
+//!   across every edit and a removed id is detectable with
+//!   [`Document::is_live`].
+//! - Names are looked up per scope through one hash table keyed by
+//!   (parent, name): [`Document::child`] is O(1). When two siblings share a
+//!   name (MaterialX drops the second on reading; this model keeps it), the
+//!   first is the one found by name and the others are flagged
+//!   ([`Document::is_duplicate`]) for validation to report.
+//! - Comments, blank lines, text and `xi:include` directives are children
+//!   too (their kinds are "trivia", [`ElementKind::is_trivia`]); they have no
+//!   name and are never found by name.
+//!
+//! The data library a document is read against is held apart
+//! ([`Document::library`]), as MaterialX's `setDataLibrary` does: library
+//! elements are never children of the document and never written with it.
+
+mod edit;
+mod id;
+mod interner;
+mod kind;
+mod path;
+mod views;
+
+pub use edit::{EditError, Position, increment_name};
+pub use id::ElementId;
+pub use kind::ElementKind;
+pub use views::*;
+
+use crate::source::{FileId, LineCol, Origin, SourceFile, Span};
+use hashbrown::HashTable;
+use interner::{Interner, Sym};
+use std::hash::{BuildHasher, Hash, Hasher};
+use std::path::Path;
+use std::sync::Arc;
+
+/// A range of the document's text buffer.
+#[derive(Copy, Clone, Debug, Default, PartialEq, Eq)]
+struct TextRef {
+    start: u32,
+    len: u32,
+}
+
+/// A range of the document's attribute records.
+#[derive(Copy, Clone, Debug, Default)]
+struct AttrRange {
+    start: u32,
+    len: u32,
+}
+
+#[derive(Clone, Debug)]
+struct AttrData {
+    name: Sym,
+    value: TextRef,
+    /// Span of the value's text in the element's source file (empty if edited).
+    span: Span,
+}
+
+const FLAG_REMOVED: u8 = 1;
+const FLAG_DUPLICATE: u8 = 2;
+/// No source file: the element was made by an edit.
+const NO_FILE: u32 = u32::MAX;
+
+#[derive(Clone, Debug)]
+struct ElementData {
+    kind: ElementKind,
+    flags: u8,
+    category: Sym,
+    /// The name; for comments and text, their content.
+    name: TextRef,
+    attrs: AttrRange,
+    parent: Option<ElementId>,
+    first_child: Option<ElementId>,
+    last_child: Option<ElementId>,
+    prev: Option<ElementId>,
+    next: Option<ElementId>,
+    file: u32,
+    span: Span,
+    /// For an element brought in by an `xi:include`, the include directive.
+    include: Option<ElementId>,
+}
+
+/// A MaterialX document: elements in an arena, with their sources.
+///
+/// See the [module documentation](self) for the invariants. Documents are
+/// made by [`crate::read_file`] and friends, or empty by [`Document::new`].
+#[derive(Clone)]
+pub struct Document {
+    elements: Vec<ElementData>,
+    attrs: Vec<AttrData>,
+    text: String,
+    symbols: Interner,
+    child_index: HashTable<ElementId>,
+    files: Vec<SourceFile>,
+    library: Option<Arc<Document>>,
+    revision: u64,
+    /// How many elements are flagged as duplicates.
+    duplicates: usize,
+}
+
+impl Default for Document {
+    fn default() -> Self {
+        Document::new()
+    }
+}
+
+impl std::fmt::Debug for Document {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Document")
+            .field("elements", &self.elements.len())
+            .field("files", &self.files.len())
+            .field("has_library", &self.library.is_some())
+            .finish()
+    }
+}
+
+fn name_hash(parent: ElementId, name: &str) -> u64 {
+    let mut h = rustc_hash::FxBuildHasher.build_hasher();
+    parent.hash(&mut h);
+    name.hash(&mut h);
+    h.finish()
+}
+
+impl Document {
+    /// An empty document: just the `<materialx>` element, with no version.
+    pub fn new() -> Document {
+        let mut doc = Document {
+            elements: Vec::new(),
+            attrs: Vec::new(),
+            text: String::new(),
+            symbols: Interner::default(),
+            child_index: HashTable::new(),
+            files: Vec::new(),
+            library: None,
+            revision: 0,
+            duplicates: 0,
+        };
+        let category = doc.symbols.intern("materialx");
+        doc.elements.push(ElementData {
+            kind: ElementKind::Document,
+            flags: 0,
+            category,
+            name: TextRef::default(),
+            attrs: AttrRange::default(),
+            parent: None,
+            first_child: None,
+            last_child: None,
+            prev: None,
+            next: None,
+            file: NO_FILE,
+            span: Span::default(),
+            include: None,
+        });
+        doc
+    }
+
+    // ----- arena access -------------------------------------------------
+
+    #[inline]
+    fn data(&self, id: ElementId) -> &ElementData {
+        &self.elements[id.index()]
+    }
+
+    #[inline]
+    fn text_of(&self, r: TextRef) -> &str {
+        &self.text[r.start as usize..(r.start + r.len) as usize]
+    }
+
+    fn store_text(&mut self, s: &str) -> TextRef {
+        if s.is_empty() {
+            return TextRef::default();
+        }
+        let start = self.text.len();
+        self.text.push_str(s);
+        TextRef { start: start as u32, len: s.len() as u32 }
+    }
+
+    /// The document element, [`ElementId::ROOT`].
+    pub fn root(&self) -> ElementId {
+        ElementId::ROOT
+    }
+
+    /// A view of element `id`.
+    pub fn element(&self, id: ElementId) -> Element<'_> {
+        Element::new(self, id)
+    }
+
+    /// Whether `id` names a live element of this document (not removed, in range).
+    pub fn is_live(&self, id: ElementId) -> bool {
+        self.elements.get(id.index()).is_some_and(|d| d.flags & FLAG_REMOVED == 0)
+    }
+
+    /// Number of arena slots, removed elements included: ids are below this.
+    pub fn arena_len(&self) -> usize {
+        self.elements.len()
+    }
+
+    /// How many edits the document has seen; derived tables compare it to
+    /// know when they are stale.
+    pub fn revision(&self) -> u64 {
+        self.revision
+    }
+
+    /// The element's kind.
+    pub fn kind(&self, id: ElementId) -> ElementKind {
+        self.data(id).kind
+    }
+
+    /// The element's category: its XML tag (`image`, `input`, `nodegraph`...).
+    pub fn category(&self, id: ElementId) -> &str {
+        self.symbols.resolve(self.data(id).category)
+    }
+
+    /// The element's name; empty for the document and for trivia.
+    pub fn name(&self, id: ElementId) -> &str {
+        match self.data(id).kind {
+            ElementKind::Comment | ElementKind::Text => "",
+            _ => self.text_of(self.data(id).name),
+        }
+    }
+
+    /// The content of a comment or text element (empty for any other element).
+    pub fn content(&self, id: ElementId) -> &str {
+        match self.data(id).kind {
+            ElementKind::Comment | ElementKind::Text => self.text_of(self.data(id).name),
+            _ => "",
+        }
+    }
+
+    /// Whether another sibling before this one has the same name.
+    pub fn is_duplicate(&self, id: ElementId) -> bool {
+        self.data(id).flags & FLAG_DUPLICATE != 0
+    }
+
+    /// The parent element; `None` for the document.
+    pub fn parent(&self, id: ElementId) -> Option<ElementId> {
+        self.data(id).parent
+    }
+
+    /// The value of attribute `name`, if the element has it. `name` itself is
+    /// not an attribute here: see [`Document::name`].
+    pub fn attribute(&self, id: ElementId, name: &str) -> Option<&str> {
+        let sym = self.symbols.get(name)?;
+        self.attr_slice(id).iter().find(|a| a.name == sym).map(|a| self.text_of(a.value))
+    }
+
+    /// Whether the element has attribute `name` (possibly empty).
+    pub fn has_attribute(&self, id: ElementId, name: &str) -> bool {
+        self.attribute(id, name).is_some()
+    }
+
+    /// The element's attributes in source order, `name` excluded.
+    pub fn attributes(&self, id: ElementId) -> impl ExactSizeIterator<Item = (&str, &str)> + '_ {
+        self.attr_slice(id)
+            .iter()
+            .map(move |a| (self.symbols.resolve(a.name), self.text_of(a.value)))
+    }
+
+    fn attr_slice(&self, id: ElementId) -> &[AttrData] {
+        let r = self.data(id).attrs;
+        &self.attrs[r.start as usize..(r.start + r.len) as usize]
+    }
+
+    /// Where the value of attribute `name` is in its source, if it was read.
+    pub fn attribute_origin(&self, id: ElementId, name: &str) -> Option<Origin> {
+        let sym = self.symbols.get(name)?;
+        let data = self.data(id);
+        if data.file == NO_FILE {
+            return None;
+        }
+        let attr = self.attr_slice(id).iter().find(|a| a.name == sym)?;
+        if attr.span == Span::default() {
+            return None;
+        }
+        Some(Origin { file: FileId(data.file), span: attr.span })
+    }
+
+    /// Where the element's start tag is in its source, if it was read.
+    pub fn origin(&self, id: ElementId) -> Option<Origin> {
+        let data = self.data(id);
+        (data.file != NO_FILE).then_some(Origin { file: FileId(data.file), span: data.span })
+    }
+
+    /// The file, line and column of the element's start tag, if it was read.
+    pub fn location(&self, id: ElementId) -> Option<(&Path, LineCol)> {
+        let origin = self.origin(id)?;
+        let file = self.file(origin.file);
+        Some((file.path(), file.line_col(origin.span.start)))
+    }
+
+    /// The line and column of an origin in this document's files.
+    pub fn line_col(&self, origin: Origin) -> LineCol {
+        self.file(origin.file).line_col(origin.span.start)
+    }
+
+    /// The source files the document was read from: the document's own
+    /// first, then every included file.
+    pub fn files(&self) -> &[SourceFile] {
+        &self.files
+    }
+
+    /// One source file.
+    pub fn file(&self, id: FileId) -> &SourceFile {
+        &self.files[id.index()]
+    }
+
+    /// The path of the document's own file, if it was read from one.
+    pub fn source_path(&self) -> Option<&Path> {
+        self.files.first().map(|f| f.path())
+    }
+
+    /// For an element brought in by an `xi:include`, the include directive
+    /// (an [`ElementKind::Include`] child of the document) it came through.
+    pub fn included_by(&self, id: ElementId) -> Option<ElementId> {
+        let mut cur = id;
+        loop {
+            let data = self.data(cur);
+            if data.include.is_some() {
+                return data.include;
+            }
+            cur = data.parent?;
+        }
+    }
+
+    // ----- tree navigation ----------------------------------------------
+
+    /// Every child, trivia included, in order.
+    pub fn children(&self, id: ElementId) -> Children<'_> {
+        Children { doc: self, next: self.data(id).first_child }
+    }
+
+    /// The children that are MaterialX elements (no trivia), in order.
+    pub fn child_elements(&self, id: ElementId) -> impl Iterator<Item = ElementId> + '_ {
+        self.children(id).filter(move |&c| !self.kind(c).is_trivia())
+    }
+
+    /// The children of one kind, in order.
+    pub fn children_of_kind(
+        &self,
+        id: ElementId,
+        kind: ElementKind,
+    ) -> impl Iterator<Item = ElementId> + '_ {
+        self.children(id).filter(move |&c| self.kind(c) == kind)
+    }
+
+    /// The first child, trivia included.
+    pub fn first_child(&self, id: ElementId) -> Option<ElementId> {
+        self.data(id).first_child
+    }
+
+    /// The next sibling, trivia included.
+    pub fn next_sibling(&self, id: ElementId) -> Option<ElementId> {
+        self.data(id).next
+    }
+
+    /// The previous sibling, trivia included.
+    pub fn prev_sibling(&self, id: ElementId) -> Option<ElementId> {
+        self.data(id).prev
+    }
+
+    /// The child of `parent` called `name` (the first, if several are).
+    pub fn child(&self, parent: ElementId, name: &str) -> Option<ElementId> {
+        if name.is_empty() {
+            return None;
+        }
+        let hash = name_hash(parent, name);
+        self.child_index
+            .find(hash, |&id| self.data(id).parent == Some(parent) && self.name(id) == name)
+            .copied()
+    }
+
+    /// The child of `parent` called `name`, if it is of kind `kind`.
+    pub fn child_of_kind(&self, parent: ElementId, name: &str, kind: ElementKind) -> Option<ElementId> {
+        self.child(parent, name).filter(|&c| self.kind(c) == kind)
+    }
+
+    /// The element and its descendants in document order (pre-order), trivia
+    /// excluded: MaterialX's `traverseTree`.
+    pub fn descendants(&self, id: ElementId) -> Descendants<'_> {
+        Descendants { doc: self, stack: vec![id] }
+    }
+
+    /// Every live element of the document in document order, the document
+    /// itself and trivia excluded.
+    pub fn all_elements(&self) -> impl Iterator<Item = ElementId> + '_ {
+        self.descendants(ElementId::ROOT).skip(1)
+    }
+
+    /// The nearest ancestor (or the element itself) that is a graph element.
+    pub fn enclosing_graph(&self, id: ElementId) -> ElementId {
+        let mut cur = self.parent(id);
+        while let Some(p) = cur {
+            if self.kind(p).is_graph() {
+                return p;
+            }
+            cur = self.parent(p);
+        }
+        ElementId::ROOT
+    }
+
+    // ----- the data library ---------------------------------------------
+
+    /// The data library this document is read against, if one is set.
+    pub fn library(&self) -> Option<&Document> {
+        self.library.as_deref()
+    }
+
+    /// The shared handle of the data library.
+    pub fn library_arc(&self) -> Option<&Arc<Document>> {
+        self.library.as_ref()
+    }
+
+    /// Sets (or clears) the data library, as MaterialX's `setDataLibrary`.
+    pub fn set_library(&mut self, library: Option<Arc<Document>>) {
+        self.library = library;
+        self.revision += 1;
+    }
+
+    /// The document's `version` attribute.
+    pub fn version(&self) -> Option<&str> {
+        self.attribute(ElementId::ROOT, "version")
+    }
+
+    /// The version as (major, minor), if it parses.
+    pub fn version_numbers(&self) -> Option<(u32, u32)> {
+        parse_version(self.version()?)
+    }
+
+    /// The number of live elements, trivia and the document excluded.
+    pub fn element_count(&self) -> usize {
+        self.elements
+            .iter()
+            .skip(1)
+            .filter(|d| d.flags & FLAG_REMOVED == 0 && !d.kind.is_trivia())
+            .count()
+    }
+}
+
+/// Parses `major.minor` (any further components are ignored).
+pub fn parse_version(v: &str) -> Option<(u32, u32)> {
+    let mut parts = v.trim().split('.');
+    let major = parts.next()?.trim().parse().ok()?;
+    let minor = parts.next().map_or(Some(0), |m| m.trim().parse().ok())?;
+    Some((major, minor))
+}
+
+/// Iterator over the children of an element, trivia included.
+pub struct Children<'a> {
+    doc: &'a Document,
+    next: Option<ElementId>,
+}
+
+impl Iterator for Children<'_> {
+    type Item = ElementId;
+    fn next(&mut self) -> Option<ElementId> {
+        let cur = self.next?;
+        self.next = self.doc.data(cur).next;
+        Some(cur)
+    }
+}
+
+/// Pre-order iterator over an element and its descendants, trivia excluded.
+pub struct Descendants<'a> {
+    doc: &'a Document,
+    stack: Vec<ElementId>,
+}
+
+impl Iterator for Descendants<'_> {
+    type Item = ElementId;
+    fn next(&mut self) -> Option<ElementId> {
+        let cur = self.stack.pop()?;
+        // Push children in reverse so the first child comes out first; the
+        // last child is found through `last_child` and `prev`, so no
+        // temporary vector is needed.
+        let mut child = self.doc.data(cur).last_child;
+        while let Some(c) = child {
+            if !self.doc.kind(c).is_trivia() {
+                self.stack.push(c);
+            }
+            child = self.doc.data(c).prev;
+        }
+        Some(cur)
+    }
+}

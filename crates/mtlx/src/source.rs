@@ -1,0 +1,160 @@
+//! Where elements came from: source files, byte spans, and line/column lookup.
+//!
+//! Every element read from a file records the file and the byte span of its
+//! start tag; attribute values record the span of their text. Line and column
+//! are computed on demand from one [`LineIndex`] per file, built once when the
+//! file is read. Lines and columns are 1-based; columns count characters
+//! (Unicode scalar values), not bytes, so they match what an editor shows.
+
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+/// A half-open byte range `start..end` in one source file.
+#[derive(Copy, Clone, PartialEq, Eq, Hash, Debug, Default)]
+pub struct Span {
+    /// First byte.
+    pub start: u32,
+    /// One past the last byte.
+    pub end: u32,
+}
+
+impl Span {
+    /// A span from byte offsets (saturating at `u32::MAX`).
+    pub fn new(start: usize, end: usize) -> Span {
+        let clamp = |v: usize| u32::try_from(v).unwrap_or(u32::MAX);
+        Span { start: clamp(start), end: clamp(end) }
+    }
+
+    /// The span as a `usize` range.
+    pub fn range(self) -> std::ops::Range<usize> {
+        self.start as usize..self.end as usize
+    }
+}
+
+/// Index of a source file within a [`Document`](crate::Document).
+#[derive(Copy, Clone, PartialEq, Eq, Hash, Debug)]
+pub struct FileId(pub(crate) u32);
+
+impl FileId {
+    /// The position of the file in [`Document::files`](crate::Document::files).
+    pub fn index(self) -> usize {
+        self.0 as usize
+    }
+}
+
+/// A line and column, both 1-based; the column counts characters.
+#[derive(Copy, Clone, PartialEq, Eq, Debug, serde::Serialize)]
+pub struct LineCol {
+    /// 1-based line.
+    pub line: u32,
+    /// 1-based column, in characters.
+    pub column: u32,
+}
+
+/// The byte offset of the start of each line, computed once per file.
+#[derive(Clone, Debug, Default)]
+pub struct LineIndex {
+    starts: Vec<u32>,
+}
+
+impl LineIndex {
+    /// Scans `text` once for line breaks.
+    pub fn new(text: &[u8]) -> LineIndex {
+        let mut starts = Vec::with_capacity(text.len() / 40 + 1);
+        starts.push(0);
+        starts.extend(memchr::memchr_iter(b'\n', text).map(|i| (i + 1) as u32));
+        LineIndex { starts }
+    }
+
+    /// The line and column of byte `offset` of `text` (the text this index was built from).
+    pub fn line_col(&self, text: &[u8], offset: usize) -> LineCol {
+        let offset = offset.min(text.len());
+        let line = match self.starts.binary_search(&(offset as u32)) {
+            Ok(i) => i,
+            Err(i) => i - 1,
+        };
+        let start = self.starts[line] as usize;
+        let column = String::from_utf8_lossy(&text[start..offset]).chars().count();
+        LineCol { line: line as u32 + 1, column: column as u32 + 1 }
+    }
+
+    /// The byte range of 1-based line `line`, without its line break.
+    pub fn line_range(&self, text: &[u8], line: u32) -> Option<std::ops::Range<usize>> {
+        let i = (line as usize).checked_sub(1)?;
+        let start = *self.starts.get(i)? as usize;
+        let mut end = self.starts.get(i + 1).map_or(text.len(), |&e| e as usize);
+        while end > start && matches!(text[end - 1], b'\n' | b'\r') {
+            end -= 1;
+        }
+        Some(start..end)
+    }
+}
+
+/// One file a document was read from: its path, its text and its line index.
+#[derive(Clone, Debug)]
+pub struct SourceFile {
+    path: PathBuf,
+    text: Arc<[u8]>,
+    lines: LineIndex,
+}
+
+impl SourceFile {
+    /// A source file holding `text`, read from `path`.
+    pub fn new(path: PathBuf, text: Arc<[u8]>) -> SourceFile {
+        let lines = LineIndex::new(&text);
+        SourceFile { path, text, lines }
+    }
+
+    /// The path the file was read from, as it was given.
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    /// The bytes of the file.
+    pub fn text(&self) -> &[u8] {
+        &self.text
+    }
+
+    /// A shared handle to the bytes of the file.
+    pub fn text_arc(&self) -> Arc<[u8]> {
+        Arc::clone(&self.text)
+    }
+
+    /// The file's line index.
+    pub fn lines(&self) -> &LineIndex {
+        &self.lines
+    }
+
+    /// The line and column of byte `offset`.
+    pub fn line_col(&self, offset: u32) -> LineCol {
+        self.lines.line_col(&self.text, offset as usize)
+    }
+}
+
+/// Where something is in its source: a file and a span in it.
+#[derive(Copy, Clone, PartialEq, Eq, Hash, Debug)]
+pub struct Origin {
+    /// The file.
+    pub file: FileId,
+    /// The bytes.
+    pub span: Span,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn line_col_counts_characters_from_one() {
+        let text = "ab\nçd\n\nx".as_bytes();
+        let index = LineIndex::new(text);
+        assert_eq!(index.line_col(text, 0), LineCol { line: 1, column: 1 });
+        assert_eq!(index.line_col(text, 3), LineCol { line: 2, column: 1 });
+        // 'd' follows a two-byte character: byte 5, column 2.
+        assert_eq!(index.line_col(text, 5), LineCol { line: 2, column: 2 });
+        assert_eq!(index.line_col(text, 7), LineCol { line: 3, column: 1 });
+        assert_eq!(index.line_col(text, 8), LineCol { line: 4, column: 1 });
+        assert_eq!(index.line_range(text, 2), Some(3..6));
+        assert_eq!(index.line_range(text, 9), None);
+    }
+}

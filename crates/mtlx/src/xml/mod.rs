@@ -1,0 +1,9 @@
+//! Reading and writing `.mtlx` XML, and bringing old documents up to date.
+
+pub mod escape;
+pub mod read;
+pub mod upgrade;
+pub mod write;
+
+pub use read::{ReadError, ReadOptions, read_bytes, read_file, read_str};
+pub use write::{WriteOptions, write_string};
