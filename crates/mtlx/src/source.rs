@@ -96,13 +96,24 @@ pub struct SourceFile {
     path: PathBuf,
     text: Arc<[u8]>,
     lines: LineIndex,
+    version: Option<String>,
 }
 
 impl SourceFile {
     /// A source file holding `text`, read from `path`.
     pub fn new(path: PathBuf, text: Arc<[u8]>) -> SourceFile {
         let lines = LineIndex::new(&text);
-        SourceFile { path, text, lines }
+        SourceFile { path, text, lines, version: None }
+    }
+
+    /// The `version` attribute of the file's `<materialx>` element, as
+    /// written in the file (before any upgrade).
+    pub fn version(&self) -> Option<&str> {
+        self.version.as_deref()
+    }
+
+    pub(crate) fn set_version(&mut self, version: Option<String>) {
+        self.version = version;
     }
 
     /// The path the file was read from, as it was given.

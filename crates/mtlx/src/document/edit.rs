@@ -57,6 +57,10 @@ impl Document {
         self.revision += 1;
     }
 
+    pub(crate) fn file_mut(&mut self, id: FileId) -> &mut SourceFile {
+        &mut self.files[id.index()]
+    }
+
     /// Registers a source file and returns its id.
     pub(crate) fn add_file(&mut self, file: SourceFile) -> FileId {
         self.files.push(file);

@@ -252,6 +252,8 @@ fn parse_file(
                         return Err(syntax(doc, file, start, format!("the root element is <{tag}>, not <materialx>")));
                     }
                     seen_root = true;
+                    let version = attrs.iter().find(|(k, _, _)| k == "version").map(|(_, v, _)| v.clone());
+                    doc.file_mut(file).set_version(version);
                     if include.is_none() {
                         doc.set_origin(ElementId::ROOT, file, Span::new(start, end));
                         for (k, v, span) in &attrs {
