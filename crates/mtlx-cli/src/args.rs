@@ -1,0 +1,91 @@
+//! Command-line arguments, as clap parses them.
+
+use clap::{Args, Parser, Subcommand, ValueEnum};
+use std::path::PathBuf;
+
+/// Read, check, walk, edit and draw MaterialX documents.
+#[derive(Parser, Debug)]
+#[command(name = "mtlx", version, about, long_about = None)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// Options every subcommand that reads documents takes.
+#[derive(Args, Debug, Clone, Default)]
+pub struct ReadArgs {
+    /// A data-library folder laid out like MaterialX's `libraries/`
+    /// (repeatable). Given, it replaces the default libraries.
+    #[arg(long = "library", value_name = "DIR", global = true)]
+    pub library: Vec<PathBuf>,
+    /// Keep a document older than 1.39 as written instead of upgrading it.
+    #[arg(long, global = true)]
+    pub no_upgrade: bool,
+    /// Folders searched for `xi:include` files not found beside the document.
+    #[arg(long = "search-path", value_name = "DIR", global = true)]
+    pub search_path: Vec<PathBuf>,
+    /// Allow includes that are absolute or climb out with `..`.
+    #[arg(long, global = true)]
+    pub allow_outside_includes: bool,
+}
+
+#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum TextOrJson {
+    #[default]
+    Text,
+    Json,
+}
+
+#[derive(Subcommand, Debug)]
+pub enum Command {
+    /// Check documents against the rules of MaterialX and of graph handling.
+    Validate(ValidateArgs),
+    /// Write a document back as MaterialX writes it.
+    Fmt(FmtArgs),
+    /// Summarise a document: version, counts, materials, nodegraphs, definitions.
+    Info(InfoArgs),
+}
+
+#[derive(Args, Debug)]
+pub struct ValidateArgs {
+    /// Output format.
+    #[arg(long, value_enum, default_value_t)]
+    pub format: TextOrJson,
+    /// Treat warnings as failures.
+    #[arg(long)]
+    pub strict: bool,
+    /// Documents to check.
+    #[arg(required = true)]
+    pub files: Vec<PathBuf>,
+    #[command(flatten)]
+    pub read: ReadArgs,
+}
+
+#[derive(Args, Debug)]
+pub struct FmtArgs {
+    /// The document.
+    pub file: PathBuf,
+    /// Write to this file (atomically) instead of standard output.
+    #[arg(short = 'o', long = "output", value_name = "OUT")]
+    pub output: Option<PathBuf>,
+    /// Write the content of each xi:include in its place.
+    #[arg(long)]
+    pub inline_includes: bool,
+    #[command(flatten)]
+    pub read: ReadArgs,
+}
+
+#[derive(Args, Debug)]
+pub struct InfoArgs {
+    /// The document.
+    pub file: PathBuf,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t)]
+    pub format: TextOrJson,
+    #[command(flatten)]
+    pub read: ReadArgs,
+}
+
+pub fn parse() -> Cli {
+    Cli::parse()
+}

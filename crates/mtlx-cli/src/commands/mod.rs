@@ -1,0 +1,16 @@
+//! One module per subcommand.
+
+mod fmt;
+mod info;
+mod validate;
+
+use crate::args::{Cli, Command};
+use crate::common::CliResult;
+
+pub fn run(cli: Cli) -> CliResult {
+    match cli.command {
+        Command::Fmt(a) => fmt::run(a),
+        Command::Info(a) => info::run(a),
+        Command::Validate(a) => validate::run(a),
+    }
+}

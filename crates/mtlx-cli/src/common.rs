@@ -1,0 +1,122 @@
+//! What every subcommand shares: reading documents with their libraries,
+//! and the errors that end a run.
+
+use crate::args::ReadArgs;
+use mtlx::{Document, ReadOptions};
+use std::fmt;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::sync::Arc;
+
+/// How a run ended without an error.
+pub enum Outcome {
+    /// Exit 0.
+    Done,
+    /// Exit 1: the document is invalid, or the operation was refused.
+    Refused,
+}
+
+impl Outcome {
+    pub fn exit_code(self) -> ExitCode {
+        match self {
+            Outcome::Done => ExitCode::SUCCESS,
+            Outcome::Refused => ExitCode::from(1),
+        }
+    }
+}
+
+/// An error that ends a run, with the exit status it maps to.
+#[derive(Debug)]
+pub enum CliError {
+    /// Exit 2: unreadable file, malformed XML, bad usage.
+    Input(String),
+    /// Exit 1: refused for a reason found in the document.
+    Refused(String),
+    /// Writing the output failed (exit 2).
+    Output(std::io::Error),
+}
+
+impl CliError {
+    pub fn exit_code(&self) -> ExitCode {
+        match self {
+            CliError::Refused(_) => ExitCode::from(1),
+            _ => ExitCode::from(2),
+        }
+    }
+
+    pub fn is_broken_pipe(&self) -> bool {
+        matches!(self, CliError::Output(e) if e.kind() == std::io::ErrorKind::BrokenPipe)
+    }
+}
+
+impl fmt::Display for CliError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            CliError::Input(m) | CliError::Refused(m) => f.write_str(m),
+            CliError::Output(e) => write!(f, "cannot write output: {e}"),
+        }
+    }
+}
+
+impl From<mtlx::ReadError> for CliError {
+    fn from(e: mtlx::ReadError) -> Self {
+        CliError::Input(e.to_string())
+    }
+}
+
+impl From<std::io::Error> for CliError {
+    fn from(e: std::io::Error) -> Self {
+        CliError::Output(e)
+    }
+}
+
+pub type CliResult<T = Outcome> = Result<T, CliError>;
+
+impl ReadArgs {
+    pub fn options(&self) -> ReadOptions {
+        ReadOptions {
+            search_path: self.search_path.clone(),
+            upgrade: !self.no_upgrade,
+            allow_outside_includes: self.allow_outside_includes,
+            ..ReadOptions::default()
+        }
+    }
+
+    /// The library folders: `--library` if given, else the defaults.
+    pub fn library_dirs(&self) -> Vec<PathBuf> {
+        if self.library.is_empty() { mtlx::library::default_library_dirs() } else { self.library.clone() }
+    }
+
+    /// Loads the data libraries. A missing default folder is a warning (the
+    /// document is read without definitions); a missing `--library` folder
+    /// is an error.
+    pub fn load_library(&self) -> CliResult<Option<Arc<Document>>> {
+        let dirs = self.library_dirs();
+        let existing: Vec<PathBuf> = dirs.iter().filter(|d| d.is_dir()).cloned().collect();
+        if !self.library.is_empty() && existing.len() != dirs.len() {
+            let missing: Vec<String> = dirs.iter().filter(|d| !d.is_dir()).map(|d| d.display().to_string()).collect();
+            return Err(CliError::Input(format!("library folder not found: {}", missing.join(", "))));
+        }
+        if existing.is_empty() {
+            eprintln!(
+                "mtlx: warning: no data libraries found (looked in {}); run the set-up script or pass --library DIR",
+                dirs.iter().map(|d| d.display().to_string()).collect::<Vec<_>>().join(", ")
+            );
+            return Ok(None);
+        }
+        Ok(Some(mtlx::library::load_shared(&existing)?))
+    }
+
+    /// Reads a document without libraries.
+    pub fn read(&self, path: &Path) -> CliResult<Document> {
+        Ok(mtlx::read_file(path, &self.options())?)
+    }
+
+    /// Reads a document with its data libraries attached.
+    pub fn read_with_library(&self, path: &Path) -> CliResult<Document> {
+        let library = self.load_library()?;
+        let mut doc = self.read(path)?;
+        doc.set_library(library);
+        Ok(doc)
+    }
+}
