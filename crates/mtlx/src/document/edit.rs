@@ -53,8 +53,28 @@ impl Document {
         if self.is_live(id) { Ok(()) } else { Err(EditError::NoSuchElement(id)) }
     }
 
-    pub(crate) fn touch(&mut self) {
+    /// Records an edit of element `id` (of its attribute `attr`, or of its
+    /// place in the tree when `None`): bumps the revision and drops the
+    /// derived tables it may change. The definition index only depends on
+    /// definition elements and a few of their attributes, so ordinary graph
+    /// edits keep it.
+    pub(crate) fn touched(&mut self, id: ElementId, attr: Option<&str>) {
         self.revision += 1;
+        let definition_kind = matches!(
+            self.kind(id),
+            ElementKind::NodeDef
+                | ElementKind::Implementation
+                | ElementKind::NodeGraph
+                | ElementKind::TargetDef
+                | ElementKind::TypeDef
+                | ElementKind::Document
+        );
+        let definition_attr = attr.is_none_or(|a| {
+            matches!(a, "node" | "nodedef" | "nodegraph" | "namespace" | "name" | "inherit" | "target")
+        });
+        if definition_kind && definition_attr {
+            self.derived = Default::default();
+        }
     }
 
     pub(crate) fn file_mut(&mut self, id: FileId) -> &mut SourceFile {
@@ -296,7 +316,7 @@ impl Document {
             self.unlink(id);
             self.link(id, parent, pos);
         }
-        self.touch();
+        self.touched(id, None);
         Ok(id)
     }
 
@@ -325,7 +345,7 @@ impl Document {
             self.unlink(id);
             self.link(id, parent, pos);
         }
-        self.touch();
+        self.touched(id, None);
         Ok(id)
     }
 
@@ -349,7 +369,7 @@ impl Document {
             self.attrs.push(AttrData { name: sym, value: value_ref, span: Span::default() });
             self.data_mut(id).attrs.len += 1;
         }
-        self.touch();
+        self.touched(id, Some(name));
         Ok(())
     }
 
@@ -363,7 +383,7 @@ impl Document {
         // Keep source order: shift the rest down by one.
         slice[pos..].rotate_left(1);
         self.data_mut(id).attrs.len -= 1;
-        self.touch();
+        self.touched(id, Some(name));
         Ok(true)
     }
 
@@ -392,7 +412,7 @@ impl Document {
         let r = self.store_text(new_name);
         self.data_mut(id).name = r;
         self.index_name(id);
-        self.touch();
+        self.touched(id, Some("name"));
         Ok(())
     }
 
@@ -414,7 +434,7 @@ impl Document {
             }
             self.data_mut(cur).flags |= FLAG_REMOVED;
         }
-        self.touch();
+        self.touched(id, None);
         Ok(())
     }
 
@@ -462,7 +482,7 @@ impl Document {
         if !same_scope {
             self.index_name(id);
         }
-        self.touch();
+        self.touched(id, None);
         Ok(())
     }
 
@@ -548,7 +568,7 @@ impl Document {
                 work.push((child, c));
             }
         }
-        self.touch();
+        self.touched(top, None);
         Ok(top)
     }
 
@@ -600,7 +620,7 @@ impl Document {
         }
         let r: TextRef = self.store_text(content);
         self.data_mut(id).name = r;
-        self.touch();
+        self.touched(id, None);
         Ok(())
     }
 }

@@ -106,6 +106,16 @@ pub struct Document {
     revision: u64,
     /// How many elements are flagged as duplicates.
     duplicates: usize,
+    /// Tables derived from the elements, built on first use and dropped on
+    /// every edit.
+    pub(crate) derived: Derived,
+}
+
+/// Tables derived from a document's elements. Each is built on first use;
+/// any edit drops them all (see [`Document::revision`]).
+#[derive(Clone, Default)]
+pub(crate) struct Derived {
+    pub(crate) definitions: std::sync::OnceLock<crate::definitions::DefinitionIndex>,
 }
 
 impl Default for Document {
@@ -144,6 +154,7 @@ impl Document {
             library: None,
             revision: 0,
             duplicates: 0,
+            derived: Derived::default(),
         };
         let category = doc.symbols.intern("materialx");
         doc.elements.push(ElementData {
@@ -423,7 +434,7 @@ impl Document {
     /// Sets (or clears) the data library, as MaterialX's `setDataLibrary`.
     pub fn set_library(&mut self, library: Option<Arc<Document>>) {
         self.library = library;
-        self.revision += 1;
+        self.touched(ElementId::ROOT, None);
     }
 
     /// The document's `version` attribute.
