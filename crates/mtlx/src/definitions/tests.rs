@@ -1,1 +1,152 @@
+use super::*;
+use crate::{ReadOptions, read_str};
+use std::sync::Arc;
 
+const LIBRARY: &str = r#"<?xml version="1.0"?>
+<materialx version="1.39">
+  <targetdef name="essl" inherit="genglsl" />
+  <targetdef name="genglsl" />
+  <targetdef name="genosl" />
+  <nodedef name="ND_blend_float" node="blend">
+    <input name="fg" type="float" value="0" />
+    <input name="bg" type="float" value="0" />
+    <output name="out" type="float" />
+  </nodedef>
+  <nodedef name="ND_blend_color3" node="blend">
+    <input name="fg" type="color3" value="0, 0, 0" />
+    <input name="bg" type="color3" value="0, 0, 0" />
+    <output name="out" type="color3" />
+  </nodedef>
+  <nodedef name="ND_shade_v1" node="shade" version="1.0">
+    <input name="base" type="float" value="1" />
+    <output name="out" type="surfaceshader" />
+  </nodedef>
+  <nodedef name="ND_shade_v2" node="shade" version="2.0" isdefaultversion="true" inherit="ND_shade_v1">
+    <input name="coat" type="float" value="0" />
+  </nodedef>
+  <nodedef name="ND_split" node="split">
+    <input name="in" type="color3" value="0, 0, 0" />
+    <output name="outr" type="float" />
+    <output name="outg" type="float" />
+  </nodedef>
+  <implementation name="IM_blend_float_genglsl" nodedef="ND_blend_float" target="genglsl" />
+  <implementation name="IM_blend_float_genosl" nodedef="ND_blend_float" target="genosl" />
+  <nodegraph name="NG_blend_float" nodedef="ND_blend_float">
+    <output name="out" type="float" />
+  </nodegraph>
+  <nodegraph name="NG_shade">
+    <output name="out" type="surfaceshader" />
+  </nodegraph>
+  <implementation name="IM_shade_v1" nodedef="ND_shade_v1" nodegraph="NG_shade" />
+</materialx>
+"#;
+
+fn library() -> Arc<Document> {
+    Arc::new(read_str(LIBRARY, "lib.mtlx", &ReadOptions::default()).unwrap())
+}
+
+fn doc(text: &str) -> Document {
+    let mut doc = read_str(text, "doc.mtlx", &ReadOptions::default()).unwrap();
+    doc.set_library(Some(library()));
+    doc
+}
+
+fn nodedef_name(doc: &Document, path: &str) -> Option<String> {
+    let node = doc.find_path(path).unwrap();
+    Definitions::of(doc).nodedef(node).map(|nd| nd.element(doc).name().to_owned())
+}
+
+#[test]
+fn nodedefs_match_by_category_type_version_and_inputs() {
+    let doc = doc(r#"<materialx version="1.39">
+      <blend name="f" type="float"><input name="fg" type="float" value="1" /></blend>
+      <blend name="c" type="color3" />
+      <blend name="wrong_input" type="float"><input name="mix" type="float" value="1" /></blend>
+      <blend name="wrong_type" type="vector3" />
+      <shade name="default_version" type="surfaceshader" />
+      <shade name="v1" type="surfaceshader" version="1.0" />
+      <shade name="inherited_input" type="surfaceshader"><input name="base" type="float" value="1" /></shade>
+      <blend name="explicit" type="vector3" nodedef="ND_blend_color3" />
+      <split name="multi" type="multioutput" />
+    </materialx>"#);
+    assert_eq!(nodedef_name(&doc, "f").as_deref(), Some("ND_blend_float"));
+    assert_eq!(nodedef_name(&doc, "c").as_deref(), Some("ND_blend_color3"));
+    assert_eq!(nodedef_name(&doc, "wrong_input"), None);
+    assert_eq!(nodedef_name(&doc, "wrong_type"), None);
+    assert_eq!(nodedef_name(&doc, "default_version").as_deref(), Some("ND_shade_v2"));
+    assert_eq!(nodedef_name(&doc, "v1").as_deref(), Some("ND_shade_v1"));
+    assert_eq!(nodedef_name(&doc, "inherited_input").as_deref(), Some("ND_shade_v2"));
+    // An explicit nodedef wins without checks, as in MaterialX.
+    assert_eq!(nodedef_name(&doc, "explicit").as_deref(), Some("ND_blend_color3"));
+    assert_eq!(nodedef_name(&doc, "multi").as_deref(), Some("ND_split"));
+
+    let defs = Definitions::of(&doc);
+    let wrong = DefRef::local(doc.find_path("wrong_input").unwrap());
+    let rough = defs.nodedef_match(wrong, "", true).unwrap();
+    assert!(!rough.exact);
+    assert_eq!(rough.nodedef.element(&doc).name(), "ND_blend_float");
+}
+
+#[test]
+fn implementations_by_target_with_inheritance() {
+    let doc = doc(r#"<materialx version="1.39"><blend name="f" type="float" /></materialx>"#);
+    let defs = Definitions::of(&doc);
+    let nd = defs.nodedef(doc.find_path("f").unwrap()).unwrap();
+    let name = |t: &str| defs.implementation(nd, t).map(|i| i.element(&doc).name().to_owned());
+    // No target: the first candidate.
+    assert_eq!(name("").as_deref(), Some("IM_blend_float_genglsl"));
+    assert_eq!(name("genosl").as_deref(), Some("IM_blend_float_genosl"));
+    // essl inherits from genglsl.
+    assert_eq!(name("essl").as_deref(), Some("IM_blend_float_genglsl"));
+    // A target with no targetdef matches no targeted implementation, only
+    // an untargeted one, as in MaterialX.
+    assert_eq!(name("nowhere").as_deref(), Some("NG_blend_float"));
+}
+
+#[test]
+fn implementation_elements_naming_graphs_stand_for_them() {
+    let doc = doc(r#"<materialx version="1.39"><shade name="s" type="surfaceshader" version="1.0" /></materialx>"#);
+    let defs = Definitions::of(&doc);
+    let node = DefRef::local(doc.find_path("s").unwrap());
+    let graph = defs.node_graph_implementation(node).unwrap();
+    assert_eq!(graph.element(&doc).name(), "NG_shade");
+    assert!(graph.in_library);
+    // The graph knows what it implements, through the implementation element.
+    let nd = defs.nodegraph_nodedef(graph).unwrap();
+    assert_eq!(nd.element(&doc).name(), "ND_shade_v1");
+    assert!(defs.is_functional(graph));
+}
+
+#[test]
+fn compound_and_functional_graphs() {
+    let doc = doc(r#"<materialx version="1.39">
+      <nodegraph name="compound"><output name="out" type="float" /></nodegraph>
+      <nodegraph name="functional" nodedef="ND_blend_float"><output name="out" type="float" /></nodegraph>
+    </materialx>"#);
+    let defs = Definitions::of(&doc);
+    let g = |p: &str| DefRef::local(doc.find_path(p).unwrap());
+    assert!(!defs.is_functional(g("compound")));
+    assert!(defs.is_functional(g("functional")));
+    assert_eq!(defs.declaration(g("compound")), Some(g("compound")));
+    assert_eq!(defs.declaration(g("functional")).map(|d| d.element(&doc).name()), Some("ND_blend_float"));
+}
+
+#[test]
+fn active_inputs_follow_inheritance_and_nodedef_types() {
+    let doc = doc(r#"<materialx version="1.39" />"#);
+    let defs = Definitions::of(&doc);
+    let lib = doc.library().unwrap();
+    let v2 = DefRef::library(lib.find_path("ND_shade_v2").unwrap());
+    let names: Vec<&str> = defs.active_inputs(v2).iter().map(|i| i.element(&doc).name()).collect();
+    assert_eq!(names, ["coat", "base"]);
+    assert_eq!(defs.nodedef_type(v2), "surfaceshader");
+    let split = DefRef::library(lib.find_path("ND_split").unwrap());
+    assert_eq!(defs.nodedef_type(split), "multioutput");
+}
+
+#[test]
+fn target_strings() {
+    assert!(target_strings_match("", "genglsl"));
+    assert!(target_strings_match("genglsl, genosl", "genosl"));
+    assert!(!target_strings_match("genglsl", "genosl"));
+}

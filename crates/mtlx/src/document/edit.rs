@@ -5,6 +5,7 @@ use super::{
     AttrData, AttrRange, Document, ElementData, ElementId, ElementKind, FLAG_DUPLICATE,
     FLAG_REMOVED, NO_FILE, TextRef, name_hash,
 };
+use crate::connections::{ConnectionIndex, is_binding_attribute};
 use crate::source::{FileId, SourceFile, Span};
 
 /// An edit the document refused.
@@ -73,7 +74,15 @@ impl Document {
             matches!(a, "node" | "nodedef" | "nodegraph" | "namespace" | "name" | "inherit" | "target")
         });
         if definition_kind && definition_attr {
-            self.derived = Default::default();
+            self.derived.definitions = Default::default();
+        }
+    }
+
+    /// Runs `f` on the connection index, if it has been built.
+    fn update_connections(&mut self, f: impl FnOnce(&mut ConnectionIndex, &Document)) {
+        if let Some(mut index) = self.derived.connections.take() {
+            f(&mut index, self);
+            let _ = self.derived.connections.set(index);
         }
     }
 
@@ -357,6 +366,10 @@ impl Document {
         if name == "name" {
             return self.rename(id, value);
         }
+        let binding = is_binding_attribute(name);
+        if binding {
+            self.update_connections(|ix, doc| ix.remove_port(doc, id));
+        }
         let sym = self.symbols.intern(name);
         let value_ref = self.store_text(value);
         let r = self.data(id).attrs;
@@ -369,6 +382,9 @@ impl Document {
             self.attrs.push(AttrData { name: sym, value: value_ref, span: Span::default() });
             self.data_mut(id).attrs.len += 1;
         }
+        if binding {
+            self.update_connections(|ix, doc| ix.add_port(doc, id));
+        }
         self.touched(id, Some(name));
         Ok(())
     }
@@ -380,9 +396,18 @@ impl Document {
         let r = self.data(id).attrs;
         let slice = &mut self.attrs[r.start as usize..(r.start + r.len) as usize];
         let Some(pos) = slice.iter().position(|a| a.name == sym) else { return Ok(false) };
+        let binding = is_binding_attribute(name);
+        if binding {
+            self.update_connections(|ix, doc| ix.remove_port(doc, id));
+        }
+        let r = self.data(id).attrs;
+        let slice = &mut self.attrs[r.start as usize..(r.start + r.len) as usize];
         // Keep source order: shift the rest down by one.
         slice[pos..].rotate_left(1);
         self.data_mut(id).attrs.len -= 1;
+        if binding {
+            self.update_connections(|ix, doc| ix.add_port(doc, id));
+        }
         self.touched(id, Some(name));
         Ok(true)
     }
@@ -422,6 +447,7 @@ impl Document {
         if id == ElementId::ROOT {
             return Err(EditError::Refused("the document itself cannot be removed".into()));
         }
+        self.update_connections(|ix, doc| ix.remove_subtree(doc, id));
         self.unindex_name(id);
         self.unlink(id);
         let mut stack = vec![id];
@@ -475,12 +501,14 @@ impl Document {
             }
         }
         if !same_scope {
+            self.update_connections(|ix, doc| ix.remove_subtree(doc, id));
             self.unindex_name(id);
         }
         self.unlink(id);
         self.link(id, new_parent, pos);
         if !same_scope {
             self.index_name(id);
+            self.update_connections(|ix, doc| ix.add_subtree(doc, id));
         }
         self.touched(id, None);
         Ok(())
@@ -568,6 +596,7 @@ impl Document {
                 work.push((child, c));
             }
         }
+        self.update_connections(|ix, doc| ix.add_subtree(doc, top));
         self.touched(top, None);
         Ok(top)
     }

@@ -111,11 +111,13 @@ pub struct Document {
     pub(crate) derived: Derived,
 }
 
-/// Tables derived from a document's elements. Each is built on first use;
-/// any edit drops them all (see [`Document::revision`]).
+/// Tables derived from a document's elements, each built on first use. The
+/// definition index is dropped by edits of definition elements; the
+/// connection index is kept right by every edit.
 #[derive(Clone, Default)]
 pub(crate) struct Derived {
     pub(crate) definitions: std::sync::OnceLock<crate::definitions::DefinitionIndex>,
+    pub(crate) connections: std::sync::OnceLock<crate::connections::ConnectionIndex>,
 }
 
 impl Default for Document {
@@ -417,6 +419,12 @@ impl Document {
             cur = self.parent(p);
         }
         ElementId::ROOT
+    }
+
+    /// The document's connection index (built on first use, then kept
+    /// right by every edit).
+    pub fn connection_index(&self) -> &crate::connections::ConnectionIndex {
+        self.derived.connections.get_or_init(|| crate::connections::ConnectionIndex::build(self))
     }
 
     // ----- the data library ---------------------------------------------

@@ -1,0 +1,327 @@
+//! Connections: the one place that answers "what is this port connected to".
+//!
+//! MaterialX stores every connection on the downstream port, as attributes:
+//! - `nodename` (+ `output` for one of several outputs): a node in the
+//!   port's scope;
+//! - `nodegraph` + `output`: an output of a nodegraph in the port's scope;
+//! - `interfacename`: an interface input of the enclosing nodegraph (for a
+//!   functional graph, the input of the nodedef it implements);
+//! - a bare `output`: a document-scope `<output>` (MaterialX's last resort).
+//!
+//! The *scope* of a port ([`port_scope`]) is where its references are looked
+//! up: for an input of a node, the node's parent graph; for an input of a
+//! nodegraph (an interface input, fed from outside), the graph's parent; for
+//! an output of a nodegraph (fed from inside), the graph itself; for a
+//! document-scope output, the document. Nested nodegraphs follow the same
+//! rules at every depth.
+//!
+//! [`connection`] resolves one port. When a port carries several bindings
+//! (an error the validator reports), the one used is the first of
+//! `interfacename`, `nodegraph`, `nodename`, bare `output`, which is the
+//! order MaterialX's `Input::getConnectedNode` tries them.
+//!
+//! [`Downstream`] is the reverse: the ports that refer to an element. Its
+//! index is built once per document and kept right by every edit (see
+//! [`index`]).
+
+mod index;
+
+pub use index::{ConnectionIndex, RefKind};
+pub(crate) use index::is_binding_attribute;
+
+use crate::definitions::{DefRef, Definitions};
+use crate::document::{Document, ElementId, ElementKind};
+
+/// What a port is connected to.
+#[derive(Copy, Clone, Debug, PartialEq, Eq, Hash)]
+pub enum Source {
+    /// An output of a node in the port's scope (`nodename`). `output` is the
+    /// node instance's own `<output>` child named by the port's `output`
+    /// attribute, when the instance declares one; the name itself is in
+    /// [`Connection::output_name`].
+    Node {
+        /// The node.
+        node: ElementId,
+        /// The node's `<output>` child, if the instance has one of that name.
+        output: Option<ElementId>,
+    },
+    /// An output of a nodegraph in the port's scope (`nodegraph` + `output`).
+    GraphOutput {
+        /// The nodegraph.
+        graph: ElementId,
+        /// Its output.
+        output: ElementId,
+    },
+    /// An interface input of the enclosing nodegraph (`interfacename`). For a
+    /// functional nodegraph the input is the nodedef's, possibly in the data
+    /// library.
+    Interface {
+        /// The enclosing nodegraph.
+        graph: ElementId,
+        /// The interface input.
+        input: DefRef,
+    },
+    /// A document-scope `<output>` named by a bare `output` attribute.
+    DocumentOutput {
+        /// The output.
+        output: ElementId,
+    },
+}
+
+/// A resolved connection of a port.
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+pub struct Connection<'a> {
+    /// What the port is connected to.
+    pub source: Source,
+    /// The `output` attribute of the port, if any: which output of a
+    /// multi-output node or nodegraph.
+    pub output_name: Option<&'a str>,
+    /// Which binding attribute made the connection.
+    pub via: RefKind,
+}
+
+/// A binding that refers to something that is not there.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[non_exhaustive]
+pub enum Broken {
+    /// `nodename` names no node in the scope.
+    #[error("no node '{name}' in scope '{scope}'")]
+    NoSuchNode {
+        /// The name.
+        name: String,
+        /// The scope's path ("" for the document).
+        scope: String,
+    },
+    /// `nodegraph` names no nodegraph in the scope.
+    #[error("no nodegraph '{name}' in scope '{scope}'")]
+    NoSuchGraph {
+        /// The name.
+        name: String,
+        /// The scope's path.
+        scope: String,
+    },
+    /// `output` names no output of the nodegraph (or the graph has none).
+    #[error("nodegraph '{graph}' has no output '{name}'")]
+    NoSuchGraphOutput {
+        /// The graph's path.
+        graph: String,
+        /// The output name ("" when none was given and the graph has no output).
+        name: String,
+    },
+    /// `interfacename` names no input of the enclosing graph's interface.
+    #[error("interface input '{name}' not found on '{graph}'")]
+    NoSuchInterfaceInput {
+        /// The name.
+        name: String,
+        /// The enclosing graph's path ("" for the document, which has no interface).
+        graph: String,
+    },
+    /// A bare `output` names no document-scope output.
+    #[error("no output '{name}' at document scope")]
+    NoSuchDocumentOutput {
+        /// The name.
+        name: String,
+    },
+}
+
+/// Where the references of `port` are looked up (see the module docs), or
+/// `None` for a port that takes no connections (on a nodedef, say).
+pub fn port_scope(doc: &Document, port: ElementId) -> Option<ElementId> {
+    let owner = doc.parent(port)?;
+    match (doc.kind(port), doc.kind(owner)) {
+        (_, ElementKind::Document) => Some(owner),
+        (ElementKind::Output, ElementKind::NodeGraph) => Some(owner),
+        (_, ElementKind::NodeGraph | ElementKind::Node) => doc.parent(owner),
+        _ => None,
+    }
+}
+
+/// What `port` is connected to: `Ok(None)` when it has no connection
+/// (a value, or nothing), `Err` when its binding refers to nothing.
+pub fn connection(doc: &Document, port: ElementId) -> Result<Option<Connection<'_>>, Broken> {
+    let Some(scope) = port_scope(doc, port) else { return Ok(None) };
+    let attr = |k: &str| doc.attribute(port, k).filter(|v| !v.is_empty());
+    let output_name = attr("output");
+    let scope_path = || doc.path(scope);
+
+    if let Some(name) = attr("interfacename") {
+        if doc.kind(port) == ElementKind::Input {
+            let input = interface_input(doc, scope, name).ok_or_else(|| Broken::NoSuchInterfaceInput {
+                name: name.to_owned(),
+                graph: scope_path(),
+            })?;
+            return Ok(Some(Connection {
+                source: Source::Interface { graph: scope, input },
+                output_name,
+                via: RefKind::Interface,
+            }));
+        }
+    }
+    if let Some(name) = attr("nodegraph") {
+        let graph = doc
+            .child_of_kind(scope, name, ElementKind::NodeGraph)
+            .ok_or_else(|| Broken::NoSuchGraph { name: name.to_owned(), scope: scope_path() })?;
+        let output = match output_name {
+            Some(o) => doc.child_of_kind(graph, o, ElementKind::Output),
+            // MaterialX takes the graph's first output when none is named.
+            None => doc.children_of_kind(graph, ElementKind::Output).next(),
+        }
+        .ok_or_else(|| Broken::NoSuchGraphOutput {
+            graph: doc.path(graph),
+            name: output_name.unwrap_or("").to_owned(),
+        })?;
+        return Ok(Some(Connection { source: Source::GraphOutput { graph, output }, output_name, via: RefKind::Graph }));
+    }
+    if let Some(name) = attr("nodename") {
+        let node = doc
+            .child_of_kind(scope, name, ElementKind::Node)
+            .ok_or_else(|| Broken::NoSuchNode { name: name.to_owned(), scope: scope_path() })?;
+        let output = output_name.and_then(|o| doc.child_of_kind(node, o, ElementKind::Output));
+        return Ok(Some(Connection { source: Source::Node { node, output }, output_name, via: RefKind::Node }));
+    }
+    if let Some(name) = output_name {
+        let output = doc
+            .child_of_kind(ElementId::ROOT, name, ElementKind::Output)
+            .ok_or_else(|| Broken::NoSuchDocumentOutput { name: name.to_owned() })?;
+        return Ok(Some(Connection { source: Source::DocumentOutput { output }, output_name, via: RefKind::DocumentOutput }));
+    }
+    Ok(None)
+}
+
+/// The interface input `name` of graph element `graph`: its own `<input>`,
+/// or for a functional graph the active input of its nodedef. The document
+/// has no interface.
+pub fn interface_input(doc: &Document, graph: ElementId, name: &str) -> Option<DefRef> {
+    if doc.kind(graph) != ElementKind::NodeGraph {
+        return None;
+    }
+    if let Some(own) = doc.child_of_kind(graph, name, ElementKind::Input) {
+        return Some(DefRef::local(own));
+    }
+    let defs = Definitions::of(doc);
+    let nodedef = defs.nodegraph_nodedef(DefRef::local(graph))?;
+    defs.active_input(nodedef, name)
+}
+
+/// The bindings authored on a port, for the one-binding rule.
+#[derive(Copy, Clone, Debug, Default, PartialEq, Eq)]
+pub struct Bindings {
+    /// A `value` attribute.
+    pub value: bool,
+    /// A non-empty `nodename`.
+    pub nodename: bool,
+    /// A non-empty `nodegraph`.
+    pub nodegraph: bool,
+    /// A non-empty `interfacename`.
+    pub interfacename: bool,
+    /// A non-empty `output` with neither `nodename` nor `nodegraph`.
+    pub bare_output: bool,
+}
+
+impl Bindings {
+    /// The bindings of `port`.
+    pub fn of(doc: &Document, port: ElementId) -> Bindings {
+        let has = |k: &str| doc.attribute(port, k).is_some_and(|v| !v.is_empty());
+        let nodename = has("nodename");
+        let nodegraph = has("nodegraph");
+        Bindings {
+            value: doc.attribute(port, "value").is_some(),
+            nodename,
+            nodegraph,
+            interfacename: has("interfacename"),
+            bare_output: has("output") && !nodename && !nodegraph,
+        }
+    }
+
+    /// How many bindings there are (MaterialX counts value, nodename,
+    /// nodegraph, interfacename and a bare output).
+    pub fn count(self) -> usize {
+        [self.value, self.nodename, self.nodegraph, self.interfacename, self.bare_output]
+            .into_iter()
+            .filter(|&b| b)
+            .count()
+    }
+
+    /// Whether any connection attribute is set.
+    pub fn is_connected(self) -> bool {
+        self.nodename || self.nodegraph || self.interfacename || self.bare_output
+    }
+}
+
+/// The ports that refer to elements of one document, through its
+/// [`ConnectionIndex`].
+#[derive(Copy, Clone)]
+pub struct Downstream<'a> {
+    doc: &'a Document,
+    index: &'a ConnectionIndex,
+}
+
+impl<'a> Downstream<'a> {
+    /// The downstream view of `doc` (its index is built on first use).
+    pub fn of(doc: &'a Document) -> Downstream<'a> {
+        Downstream { doc, index: doc.connection_index() }
+    }
+
+    /// The ports whose binding of kind `kind` names `name` in `scope`, in
+    /// document order of registration.
+    pub fn referring(self, scope: ElementId, kind: RefKind, name: &str) -> &'a [ElementId] {
+        self.index.ports(scope, kind, name)
+    }
+
+    /// The ports connected to node `node` by `nodename` (any output of it).
+    pub fn ports_on_node(self, node: ElementId) -> impl Iterator<Item = ElementId> + 'a {
+        let doc = self.doc;
+        let scope = doc.parent(node).unwrap_or(ElementId::ROOT);
+        self.referring(scope, RefKind::Node, doc.name(node))
+            .iter()
+            .copied()
+            .filter(move |&p| resolves_to(doc, p, |s| matches!(s, Source::Node { node: n, .. } if n == node)))
+    }
+
+    /// The ports connected to output `output` of nodegraph `graph`
+    /// (`nodegraph` + `output`, or `nodegraph` alone for its first output).
+    pub fn ports_on_graph_output(self, output: ElementId) -> impl Iterator<Item = ElementId> + 'a {
+        let doc = self.doc;
+        let graph = doc.parent(output).unwrap_or(ElementId::ROOT);
+        let scope = doc.parent(graph).unwrap_or(ElementId::ROOT);
+        self.referring(scope, RefKind::Graph, doc.name(graph)).iter().copied().filter(move |&p| {
+            resolves_to(doc, p, |s| matches!(s, Source::GraphOutput { output: o, .. } if o == output))
+        })
+    }
+
+    /// The ports connected to any output of nodegraph `graph`.
+    pub fn ports_on_graph(self, graph: ElementId) -> impl Iterator<Item = ElementId> + 'a {
+        let doc = self.doc;
+        let scope = doc.parent(graph).unwrap_or(ElementId::ROOT);
+        self.referring(scope, RefKind::Graph, doc.name(graph))
+            .iter()
+            .copied()
+            .filter(move |&p| resolves_to(doc, p, |s| matches!(s, Source::GraphOutput { graph: g, .. } if g == graph)))
+    }
+
+    /// The inner ports bound by `interfacename` to interface input `input`
+    /// of its nodegraph.
+    pub fn ports_on_interface_input(self, input: ElementId) -> impl Iterator<Item = ElementId> + 'a {
+        let doc = self.doc;
+        let graph = doc.parent(input).unwrap_or(ElementId::ROOT);
+        self.referring(graph, RefKind::Interface, doc.name(input)).iter().copied().filter(move |&p| {
+            resolves_to(doc, p, |s| matches!(s, Source::Interface { input: i, .. } if i == DefRef::local(input)))
+        })
+    }
+
+    /// The ports connected to document-scope output `output` by a bare `output`.
+    pub fn ports_on_document_output(self, output: ElementId) -> impl Iterator<Item = ElementId> + 'a {
+        let doc = self.doc;
+        self.referring(ElementId::ROOT, RefKind::DocumentOutput, doc.name(output))
+            .iter()
+            .copied()
+            .filter(move |&p| resolves_to(doc, p, |s| matches!(s, Source::DocumentOutput { output: o } if o == output)))
+    }
+}
+
+fn resolves_to(doc: &Document, port: ElementId, want: impl Fn(Source) -> bool) -> bool {
+    matches!(connection(doc, port), Ok(Some(c)) if want(c.source))
+}
+
+#[cfg(test)]
+mod tests;
