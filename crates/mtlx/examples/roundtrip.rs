@@ -11,10 +11,18 @@ fn main() {
                     failures += 1;
                     println!("DIFF {path}");
                 }
-                let els: Vec<serde_json::Value> = doc.all_elements().map(|e| serde_json::json!([doc.path(e), doc.category(e), doc.attribute(e, "type").unwrap_or("")])).collect();
-                if serde_json::Value::Array(els) != g["read"]["elements"] { println!("ELEMENTS {path}"); }
+                let els: Vec<serde_json::Value> = doc
+                    .all_elements()
+                    .map(|e| serde_json::json!([doc.path(e), doc.category(e), doc.attribute(e, "type").unwrap_or("")]))
+                    .collect();
+                if serde_json::Value::Array(els) != g["read"]["elements"] {
+                    println!("ELEMENTS {path}");
+                }
             }
-            Err(e) => { failures += 1; println!("ERR {path}: {e}"); }
+            Err(e) => {
+                failures += 1;
+                println!("ERR {path}: {e}");
+            }
         }
     }
     println!("failures {failures}");

@@ -37,10 +37,10 @@ pub mod library;
 pub mod source;
 pub mod xml;
 
-pub use document::{
-    Document, EditError, Element, ElementId, ElementKind, GeomPropDef, Implementation, Input,
-    Interface, Node, NodeDef, NodeGraph, Output, Port, Position, Token, TypeDef,
-};
 pub use definitions::{DefRef, Definitions};
+pub use document::{
+    Document, EditError, Element, ElementId, ElementKind, GeomPropDef, Implementation, Input, Interface, Node, NodeDef,
+    NodeGraph, Output, Port, Position, Token, TypeDef,
+};
 pub use source::{FileId, LineCol, Origin, SourceFile, Span};
 pub use xml::{ReadError, ReadOptions, WriteOptions, read_bytes, read_file, read_str, write_string};

@@ -7,8 +7,7 @@
 //! are imported (first one of a name wins; the file root's `colorspace`,
 //! `fileprefix`, `geomprefix` and `namespace` pass to each imported element
 //! that lacks its own; a `namespace` qualifies the imported name as
-//! `ns:name`). Files are taken in sorted path order, so the result does not
-//! depend on the file system's listing order. The library is then attached
+//! `ns:name`). Files are taken in the order of [`library_files`]. The library is then attached
 //! to documents with [`Document::set_library`], held apart from them.
 
 use crate::document::{Document, ElementId, Position};
@@ -38,21 +37,33 @@ pub fn default_library_dirs() -> Vec<PathBuf> {
     data_home.map(|d| vec![d.join("mtlx").join("libraries")]).unwrap_or_default()
 }
 
-/// Every `.mtlx` file under `dir`, recursively, in sorted order.
+/// Every `.mtlx` file under `dir`, in MaterialX's order: a folder's own files
+/// before those of its subfolders (as `FilePath::getSubDirectories` lists
+/// folders, parent first), names sorted within each folder so the result
+/// does not depend on the file system. The order matters: where two
+/// implementations serve one nodedef, the first one read is the one
+/// MaterialX picks for an untargeted look-up (`stdlib_ng.mtlx` before
+/// `genglsl/`).
 pub fn library_files(dir: &Path) -> std::io::Result<Vec<PathBuf>> {
     let mut files = Vec::new();
     let mut pending = vec![dir.to_path_buf()];
     while let Some(d) = pending.pop() {
+        let mut here = Vec::new();
+        let mut subdirs = Vec::new();
         for entry in std::fs::read_dir(&d)? {
             let path = entry?.path();
             if path.is_dir() {
-                pending.push(path);
+                subdirs.push(path);
             } else if path.extension().is_some_and(|e| e == "mtlx") {
-                files.push(path);
+                here.push(path);
             }
         }
+        here.sort();
+        files.extend(here);
+        // Pushed in reverse so the stack yields subfolders in sorted order.
+        subdirs.sort_by(|a, b| b.cmp(a));
+        pending.extend(subdirs);
     }
-    files.sort();
     Ok(files)
 }
 
@@ -95,7 +106,8 @@ pub fn import_library(library: &mut Document, part: &Document) {
         if library.child(ElementId::ROOT, &qualified).is_some() {
             continue;
         }
-        let Ok(copy) = library.copy_from_keeping_origin(part, child, ElementId::ROOT, &qualified, Position::Last) else {
+        let Ok(copy) = library.copy_from_keeping_origin(part, child, ElementId::ROOT, &qualified, Position::Last)
+        else {
             continue;
         };
         for (k, v) in &root_attrs {

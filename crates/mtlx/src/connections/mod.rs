@@ -26,8 +26,8 @@
 
 mod index;
 
-pub use index::{ConnectionIndex, RefKind};
 pub(crate) use index::is_binding_attribute;
+pub use index::{ConnectionIndex, RefKind};
 
 use crate::definitions::{DefRef, Definitions};
 use crate::document::{Document, ElementId, ElementKind};
@@ -146,10 +146,8 @@ pub fn connection(doc: &Document, port: ElementId) -> Result<Option<Connection<'
 
     if let Some(name) = attr("interfacename") {
         if doc.kind(port) == ElementKind::Input {
-            let input = interface_input(doc, scope, name).ok_or_else(|| Broken::NoSuchInterfaceInput {
-                name: name.to_owned(),
-                graph: scope_path(),
-            })?;
+            let input = interface_input(doc, scope, name)
+                .ok_or_else(|| Broken::NoSuchInterfaceInput { name: name.to_owned(), graph: scope_path() })?;
             return Ok(Some(Connection {
                 source: Source::Interface { graph: scope, input },
                 output_name,
@@ -170,7 +168,11 @@ pub fn connection(doc: &Document, port: ElementId) -> Result<Option<Connection<'
             graph: doc.path(graph),
             name: output_name.unwrap_or("").to_owned(),
         })?;
-        return Ok(Some(Connection { source: Source::GraphOutput { graph, output }, output_name, via: RefKind::Graph }));
+        return Ok(Some(Connection {
+            source: Source::GraphOutput { graph, output },
+            output_name,
+            via: RefKind::Graph,
+        }));
     }
     if let Some(name) = attr("nodename") {
         let node = doc
@@ -183,7 +185,11 @@ pub fn connection(doc: &Document, port: ElementId) -> Result<Option<Connection<'
         let output = doc
             .child_of_kind(ElementId::ROOT, name, ElementKind::Output)
             .ok_or_else(|| Broken::NoSuchDocumentOutput { name: name.to_owned() })?;
-        return Ok(Some(Connection { source: Source::DocumentOutput { output }, output_name, via: RefKind::DocumentOutput }));
+        return Ok(Some(Connection {
+            source: Source::DocumentOutput { output },
+            output_name,
+            via: RefKind::DocumentOutput,
+        }));
     }
     Ok(None)
 }

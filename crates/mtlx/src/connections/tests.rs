@@ -67,10 +67,7 @@ fn every_kind_of_binding_resolves() {
         c("outer/out"),
         Some(Source::GraphOutput { graph: id(&doc, "outer/inner"), output: id(&doc, "outer/inner/out") })
     );
-    assert_eq!(
-        c("sep/in"),
-        Some(Source::GraphOutput { graph: id(&doc, "outer"), output: id(&doc, "outer/out") })
-    );
+    assert_eq!(c("sep/in"), Some(Source::GraphOutput { graph: id(&doc, "outer"), output: id(&doc, "outer/out") }));
     let sep = connection(&doc, id(&doc, "c/value")).unwrap().unwrap();
     assert_eq!(sep.source, Source::Node { node: id(&doc, "sep"), output: None });
     assert_eq!(sep.output_name, Some("outr"));

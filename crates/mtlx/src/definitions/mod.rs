@@ -79,9 +79,7 @@ impl<'a> Definitions<'a> {
     /// The definitions of `doc` (indexes built on first use).
     pub fn of(doc: &'a Document) -> Definitions<'a> {
         let own = doc.derived.definitions.get_or_init(|| DefinitionIndex::build(doc));
-        let lib = doc
-            .library()
-            .map(|l| l.derived.definitions.get_or_init(|| DefinitionIndex::build(l)));
+        let lib = doc.library().map(|l| l.derived.definitions.get_or_init(|| DefinitionIndex::build(l)));
         Definitions { doc, own, lib }
     }
 
@@ -160,9 +158,9 @@ impl<'a> Definitions<'a> {
         let node_type = ndoc.attribute(node.id, "type").unwrap_or("");
         let node_version = ndoc.attribute(node.id, "version").unwrap_or("");
         let mut rough = None;
-        let candidates = self.nodedefs_for(&qualified).chain(
-            (qualified != category).then(|| self.nodedefs_for(category)).into_iter().flatten(),
-        );
+        let candidates = self
+            .nodedefs_for(&qualified)
+            .chain((qualified != category).then(|| self.nodedefs_for(category)).into_iter().flatten());
         for nd in candidates {
             let nd_doc = nd.doc(self.doc);
             if !target_strings_match(nd_doc.attribute(nd.id, "target").unwrap_or(""), target) {
@@ -388,8 +386,7 @@ impl<'a> Definitions<'a> {
     /// The functional graph implementing a node, if its implementation (with
     /// no target, as MaterialX's flattening asks) is a nodegraph.
     pub fn node_graph_implementation(self, node: DefRef) -> Option<DefRef> {
-        self.node_implementation(node, "")
-            .filter(|i| i.doc(self.doc).kind(i.id) == ElementKind::NodeGraph)
+        self.node_implementation(node, "").filter(|i| i.doc(self.doc).kind(i.id) == ElementKind::NodeGraph)
     }
 
     /// The nodedef a nodegraph implements: its `nodedef` attribute, or the

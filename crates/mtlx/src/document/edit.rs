@@ -2,8 +2,8 @@
 //! the name index and the revision counter are always right.
 
 use super::{
-    AttrData, AttrRange, Document, ElementData, ElementId, ElementKind, FLAG_DUPLICATE,
-    FLAG_REMOVED, NO_FILE, TextRef, name_hash,
+    AttrData, AttrRange, Document, ElementData, ElementId, ElementKind, FLAG_DUPLICATE, FLAG_REMOVED, NO_FILE, TextRef,
+    name_hash,
 };
 use crate::connections::{ConnectionIndex, is_binding_attribute};
 use crate::source::{FileId, SourceFile, Span};
@@ -168,9 +168,7 @@ impl Document {
         let hash = name_hash(parent, name);
         let existing = self
             .child_index
-            .find(hash, |&other| {
-                self.data(other).parent == Some(parent) && self.name(other) == name
-            })
+            .find(hash, |&other| self.data(other).parent == Some(parent) && self.name(other) == name)
             .copied();
         match existing {
             Some(_) => {
@@ -280,9 +278,7 @@ impl Document {
             Position::Before(s) | Position::After(s) => {
                 self.check_live(s)?;
                 if self.parent(s) != Some(parent) {
-                    return Err(EditError::Refused(format!(
-                        "{s:?} is not a child of {parent:?}"
-                    )));
+                    return Err(EditError::Refused(format!("{s:?} is not a child of {parent:?}")));
                 }
                 Ok(())
             }
@@ -314,10 +310,7 @@ impl Document {
             return Err(EditError::InvalidName(name.to_owned()));
         }
         if self.child(parent, name).is_some() {
-            return Err(EditError::NameTaken {
-                name: name.to_owned(),
-                scope: self.path_or_document(parent),
-            });
+            return Err(EditError::NameTaken { name: name.to_owned(), scope: self.path_or_document(parent) });
         }
         let kind = ElementKind::classify(category, self.kind(parent));
         let id = self.push_raw(parent, kind, category, name, None);
@@ -330,12 +323,7 @@ impl Document {
     }
 
     /// Adds a comment (`<!--text-->`) under `parent` at `pos`.
-    pub fn add_comment(
-        &mut self,
-        parent: ElementId,
-        text: &str,
-        pos: Position,
-    ) -> Result<ElementId, EditError> {
+    pub fn add_comment(&mut self, parent: ElementId, text: &str, pos: Position) -> Result<ElementId, EditError> {
         self.add_trivia(parent, ElementKind::Comment, "comment", text, pos)
     }
 
@@ -428,10 +416,7 @@ impl Document {
         }
         let parent = self.parent(id).unwrap_or(ElementId::ROOT);
         if self.child(parent, new_name).is_some() {
-            return Err(EditError::NameTaken {
-                name: new_name.to_owned(),
-                scope: self.path_or_document(parent),
-            });
+            return Err(EditError::NameTaken { name: new_name.to_owned(), scope: self.path_or_document(parent) });
         }
         self.unindex_name(id);
         let r = self.store_text(new_name);
@@ -466,12 +451,7 @@ impl Document {
 
     /// Moves an element (with its subtree) under `new_parent` at `pos`,
     /// keeping its id and origin. Its name must be free in the new scope.
-    pub fn move_element(
-        &mut self,
-        id: ElementId,
-        new_parent: ElementId,
-        pos: Position,
-    ) -> Result<(), EditError> {
+    pub fn move_element(&mut self, id: ElementId, new_parent: ElementId, pos: Position) -> Result<(), EditError> {
         self.check_live(id)?;
         self.check_live(new_parent)?;
         self.check_position(new_parent, pos)?;
@@ -494,10 +474,7 @@ impl Document {
         if !same_scope && !self.kind(id).is_trivia() {
             let name = self.name(id);
             if self.child(new_parent, name).is_some() {
-                return Err(EditError::NameTaken {
-                    name: name.to_owned(),
-                    scope: self.path_or_document(new_parent),
-                });
+                return Err(EditError::NameTaken { name: name.to_owned(), scope: self.path_or_document(new_parent) });
             }
         }
         if !same_scope {
@@ -540,10 +517,8 @@ impl Document {
     ) -> Result<ElementId, EditError> {
         let mut map = Vec::with_capacity(from.files.len());
         for f in &from.files {
-            let existing = self
-                .files
-                .iter()
-                .position(|mine| mine.path() == f.path() && std::ptr::eq(mine.text(), f.text()));
+            let existing =
+                self.files.iter().position(|mine| mine.path() == f.path() && std::ptr::eq(mine.text(), f.text()));
             let id = match existing {
                 Some(i) => FileId(i as u32),
                 None => self.add_file(f.clone()),
@@ -620,10 +595,8 @@ impl Document {
     /// `_`, and a taken name has its trailing number incremented (`add1` →
     /// `add2`) or `2` appended.
     pub fn unique_child_name(&self, parent: ElementId, base: &str) -> String {
-        let mut name: String = base
-            .chars()
-            .map(|c| if c.is_ascii_alphanumeric() || c == '_' || c == ':' { c } else { '_' })
-            .collect();
+        let mut name: String =
+            base.chars().map(|c| if c.is_ascii_alphanumeric() || c == '_' || c == ':' { c } else { '_' }).collect();
         if name.is_empty() {
             name.push('_');
         }
@@ -692,10 +665,7 @@ mod tests {
         let (mut doc, g) = doc_with_graph();
         let a = doc.add_element(g, "add", "a", Position::Last).unwrap();
         assert_eq!(doc.child(g, "a"), Some(a));
-        assert!(matches!(
-            doc.add_element(g, "add", "a", Position::Last),
-            Err(EditError::NameTaken { .. })
-        ));
+        assert!(matches!(doc.add_element(g, "add", "a", Position::Last), Err(EditError::NameTaken { .. })));
         // The same name in another scope is fine.
         let top = doc.add_element(ElementId::ROOT, "add", "a", Position::Last).unwrap();
         assert_eq!(doc.child(ElementId::ROOT, "a"), Some(top));

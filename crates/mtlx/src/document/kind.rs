@@ -132,10 +132,7 @@ impl ElementKind {
 
     /// Not a MaterialX element: a comment, blank line, text or include directive.
     pub fn is_trivia(self) -> bool {
-        matches!(
-            self,
-            ElementKind::Comment | ElementKind::Newline | ElementKind::Text | ElementKind::Include
-        )
+        matches!(self, ElementKind::Comment | ElementKind::Newline | ElementKind::Text | ElementKind::Include)
     }
 
     /// A port: an input or an output.

@@ -274,9 +274,7 @@ impl Document {
 
     /// The element's attributes in source order, `name` excluded.
     pub fn attributes(&self, id: ElementId) -> impl ExactSizeIterator<Item = (&str, &str)> + '_ {
-        self.attr_slice(id)
-            .iter()
-            .map(move |a| (self.symbols.resolve(a.name), self.text_of(a.value)))
+        self.attr_slice(id).iter().map(move |a| (self.symbols.resolve(a.name), self.text_of(a.value)))
     }
 
     fn attr_slice(&self, id: ElementId) -> &[AttrData] {
@@ -358,11 +356,7 @@ impl Document {
     }
 
     /// The children of one kind, in order.
-    pub fn children_of_kind(
-        &self,
-        id: ElementId,
-        kind: ElementKind,
-    ) -> impl Iterator<Item = ElementId> + '_ {
+    pub fn children_of_kind(&self, id: ElementId, kind: ElementKind) -> impl Iterator<Item = ElementId> + '_ {
         self.children(id).filter(move |&c| self.kind(c) == kind)
     }
 
@@ -387,9 +381,7 @@ impl Document {
             return None;
         }
         let hash = name_hash(parent, name);
-        self.child_index
-            .find(hash, |&id| self.data(id).parent == Some(parent) && self.name(id) == name)
-            .copied()
+        self.child_index.find(hash, |&id| self.data(id).parent == Some(parent) && self.name(id) == name).copied()
     }
 
     /// The child of `parent` called `name`, if it is of kind `kind`.
@@ -457,11 +449,7 @@ impl Document {
 
     /// The number of live elements, trivia and the document excluded.
     pub fn element_count(&self) -> usize {
-        self.elements
-            .iter()
-            .skip(1)
-            .filter(|d| d.flags & FLAG_REMOVED == 0 && !d.kind.is_trivia())
-            .count()
+        self.elements.iter().skip(1).filter(|d| d.flags & FLAG_REMOVED == 0 && !d.kind.is_trivia()).count()
     }
 }
 

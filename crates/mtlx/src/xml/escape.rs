@@ -64,8 +64,7 @@ fn decode(raw: &str, normalise_whitespace: bool) -> Result<Cow<'_, str>, BadRefe
             _ => {
                 let end = raw[i..].find(';').map(|e| i + e).ok_or_else(|| BadReference {
                     offset: i,
-                    message: "'&' not followed by a reference ending in ';' (write '&amp;' for a literal '&')"
-                        .into(),
+                    message: "'&' not followed by a reference ending in ';' (write '&amp;' for a literal '&')".into(),
                 })?;
                 let name = &raw[i + 1..end];
                 out.push(expand_reference(name).ok_or_else(|| BadReference {

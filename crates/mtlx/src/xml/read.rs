@@ -147,12 +147,7 @@ fn canonical(path: &Path) -> PathBuf {
 fn syntax(doc: &Document, file: FileId, offset: usize, message: impl Into<String>) -> ReadError {
     let source = doc.file(file);
     let lc = source.line_col(offset as u32);
-    ReadError::Syntax {
-        path: source.path().to_path_buf(),
-        line: lc.line,
-        column: lc.column,
-        message: message.into(),
-    }
+    ReadError::Syntax { path: source.path().to_path_buf(), line: lc.line, column: lc.column, message: message.into() }
 }
 
 const INHERITED_ROOT_ATTRIBUTES: [&str; 4] = ["fileprefix", "geomprefix", "colorspace", "namespace"];
@@ -229,7 +224,8 @@ fn parse_file(
                 flush_text(doc, file, &mut pending, scope, include, &stack)?;
                 if let Some(scope) = scope {
                     let text = &*c;
-                    let id = doc.push_raw(scope, ElementKind::Comment, "comment", text, Some((file, Span::new(start, end))));
+                    let id =
+                        doc.push_raw(scope, ElementKind::Comment, "comment", text, Some((file, Span::new(start, end))));
                     if stack.len() <= 1 {
                         mark_included(doc, id, include, &mut included_tops);
                     }
@@ -246,7 +242,12 @@ fn parse_file(
                 if stack.is_empty() {
                     // The document element.
                     if seen_root {
-                        return Err(syntax(doc, file, start, format!("a second root element <{tag}>; a document has one <materialx> element")));
+                        return Err(syntax(
+                            doc,
+                            file,
+                            start,
+                            format!("a second root element <{tag}>; a document has one <materialx> element"),
+                        ));
                     }
                     if tag != "materialx" {
                         return Err(syntax(doc, file, start, format!("the root element is <{tag}>, not <materialx>")));
@@ -273,16 +274,26 @@ fn parse_file(
 
                 let depth = stack.len();
                 if depth > options.max_depth {
-                    return Err(syntax(doc, file, start, format!("elements are nested more than {} deep", options.max_depth)));
+                    return Err(syntax(
+                        doc,
+                        file,
+                        start,
+                        format!("elements are nested more than {} deep", options.max_depth),
+                    ));
                 }
                 let scope = stack.last().map_or(parent, |f| f.element);
                 let id = if tag == "xi:include" {
-                    let id = add_element(doc, file, scope, ElementKind::Include, &tag, "", &attrs, Span::new(start, end));
+                    let id =
+                        add_element(doc, file, scope, ElementKind::Include, &tag, "", &attrs, Span::new(start, end));
                     resolve_include(doc, file, id, scope, &attrs, start, chain, options)?;
                     id
                 } else {
                     let parent_kind = doc.kind(scope);
-                    let kind = if tag == "materialx" { ElementKind::Generic } else { ElementKind::classify(&tag, parent_kind) };
+                    let kind = if tag == "materialx" {
+                        ElementKind::Generic
+                    } else {
+                        ElementKind::classify(&tag, parent_kind)
+                    };
                     let name = attrs.iter().find(|(k, _, _)| k == "name").map(|(_, v, _)| v.as_str()).unwrap_or("");
                     let name: Cow<str> = if name.is_empty() {
                         // MaterialX names an unnamed element after its category.
@@ -397,11 +408,13 @@ fn parse_attributes(
         let raw: &str = &attr.value;
         let raw_bytes = raw.as_bytes();
         // The value borrows from the source: its offset there is its span.
-        let value_start = (raw_bytes.as_ptr() as usize).checked_sub(source.as_ptr() as usize).filter(|&o| o <= source.len()).unwrap_or(tag_start);
+        let value_start = (raw_bytes.as_ptr() as usize)
+            .checked_sub(source.as_ptr() as usize)
+            .filter(|&o| o <= source.len())
+            .unwrap_or(tag_start);
         let span = Span::new(value_start, value_start + raw_bytes.len());
-        let value = decode_attribute(raw).map_err(|BadReference { offset, message }| {
-            syntax(doc, file, value_start + offset, message)
-        })?;
+        let value = decode_attribute(raw)
+            .map_err(|BadReference { offset, message }| syntax(doc, file, value_start + offset, message))?;
         out.push((key, value.into_owned(), span));
     }
     Ok(out)
@@ -512,16 +525,22 @@ fn resolve_include(
             doc,
             file,
             at,
-            format!("include '{href}' reaches outside the including file's folder (absolute or '..'); allow it explicitly to read it"),
+            format!(
+                "include '{href}' reaches outside the including file's folder (absolute or '..'); allow it explicitly to read it"
+            ),
         ));
     }
     let including = doc.file(file).path().to_path_buf();
     let beside = including.parent().map(|d| d.join(href_path)).unwrap_or_else(|| href_path.to_path_buf());
-    let found = std::iter::once(beside)
-        .chain(options.search_path.iter().map(|d| d.join(href_path)))
-        .find(|p| p.is_file());
+    let found =
+        std::iter::once(beside).chain(options.search_path.iter().map(|d| d.join(href_path))).find(|p| p.is_file());
     let Some(found) = found else {
-        return Err(syntax(doc, file, at, format!("included file '{href}' not found beside {} or on the search path", including.display())));
+        return Err(syntax(
+            doc,
+            file,
+            at,
+            format!("included file '{href}' not found beside {} or on the search path", including.display()),
+        ));
     };
     let key = canonical(&found);
     if let Some(pos) = chain.iter().position(|p| *p == key) {
@@ -554,4 +573,3 @@ fn describe_xml_error(e: &quick_xml::Error) -> String {
         other => format!("malformed XML: {other}"),
     }
 }
-

@@ -16,9 +16,8 @@ pub fn repo_root() -> PathBuf {
 /// the repository. `None` (after a loud note) when neither exists, except
 /// under CI, where a missing corpus is a failure.
 pub fn corpus() -> Option<PathBuf> {
-    let candidate = std::env::var_os("MTLX_CORPUS")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| repo_root().join("../shared/corpus"));
+    let candidate =
+        std::env::var_os("MTLX_CORPUS").map(PathBuf::from).unwrap_or_else(|| repo_root().join("../shared/corpus"));
     if candidate.join("materialx-1.39.5").is_dir() {
         return Some(candidate);
     }
