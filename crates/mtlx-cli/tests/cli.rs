@@ -1,1 +1,202 @@
-//! CLI tests.
+//! The `mtlx` binary, driven as users and acceptance checks drive it
+//! (shared contract: exit codes, JSON shapes, atomic output).
+
+use serde_json::Value;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn mtlx(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_mtlx")).args(args).output().expect("mtlx runs")
+}
+
+fn stdout(out: &Output) -> String {
+    String::from_utf8_lossy(&out.stdout).into_owned()
+}
+
+fn stderr(out: &Output) -> String {
+    String::from_utf8_lossy(&out.stderr).into_owned()
+}
+
+fn fixture(relative: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../mtlx/tests/fixtures").join(relative)
+}
+
+/// The conformance corpus (`$MTLX_CORPUS`, else `../shared/corpus` beside the
+/// repository); skipped loudly when missing, a failure under CI.
+fn corpus() -> Option<PathBuf> {
+    let candidate = std::env::var_os("MTLX_CORPUS")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/corpus"));
+    if candidate.join("materialx-1.39.5").is_dir() {
+        return Some(candidate);
+    }
+    assert!(std::env::var_os("CI").is_none(), "the conformance corpus is missing at {}", candidate.display());
+    eprintln!("SKIPPED: conformance corpus not found at {} (set MTLX_CORPUS)", candidate.display());
+    None
+}
+
+fn corpus_documents(corpus: &Path) -> Vec<PathBuf> {
+    let mut out = Vec::new();
+    let mut pending = vec![corpus.join("materialx-1.39.5/resources")];
+    while let Some(dir) = pending.pop() {
+        for entry in std::fs::read_dir(&dir).expect("corpus folder").flatten() {
+            let path = entry.path();
+            if path.is_dir() {
+                pending.push(path);
+            } else if path.extension().is_some_and(|e| e == "mtlx") {
+                out.push(path);
+            }
+        }
+    }
+    out.sort();
+    out
+}
+
+fn golden(corpus: &Path, doc: &Path) -> Value {
+    let relative = doc.strip_prefix(corpus.join("materialx-1.39.5")).expect("a corpus document");
+    let path = corpus.join("golden").join(relative).with_extension("json");
+    serde_json::from_str(&std::fs::read_to_string(&path).expect("golden file")).expect("golden JSON")
+}
+
+fn written_at_1_39(path: &Path) -> bool {
+    let text = std::fs::read_to_string(path).unwrap_or_default();
+    let Some(start) = text.find("<materialx") else { return false };
+    let head = &text[start..text[start..].find('>').map_or(text.len(), |e| start + e)];
+    head.contains("version=\"1.39\"")
+}
+
+#[test]
+fn info_json_matches_materialx_over_the_corpus() {
+    let Some(corpus) = corpus() else { return };
+    let library = corpus.join("materialx-1.39.5/libraries");
+    let library = library.to_str().unwrap();
+    let mut nodes = 0;
+    for doc in corpus_documents(&corpus) {
+        let out = mtlx(&["info", "--format", "json", "--library", library, doc.to_str().unwrap()]);
+        assert!(out.status.success(), "{}: {}", doc.display(), stderr(&out));
+        let info: Value = serde_json::from_slice(&out.stdout).expect("JSON on stdout");
+        let golden = golden(&corpus, &doc);
+        if written_at_1_39(&doc) {
+            assert_eq!(info["version"], golden["read"]["version"], "{}", doc.display());
+            assert_eq!(info["elements"], golden["read"]["elements"], "{}", doc.display());
+            assert_eq!(info["nodedefs"], golden["nodedefs"], "{}", doc.display());
+            nodes += golden["nodedefs"].as_object().map_or(0, |m| m.len());
+        }
+    }
+    assert!(nodes > 1500, "only {nodes} nodes compared");
+}
+
+#[test]
+fn fmt_matches_materialx_over_the_corpus() {
+    let Some(corpus) = corpus() else { return };
+    let mut same = 0;
+    for doc in corpus_documents(&corpus) {
+        if !written_at_1_39(&doc) {
+            continue;
+        }
+        let out = mtlx(&["fmt", doc.to_str().unwrap()]);
+        assert!(out.status.success(), "{}: {}", doc.display(), stderr(&out));
+        let golden = golden(&corpus, &doc);
+        assert!(stdout(&out) == golden["read"]["xml"].as_str().unwrap(), "{}", doc.display());
+        same += 1;
+    }
+    assert!(same >= 181, "only {same} documents");
+}
+
+#[test]
+fn fmt_writes_atomically_and_may_overwrite_its_input() {
+    let dir = tempfile::tempdir().unwrap();
+    let source = std::fs::read_to_string(fixture("read/layout.mtlx")).unwrap();
+    let expected = std::fs::read_to_string(fixture("read/layout.expected.mtlx")).unwrap();
+    let input = dir.path().join("layout.mtlx");
+    std::fs::write(&input, &source).unwrap();
+    let out_path = dir.path().join("out.mtlx");
+    let out = mtlx(&["fmt", input.to_str().unwrap(), "-o", out_path.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    assert!(out.stdout.is_empty(), "nothing on stdout with -o");
+    assert_eq!(std::fs::read_to_string(&out_path).unwrap(), expected);
+    // -o naming the input: read fully first, then replaced in one rename.
+    let out = mtlx(&["fmt", input.to_str().unwrap(), "-o", input.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    assert_eq!(std::fs::read_to_string(&input).unwrap(), expected);
+    // No temporary file is left behind.
+    let left: Vec<_> = std::fs::read_dir(dir.path()).unwrap().flatten().map(|e| e.file_name()).collect();
+    assert_eq!(left.len(), 2, "{left:?}");
+}
+
+#[test]
+fn a_failed_read_leaves_the_output_untouched() {
+    let dir = tempfile::tempdir().unwrap();
+    let input = dir.path().join("broken.mtlx");
+    std::fs::write(&input, "<materialx version=\"1.39\">\n  <nodegraph name=\"g\">\n</materialx>\n").unwrap();
+    let before = std::fs::read(&input).unwrap();
+    let out = mtlx(&["fmt", input.to_str().unwrap(), "-o", input.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    assert_eq!(std::fs::read(&input).unwrap(), before);
+}
+
+#[test]
+fn malformed_documents_exit_2_with_line_and_column() {
+    let dir = tempfile::tempdir().unwrap();
+    let cases: [(&str, &[u8], &str); 5] = [
+        ("unclosed.mtlx", b"<?xml version=\"1.0\"?>\n<materialx version=\"1.39\">\n  <nodegraph name=\"g\">\n</materialx>\n", ":4:1:"),
+        ("entity.mtlx", b"<materialx version=\"1.39\">\n  <constant name=\"c&bogus;\" type=\"float\" />\n</materialx>\n", ":2:20:"),
+        ("binary.mtlx", b"\x7fELF\x02\x01\x01\x00\xff\xfe\x00\x00", ":1:9:"),
+        ("empty.mtlx", b"", ":1:1:"),
+        ("truncated.mtlx", b"<?xml version=\"1.0\"?>\n<materialx version=\"1.39\">\n  <constant name=\"c\" ty", ":3:3:"),
+    ];
+    for (name, bytes, at) in cases {
+        let path = dir.path().join(name);
+        std::fs::write(&path, bytes).unwrap();
+        for command in ["fmt", "info"] {
+            let out = mtlx(&[command, path.to_str().unwrap()]);
+            assert_eq!(out.status.code(), Some(2), "{command} {name}: {}", stderr(&out));
+            let message = stderr(&out);
+            assert!(message.contains(&format!("{name}{at}")), "{command} {name}: {message}");
+            assert!(!message.contains("panicked"), "{message}");
+        }
+    }
+}
+
+#[test]
+fn usage_errors_and_missing_files_exit_2() {
+    assert_eq!(mtlx(&["info"]).status.code(), Some(2));
+    assert_eq!(mtlx(&["no-such-command"]).status.code(), Some(2));
+    let out = mtlx(&["fmt", "/no/such/file.mtlx"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(stderr(&out).contains("/no/such/file.mtlx"));
+}
+
+#[test]
+fn info_reports_definitions_and_graphs() {
+    let Some(corpus) = corpus() else { return };
+    let library = corpus.join("materialx-1.39.5/libraries");
+    let out = mtlx(&[
+        "info",
+        "--format",
+        "json",
+        "--library",
+        library.to_str().unwrap(),
+        fixture("read/element_kinds.mtlx").to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let info: Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(info["version"], "1.39");
+    assert_eq!(info["materials"], serde_json::json!(["material"]));
+    assert_eq!(info["nodedefs"]["shading/tinted"], "ND_tint_color3");
+    assert_eq!(info["nodedefs"]["surface"], "ND_standard_surface_surfaceshader");
+    let undefined = info["undefined_nodes"].as_array().unwrap();
+    assert!(undefined.contains(&"shading/odd".into()) && undefined.contains(&"extra".into()), "{undefined:?}");
+    let graphs = info["nodegraphs"].as_array().unwrap();
+    let kind = |name: &str| graphs.iter().find(|g| g["path"] == name).map(|g| g["kind"].clone());
+    assert_eq!(kind("NG_tint_color3"), Some("functional".into()));
+    assert_eq!(kind("shading"), Some("compound".into()));
+    // An untargeted look-up takes the first implementation in document order,
+    // as MaterialX's getImplementation("") does: here the studio_glsl source,
+    // not the nodegraph, so the instance does not count as graph-implemented.
+    assert!(!info["graph_implemented_nodes"].as_array().unwrap().contains(&"shading/tinted".into()));
+    // The text form says the same things for people.
+    let text = mtlx(&["info", "--library", library.to_str().unwrap(), fixture("read/element_kinds.mtlx").to_str().unwrap()]);
+    let text = stdout(&text);
+    assert!(text.contains("version: 1.39") && text.contains("shading/odd"), "{text}");
+}
