@@ -1,0 +1,92 @@
+//! Reading: the MaterialX 1.39.5 libraries and example documents, from
+//! memory, against quick-xml's raw tokenizer on the same bytes (the floor a
+//! reader built on it can approach).
+
+use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use mtlx::{ReadOptions, WriteOptions, read_bytes, write_string};
+use std::path::{Path, PathBuf};
+
+fn corpus() -> Option<PathBuf> {
+    let dir = std::env::var_os("MTLX_CORPUS")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/corpus"));
+    dir.join("materialx-1.39.5").is_dir().then_some(dir)
+}
+
+fn mtlx_files(dir: &Path, out: &mut Vec<PathBuf>) {
+    let Ok(entries) = std::fs::read_dir(dir) else { return };
+    for entry in entries.flatten() {
+        let path = entry.path();
+        if path.is_dir() {
+            mtlx_files(&path, out);
+        } else if path.extension().is_some_and(|e| e == "mtlx") {
+            out.push(path);
+        }
+    }
+}
+
+fn bench_read(c: &mut Criterion) {
+    let Some(corpus) = corpus() else {
+        eprintln!("SKIPPED: corpus not found (set MTLX_CORPUS)");
+        return;
+    };
+    let mut paths = Vec::new();
+    mtlx_files(&corpus.join("materialx-1.39.5"), &mut paths);
+    paths.sort();
+    let files: Vec<(PathBuf, Vec<u8>)> =
+        paths.into_iter().filter_map(|p| std::fs::read(&p).ok().map(|b| (p, b))).collect();
+    let bytes: u64 = files.iter().map(|(_, b)| b.len() as u64).sum();
+    // Includes are resolved from disk; documents that include others read
+    // their includes as part of the work, as they would in use.
+    let options = ReadOptions { allow_outside_includes: true, ..ReadOptions::default() };
+
+    let mut group = c.benchmark_group("read");
+    group.throughput(Throughput::Bytes(bytes));
+    group.sample_size(20);
+    group.bench_function("corpus_and_libraries", |b| {
+        b.iter(|| {
+            for (path, text) in &files {
+                let doc = read_bytes(text.clone(), path, &options);
+                std::hint::black_box(doc.ok());
+            }
+        })
+    });
+    group.bench_function("quick_xml_tokenize_only", |b| {
+        b.iter(|| {
+            for (_, text) in &files {
+                let mut reader = quick_xml::Reader::from_reader(text.as_slice());
+                let mut buf = Vec::new();
+                loop {
+                    match reader.read_event_into(&mut buf) {
+                        Ok(quick_xml::events::Event::Eof) | Err(_) => break,
+                        Ok(e) => {
+                            if let quick_xml::events::Event::Start(s) | quick_xml::events::Event::Empty(s) = &e {
+                                for a in s.attributes().flatten() {
+                                    std::hint::black_box(a.value);
+                                }
+                            }
+                        }
+                    }
+                    buf.clear();
+                }
+            }
+        })
+    });
+    let docs: Vec<_> = files.iter().filter_map(|(p, t)| read_bytes(t.clone(), p, &options).ok()).collect();
+    group.bench_function("write_all", |b| {
+        b.iter(|| {
+            for doc in &docs {
+                std::hint::black_box(write_string(doc, &WriteOptions::default()));
+            }
+        })
+    });
+    group.finish();
+
+    c.bench_function("load_standard_libraries", |b| {
+        let dir = corpus.join("materialx-1.39.5/libraries");
+        b.iter(|| std::hint::black_box(mtlx::library::load_libraries(std::slice::from_ref(&dir)).ok()))
+    });
+}
+
+criterion_group!(benches, bench_read);
+criterion_main!(benches);
