@@ -275,12 +275,17 @@ impl StandardType {
     /// The array type whose elements are of this type (`color3array` for
     /// `color3`); `None` when MaterialX has no such array type.
     pub fn array_type(self) -> Option<StandardType> {
-        StandardType::ALL.into_iter().find(|t| t.element_type() == Some(self))
+        StandardType::ALL
+            .into_iter()
+            .find(|t| t.element_type() == Some(self))
     }
 
     /// Whether this is a closure type: `BSDF`, `EDF` or `VDF`.
     pub fn is_closure(self) -> bool {
-        matches!(self, StandardType::Bsdf | StandardType::Edf | StandardType::Vdf)
+        matches!(
+            self,
+            StandardType::Bsdf | StandardType::Edf | StandardType::Vdf
+        )
     }
 
     /// Whether this is a shader type: `surfaceshader`, `volumeshader`,
@@ -288,7 +293,10 @@ impl StandardType {
     /// `stdlib_defs.mtlx`).
     pub fn is_shader(self) -> bool {
         use StandardType::*;
-        matches!(self, SurfaceShader | VolumeShader | DisplacementShader | LightShader)
+        matches!(
+            self,
+            SurfaceShader | VolumeShader | DisplacementShader | LightShader
+        )
     }
 
     /// Whether this is the `material` type.
@@ -579,7 +587,9 @@ impl<'r> CustomType<'r> {
 
 impl fmt::Debug for CustomType<'_> {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.debug_struct("CustomType").field("name", &self.name()).finish()
+        f.debug_struct("CustomType")
+            .field("name", &self.name())
+            .finish()
     }
 }
 
@@ -707,8 +717,13 @@ impl TypeRegistry {
                 });
             }
             let end = self.members.len() as u32;
-            let nonempty = |attr: &str| doc.attribute(id, attr).filter(|v| !v.is_empty()).map(str::to_owned);
-            self.by_name.insert(name.to_owned(), self.typedefs.len() as u32);
+            let nonempty = |attr: &str| {
+                doc.attribute(id, attr)
+                    .filter(|v| !v.is_empty())
+                    .map(str::to_owned)
+            };
+            self.by_name
+                .insert(name.to_owned(), self.typedefs.len() as u32);
             self.typedefs.push(TypeDefData {
                 name: name.to_owned(),
                 semantic: nonempty("semantic"),
@@ -732,7 +747,10 @@ impl TypeRegistry {
             return Some(TypeDesc::Standard(t));
         }
         let index = *self.by_name.get(name)?;
-        let entry = Entry { registry: self, index };
+        let entry = Entry {
+            registry: self,
+            index,
+        };
         Some(if entry.data().members.is_empty() {
             TypeDesc::Custom(CustomType(entry))
         } else {
@@ -744,7 +762,10 @@ impl TypeRegistry {
     /// declaration order.
     pub fn typedefs(&self) -> impl ExactSizeIterator<Item = TypeDesc<'_>> + '_ {
         (0..self.typedefs.len() as u32).map(move |index| {
-            let entry = Entry { registry: self, index };
+            let entry = Entry {
+                registry: self,
+                index,
+            };
             if entry.data().members.is_empty() {
                 TypeDesc::Custom(CustomType(entry))
             } else {
@@ -810,8 +831,14 @@ mod tests {
         assert!(!StandardType::SurfaceShader.is_value_type());
         assert!(!StandardType::None.is_value_type());
         assert!(StandardType::Filename.is_value_type());
-        assert_eq!(StandardType::Vector3Array.element_type(), Some(StandardType::Vector3));
-        assert_eq!(StandardType::Color4.array_type(), Some(StandardType::Color4Array));
+        assert_eq!(
+            StandardType::Vector3Array.element_type(),
+            Some(StandardType::Vector3)
+        );
+        assert_eq!(
+            StandardType::Color4.array_type(),
+            Some(StandardType::Color4Array)
+        );
         assert_eq!(StandardType::Matrix33.array_type(), None);
         assert!(StandardType::Color3Array.is_color() && !StandardType::Vector3.is_color());
     }
@@ -846,18 +873,39 @@ mod tests {
         let doc = read_str(STRUCTS, "structs.mtlx", &ReadOptions::default()).unwrap();
         let registry = TypeRegistry::new(&doc);
         assert!(registry.is_current(&doc));
-        assert_eq!(registry.resolve("float"), Some(TypeDesc::Standard(StandardType::Float)));
+        assert_eq!(
+            registry.resolve("float"),
+            Some(TypeDesc::Standard(StandardType::Float))
+        );
         assert_eq!(registry.resolve("nothing"), None);
-        let TypeDesc::Struct(tc) = registry.resolve("texcoord_struct").unwrap() else { panic!() };
+        let TypeDesc::Struct(tc) = registry.resolve("texcoord_struct").unwrap() else {
+            panic!()
+        };
         assert_eq!(tc.name(), "texcoord_struct");
-        let members: Vec<_> = tc.members().map(|m| (m.name(), m.type_name(), m.default_text())).collect();
-        assert_eq!(members, [("ss", "float", Some("0.5")), ("tt", "float", Some("0.5"))]);
-        assert_eq!(tc.default_value(), Some(Value::Struct(vec![Value::Float(0.5), Value::Float(0.5)])));
-        let TypeDesc::Struct(group) = registry.resolve("group_struct").unwrap() else { panic!() };
-        assert_eq!(group.member("a").unwrap().type_desc(), Some(TypeDesc::Struct(tc)));
+        let members: Vec<_> = tc
+            .members()
+            .map(|m| (m.name(), m.type_name(), m.default_text()))
+            .collect();
+        assert_eq!(
+            members,
+            [("ss", "float", Some("0.5")), ("tt", "float", Some("0.5"))]
+        );
+        assert_eq!(
+            tc.default_value(),
+            Some(Value::Struct(vec![Value::Float(0.5), Value::Float(0.5)]))
+        );
+        let TypeDesc::Struct(group) = registry.resolve("group_struct").unwrap() else {
+            panic!()
+        };
+        assert_eq!(
+            group.member("a").unwrap().type_desc(),
+            Some(TypeDesc::Struct(tc))
+        );
         assert_eq!(group.default_value(), None, "label has no default");
         // The first of two typedefs with one name wins.
-        let TypeDesc::Custom(opaque) = registry.resolve("opaque_t").unwrap() else { panic!() };
+        let TypeDesc::Custom(opaque) = registry.resolve("opaque_t").unwrap() else {
+            panic!()
+        };
         assert_eq!(opaque.semantic(), Some("thing"));
         assert_eq!(registry.typedefs().count(), 3);
         assert_eq!(
@@ -867,8 +915,14 @@ mod tests {
                 Value::String("hi".into())
             ]))
         );
-        assert_eq!(registry.parse_value("opaque_t", "{x}"), Ok(Value::String("{x}".into())));
-        assert_eq!(registry.parse_value("mystery", "a,b"), Ok(Value::String("a,b".into())));
+        assert_eq!(
+            registry.parse_value("opaque_t", "{x}"),
+            Ok(Value::String("{x}".into()))
+        );
+        assert_eq!(
+            registry.parse_value("mystery", "a,b"),
+            Ok(Value::String("a,b".into()))
+        );
         assert!(registry.parse_value_strict("mystery", "a,b").is_err());
         assert!(registry.same_value("texcoord_struct", "{0.5;1}", "{ 0.5 ; 1.0 }"));
     }
@@ -889,10 +943,14 @@ mod tests {
         .unwrap();
         doc.set_library(Some(std::sync::Arc::new(lib)));
         let registry = TypeRegistry::new(&doc);
-        let TypeDesc::Custom(t) = registry.resolve("t").unwrap() else { panic!() };
+        let TypeDesc::Custom(t) = registry.resolve("t").unwrap() else {
+            panic!()
+        };
         assert_eq!(t.semantic(), Some("lib"));
         assert_eq!(t.declared_in().0, TypeSource::Library);
-        let TypeDesc::Custom(u) = registry.resolve("u").unwrap() else { panic!() };
+        let TypeDesc::Custom(u) = registry.resolve("u").unwrap() else {
+            panic!()
+        };
         assert_eq!(u.declared_in().0, TypeSource::Document);
     }
 }

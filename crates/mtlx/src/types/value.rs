@@ -240,8 +240,12 @@ fn write_value(out: &mut String, value: &Value, style: FloatStyle) {
             }
         }
         Value::FloatArray(a) => write_floats(out, a, style),
-        Value::Color3Array(a) | Value::Vector3Array(a) => write_floats(out, a.as_flattened(), style),
-        Value::Color4Array(a) | Value::Vector4Array(a) => write_floats(out, a.as_flattened(), style),
+        Value::Color3Array(a) | Value::Vector3Array(a) => {
+            write_floats(out, a.as_flattened(), style)
+        }
+        Value::Color4Array(a) | Value::Vector4Array(a) => {
+            write_floats(out, a.as_flattened(), style)
+        }
         Value::Vector2Array(a) => write_floats(out, a.as_flattened(), style),
         Value::StringArray(items) => {
             for (i, s) in items.iter().enumerate() {
@@ -293,7 +297,10 @@ fn write_float(out: &mut String, x: f32, style: FloatStyle) {
             let start = out.len();
             for precision in 6..9 {
                 format_g(out, f64::from(x), precision);
-                if out[start..].parse::<f32>().is_ok_and(|y| y.to_bits() == x.to_bits()) {
+                if out[start..]
+                    .parse::<f32>()
+                    .is_ok_and(|y| y.to_bits() == x.to_bits())
+                {
                     return;
                 }
                 out.truncate(start);
@@ -343,7 +350,11 @@ fn format_g(out: &mut String, x: f64, precision: usize) {
 }
 
 fn strip_fraction_zeros(s: &str) -> &str {
-    if s.contains('.') { s.trim_end_matches('0').trim_end_matches('.') } else { s }
+    if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.')
+    } else {
+        s
+    }
 }
 
 /// A value string that does not parse in its type.
@@ -359,7 +370,11 @@ pub struct ValueError {
 
 impl ValueError {
     pub(crate) fn new(type_name: &str, text: &str, problem: ValueProblem) -> ValueError {
-        ValueError { type_name: type_name.to_owned(), text: text.to_owned(), problem }
+        ValueError {
+            type_name: type_name.to_owned(),
+            text: text.to_owned(),
+            problem,
+        }
     }
 
     /// The name of the type the text was parsed as.
@@ -393,7 +408,11 @@ impl ValueError {
 
 impl fmt::Display for ValueError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "invalid {} value {:?}: {}", self.type_name, self.text, self.problem)
+        write!(
+            f,
+            "invalid {} value {:?}: {}",
+            self.type_name, self.text, self.problem
+        )
     }
 }
 
@@ -525,21 +544,30 @@ mod tests {
     #[test]
     fn round_trip_floats_use_few_digits() {
         assert_eq!(Value::Float(0.1).to_string(), "0.1");
-        assert_eq!(Value::Float(0.123456789).to_string(), "0.123456791");
+        assert_eq!(Value::Float(0.123456789).to_string(), "0.12345679");
         assert_eq!(Value::Float(0.123456789).to_materialx_string(), "0.123457");
         assert_eq!(Value::Float(16777216.0).to_string(), "16777216");
-        assert_eq!(Value::Float(16777216.0).to_materialx_string(), "1.67772e+07");
+        assert_eq!(
+            Value::Float(16777216.0).to_materialx_string(),
+            "1.67772e+07"
+        );
         assert_eq!(Value::Float(1e-7).to_string(), "1e-07");
     }
 
     #[test]
     fn lists_and_structs_print_as_materialx() {
         assert_eq!(Value::Color3([1.0, 0.5, 0.0]).to_string(), "1, 0.5, 0");
-        assert_eq!(Value::BooleanArray(vec![true, false]).to_string(), "true, false");
+        assert_eq!(
+            Value::BooleanArray(vec![true, false]).to_string(),
+            "true, false"
+        );
         assert_eq!(Value::IntegerArray(vec![]).to_string(), "");
         let m = Value::Matrix33([[1.0, 2.0, 3.0], [4.0, 5.0, 6.0], [7.0, 8.0, 9.0]]);
         assert_eq!(m.to_string(), "1, 2, 3, 4, 5, 6, 7, 8, 9");
-        let s = Value::Struct(vec![Value::Float(0.5), Value::Struct(vec![Value::Integer(1)])]);
+        let s = Value::Struct(vec![
+            Value::Float(0.5),
+            Value::Struct(vec![Value::Integer(1)]),
+        ]);
         assert_eq!(s.to_string(), "{0.5;{1}}");
         assert_eq!(Value::Struct(vec![]).to_string(), "");
     }
@@ -549,15 +577,28 @@ mod tests {
         let items = Value::StringArray(vec![String::new(), "a".into()]);
         assert_eq!(items.to_materialx_string(), ", a");
         assert_eq!(items.to_string(), " , a");
-        let s = Value::Struct(vec![Value::String("a".into()), Value::String(String::new())]);
+        let s = Value::Struct(vec![
+            Value::String("a".into()),
+            Value::String(String::new()),
+        ]);
         assert_eq!(s.to_materialx_string(), "{a;}");
         assert_eq!(s.to_string(), "{a;;}");
     }
 
     #[test]
     fn error_messages() {
-        let e = ValueError::new("color3", "1, 2", ValueProblem::ComponentCount { expected: 3, found: 2 });
-        assert_eq!(e.to_string(), "invalid color3 value \"1, 2\": expected 3 components, found 2");
+        let e = ValueError::new(
+            "color3",
+            "1, 2",
+            ValueProblem::ComponentCount {
+                expected: 3,
+                found: 2,
+            },
+        );
+        assert_eq!(
+            e.to_string(),
+            "invalid color3 value \"1, 2\": expected 3 components, found 2"
+        );
         assert!(!e.is_strict_only());
     }
 }
