@@ -1,0 +1,161 @@
+//! Every `value` and `default` attribute of the corpus documents and the
+//! standard library files, read in its type: mtlx must accept what MaterialX
+//! 1.39.5 accepts, reject what it rejects, print it as MaterialX prints it,
+//! and read its own printing back to the same value.
+//!
+//! MaterialX's answers come from its Python bindings
+//! (`support/materialx_values.py`); without them, only mtlx's own checks run.
+//!
+//! Known departures, not counted as disagreements:
+//! - `color3array`, `color4array` and `vector{2,3,4}array`: MaterialX keeps
+//!   the text as it is; mtlx reads the components (and prints them with
+//!   `", "`), so only acceptance is compared.
+
+use crate::support;
+use mtlx::types::{StandardType, TypeRegistry};
+use mtlx::{Document, ReadOptions};
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+
+struct Sample {
+    file: PathBuf,
+    /// (element path, type, text) of each value.
+    values: Vec<(String, String, String)>,
+    registry: TypeRegistry,
+}
+
+fn element_path(doc: &Document, id: mtlx::ElementId) -> String {
+    let mut parts = Vec::new();
+    let mut at = Some(id);
+    while let Some(e) = at {
+        if e == doc.root() {
+            break;
+        }
+        parts.push(doc.name(e).to_owned());
+        at = doc.parent(e);
+    }
+    parts.reverse();
+    parts.join("/")
+}
+
+fn sample(file: &Path, doc: &Document) -> Sample {
+    let mut values = Vec::new();
+    for id in doc.all_elements() {
+        for attr in ["value", "default"] {
+            if let Some(text) = doc.attribute(id, attr) {
+                let ty = doc.attribute(id, "type").unwrap_or_default();
+                values.push((format!("{}@{attr}", element_path(doc, id)), ty.to_owned(), text.to_owned()));
+            }
+        }
+    }
+    Sample { file: file.to_owned(), values, registry: TypeRegistry::new(doc) }
+}
+
+fn samples() -> Vec<Sample> {
+    let Some(libraries) = support::corpus_libraries() else { return Vec::new() };
+    let mut out = Vec::new();
+    for file in mtlx::library::library_files(&libraries).expect("library files list") {
+        let doc = mtlx::read_file(&file, &ReadOptions::default()).expect("a library file reads");
+        out.push(sample(&file, &doc));
+    }
+    for file in support::corpus_documents() {
+        // Documents that do not read are another module's concern.
+        let Ok(mut doc) = mtlx::read_file(&file, &ReadOptions::default()) else { continue };
+        doc.set_library(support::standard_library());
+        out.push(sample(&file, &doc));
+    }
+    out
+}
+
+/// MaterialX's canonical strings for every sample's values, or `None` when
+/// its Python bindings are not installed.
+fn materialx_answers(samples: &[Sample]) -> Option<Vec<Vec<serde_json::Value>>> {
+    let available = Command::new("python3")
+        .args(["-c", "import MaterialX"])
+        .stderr(Stdio::null())
+        .status()
+        .is_ok_and(|s| s.success());
+    if !available {
+        eprintln!("SKIPPED: MaterialX's Python bindings are not installed; values are not compared with MaterialX");
+        return None;
+    }
+    let request: Vec<_> = samples
+        .iter()
+        .map(|s| {
+            serde_json::json!({
+                "file": s.file,
+                "values": s.values.iter().map(|(_, t, v)| [t, v]).collect::<Vec<_>>(),
+            })
+        })
+        .collect();
+    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/support/materialx_values.py");
+    let mut child = Command::new("python3")
+        .arg(script)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .spawn()
+        .expect("python3 runs");
+    let input = serde_json::to_vec(&request).unwrap();
+    let mut stdin = child.stdin.take().unwrap();
+    let writer = std::thread::spawn(move || std::io::Write::write_all(&mut stdin, &input));
+    let output = child.wait_with_output().expect("the MaterialX script finishes");
+    writer.join().unwrap().expect("the request is written");
+    assert!(output.status.success(), "the MaterialX script failed: {:?}", output.status);
+    Some(serde_json::from_slice(&output.stdout).expect("the MaterialX script answers JSON"))
+}
+
+fn kept_as_text_by_materialx(ty: &str) -> bool {
+    StandardType::from_name(ty).is_some_and(|t| t.is_array() && t.component_count() > 1)
+}
+
+#[test]
+fn corpus_values_read_and_print_as_materialx() {
+    let samples = samples();
+    if samples.is_empty() {
+        return;
+    }
+    let answers = materialx_answers(&samples);
+    let (mut total, mut compared, mut departures) = (0usize, 0usize, 0usize);
+    let mut failures = Vec::new();
+    for (index, s) in samples.iter().enumerate() {
+        let file = support::short(&s.file);
+        for (i, (path, ty, text)) in s.values.iter().enumerate() {
+            total += 1;
+            let ours = s.registry.parse_value(ty, text);
+            if let Ok(value) = &ours {
+                let again = s.registry.parse_value(ty, &value.to_string());
+                if again.as_ref() != Ok(value) {
+                    failures.push(format!("{file} {path} ({ty} {text:?}): printed {value} reads as {again:?}"));
+                }
+            }
+            let Some(answers) = &answers else {
+                if let Err(e) = &ours {
+                    failures.push(format!("{file} {path}: {e}"));
+                }
+                continue;
+            };
+            let theirs = answers[index][i].as_str();
+            compared += 1;
+            if kept_as_text_by_materialx(ty) {
+                departures += 1;
+                if let Err(e) = &ours {
+                    failures.push(format!("{file} {path}: MaterialX keeps {text:?} as text, mtlx rejects it: {e}"));
+                }
+                continue;
+            }
+            let ours = ours.as_ref().ok().map(|v| v.to_materialx_string());
+            if ours.as_deref() != theirs {
+                failures.push(format!(
+                    "{file} {path} ({ty} {text:?}): mtlx {ours:?}, MaterialX {:?}",
+                    answers[index][i]
+                ));
+            }
+        }
+    }
+    eprintln!(
+        "values: {total} in {} files, {compared} compared with MaterialX, {departures} of types MaterialX keeps as text",
+        samples.len()
+    );
+    assert!(total > 5000, "the corpus holds thousands of values, found {total}");
+    assert!(failures.is_empty(), "{} disagreements:\n{}", failures.len(), failures.join("\n"));
+}
