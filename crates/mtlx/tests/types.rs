@@ -2,9 +2,7 @@
 //! 1.39.5 does, the type registry, and conformance over the corpus.
 
 use crate::support;
-use mtlx::types::{
-    StandardType, TypeDesc, TypeRegistry, Value, ValueProblem, can_connect, parse, parse_strict,
-};
+use mtlx::types::{StandardType, TypeDesc, TypeRegistry, Value, ValueProblem, can_connect, parse, parse_strict};
 use mtlx::{ReadOptions, read_str};
 use proptest::collection::vec as v;
 use proptest::prelude::*;
@@ -165,11 +163,7 @@ fn vectors_colors_and_matrices() {
         ("vector4", "1,2,3,4", Some("1, 2, 3, 4")),
         ("matrix33", "1,2,3,4,5,6,7,8,9", Some("1, 2, 3, 4, 5, 6, 7, 8, 9")),
         ("matrix33", "1,0,0, 0,1,0, 0,0", None),
-        (
-            "matrix44",
-            "1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1",
-            Some("1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1"),
-        ),
+        ("matrix44", "1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1", Some("1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1")),
     ];
     for (ty, text, expected) in cases {
         assert_eq!(canon(ty, text).as_deref(), *expected, "{ty} {text:?}");
@@ -215,10 +209,7 @@ fn arrays_split_at_commas() {
     for (ty, text, expected) in cases {
         assert_eq!(canon(ty, text).as_deref(), *expected, "{ty} {text:?}");
     }
-    assert_eq!(
-        REGISTRY.parse_value("stringarray", " "),
-        Ok(Value::StringArray(vec![String::new()]))
-    );
+    assert_eq!(REGISTRY.parse_value("stringarray", " "), Ok(Value::StringArray(vec![String::new()])));
 }
 
 #[test]
@@ -471,15 +462,18 @@ fn struct_value() -> impl Strategy<Value = (&'static str, Value)> {
             member_text(),
         )
             .prop_map(|(flag, count, tint, weights, names, inner, label)| {
-                ("mixed_t", Value::Struct(vec![
-                    Value::Boolean(flag),
-                    Value::Integer(count),
-                    Value::Color3(tint),
-                    Value::FloatArray(weights),
-                    Value::StringArray(names),
-                    inner,
-                    Value::String(label),
-                ]))
+                (
+                    "mixed_t",
+                    Value::Struct(vec![
+                        Value::Boolean(flag),
+                        Value::Integer(count),
+                        Value::Color3(tint),
+                        Value::FloatArray(weights),
+                        Value::StringArray(names),
+                        inner,
+                        Value::String(label),
+                    ]),
+                )
             }),
     ]
 }

@@ -8,10 +8,7 @@ use super::{StandardType, TypeDesc, parse};
 /// The names of an `enum` attribute: split at commas and trimmed of spaces,
 /// as MaterialX's shader generators read them. Empty names are skipped.
 pub fn enum_names(enum_attr: &str) -> impl Iterator<Item = &str> + '_ {
-    enum_attr
-        .split(',')
-        .map(|n| n.trim_matches(' '))
-        .filter(|n| !n.is_empty())
+    enum_attr.split(',').map(|n| n.trim_matches(' ')).filter(|n| !n.is_empty())
 }
 
 /// The position of `name` among the names of `enum_attr`.
@@ -35,21 +32,12 @@ pub fn enum_value(
     name: &str,
 ) -> Result<Value, ValueError> {
     let fail = |problem| ValueError::new(ty.name(), name, problem);
-    let index = enum_index(enum_attr, name).ok_or_else(|| {
-        fail(ValueProblem::NotInEnum {
-            name: name.to_owned(),
-            names: enum_attr.to_owned(),
-        })
-    })?;
+    let index = enum_index(enum_attr, name)
+        .ok_or_else(|| fail(ValueProblem::NotInEnum { name: name.to_owned(), names: enum_attr.to_owned() }))?;
     let Some(values) = enumvalues else {
         return Ok(Value::Integer(index as i32));
     };
-    let missing = || {
-        fail(ValueProblem::NotInEnum {
-            name: name.to_owned(),
-            names: enum_attr.to_owned(),
-        })
-    };
+    let missing = || fail(ValueProblem::NotInEnum { name: name.to_owned(), names: enum_attr.to_owned() });
     let standard = ty.standard();
     let array = standard.and_then(StandardType::array_type);
     match (standard, array) {
@@ -86,10 +74,7 @@ mod tests {
     #[test]
     fn names_and_indexes() {
         let names = "constant, clamp,periodic ,,mirror";
-        assert_eq!(
-            enum_names(names).collect::<Vec<_>>(),
-            ["constant", "clamp", "periodic", "mirror"]
-        );
+        assert_eq!(enum_names(names).collect::<Vec<_>>(), ["constant", "clamp", "periodic", "mirror"]);
         assert_eq!(enum_index(names, "periodic"), Some(2));
         assert_eq!(enum_index(names, "Periodic"), None);
     }
@@ -97,30 +82,15 @@ mod tests {
     #[test]
     fn values() {
         let float = TypeDesc::Standard(StandardType::Float);
-        assert_eq!(
-            enum_value(float, "low,high", Some("0.25, 4"), "high"),
-            Ok(Value::Float(4.0))
-        );
+        assert_eq!(enum_value(float, "low,high", Some("0.25, 4"), "high"), Ok(Value::Float(4.0)));
         let v2 = TypeDesc::Standard(StandardType::Vector2);
-        assert_eq!(
-            enum_value(v2, "a,b", Some("0,0, 1,2"), "b"),
-            Ok(Value::Vector2([1.0, 2.0]))
-        );
+        assert_eq!(enum_value(v2, "a,b", Some("0,0, 1,2"), "b"), Ok(Value::Vector2([1.0, 2.0])));
         let string = TypeDesc::Standard(StandardType::String);
-        assert_eq!(
-            enum_value(string, "a,b,c", None, "c"),
-            Ok(Value::Integer(2))
-        );
+        assert_eq!(enum_value(string, "a,b,c", None, "c"), Ok(Value::Integer(2)));
         let err = enum_value(string, "a,b", None, "z").unwrap_err();
         assert!(matches!(err.problem(), ValueProblem::NotInEnum { .. }));
-        assert!(
-            enum_value(float, "a,b", Some("1"), "b").is_err(),
-            "no second item"
-        );
-        assert!(
-            enum_value(float, "a,b", Some("1, x"), "a").is_err(),
-            "enumvalues do not parse"
-        );
+        assert!(enum_value(float, "a,b", Some("1"), "b").is_err(), "no second item");
+        assert!(enum_value(float, "a,b", Some("1, x"), "a").is_err(), "enumvalues do not parse");
         let m33 = TypeDesc::Standard(StandardType::Matrix33);
         assert!(enum_value(m33, "id", Some("1,0,0,0,1,0,0,0,1"), "id").is_ok());
     }

@@ -38,45 +38,28 @@ impl Parser {
             T::Vector4 => Value::Vector4(self.vector(text)?),
             T::Matrix33 => {
                 let flat: [f32; 9] = self.vector(text)?;
-                Value::Matrix33(std::array::from_fn(|r| {
-                    std::array::from_fn(|c| flat[r * 3 + c])
-                }))
+                Value::Matrix33(std::array::from_fn(|r| std::array::from_fn(|c| flat[r * 3 + c])))
             }
             T::Matrix44 => {
                 let flat: [f32; 16] = self.vector(text)?;
-                Value::Matrix44(std::array::from_fn(|r| {
-                    std::array::from_fn(|c| flat[r * 4 + c])
-                }))
+                Value::Matrix44(std::array::from_fn(|r| std::array::from_fn(|c| flat[r * 4 + c])))
             }
-            T::IntegerArray => Value::IntegerArray(
-                self.list(text)?
-                    .into_iter()
-                    .map(|s| self.integer(s))
-                    .collect::<Result<_, _>>()?,
-            ),
-            T::BooleanArray => Value::BooleanArray(
-                self.list(text)?
-                    .into_iter()
-                    .map(parse_bool)
-                    .collect::<Result<_, _>>()?,
-            ),
-            T::FloatArray => Value::FloatArray(
-                self.list(text)?
-                    .into_iter()
-                    .map(|s| self.float(s))
-                    .collect::<Result<_, _>>()?,
-            ),
-            T::StringArray => {
-                Value::StringArray(self.list(text)?.into_iter().map(str::to_owned).collect())
+            T::IntegerArray => {
+                Value::IntegerArray(self.list(text)?.into_iter().map(|s| self.integer(s)).collect::<Result<_, _>>()?)
             }
+            T::BooleanArray => {
+                Value::BooleanArray(self.list(text)?.into_iter().map(parse_bool).collect::<Result<_, _>>()?)
+            }
+            T::FloatArray => {
+                Value::FloatArray(self.list(text)?.into_iter().map(|s| self.float(s)).collect::<Result<_, _>>()?)
+            }
+            T::StringArray => Value::StringArray(self.list(text)?.into_iter().map(str::to_owned).collect()),
             T::Color3Array => Value::Color3Array(self.vector_array(text)?),
             T::Color4Array => Value::Color4Array(self.vector_array(text)?),
             T::Vector2Array => Value::Vector2Array(self.vector_array(text)?),
             T::Vector3Array => Value::Vector3Array(self.vector_array(text)?),
             T::Vector4Array => Value::Vector4Array(self.vector_array(text)?),
-            T::String | T::Filename | T::Geomname | T::GeomnameArray => {
-                Value::String(text.to_owned())
-            }
+            T::String | T::Filename | T::Geomname | T::GeomnameArray => Value::String(text.to_owned()),
             T::Bsdf
             | T::Edf
             | T::Vdf
@@ -100,10 +83,7 @@ impl Parser {
         self.check_rest(piece, end)?;
         piece[start..end]
             .parse::<i32>()
-            .map_err(|_| ValueProblem::OutOfRange {
-                token: piece.to_owned(),
-                kind: "an integer",
-            })
+            .map_err(|_| ValueProblem::OutOfRange { token: piece.to_owned(), kind: "an integer" })
     }
 
     fn float(self, piece: &str) -> Result<f32, ValueProblem> {
@@ -111,10 +91,7 @@ impl Parser {
         self.check_rest(piece, end)?;
         match piece[start..end].parse::<f32>() {
             Ok(x) if x.is_finite() => Ok(x),
-            _ => Err(ValueProblem::OutOfRange {
-                token: piece.to_owned(),
-                kind: "a float",
-            }),
+            _ => Err(ValueProblem::OutOfRange { token: piece.to_owned(), kind: "a float" }),
         }
     }
 
@@ -122,10 +99,7 @@ impl Parser {
     fn check_rest(self, piece: &str, end: usize) -> Result<(), ValueProblem> {
         let rest = &piece[end..];
         if self.strict && !rest.trim_matches(is_c_space).is_empty() {
-            return Err(ValueProblem::IgnoredText {
-                token: piece.to_owned(),
-                ignored: rest.to_owned(),
-            });
+            return Err(ValueProblem::IgnoredText { token: piece.to_owned(), ignored: rest.to_owned() });
         }
         Ok(())
     }
@@ -134,10 +108,7 @@ impl Parser {
     fn vector<const N: usize>(self, text: &str) -> Result<[f32; N], ValueProblem> {
         let pieces = self.vector_pieces(text)?;
         if pieces.len() != N {
-            return Err(ValueProblem::ComponentCount {
-                expected: N,
-                found: pieces.len(),
-            });
+            return Err(ValueProblem::ComponentCount { expected: N, found: pieces.len() });
         }
         let mut out = [0.0; N];
         for (slot, piece) in out.iter_mut().zip(pieces) {
@@ -151,10 +122,7 @@ impl Parser {
     fn vector_array<const N: usize>(self, text: &str) -> Result<Vec<[f32; N]>, ValueProblem> {
         let pieces = self.vector_pieces(text)?;
         if pieces.len() % N != 0 {
-            return Err(ValueProblem::IncompleteItem {
-                per_item: N,
-                found: pieces.len(),
-            });
+            return Err(ValueProblem::IncompleteItem { per_item: N, found: pieces.len() });
         }
         pieces
             .chunks_exact(N)
@@ -169,10 +137,7 @@ impl Parser {
     }
 
     fn vector_pieces(self, text: &str) -> Result<Vec<&str>, ValueProblem> {
-        if self.strict
-            && !text.is_empty()
-            && text.split(',').any(|p| p.trim_matches(' ').is_empty())
-        {
+        if self.strict && !text.is_empty() && text.split(',').any(|p| p.trim_matches(' ').is_empty()) {
             return Err(ValueProblem::EmptyItem);
         }
         Ok(text.split([',', ' ']).filter(|p| !p.is_empty()).collect())
@@ -200,10 +165,8 @@ impl Parser {
         if depth >= MAX_STRUCT_DEPTH {
             return Err(fail(ValueProblem::TooDeep));
         }
-        let inner = text
-            .strip_prefix('{')
-            .and_then(|t| t.strip_suffix('}'))
-            .ok_or_else(|| fail(ValueProblem::NotBraced))?;
+        let inner =
+            text.strip_prefix('{').and_then(|t| t.strip_suffix('}')).ok_or_else(|| fail(ValueProblem::NotBraced))?;
         let mut initializers = split_initializers(inner);
         if initializers.last() == Some(&"") {
             // `{a;}` is `{a}`; `{;}` is one empty initializer, which cannot
@@ -215,27 +178,17 @@ impl Parser {
             initializers.pop();
         }
         if initializers.len() != ty.member_count() {
-            return Err(fail(ValueProblem::MemberCount {
-                expected: ty.member_count(),
-                found: initializers.len(),
-            }));
+            return Err(fail(ValueProblem::MemberCount { expected: ty.member_count(), found: initializers.len() }));
         }
         let mut values = Vec::with_capacity(initializers.len());
         for (member, initializer) in ty.members().zip(initializers) {
             let parsed = match member.type_desc() {
                 Some(member_ty) => self.parse(member_ty, initializer, depth + 1),
-                None if self.strict => Err(ValueError::new(
-                    member.type_name(),
-                    initializer,
-                    ValueProblem::UnknownType,
-                )),
+                None if self.strict => Err(ValueError::new(member.type_name(), initializer, ValueProblem::UnknownType)),
                 None => Ok(Value::String(initializer.to_owned())),
             };
             values.push(parsed.map_err(|error| {
-                fail(ValueProblem::Member {
-                    member: member.name().to_owned(),
-                    error: Box::new(error),
-                })
+                fail(ValueProblem::Member { member: member.name().to_owned(), error: Box::new(error) })
             })?);
         }
         Ok(Value::Struct(values))
@@ -247,16 +200,12 @@ fn parse_bool(piece: &str) -> Result<bool, ValueProblem> {
     match piece {
         "true" => Ok(true),
         "false" => Ok(false),
-        _ => Err(ValueProblem::NotABoolean {
-            token: piece.to_owned(),
-        }),
+        _ => Err(ValueProblem::NotABoolean { token: piece.to_owned() }),
     }
 }
 
 fn not_a_number(piece: &str) -> ValueProblem {
-    ValueProblem::NotANumber {
-        token: piece.to_owned(),
-    }
+    ValueProblem::NotANumber { token: piece.to_owned() }
 }
 
 /// C's `isspace` in the classic locale, which a C++ stream skips before a

@@ -89,12 +89,8 @@ fn materialx_answers(samples: &[Sample]) -> Option<Vec<Vec<serde_json::Value>>> 
         })
         .collect();
     let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/support/materialx_values.py");
-    let mut child = Command::new("python3")
-        .arg(script)
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .spawn()
-        .expect("python3 runs");
+    let mut child =
+        Command::new("python3").arg(script).stdin(Stdio::piped()).stdout(Stdio::piped()).spawn().expect("python3 runs");
     let input = serde_json::to_vec(&request).unwrap();
     let mut stdin = child.stdin.take().unwrap();
     let writer = std::thread::spawn(move || std::io::Write::write_all(&mut stdin, &input));
@@ -145,10 +141,8 @@ fn corpus_values_read_and_print_as_materialx() {
             }
             let ours = ours.as_ref().ok().map(|v| v.to_materialx_string());
             if ours.as_deref() != theirs {
-                failures.push(format!(
-                    "{file} {path} ({ty} {text:?}): mtlx {ours:?}, MaterialX {:?}",
-                    answers[index][i]
-                ));
+                failures
+                    .push(format!("{file} {path} ({ty} {text:?}): mtlx {ours:?}, MaterialX {:?}", answers[index][i]));
             }
         }
     }
