@@ -498,14 +498,24 @@ proptest! {
 
     #[test]
     fn materialx_printing_settles((ty, value) in prop_oneof![standard_value(), struct_value()]) {
-        // MaterialX's printing loses precision (six digits) and, for a
-        // leading empty `stringarray` item, the item; once read back, the
-        // value prints the same again.
-        let first = value.to_materialx_string();
-        if let Ok(second) = REGISTRY.parse_value(ty, &first).map(|v| v.to_materialx_string()) {
-            let third = REGISTRY.parse_value(ty, &second).map(|v| v.to_materialx_string());
-            prop_assert_eq!(third, Ok(second));
+        // MaterialX's printing loses precision (six digits) and a leading
+        // empty `stringarray` item (one per round: `, , ` reads as two
+        // items); read back and printed again, the text soon stops changing.
+        let mut printed = value.to_materialx_string();
+        let mut settled = false;
+        for _ in 0..8 {
+            let Ok(again) = REGISTRY.parse_value(ty, &printed) else {
+                settled = true;
+                break;
+            };
+            let next = again.to_materialx_string();
+            if next == printed {
+                settled = true;
+                break;
+            }
+            printed = next;
         }
+        prop_assert!(settled, "{ty}: {value:?} keeps changing; last {printed:?}");
     }
 
     #[test]

@@ -525,8 +525,10 @@ mod tests {
     #[test]
     fn round_trip_floats_use_few_digits() {
         assert_eq!(Value::Float(0.1).to_string(), "0.1");
-        assert_eq!(Value::Float(0.123456789).to_string(), "0.12345679");
-        assert_eq!(Value::Float(0.123456789).to_materialx_string(), "0.123457");
+        // The f32 nearest 0.123456789 needs eight digits; MaterialX prints six.
+        let x: f32 = "0.123456789".parse().unwrap();
+        assert_eq!(Value::Float(x).to_string(), "0.12345679");
+        assert_eq!(Value::Float(x).to_materialx_string(), "0.123457");
         assert_eq!(Value::Float(16777216.0).to_string(), "16777216");
         assert_eq!(Value::Float(16777216.0).to_materialx_string(), "1.67772e+07");
         assert_eq!(Value::Float(1e-7).to_string(), "1e-07");
