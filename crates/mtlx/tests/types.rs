@@ -8,7 +8,7 @@ use proptest::collection::vec as v;
 use proptest::prelude::*;
 use std::sync::LazyLock;
 
-const STRUCTS: &str = r#"<?xml version="1.0"?>
+pub(crate) const STRUCTS: &str = r#"<?xml version="1.0"?>
 <materialx version="1.39">
   <typedef name="pair_t">
     <member name="ss" type="float" value="0.5"/>

@@ -153,3 +153,109 @@ fn corpus_values_read_and_print_as_materialx() {
     assert!(total > 5000, "the corpus holds thousands of values, found {total}");
     assert!(failures.is_empty(), "{} disagreements:\n{}", failures.len(), failures.join("\n"));
 }
+
+/// A small deterministic generator, so that failures reproduce.
+struct XorShift(u64);
+
+impl XorShift {
+    fn next(&mut self) -> u64 {
+        self.0 ^= self.0 << 13;
+        self.0 ^= self.0 >> 7;
+        self.0 ^= self.0 << 17;
+        self.0
+    }
+
+    fn below(&mut self, n: usize) -> usize {
+        (self.next() % n as u64) as usize
+    }
+}
+
+/// Texts for every type MaterialX has a value class for: numbers printed in
+/// several ways, and short strings over the characters that matter to the
+/// readers.
+fn generated_texts() -> Vec<(String, String)> {
+    const TYPES: [&str; 15] = [
+        "boolean",
+        "integer",
+        "float",
+        "color3",
+        "color4",
+        "vector2",
+        "vector3",
+        "vector4",
+        "matrix33",
+        "integerarray",
+        "booleanarray",
+        "floatarray",
+        "stringarray",
+        "pair_t",
+        "labelled_t",
+    ];
+    const ALPHABET: &[u8] = b"0123456789.,;e+- E\tx{}";
+    let mut rng = XorShift(0x9e37_79b9_7f4a_7c15);
+    let mut out = Vec::new();
+    let float = |rng: &mut XorShift| -> String {
+        let x = f32::from_bits(rng.next() as u32);
+        let x = if x.is_finite() { x } else { 1.5 };
+        match rng.below(4) {
+            0 => format!("{x}"),
+            1 => format!("{x:e}"),
+            2 => format!("{:.9}", x),
+            _ => format!("{}", (rng.below(2_000_001) as f64 - 1e6) / 10f64.powi(rng.below(8) as i32)),
+        }
+    };
+    for _ in 0..4000 {
+        let ty = TYPES[rng.below(TYPES.len())];
+        let text = match (ty, rng.below(3)) {
+            // Well-formed struct values only: MaterialX crashes on members
+            // that do not read.
+            ("pair_t", _) => format!("{{{};{}}}", float(&mut rng), float(&mut rng)),
+            ("labelled_t", _) => format!("{{{{{};{}}};{}}}", float(&mut rng), float(&mut rng), float(&mut rng)),
+            (_, 0) => {
+                let n = rng.below(18);
+                let bytes: Vec<u8> = (0..n).map(|_| ALPHABET[rng.below(ALPHABET.len() - 2)]).collect();
+                String::from_utf8(bytes).unwrap()
+            }
+            ("boolean" | "booleanarray", _) => {
+                let n = 1 + rng.below(3);
+                let items: Vec<_> = (0..n).map(|_| ["true", "false", " true", "True"][rng.below(4)]).collect();
+                items.join([",", ", ", ",,"][rng.below(3)])
+            }
+            _ => {
+                let n = 1 + rng.below(5);
+                let items: Vec<_> = (0..n).map(|_| float(&mut rng)).collect();
+                items.join([",", ", ", " ", " , "][rng.below(4)])
+            }
+        };
+        out.push((ty.to_owned(), text));
+    }
+    out
+}
+
+#[test]
+fn generated_values_read_and_print_as_materialx() {
+    let Some(_) = support::corpus() else { return };
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("structs.mtlx");
+    std::fs::write(&file, super::STRUCTS).unwrap();
+    let doc = mtlx::read_file(&file, &ReadOptions::default()).unwrap();
+    let texts = generated_texts();
+    let s = Sample {
+        file: file.clone(),
+        values: texts.into_iter().map(|(t, v)| (String::new(), t, v)).collect(),
+        registry: TypeRegistry::new(&doc),
+    };
+    let Some(answers) = materialx_answers(std::slice::from_ref(&s)) else { return };
+    let mut failures = Vec::new();
+    let mut accepted = 0;
+    for (i, (_, ty, text)) in s.values.iter().enumerate() {
+        let ours = s.registry.parse_value(ty, text).ok().map(|v| v.to_materialx_string());
+        accepted += usize::from(ours.is_some());
+        let theirs = answers[0][i].as_str();
+        if ours.as_deref() != theirs {
+            failures.push(format!("{ty} {text:?}: mtlx {ours:?}, MaterialX {:?}", answers[0][i]));
+        }
+    }
+    eprintln!("generated values: {} compared with MaterialX, {accepted} accepted", s.values.len());
+    assert!(failures.is_empty(), "{} disagreements:\n{}", failures.len(), failures.join("\n"));
+}
