@@ -222,6 +222,8 @@ fn vector_arrays_are_flat_component_lists() {
     assert_eq!(REGISTRY.parse_value("vector2array", ""), Ok(Value::Vector2Array(vec![])));
     let err = REGISTRY.parse_value("color3array", "1,2,3,4").unwrap_err();
     assert_eq!(err.problem(), &ValueProblem::IncompleteItem { per_item: 3, found: 4 });
+    assert!(err.materialx_accepts() && !err.is_strict_only());
+    assert!(!REGISTRY.parse_value("color3", "1,2,3,4").unwrap_err().materialx_accepts());
     assert!(REGISTRY.parse_value("vector4array", "1,2,3,x").is_err());
 }
 

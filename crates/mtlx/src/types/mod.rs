@@ -17,6 +17,28 @@
 //! - [`enum_index`] and [`enum_value`] map the names of an input's `enum`
 //!   attribute to values.
 //!
+//! For validation: [`TypeRegistry::parse_value`] errs exactly where MaterialX
+//! reports "Invalid value", except for the types MaterialX keeps as text
+//! (vector and color arrays), which mtlx checks too:
+//! [`ValueError::materialx_accepts`] tells those apart. [`can_connect`]
+//! decides "Mismatched types in port connection".
+//!
+//! ```
+//! use mtlx::types::{TypeRegistry, Value};
+//! use mtlx::{ReadOptions, read_str};
+//! let text = r#"<materialx version="1.39">
+//!   <typedef name="uv_t"><member name="u" type="float"/><member name="v" type="float"/></typedef>
+//! </materialx>"#;
+//! let doc = read_str(text, "uv.mtlx", &ReadOptions::default()).unwrap();
+//! let types = TypeRegistry::new(&doc);
+//! let tint = types.parse_value("color3", "1,0.5 0").unwrap();
+//! assert_eq!(tint, Value::Color3([1.0, 0.5, 0.0]));
+//! assert_eq!(tint.to_string(), "1, 0.5, 0");
+//! assert_eq!(types.parse_value("uv_t", "{0.25;1}").unwrap().to_string(), "{0.25;1}");
+//! let err = types.parse_value("color3", "1, 0.5").unwrap_err();
+//! assert_eq!(err.to_string(), "invalid color3 value \"1, 0.5\": expected 3 components, found 2");
+//! ```
+//!
 //! Nothing here reads or edits the document beyond building the registry; the
 //! registry copies what it needs, so it does not borrow the document, but it
 //! goes stale when typedefs are edited ([`TypeRegistry::is_current`]).

@@ -389,6 +389,24 @@ impl ValueError {
             _ => false,
         }
     }
+
+    /// Whether MaterialX 1.39.5 reads the text without complaint: the
+    /// problem is one only [`parse_strict`](super::parse_strict) reports, or
+    /// the type is one MaterialX keeps as text (`color3array`,
+    /// `vector2array`... which mtlx reads and checks), here or in a struct
+    /// member. A validator matching MaterialX's "Invalid value" reports only
+    /// the errors where this is `false`.
+    pub fn materialx_accepts(&self) -> bool {
+        if self.is_strict_only() {
+            return true;
+        }
+        match &self.problem {
+            ValueProblem::Member { error, .. } => error.materialx_accepts(),
+            _ => {
+                super::StandardType::from_name(&self.type_name).is_some_and(|t| t.is_array() && t.component_count() > 1)
+            }
+        }
+    }
 }
 
 impl fmt::Display for ValueError {
