@@ -35,6 +35,7 @@ pub mod definitions;
 pub mod document;
 pub mod library;
 pub mod source;
+pub mod types;
 pub mod xml;
 
 pub use definitions::{DefRef, Definitions};
