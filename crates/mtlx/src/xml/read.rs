@@ -153,11 +153,15 @@ fn syntax(doc: &Document, file: FileId, offset: usize, message: impl Into<String
 const INHERITED_ROOT_ATTRIBUTES: [&str; 4] = ["fileprefix", "geomprefix", "colorspace", "namespace"];
 
 /// Where the parser is inside one file.
-struct Frame {
+struct Frame<'s> {
     element: ElementId,
-    tag: String,
+    tag: &'s str,
     start: usize,
 }
+
+/// One attribute as read: its name and value borrow from the source unless
+/// the value held references to decode.
+type RawAttribute<'s> = (&'s str, Cow<'s, str>, Span);
 
 /// Parses file `file` (already registered in `doc`). For the document's own
 /// file, `include` is `None` and the `<materialx>` element is the document
@@ -179,16 +183,19 @@ fn parse_file(
         return Err(syntax(doc, file, 0, "the file is UTF-16; MaterialX documents are UTF-8"));
     }
     let body = &source[base..];
-    if let Err(e) = std::str::from_utf8(body) {
-        return Err(syntax(doc, file, base + e.valid_up_to(), "the file is not valid UTF-8"));
-    }
+    let text = match std::str::from_utf8(body) {
+        Ok(text) => text,
+        Err(e) => return Err(syntax(doc, file, base + e.valid_up_to(), "the file is not valid UTF-8")),
+    };
     if body.iter().all(|b| b.is_ascii_whitespace()) {
         return Err(syntax(doc, file, base, "the file is empty: no <materialx> element"));
     }
     let mut reader = Reader::from_reader(body);
     reader.config_mut().check_end_names = true;
 
-    let mut stack: Vec<Frame> = Vec::new();
+    let mut stack: Vec<Frame<'_>> = Vec::new();
+    // Reused for every element: reading allocates per document, not per attribute.
+    let mut attrs: Vec<RawAttribute<'_>> = Vec::new();
     let mut seen_root = false;
     let mut pending = PendingText::default();
     let mut root_attrs: Vec<(String, String)> = Vec::new();
@@ -236,8 +243,8 @@ fn parse_file(
                 let (Event::Start(e) | Event::Empty(e)) = ev else { continue };
                 let scope = current_scope(&stack);
                 flush_text(doc, file, &mut pending, scope, include, &stack)?;
-                let tag = e.name().0.to_owned();
-                let attrs = parse_attributes(doc, file, &e, &source, start)?;
+                let tag = within(text, e.name().0);
+                parse_attributes(doc, file, &e, text, base, start, &mut attrs)?;
 
                 if stack.is_empty() {
                     // The document element.
@@ -253,17 +260,17 @@ fn parse_file(
                         return Err(syntax(doc, file, start, format!("the root element is <{tag}>, not <materialx>")));
                     }
                     seen_root = true;
-                    let version = attrs.iter().find(|(k, _, _)| k == "version").map(|(_, v, _)| v.clone());
+                    let version = attrs.iter().find(|(k, _, _)| *k == "version").map(|(_, v, _)| v.to_string());
                     doc.file_mut(file).set_version(version);
                     if include.is_none() {
                         doc.set_origin(ElementId::ROOT, file, Span::new(start, end));
                         for (k, v, span) in &attrs {
-                            if k != "name" {
+                            if *k != "name" {
                                 doc.push_attr_raw(ElementId::ROOT, k, v, *span);
                             }
                         }
                     } else {
-                        root_attrs = attrs.iter().map(|(k, v, _)| (k.clone(), v.clone())).collect();
+                        root_attrs = attrs.iter().map(|(k, v, _)| ((*k).to_owned(), v.to_string())).collect();
                     }
                     if !is_empty {
                         let element = if include.is_none() { ElementId::ROOT } else { parent };
@@ -284,7 +291,7 @@ fn parse_file(
                 let scope = stack.last().map_or(parent, |f| f.element);
                 let id = if tag == "xi:include" {
                     let id =
-                        add_element(doc, file, scope, ElementKind::Include, &tag, "", &attrs, Span::new(start, end));
+                        add_element(doc, file, scope, ElementKind::Include, tag, "", &attrs, Span::new(start, end));
                     resolve_include(doc, file, id, scope, &attrs, start, chain, options)?;
                     id
                 } else {
@@ -292,16 +299,16 @@ fn parse_file(
                     let kind = if tag == "materialx" {
                         ElementKind::Generic
                     } else {
-                        ElementKind::classify(&tag, parent_kind)
+                        ElementKind::classify(tag, parent_kind)
                     };
-                    let name = attrs.iter().find(|(k, _, _)| k == "name").map(|(_, v, _)| v.as_str()).unwrap_or("");
+                    let name = attrs.iter().find(|(k, _, _)| *k == "name").map(|(_, v, _)| &**v).unwrap_or("");
                     let name: Cow<str> = if name.is_empty() {
                         // MaterialX names an unnamed element after its category.
                         Cow::Owned(doc.unique_child_name(scope, &format!("{tag}1")))
                     } else {
                         Cow::Borrowed(name)
                     };
-                    add_element(doc, file, scope, kind, &tag, &name, &attrs, Span::new(start, end))
+                    add_element(doc, file, scope, kind, tag, &name, &attrs, Span::new(start, end))
                 };
                 if depth == 1 {
                     mark_included(doc, id, include, &mut included_tops);
@@ -313,7 +320,7 @@ fn parse_file(
             Event::End(e) => {
                 let scope = current_scope(&stack);
                 flush_text(doc, file, &mut pending, scope, include, &stack)?;
-                let tag = e.name().0.to_owned();
+                let tag = within(text, e.name().0);
                 match stack.pop() {
                     Some(frame) if frame.tag == tag => {}
                     Some(frame) => {
@@ -372,26 +379,37 @@ fn add_element(
     kind: ElementKind,
     tag: &str,
     name: &str,
-    attrs: &[(String, String, Span)],
+    attrs: &[RawAttribute<'_>],
     span: Span,
 ) -> ElementId {
     let id = doc.push_raw(scope, kind, tag, name, Some((file, span)));
     for (k, v, vspan) in attrs {
-        if k != "name" || kind == ElementKind::Include {
+        if *k != "name" || kind == ElementKind::Include {
             doc.push_attr_raw(id, k, v, *vspan);
         }
     }
     id
 }
 
-fn parse_attributes(
+/// `part`, a slice of `whole` that the XML reader handed out, with the
+/// lifetime of `whole`. The reader reads from a borrowed buffer, so its
+/// names and values are slices of it; anything else (never seen) is copied
+/// into a leaked-free owned fallback by the caller's `Cow`.
+fn within<'s>(whole: &'s str, part: &str) -> &'s str {
+    let offset = (part.as_ptr() as usize).wrapping_sub(whole.as_ptr() as usize);
+    whole.get(offset..offset.wrapping_add(part.len())).unwrap_or("")
+}
+
+fn parse_attributes<'s>(
     doc: &Document,
     file: FileId,
     e: &BytesStart<'_>,
-    source: &[u8],
+    text: &'s str,
+    base: usize,
     tag_start: usize,
-) -> Result<Vec<(String, String, Span)>, ReadError> {
-    let mut out = Vec::new();
+    out: &mut Vec<RawAttribute<'s>>,
+) -> Result<(), ReadError> {
+    out.clear();
     for attr in e.attributes().with_checks(true) {
         let attr = attr.map_err(|err| {
             let offset = match &err {
@@ -404,20 +422,16 @@ fn parse_attributes(
             // Offsets count from the tag name, one byte after '<'.
             syntax(doc, file, tag_start + 1 + offset, format!("bad attribute: {err}"))
         })?;
-        let key = attr.key.0.to_owned();
-        let raw: &str = &attr.value;
-        let raw_bytes = raw.as_bytes();
-        // The value borrows from the source: its offset there is its span.
-        let value_start = (raw_bytes.as_ptr() as usize)
-            .checked_sub(source.as_ptr() as usize)
-            .filter(|&o| o <= source.len())
-            .unwrap_or(tag_start);
-        let span = Span::new(value_start, value_start + raw_bytes.len());
+        let key = within(text, attr.key.0);
+        let raw = within(text, &attr.value);
+        // The value is a slice of the source: its offset there is its span.
+        let value_start = base + (raw.as_ptr() as usize).wrapping_sub(text.as_ptr() as usize);
+        let span = Span::new(value_start, value_start + raw.len());
         let value = decode_attribute(raw)
             .map_err(|BadReference { offset, message }| syntax(doc, file, value_start + offset, message))?;
-        out.push((key, value.into_owned(), span));
+        out.push((key, value, span));
     }
-    Ok(out)
+    Ok(())
 }
 
 /// Character data collected between two markup events.
@@ -506,18 +520,18 @@ fn resolve_include(
     file: FileId,
     marker: ElementId,
     scope: ElementId,
-    attrs: &[(String, String, Span)],
+    attrs: &[RawAttribute<'_>],
     at: usize,
     chain: &mut Vec<PathBuf>,
     options: &ReadOptions,
 ) -> Result<(), ReadError> {
-    let Some((_, href, _)) = attrs.iter().find(|(k, _, _)| k == "href") else {
+    let Some((_, href, _)) = attrs.iter().find(|(k, _, _)| *k == "href") else {
         return Err(syntax(doc, file, at, "<xi:include> without an href"));
     };
     if chain.len() > options.max_include_depth {
         return Err(syntax(doc, file, at, format!("includes are nested more than {} deep", options.max_include_depth)));
     }
-    let href_path = Path::new(href);
+    let href_path = Path::new(&**href);
     let outside = href_path.is_absolute()
         || href_path.components().any(|c| matches!(c, Component::ParentDir | Component::Prefix(_)));
     if outside && !options.allow_outside_includes {
