@@ -592,6 +592,55 @@ impl Document {
         d.span = span;
     }
 
+    /// Changes the element's category (its tag) and nothing else: the kind
+    /// stays, as MaterialX's `Element::setCategory` keeps the element's
+    /// class (a node whose category changes is still a node).
+    pub fn set_category(&mut self, id: ElementId, category: &str) -> Result<(), EditError> {
+        self.check_live(id)?;
+        if id == ElementId::ROOT || self.kind(id).is_trivia() {
+            return Err(EditError::Refused("only MaterialX elements below the document have a category to change".into()));
+        }
+        let sym = self.symbols.intern(category);
+        self.data_mut(id).category = sym;
+        self.touch();
+        Ok(())
+    }
+
+    /// Changes the element's category and gives it, and every descendant,
+    /// the kind MaterialX's registry assigns under its parent, as
+    /// `Element::changeChildCategory` does (it re-creates the child, and its
+    /// subtree, with the new tag in the same place). Name, attributes,
+    /// children, position, id and origin are kept.
+    pub fn change_category(&mut self, id: ElementId, category: &str) -> Result<(), EditError> {
+        self.set_category(id, category)?;
+        let mut stack = vec![id];
+        while let Some(cur) = stack.pop() {
+            let parent_kind = self.parent(cur).map_or(ElementKind::Document, |p| self.kind(p));
+            let kind = ElementKind::classify(self.category(cur), parent_kind);
+            self.data_mut(cur).kind = kind;
+            stack.extend(self.children(cur).filter(|&c| !self.kind(c).is_trivia()));
+        }
+        Ok(())
+    }
+
+    /// Moves attribute `name` to position `index` among the element's
+    /// attributes (clamped to the last place); returns whether it was there.
+    pub fn move_attribute(&mut self, id: ElementId, name: &str, index: usize) -> Result<bool, EditError> {
+        self.check_live(id)?;
+        let Some(sym) = self.symbols.get(name) else { return Ok(false) };
+        let r = self.data(id).attrs;
+        let slice = &mut self.attrs[r.start as usize..(r.start + r.len) as usize];
+        let Some(from) = slice.iter().position(|a| a.name == sym) else { return Ok(false) };
+        let to = index.min(slice.len() - 1);
+        if from > to {
+            slice[to..=from].rotate_right(1);
+        } else {
+            slice[from..=to].rotate_left(1);
+        }
+        self.touch();
+        Ok(true)
+    }
+
     /// Replaces the text of a comment or text element.
     pub fn set_content(&mut self, id: ElementId, content: &str) -> Result<(), EditError> {
         self.check_live(id)?;
@@ -714,6 +763,43 @@ mod tests {
         assert_eq!(doc.child(ElementId::ROOT, "b"), Some(b));
         assert_eq!(doc.child(g, "b"), None);
         assert!(doc.move_element(g, g, Position::Last).is_err());
+    }
+
+    #[test]
+    fn category_changes_keep_or_reclassify_the_kind() {
+        let (mut doc, g) = doc_with_graph();
+        let n = doc.add_element(g, "compare", "c", Position::Last).unwrap();
+        let p = doc.add_element(n, "parameter", "cutoff", Position::Last).unwrap();
+        doc.set_attribute(p, "value", "0.5").unwrap();
+        doc.set_category(n, "ifgreatereq").unwrap();
+        assert_eq!(doc.category(n), "ifgreatereq");
+        assert_eq!(doc.kind(n), ElementKind::Node);
+        doc.change_category(p, "input").unwrap();
+        assert_eq!(doc.kind(p), ElementKind::Input);
+        assert_eq!(doc.attribute(p, "value"), Some("0.5"));
+        assert_eq!(doc.child(n, "cutoff"), Some(p));
+        // A generic element becoming a nodegraph makes its children nodes.
+        let og = doc.add_element(ElementId::ROOT, "look", "og", Position::Last).unwrap();
+        let inner = doc.add_element(og, "constant", "k", Position::Last).unwrap();
+        assert_eq!(doc.kind(inner), ElementKind::Generic);
+        doc.change_category(og, "nodegraph").unwrap();
+        assert_eq!(doc.kind(og), ElementKind::NodeGraph);
+        assert_eq!(doc.kind(inner), ElementKind::Node);
+        assert!(doc.set_category(ElementId::ROOT, "x").is_err());
+    }
+
+    #[test]
+    fn attributes_move_in_place() {
+        let (mut doc, g) = doc_with_graph();
+        let n = doc.add_element(g, "add", "n", Position::Last).unwrap();
+        for (k, v) in [("a", "1"), ("b", "2"), ("c", "3")] {
+            doc.set_attribute(n, k, v).unwrap();
+        }
+        assert!(doc.move_attribute(n, "c", 0).unwrap());
+        assert_eq!(doc.attributes(n).map(|(k, _)| k).collect::<Vec<_>>(), ["c", "a", "b"]);
+        assert!(doc.move_attribute(n, "c", 9).unwrap());
+        assert_eq!(doc.attributes(n).map(|(k, _)| k).collect::<Vec<_>>(), ["a", "b", "c"]);
+        assert!(!doc.move_attribute(n, "zz", 0).unwrap());
     }
 
     #[test]
