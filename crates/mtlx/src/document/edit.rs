@@ -5,6 +5,7 @@ use super::{
     AttrData, AttrRange, Document, ElementData, ElementId, ElementKind, FLAG_DUPLICATE,
     FLAG_REMOVED, NO_FILE, TextRef, name_hash,
 };
+use crate::connections::{ConnectionIndex, is_binding_attribute};
 use crate::source::{FileId, SourceFile, Span};
 
 /// An edit the document refused.
@@ -53,8 +54,36 @@ impl Document {
         if self.is_live(id) { Ok(()) } else { Err(EditError::NoSuchElement(id)) }
     }
 
-    pub(crate) fn touch(&mut self) {
+    /// Records an edit of element `id` (of its attribute `attr`, or of its
+    /// place in the tree when `None`): bumps the revision and drops the
+    /// derived tables it may change. The definition index only depends on
+    /// definition elements and a few of their attributes, so ordinary graph
+    /// edits keep it.
+    pub(crate) fn touched(&mut self, id: ElementId, attr: Option<&str>) {
         self.revision += 1;
+        let definition_kind = matches!(
+            self.kind(id),
+            ElementKind::NodeDef
+                | ElementKind::Implementation
+                | ElementKind::NodeGraph
+                | ElementKind::TargetDef
+                | ElementKind::TypeDef
+                | ElementKind::Document
+        );
+        let definition_attr = attr.is_none_or(|a| {
+            matches!(a, "node" | "nodedef" | "nodegraph" | "namespace" | "name" | "inherit" | "target")
+        });
+        if definition_kind && definition_attr {
+            self.derived.definitions = Default::default();
+        }
+    }
+
+    /// Runs `f` on the connection index, if it has been built.
+    fn update_connections(&mut self, f: impl FnOnce(&mut ConnectionIndex, &Document)) {
+        if let Some(mut index) = self.derived.connections.take() {
+            f(&mut index, self);
+            let _ = self.derived.connections.set(index);
+        }
     }
 
     pub(crate) fn file_mut(&mut self, id: FileId) -> &mut SourceFile {
@@ -296,7 +325,7 @@ impl Document {
             self.unlink(id);
             self.link(id, parent, pos);
         }
-        self.touch();
+        self.touched(id, None);
         Ok(id)
     }
 
@@ -325,7 +354,7 @@ impl Document {
             self.unlink(id);
             self.link(id, parent, pos);
         }
-        self.touch();
+        self.touched(id, None);
         Ok(id)
     }
 
@@ -336,6 +365,10 @@ impl Document {
         self.check_live(id)?;
         if name == "name" {
             return self.rename(id, value);
+        }
+        let binding = is_binding_attribute(name);
+        if binding {
+            self.update_connections(|ix, doc| ix.remove_port(doc, id));
         }
         let sym = self.symbols.intern(name);
         let value_ref = self.store_text(value);
@@ -349,7 +382,10 @@ impl Document {
             self.attrs.push(AttrData { name: sym, value: value_ref, span: Span::default() });
             self.data_mut(id).attrs.len += 1;
         }
-        self.touch();
+        if binding {
+            self.update_connections(|ix, doc| ix.add_port(doc, id));
+        }
+        self.touched(id, Some(name));
         Ok(())
     }
 
@@ -360,10 +396,19 @@ impl Document {
         let r = self.data(id).attrs;
         let slice = &mut self.attrs[r.start as usize..(r.start + r.len) as usize];
         let Some(pos) = slice.iter().position(|a| a.name == sym) else { return Ok(false) };
+        let binding = is_binding_attribute(name);
+        if binding {
+            self.update_connections(|ix, doc| ix.remove_port(doc, id));
+        }
+        let r = self.data(id).attrs;
+        let slice = &mut self.attrs[r.start as usize..(r.start + r.len) as usize];
         // Keep source order: shift the rest down by one.
         slice[pos..].rotate_left(1);
         self.data_mut(id).attrs.len -= 1;
-        self.touch();
+        if binding {
+            self.update_connections(|ix, doc| ix.add_port(doc, id));
+        }
+        self.touched(id, Some(name));
         Ok(true)
     }
 
@@ -392,7 +437,7 @@ impl Document {
         let r = self.store_text(new_name);
         self.data_mut(id).name = r;
         self.index_name(id);
-        self.touch();
+        self.touched(id, Some("name"));
         Ok(())
     }
 
@@ -402,6 +447,7 @@ impl Document {
         if id == ElementId::ROOT {
             return Err(EditError::Refused("the document itself cannot be removed".into()));
         }
+        self.update_connections(|ix, doc| ix.remove_subtree(doc, id));
         self.unindex_name(id);
         self.unlink(id);
         let mut stack = vec![id];
@@ -414,7 +460,7 @@ impl Document {
             }
             self.data_mut(cur).flags |= FLAG_REMOVED;
         }
-        self.touch();
+        self.touched(id, None);
         Ok(())
     }
 
@@ -455,14 +501,16 @@ impl Document {
             }
         }
         if !same_scope {
+            self.update_connections(|ix, doc| ix.remove_subtree(doc, id));
             self.unindex_name(id);
         }
         self.unlink(id);
         self.link(id, new_parent, pos);
         if !same_scope {
             self.index_name(id);
+            self.update_connections(|ix, doc| ix.add_subtree(doc, id));
         }
-        self.touch();
+        self.touched(id, None);
         Ok(())
     }
 
@@ -548,7 +596,8 @@ impl Document {
                 work.push((child, c));
             }
         }
-        self.touch();
+        self.update_connections(|ix, doc| ix.add_subtree(doc, top));
+        self.touched(top, None);
         Ok(top)
     }
 
@@ -649,7 +698,7 @@ impl Document {
         }
         let r: TextRef = self.store_text(content);
         self.data_mut(id).name = r;
-        self.touch();
+        self.touched(id, None);
         Ok(())
     }
 }

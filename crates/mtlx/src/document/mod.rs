@@ -106,6 +106,18 @@ pub struct Document {
     revision: u64,
     /// How many elements are flagged as duplicates.
     duplicates: usize,
+    /// Tables derived from the elements, built on first use and dropped on
+    /// every edit.
+    pub(crate) derived: Derived,
+}
+
+/// Tables derived from a document's elements, each built on first use. The
+/// definition index is dropped by edits of definition elements; the
+/// connection index is kept right by every edit.
+#[derive(Clone, Default)]
+pub(crate) struct Derived {
+    pub(crate) definitions: std::sync::OnceLock<crate::definitions::DefinitionIndex>,
+    pub(crate) connections: std::sync::OnceLock<crate::connections::ConnectionIndex>,
 }
 
 impl Default for Document {
@@ -144,6 +156,7 @@ impl Document {
             library: None,
             revision: 0,
             duplicates: 0,
+            derived: Derived::default(),
         };
         let category = doc.symbols.intern("materialx");
         doc.elements.push(ElementData {
@@ -408,6 +421,12 @@ impl Document {
         ElementId::ROOT
     }
 
+    /// The document's connection index (built on first use, then kept
+    /// right by every edit).
+    pub fn connection_index(&self) -> &crate::connections::ConnectionIndex {
+        self.derived.connections.get_or_init(|| crate::connections::ConnectionIndex::build(self))
+    }
+
     // ----- the data library ---------------------------------------------
 
     /// The data library this document is read against, if one is set.
@@ -423,7 +442,7 @@ impl Document {
     /// Sets (or clears) the data library, as MaterialX's `setDataLibrary`.
     pub fn set_library(&mut self, library: Option<Arc<Document>>) {
         self.library = library;
-        self.revision += 1;
+        self.touched(ElementId::ROOT, None);
     }
 
     /// The document's `version` attribute.
