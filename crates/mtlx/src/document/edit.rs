@@ -651,7 +651,10 @@ impl Document {
         }
         let sym = self.symbols.intern(category);
         self.data_mut(id).category = sym;
-        self.touch();
+        // Definitions are found by category (a nodedef's `node`, a node's
+        // category), so any derived definition index is stale.
+        self.derived.definitions = Default::default();
+        self.touched(id, None);
         Ok(())
     }
 
@@ -661,15 +664,21 @@ impl Document {
     /// subtree, with the new tag in the same place). Name, attributes,
     /// children, position, id and origin are kept.
     pub fn change_category(&mut self, id: ElementId, category: &str) -> Result<(), EditError> {
-        self.set_category(id, category)?;
+        self.check_live(id)?;
+        // Kinds decide which elements are ports: take the subtree out of the
+        // connection index while it changes.
+        self.update_connections(|ix, doc| ix.remove_subtree(doc, id));
+        let changed = self.set_category(id, category);
         let mut stack = vec![id];
-        while let Some(cur) = stack.pop() {
+        while changed.is_ok() {
+            let Some(cur) = stack.pop() else { break };
             let parent_kind = self.parent(cur).map_or(ElementKind::Document, |p| self.kind(p));
             let kind = ElementKind::classify(self.category(cur), parent_kind);
             self.data_mut(cur).kind = kind;
             stack.extend(self.children(cur).filter(|&c| !self.kind(c).is_trivia()));
         }
-        Ok(())
+        self.update_connections(|ix, doc| ix.add_subtree(doc, id));
+        changed
     }
 
     /// Moves attribute `name` to position `index` among the element's
@@ -686,7 +695,7 @@ impl Document {
         } else {
             slice[from..=to].rotate_left(1);
         }
-        self.touch();
+        self.touched(id, Some(name));
         Ok(true)
     }
 

@@ -45,7 +45,11 @@ pub fn upgrade_document(doc: &mut Document) {
     let Some(version) = doc.version() else { return };
     let from = version_numbers(version);
     if upgrade_scope(doc, Scope::document(), from) {
-        let _ = doc.set_attribute(ElementId::ROOT, "version", &format!("{}.{}", CURRENT.0, CURRENT.1));
+        let _ = doc.set_attribute(
+            ElementId::ROOT,
+            "version",
+            &format!("{}.{}", CURRENT.0, CURRENT.1),
+        );
         // A MaterialX document holds `version` as its first attribute (it is
         // set when the document is made, before any attribute is read).
         let _ = doc.move_attribute(ElementId::ROOT, "version", 0);
@@ -94,7 +98,9 @@ fn upgrade_scope(doc: &mut Document, scope: Scope, from: (i32, i32)) -> bool {
 /// Every include directive with the version written in its file, nested
 /// includes before the directives that brought them in.
 fn included_files(doc: &Document) -> Vec<(ElementId, Option<String>)> {
-    let directives: Vec<ElementId> = doc.children_of_kind(ElementId::ROOT, ElementKind::Include).collect();
+    let directives: Vec<ElementId> = doc
+        .children_of_kind(ElementId::ROOT, ElementKind::Include)
+        .collect();
     if directives.is_empty() {
         return Vec::new();
     }

@@ -21,7 +21,12 @@ pub(super) fn graph_of(doc: &Document, id: ElementId) -> ElementId {
 }
 
 /// The node called `name` in `graph` (MaterialX's `GraphElement::getNode`).
-pub(super) fn node_in(doc: &Document, scope: Scope, graph: ElementId, name: &str) -> Option<ElementId> {
+pub(super) fn node_in(
+    doc: &Document,
+    scope: Scope,
+    graph: ElementId,
+    name: &str,
+) -> Option<ElementId> {
     scope.child_of_kind(doc, graph, name, ElementKind::Node)
 }
 
@@ -31,14 +36,23 @@ pub(super) fn connected_node(doc: &Document, scope: Scope, port: ElementId) -> O
     connected_node_at(doc, scope, port, 0)
 }
 
-fn connected_node_at(doc: &Document, scope: Scope, port: ElementId, depth: usize) -> Option<ElementId> {
+fn connected_node_at(
+    doc: &Document,
+    scope: Scope,
+    port: ElementId,
+    depth: usize,
+) -> Option<ElementId> {
     if doc.kind(port) == ElementKind::Input {
         // An interface name bound to a connected graph input follows it.
         let interface = attr(doc, port, "interfacename");
         if !interface.is_empty() && depth < MAX_INDIRECTIONS {
             let graph = graph_of(doc, port);
-            if let Some(graph_input) = scope.child_of_kind(doc, graph, interface, ElementKind::Input) {
-                if doc.has_attribute(graph_input, "nodename") || doc.has_attribute(graph_input, "nodegraph") {
+            if let Some(graph_input) =
+                scope.child_of_kind(doc, graph, interface, ElementKind::Input)
+            {
+                if doc.has_attribute(graph_input, "nodename")
+                    || doc.has_attribute(graph_input, "nodegraph")
+                {
                     return connected_node_at(doc, scope, graph_input, depth + 1);
                 }
             }
@@ -52,7 +66,8 @@ fn connected_node_at(doc: &Document, scope: Scope, port: ElementId, depth: usize
         }
         // A connection through an output goes to that output's node.
         if let Some(out) = connected_output(doc, scope, port) {
-            if let Some(node) = node_in(doc, scope, graph_of(doc, out), attr(doc, out, "nodename")) {
+            if let Some(node) = node_in(doc, scope, graph_of(doc, out), attr(doc, out, "nodename"))
+            {
                 return Some(node);
             }
         }
@@ -65,9 +80,14 @@ pub(super) fn connected_output(doc: &Document, scope: Scope, port: ElementId) ->
     let output_name = attr(doc, port, "output");
     // The scope the connected element is looked for in: the port's
     // element's parent, then the document.
-    let near = doc.parent(port).and_then(|p| doc.parent(p)).unwrap_or(ElementId::ROOT);
+    let near = doc
+        .parent(port)
+        .and_then(|p| doc.parent(p))
+        .unwrap_or(ElementId::ROOT);
     let resolve = |name: &str, kind: ElementKind| {
-        scope.child_of_kind(doc, near, name, kind).or_else(|| scope.child_of_kind(doc, ElementId::ROOT, name, kind))
+        scope
+            .child_of_kind(doc, near, name, kind)
+            .or_else(|| scope.child_of_kind(doc, ElementId::ROOT, name, kind))
     };
     let owner = if doc.has_attribute(port, "nodegraph") {
         resolve(attr(doc, port, "nodegraph"), ElementKind::NodeGraph)
@@ -78,7 +98,11 @@ pub(super) fn connected_output(doc: &Document, scope: Scope, port: ElementId) ->
     };
     let found = owner.and_then(|owner| {
         let first = doc.children_of_kind(owner, ElementKind::Output).next()?;
-        if output_name.is_empty() { Some(first) } else { doc.child_of_kind(owner, output_name, ElementKind::Output) }
+        if output_name.is_empty() {
+            Some(first)
+        } else {
+            doc.child_of_kind(owner, output_name, ElementKind::Output)
+        }
     });
     found.or_else(|| scope.child_of_kind(doc, ElementId::ROOT, output_name, ElementKind::Output))
 }
@@ -118,8 +142,15 @@ impl PortIndex {
 
     /// The ports connected to `node` (MaterialX's `Node::getDownstreamPorts`;
     /// its order, by name, is not needed by any caller).
-    pub(super) fn downstream(&self, doc: &Document, scope: Scope, node: ElementId) -> Vec<ElementId> {
-        let Some(candidates) = self.by_name.get(doc.name(node)) else { return Vec::new() };
+    pub(super) fn downstream(
+        &self,
+        doc: &Document,
+        scope: Scope,
+        node: ElementId,
+    ) -> Vec<ElementId> {
+        let Some(candidates) = self.by_name.get(doc.name(node)) else {
+            return Vec::new();
+        };
         let mut ports: Vec<ElementId> = candidates
             .iter()
             .copied()
@@ -138,7 +169,9 @@ pub(super) fn inheritance(doc: &Document, scope: Scope, id: ElementId) -> Vec<El
     let mut cur = id;
     loop {
         let name = attr(doc, cur, "inherit");
-        let Some(next) = scope.child(doc, ElementId::ROOT, name) else { break };
+        let Some(next) = scope.child(doc, ElementId::ROOT, name) else {
+            break;
+        };
         if chain.contains(&next) || doc.category(next) != doc.category(id) {
             break;
         }
@@ -150,7 +183,12 @@ pub(super) fn inheritance(doc: &Document, scope: Scope, id: ElementId) -> Vec<El
 
 /// The children of `kind` of an interface and of what it inherits from,
 /// the first of each name (MaterialX's `getActiveInputs`/`getActiveOutputs`).
-pub(super) fn active_children(doc: &Document, scope: Scope, id: ElementId, keep: impl Fn(ElementKind) -> bool) -> Vec<ElementId> {
+pub(super) fn active_children(
+    doc: &Document,
+    scope: Scope,
+    id: ElementId,
+    keep: impl Fn(ElementKind) -> bool,
+) -> Vec<ElementId> {
     let mut seen: FxHashSet<&str> = FxHashSet::default();
     let mut out = Vec::new();
     for element in inheritance(doc, scope, id) {
@@ -181,21 +219,33 @@ fn targets_match(a: &str, b: &str) -> bool {
         return true;
     }
     let left: Vec<&str> = a.split(',').filter(|s| !s.is_empty()).collect();
-    b.split(',').filter(|s| !s.is_empty()).any(|s| left.contains(&s))
+    b.split(',')
+        .filter(|s| !s.is_empty())
+        .any(|s| left.contains(&s))
 }
 
 /// MaterialX's `isVersionCompatible`: the same version, or no version asked
 /// and the nodedef is the default one.
 fn version_compatible(doc: &Document, nodedef: ElementId, version: &str) -> bool {
-    attr(doc, nodedef, "version") == version || (version.is_empty() && attr(doc, nodedef, "isdefaultversion") == "true")
+    attr(doc, nodedef, "version") == version
+        || (version.is_empty() && attr(doc, nodedef, "isdefaultversion") == "true")
 }
 
 /// The nodedef a legacy `<shaderref>` stands for (`getShaderNodeDef` of
 /// MaterialX's upgrade): the one its `nodedef` names, or else the first
 /// nodedef for its `node` whose target, version and type fit.
-pub(super) fn shader_nodedef(doc: &Document, scope: Scope, shaderref: ElementId) -> Option<ElementId> {
+pub(super) fn shader_nodedef(
+    doc: &Document,
+    scope: Scope,
+    shaderref: ElementId,
+) -> Option<ElementId> {
     if doc.has_attribute(shaderref, "nodedef") {
-        return scope.child_of_kind(doc, ElementId::ROOT, attr(doc, shaderref, "nodedef"), ElementKind::NodeDef);
+        return scope.child_of_kind(
+            doc,
+            ElementId::ROOT,
+            attr(doc, shaderref, "nodedef"),
+            ElementKind::NodeDef,
+        );
     }
     if !doc.has_attribute(shaderref, "node") {
         return None;
@@ -204,23 +254,31 @@ pub(super) fn shader_nodedef(doc: &Document, scope: Scope, shaderref: ElementId)
     let type_name = attr(doc, shaderref, "type");
     let target = attr(doc, shaderref, "target");
     let version = attr(doc, shaderref, "version");
-    scope.children_of_kind(doc, ElementId::ROOT, ElementKind::NodeDef).into_iter().find(|&nd| {
-        attr(doc, nd, "node") == node
-            && targets_match(attr(doc, nd, "target"), target)
-            && version_compatible(doc, nd, version)
-            && (type_name.is_empty() || nodedef_type(doc, scope, nd) == type_name)
-    })
+    scope
+        .children_of_kind(doc, ElementId::ROOT, ElementKind::NodeDef)
+        .into_iter()
+        .find(|&nd| {
+            attr(doc, nd, "node") == node
+                && targets_match(attr(doc, nd, "target"), target)
+                && version_compatible(doc, nd, version)
+                && (type_name.is_empty() || nodedef_type(doc, scope, nd) == type_name)
+        })
 }
 
 /// The nodes upstream of `node`, following every input's connection as
 /// MaterialX's `traverseGraph` does, each once, `node` itself excluded
 /// unless a cycle leads back to it. `visit` runs on each before its own
 /// inputs are followed, so connections it adds are followed too.
-pub(super) fn for_each_upstream(doc: &mut Document, scope: Scope, node: ElementId, mut visit: impl FnMut(&mut Document, ElementId)) {
+pub(super) fn for_each_upstream(
+    doc: &mut Document,
+    scope: Scope,
+    node: ElementId,
+    mut visit: impl FnMut(&mut Document, ElementId),
+) {
     let mut seen: FxHashSet<ElementId> = FxHashSet::default();
     seen.insert(node);
     let mut stack: Vec<ElementId> = Vec::new();
-    let mut expand = |doc: &Document, from: ElementId, stack: &mut Vec<ElementId>| {
+    let expand = |doc: &Document, from: ElementId, stack: &mut Vec<ElementId>| {
         let ups: Vec<ElementId> = doc
             .children_of_kind(from, ElementKind::Input)
             .filter_map(|i| connected_node(doc, scope, i))

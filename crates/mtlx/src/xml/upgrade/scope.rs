@@ -34,7 +34,9 @@ impl Scope {
 
     /// The file brought in by include directive `directive`.
     pub(super) fn included(directive: ElementId) -> Scope {
-        Scope { include: Some(directive) }
+        Scope {
+            include: Some(directive),
+        }
     }
 
     /// Whether this is the document's own file.
@@ -44,7 +46,9 @@ impl Scope {
 
     /// Whether top-level element `id` belongs to the scope.
     pub(super) fn holds(self, doc: &Document, id: ElementId) -> bool {
-        let Some(directive) = self.include else { return true };
+        let Some(directive) = self.include else {
+            return true;
+        };
         let mut through = doc.included_by(id);
         while let Some(d) = through {
             if d == directive {
@@ -62,30 +66,52 @@ impl Scope {
 
     /// The children of `parent` the scope sees, trivia excluded.
     pub(super) fn children(self, doc: &Document, parent: ElementId) -> Vec<ElementId> {
-        doc.children(parent).filter(|&c| self.sees(doc, parent, c)).collect()
+        doc.children(parent)
+            .filter(|&c| self.sees(doc, parent, c))
+            .collect()
     }
 
     /// The children of `parent` whose category is `category`.
-    pub(super) fn children_of_category(self, doc: &Document, parent: ElementId, category: &str) -> Vec<ElementId> {
+    pub(super) fn children_of_category(
+        self,
+        doc: &Document,
+        parent: ElementId,
+        category: &str,
+    ) -> Vec<ElementId> {
         doc.children(parent)
             .filter(|&c| self.sees(doc, parent, c) && doc.category(c) == category)
             .collect()
     }
 
     /// The children of `parent` of kind `kind`.
-    pub(super) fn children_of_kind(self, doc: &Document, parent: ElementId, kind: ElementKind) -> Vec<ElementId> {
-        doc.children(parent).filter(|&c| doc.kind(c) == kind && self.sees(doc, parent, c)).collect()
+    pub(super) fn children_of_kind(
+        self,
+        doc: &Document,
+        parent: ElementId,
+        kind: ElementKind,
+    ) -> Vec<ElementId> {
+        doc.children(parent)
+            .filter(|&c| doc.kind(c) == kind && self.sees(doc, parent, c))
+            .collect()
     }
 
     /// The child of `parent` called `name` (MaterialX's `getChild`).
     pub(super) fn child(self, doc: &Document, parent: ElementId, name: &str) -> Option<ElementId> {
-        doc.child(parent, name).filter(|&c| self.sees(doc, parent, c))
+        doc.child(parent, name)
+            .filter(|&c| self.sees(doc, parent, c))
     }
 
     /// The child of `parent` called `name`, if it is of kind `kind`
     /// (MaterialX's `getChildOfType`).
-    pub(super) fn child_of_kind(self, doc: &Document, parent: ElementId, name: &str, kind: ElementKind) -> Option<ElementId> {
-        self.child(doc, parent, name).filter(|&c| doc.kind(c) == kind)
+    pub(super) fn child_of_kind(
+        self,
+        doc: &Document,
+        parent: ElementId,
+        name: &str,
+        kind: ElementKind,
+    ) -> Option<ElementId> {
+        self.child(doc, parent, name)
+            .filter(|&c| doc.kind(c) == kind)
     }
 
     /// A name free among `parent`'s children (MaterialX's `createValidChildName`).
@@ -98,10 +124,18 @@ impl Scope {
     /// Adds `<category name=...>` as the last child of `parent`, as
     /// MaterialX's `addChildOfCategory` appends; at document level in an
     /// included file, at the end of that file's content.
-    pub(super) fn append(self, doc: &mut Document, parent: ElementId, category: &str, name: &str) -> Option<ElementId> {
+    pub(super) fn append(
+        self,
+        doc: &mut Document,
+        parent: ElementId,
+        category: &str,
+        name: &str,
+    ) -> Option<ElementId> {
         match self.include {
             Some(directive) if parent == ElementId::ROOT => {
-                let id = doc.add_element(parent, category, name, Position::Before(directive)).ok()?;
+                let id = doc
+                    .add_element(parent, category, name, Position::Before(directive))
+                    .ok()?;
                 doc.set_include_origin(id, directive);
                 Some(id)
             }
@@ -110,7 +144,14 @@ impl Scope {
     }
 
     /// MaterialX's `addNode(category, name, type)`: a node with a `type`.
-    pub(super) fn add_node(self, doc: &mut Document, graph: ElementId, category: &str, name: &str, type_name: &str) -> Option<ElementId> {
+    pub(super) fn add_node(
+        self,
+        doc: &mut Document,
+        graph: ElementId,
+        category: &str,
+        name: &str,
+        type_name: &str,
+    ) -> Option<ElementId> {
         if category.is_empty() {
             return None;
         }
@@ -121,7 +162,11 @@ impl Scope {
 
     /// The nodes of the scope in MaterialX's `traverseTree` order.
     pub(super) fn walk(self) -> Walk {
-        Walk { scope: self, current: None, done: false }
+        Walk {
+            scope: self,
+            current: None,
+            done: false,
+        }
     }
 }
 
@@ -242,15 +287,29 @@ pub(super) fn remove_input(doc: &mut Document, parent: ElementId, name: &str) {
 
 /// MaterialX's `addInput(name, type)` (and `addOutput`): a port with a
 /// `type`, appended. Refused if the name is taken.
-pub(super) fn add_port(doc: &mut Document, parent: ElementId, category: &str, name: &str, type_name: &str) -> Option<ElementId> {
-    let port = doc.add_element(parent, category, name, Position::Last).ok()?;
+pub(super) fn add_port(
+    doc: &mut Document,
+    parent: ElementId,
+    category: &str,
+    name: &str,
+    type_name: &str,
+) -> Option<ElementId> {
+    let port = doc
+        .add_element(parent, category, name, Position::Last)
+        .ok()?;
     set(doc, port, "type", type_name);
     Some(port)
 }
 
 /// MaterialX's `setInputValue(name, value)`: the input called `name` (added
 /// with the default type `color3` if missing) gets `type` and then `value`.
-pub(super) fn set_input_value(doc: &mut Document, node: ElementId, name: &str, type_name: &str, value: &str) -> Option<ElementId> {
+pub(super) fn set_input_value(
+    doc: &mut Document,
+    node: ElementId,
+    name: &str,
+    type_name: &str,
+    value: &str,
+) -> Option<ElementId> {
     let port = match input(doc, node, name) {
         Some(i) => i,
         None => add_port(doc, node, "input", name, "color3")?,
@@ -267,7 +326,10 @@ pub(super) fn copy_content(doc: &mut Document, source: ElementId, dest: ElementI
     for name in names {
         unset(doc, dest, &name);
     }
-    let attrs: Vec<(String, String)> = doc.attributes(source).map(|(k, v)| (k.to_owned(), v.to_owned())).collect();
+    let attrs: Vec<(String, String)> = doc
+        .attributes(source)
+        .map(|(k, v)| (k.to_owned(), v.to_owned()))
+        .collect();
     for (k, v) in attrs {
         set(doc, dest, &k, &v);
     }
@@ -279,18 +341,24 @@ pub(super) fn copy_content(doc: &mut Document, source: ElementId, dest: ElementI
         let copy = if kind.is_trivia() {
             let content = doc.content(s).to_owned();
             let category = doc.category(s).to_owned();
-            doc.add_trivia(parent, kind, &category, &content, Position::Last).ok()
+            doc.add_trivia(parent, kind, &category, &content, Position::Last)
+                .ok()
         } else {
             let category = doc.category(s).to_owned();
             let name = doc.name(s).to_owned();
-            doc.add_element(parent, &category, &name, Position::Last).ok()
+            doc.add_element(parent, &category, &name, Position::Last)
+                .ok()
         };
         let Some(copy) = copy else { continue };
-        let attrs: Vec<(String, String)> = doc.attributes(s).map(|(k, v)| (k.to_owned(), v.to_owned())).collect();
+        let attrs: Vec<(String, String)> = doc
+            .attributes(s)
+            .map(|(k, v)| (k.to_owned(), v.to_owned()))
+            .collect();
         for (k, v) in attrs {
             set(doc, copy, &k, &v);
         }
-        let mut grandchildren: Vec<(ElementId, ElementId)> = doc.children(s).map(|c| (c, copy)).collect();
+        let mut grandchildren: Vec<(ElementId, ElementId)> =
+            doc.children(s).map(|c| (c, copy)).collect();
         grandchildren.reverse();
         work.extend(grandchildren);
     }
@@ -299,8 +367,16 @@ pub(super) fn copy_content(doc: &mut Document, source: ElementId, dest: ElementI
 /// `copyInputWithBindings` of MaterialX's upgrade: input `source_name` of
 /// `source_node`, if there, is copied onto input `dest_name` of `dest_node`
 /// (added with the source's type if missing).
-pub(super) fn copy_input_with_bindings(doc: &mut Document, source_node: ElementId, source_name: &str, dest_node: ElementId, dest_name: &str) {
-    let Some(source) = input(doc, source_node, source_name) else { return };
+pub(super) fn copy_input_with_bindings(
+    doc: &mut Document,
+    source_node: ElementId,
+    source_name: &str,
+    dest_node: ElementId,
+    dest_name: &str,
+) {
+    let Some(source) = input(doc, source_node, source_name) else {
+        return;
+    };
     let dest = match input(doc, dest_node, dest_name) {
         Some(d) => d,
         None => {
@@ -322,4 +398,14 @@ pub(super) fn move_before(doc: &mut Document, id: ElementId, anchor: ElementId) 
             let _ = doc.move_element(id, parent, Position::Before(anchor));
         }
     }
+}
+
+/// MaterialX's `PortElement::setConnectedNode` as 1.39.5 runs it on an
+/// input: the port names the node, and loses any value, nodegraph or
+/// interface name it had (its `output` and `channels` stay).
+pub(super) fn set_connected_node(doc: &mut Document, port: ElementId, node_name: &str) {
+    for key in ["value", "nodegraph", "interfacename"] {
+        unset(doc, port, key);
+    }
+    set(doc, port, "nodename", node_name);
 }
