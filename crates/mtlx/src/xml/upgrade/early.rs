@@ -189,6 +189,8 @@ pub(super) fn to_1_34(doc: &mut Document, scope: Scope) {
         let joined = udims.join(", ");
         let name = scope.unique_name(doc, ElementId::ROOT, "geominfo1");
         if let Some(info) = scope.append(doc, ElementId::ROOT, "geominfo", &name) {
+            // `addGeomInfo` gives the new geominfo the universal geometry.
+            set(doc, info, "geom", "/");
             if let Some(prop) = scope.append(doc, info, "geomprop", "udimset") {
                 set(doc, prop, "type", "stringarray");
                 set(doc, prop, "value", &joined);
