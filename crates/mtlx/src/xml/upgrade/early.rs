@@ -87,11 +87,9 @@ pub(super) fn to_1_34(doc: &mut Document, scope: Scope) {
                         set(doc, child, "node", &program);
                     }
                 }
-                "shaderref" => {
-                    if doc.has_attribute(child, "shadertype") {
-                        set(doc, child, "type", "surfaceshader");
-                        unset(doc, child, "shadertype");
-                    }
+                "shaderref" if doc.has_attribute(child, "shadertype") => {
+                    set(doc, child, "type", "surfaceshader");
+                    unset(doc, child, "shadertype");
                 }
                 "parameter" if type_of(doc, child) == "opgraphnode" => match doc.kind(elem) {
                     ElementKind::Node => {

@@ -31,6 +31,10 @@ mod to_1_39;
 use crate::document::{Document, ElementId, ElementKind};
 use scope::Scope;
 
+/// One upgrade step: the minor version it starts from, the one it reaches,
+/// and the edit.
+type Step = (i32, i32, fn(&mut Document, Scope));
+
 /// The version documents are brought to.
 const CURRENT: (i32, i32) = (1, 39);
 
@@ -66,27 +70,21 @@ fn upgrade_scope(doc: &mut Document, scope: Scope, from: (i32, i32)) -> bool {
     if major != 1 {
         return false;
     }
-    let early_steps: [(i32, i32, fn(&mut Document, Scope)); 6] = [
+    // In order, each starting where the one before ends, as MaterialX
+    // chains them.
+    let steps: [Step; 10] = [
         (22, 23, early::to_1_23),
         (23, 24, early::to_1_24),
         (24, 25, early::to_1_25),
         (25, 26, early::to_1_26),
         (26, 34, early::to_1_34),
         (34, 35, early::to_1_35),
-    ];
-    for (step_from, step_to, step) in early_steps {
-        if minor == step_from {
-            step(doc, scope);
-            minor = step_to;
-        }
-    }
-    let later_steps: [(i32, i32, fn(&mut Document, Scope)); 4] = [
         (35, 36, early::to_1_36),
         (36, 37, to_1_37::upgrade),
         (37, 38, to_1_38::upgrade),
         (38, 39, to_1_39::upgrade),
     ];
-    for (step_from, step_to, step) in later_steps {
+    for (step_from, step_to, step) in steps {
         if minor == step_from {
             step(doc, scope);
             minor = step_to;
@@ -121,7 +119,7 @@ fn included_files(doc: &Document) -> Vec<(ElementId, Option<String>)> {
         files.push((depth, directive, version));
     }
     // Deepest first; stable, so files at one depth keep document order.
-    files.sort_by(|a, b| b.0.cmp(&a.0));
+    files.sort_by_key(|f| std::cmp::Reverse(f.0));
     files.into_iter().map(|(_, d, v)| (d, v)).collect()
 }
 

@@ -121,12 +121,11 @@ fn rename_category(
                 }
             }
         }
-        "transformpoint" | "transformvector" | "transformnormal" => {
+        "transformpoint" | "transformvector" | "transformnormal"
             if scope.child(doc, node, "fromspace").is_none()
-                && scope.child(doc, node, "tospace").is_none()
-            {
-                let _ = doc.set_category(node, "transformmatrix");
-            }
+                && scope.child(doc, node, "tospace").is_none() =>
+        {
+            let _ = doc.set_category(node, "transformmatrix");
         }
         "combine" => {
             let new = if scope.child(doc, node, "in4").is_some() {

@@ -87,11 +87,12 @@ fn materials_to_nodes(doc: &mut Document, scope: Scope) {
                 }
             }
             for child in scope.children(doc, shaderref) {
+                let child_name = doc.name(child).to_owned();
                 let copy = match doc.category(child) {
                     "bindinput" | "bindparam" => {
-                        add_port(doc, shader, "input", &doc.name(child).to_owned(), "color3")
+                        add_port(doc, shader, "input", &child_name, "color3")
                     }
-                    "bindtoken" => scope.append(doc, shader, "token", &doc.name(child).to_owned()),
+                    "bindtoken" => scope.append(doc, shader, "token", &child_name),
                     _ => None,
                 };
                 if let Some(copy) = copy {
