@@ -139,11 +139,23 @@ fn a_failed_read_leaves_the_output_untouched() {
 fn malformed_documents_exit_2_with_line_and_column() {
     let dir = tempfile::tempdir().unwrap();
     let cases: [(&str, &[u8], &str); 5] = [
-        ("unclosed.mtlx", b"<?xml version=\"1.0\"?>\n<materialx version=\"1.39\">\n  <nodegraph name=\"g\">\n</materialx>\n", ":4:1:"),
-        ("entity.mtlx", b"<materialx version=\"1.39\">\n  <constant name=\"c&bogus;\" type=\"float\" />\n</materialx>\n", ":2:20:"),
+        (
+            "unclosed.mtlx",
+            b"<?xml version=\"1.0\"?>\n<materialx version=\"1.39\">\n  <nodegraph name=\"g\">\n</materialx>\n",
+            ":4:1:",
+        ),
+        (
+            "entity.mtlx",
+            b"<materialx version=\"1.39\">\n  <constant name=\"c&bogus;\" type=\"float\" />\n</materialx>\n",
+            ":2:20:",
+        ),
         ("binary.mtlx", b"\x7fELF\x02\x01\x01\x00\xff\xfe\x00\x00", ":1:9:"),
         ("empty.mtlx", b"", ":1:1:"),
-        ("truncated.mtlx", b"<?xml version=\"1.0\"?>\n<materialx version=\"1.39\">\n  <constant name=\"c\" ty", ":3:3:"),
+        (
+            "truncated.mtlx",
+            b"<?xml version=\"1.0\"?>\n<materialx version=\"1.39\">\n  <constant name=\"c\" ty",
+            ":3:3:",
+        ),
     ];
     for (name, bytes, at) in cases {
         let path = dir.path().join(name);
@@ -196,7 +208,8 @@ fn info_reports_definitions_and_graphs() {
     // not the nodegraph, so the instance does not count as graph-implemented.
     assert!(!info["graph_implemented_nodes"].as_array().unwrap().contains(&"shading/tinted".into()));
     // The text form says the same things for people.
-    let text = mtlx(&["info", "--library", library.to_str().unwrap(), fixture("read/element_kinds.mtlx").to_str().unwrap()]);
+    let text =
+        mtlx(&["info", "--library", library.to_str().unwrap(), fixture("read/element_kinds.mtlx").to_str().unwrap()]);
     let text = stdout(&text);
     assert!(text.contains("version: 1.39") && text.contains("shading/odd"), "{text}");
 }

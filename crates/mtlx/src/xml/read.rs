@@ -296,11 +296,8 @@ fn parse_file(
                     id
                 } else {
                     let parent_kind = doc.kind(scope);
-                    let kind = if tag == "materialx" {
-                        ElementKind::Generic
-                    } else {
-                        ElementKind::classify(tag, parent_kind)
-                    };
+                    let kind =
+                        if tag == "materialx" { ElementKind::Generic } else { ElementKind::classify(tag, parent_kind) };
                     let name = attrs.iter().find(|(k, _, _)| *k == "name").map(|(_, v, _)| &**v).unwrap_or("");
                     let name: Cow<str> = if name.is_empty() {
                         // MaterialX names an unnamed element after its category.
