@@ -58,32 +58,25 @@ fn golden(corpus: &Path, doc: &Path) -> Value {
     serde_json::from_str(&std::fs::read_to_string(&path).expect("golden file")).expect("golden JSON")
 }
 
-fn written_at_1_39(path: &Path) -> bool {
-    let text = std::fs::read_to_string(path).unwrap_or_default();
-    let Some(start) = text.find("<materialx") else { return false };
-    let head = &text[start..text[start..].find('>').map_or(text.len(), |e| start + e)];
-    head.contains("version=\"1.39\"")
-}
-
 #[test]
 fn info_json_matches_materialx_over_the_corpus() {
     let Some(corpus) = corpus() else { return };
     let library = corpus.join("materialx-1.39.5/libraries");
     let library = library.to_str().unwrap();
-    let mut nodes = 0;
+    let (mut nodes, mut undefined) = (0, 0);
     for doc in corpus_documents(&corpus) {
         let out = mtlx(&["info", "--format", "json", "--library", library, doc.to_str().unwrap()]);
         assert!(out.status.success(), "{}: {}", doc.display(), stderr(&out));
         let info: Value = serde_json::from_slice(&out.stdout).expect("JSON on stdout");
         let golden = golden(&corpus, &doc);
-        if written_at_1_39(&doc) {
-            assert_eq!(info["version"], golden["read"]["version"], "{}", doc.display());
-            assert_eq!(info["elements"], golden["read"]["elements"], "{}", doc.display());
-            assert_eq!(info["nodedefs"], golden["nodedefs"], "{}", doc.display());
-            nodes += golden["nodedefs"].as_object().map_or(0, |m| m.len());
-        }
+        // Documents older than 1.39 are compared as upgraded, as MaterialX reads them.
+        assert_eq!(info["version"], golden["read"]["version"], "{}", doc.display());
+        assert_eq!(info["elements"], golden["read"]["elements"], "{}", doc.display());
+        assert_eq!(info["nodedefs"], golden["nodedefs"], "{}", doc.display());
+        nodes += golden["nodedefs"].as_object().map_or(0, |m| m.len());
+        undefined += golden["nodedefs"].as_object().map_or(0, |m| m.values().filter(|v| v.is_null()).count());
     }
-    assert!(nodes > 1500, "only {nodes} nodes compared");
+    assert_eq!((nodes, undefined), (2083, 2), "every corpus node compared; MaterialX finds no definition for 2");
 }
 
 #[test]
@@ -91,16 +84,13 @@ fn fmt_matches_materialx_over_the_corpus() {
     let Some(corpus) = corpus() else { return };
     let mut same = 0;
     for doc in corpus_documents(&corpus) {
-        if !written_at_1_39(&doc) {
-            continue;
-        }
         let out = mtlx(&["fmt", doc.to_str().unwrap()]);
         assert!(out.status.success(), "{}: {}", doc.display(), stderr(&out));
         let golden = golden(&corpus, &doc);
         assert!(stdout(&out) == golden["read"]["xml"].as_str().unwrap(), "{}", doc.display());
         same += 1;
     }
-    assert!(same >= 181, "only {same} documents");
+    assert_eq!(same, 197, "every corpus document, the older ones upgraded");
 }
 
 #[test]
