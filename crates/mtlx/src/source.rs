@@ -51,7 +51,8 @@ pub struct LineCol {
     pub column: u32,
 }
 
-/// The byte offset of the start of each line, computed once per file.
+/// The byte offset of the start of each line, computed once per file, when
+/// first needed.
 #[derive(Clone, Debug, Default)]
 pub struct LineIndex {
     starts: Vec<u32>,
@@ -95,15 +96,15 @@ impl LineIndex {
 pub struct SourceFile {
     path: PathBuf,
     text: Arc<[u8]>,
-    lines: LineIndex,
+    /// Built on first use: most reads never report a position.
+    lines: std::sync::OnceLock<LineIndex>,
     version: Option<String>,
 }
 
 impl SourceFile {
     /// A source file holding `text`, read from `path`.
     pub fn new(path: PathBuf, text: Arc<[u8]>) -> SourceFile {
-        let lines = LineIndex::new(&text);
-        SourceFile { path, text, lines, version: None }
+        SourceFile { path, text, lines: std::sync::OnceLock::new(), version: None }
     }
 
     /// The `version` attribute of the file's `<materialx>` element, as
@@ -133,12 +134,12 @@ impl SourceFile {
 
     /// The file's line index.
     pub fn lines(&self) -> &LineIndex {
-        &self.lines
+        self.lines.get_or_init(|| LineIndex::new(&self.text))
     }
 
     /// The line and column of byte `offset`.
     pub fn line_col(&self, offset: u32) -> LineCol {
-        self.lines.line_col(&self.text, offset as usize)
+        self.lines().line_col(&self.text, offset as usize)
     }
 }
 

@@ -189,6 +189,24 @@ impl Document {
         &self.text[r.start as usize..(r.start + r.len) as usize]
     }
 
+    /// Reserves room for a document read from `bytes` of XML, so reading
+    /// grows no vector (MaterialX documents run at roughly one element per
+    /// 60 bytes and one attribute per 30).
+    pub(crate) fn reserve_for_text(&mut self, bytes: usize) {
+        self.elements.reserve(bytes / 60);
+        self.attrs.reserve(bytes / 30);
+        self.text.reserve(bytes / 3);
+        let elements = &self.elements;
+        let text = &self.text;
+        self.child_index.reserve(bytes / 60, |&e| {
+            let d = &elements[e.index()];
+            name_hash(
+                d.parent.unwrap_or(ElementId::ROOT),
+                &text[d.name.start as usize..(d.name.start + d.name.len) as usize],
+            )
+        });
+    }
+
     fn store_text(&mut self, s: &str) -> TextRef {
         if s.is_empty() {
             return TextRef::default();

@@ -114,8 +114,11 @@ pub fn read_str(text: &str, path: impl AsRef<Path>, options: &ReadOptions) -> Re
 /// Reads a document from raw bytes, as if they were the file `path`.
 pub fn read_bytes(bytes: Vec<u8>, path: &Path, options: &ReadOptions) -> Result<Document, ReadError> {
     let mut doc = Document::new();
-    let mut chain = vec![canonical(path)];
+    // The chain of files being read, for include cycles. The document's own
+    // path is made canonical only if it includes something.
+    let mut chain = vec![path.to_path_buf()];
     let file = doc.add_file(SourceFile::new(path.to_path_buf(), Arc::from(bytes)));
+    doc.reserve_for_text(doc.file(file).text().len());
     parse_file(&mut doc, file, ElementId::ROOT, None, &mut chain, options)?;
     if options.upgrade {
         crate::xml::upgrade::upgrade_document(&mut doc);
@@ -191,7 +194,9 @@ fn parse_file(
         return Err(syntax(doc, file, base, "the file is empty: no <materialx> element"));
     }
     let mut reader = Reader::from_reader(body);
-    reader.config_mut().check_end_names = true;
+    // End tags are matched against our own stack (below), which needs no copy
+    // of each name as quick-xml's check makes.
+    reader.config_mut().check_end_names = false;
 
     let mut stack: Vec<Frame<'_>> = Vec::new();
     // Reused for every element: reading allocates per document, not per attribute.
@@ -407,7 +412,9 @@ fn parse_attributes<'s>(
     out: &mut Vec<RawAttribute<'s>>,
 ) -> Result<(), ReadError> {
     out.clear();
-    for attr in e.attributes().with_checks(true) {
+    // quick-xml's duplicate check is quadratic in the attribute count; ours
+    // below is linear.
+    for attr in e.attributes().with_checks(false) {
         let attr = attr.map_err(|err| {
             let offset = match &err {
                 quick_xml::events::attributes::AttrError::ExpectedEq(p)
@@ -428,6 +435,17 @@ fn parse_attributes<'s>(
             .map_err(|BadReference { offset, message }| syntax(doc, file, value_start + offset, message))?;
         out.push((key, value, span));
     }
+    if out.len() > 1 {
+        let duplicate = if out.len() <= 16 {
+            (1..out.len()).find(|&i| out[..i].iter().any(|a| a.0 == out[i].0))
+        } else {
+            let mut seen = rustc_hash::FxHashSet::default();
+            (0..out.len()).find(|&i| !seen.insert(out[i].0))
+        };
+        if let Some(i) = duplicate {
+            return Err(syntax(doc, file, out[i].2.range().start, format!("attribute '{}' is repeated", out[i].0)));
+        }
+    }
     Ok(())
 }
 
@@ -438,16 +456,30 @@ struct PendingText {
     raw: String,
     start: Option<usize>,
     has_cdata: bool,
+    /// Line breaks seen while the text is all whitespace (the common case,
+    /// indentation): such text is counted, never copied.
+    blank_breaks: usize,
+    /// Something other than whitespace has arrived.
+    has_content: bool,
 }
 
 impl PendingText {
     fn push_raw(&mut self, raw: &str, at: usize) {
         self.start.get_or_insert(at);
+        if !self.has_content {
+            if raw.bytes().all(|b| b.is_ascii_whitespace()) {
+                self.blank_breaks += memchr::memchr_iter(b'\n', raw.as_bytes()).count();
+                return;
+            }
+            // Leading whitespace is trimmed from text anyway.
+            self.has_content = true;
+        }
         self.raw.push_str(raw);
     }
 
     fn push_reference(&mut self, name: &str, at: usize) {
         self.start.get_or_insert(at);
+        self.has_content = true;
         self.raw.push('&');
         self.raw.push_str(name);
         self.raw.push(';');
@@ -459,6 +491,7 @@ impl PendingText {
         self.flush_raw_into_decoded().ok();
         self.decoded.push_str(text);
         self.has_cdata = true;
+        self.has_content = true;
     }
 
     fn flush_raw_into_decoded(&mut self) -> Result<(), BadReference> {
@@ -485,7 +518,13 @@ fn flush_text(
     }
     let text = std::mem::take(&mut pending.decoded);
     let has_cdata = pending.has_cdata;
-    *pending = PendingText::default();
+    let blank_breaks = pending.blank_breaks;
+    let has_content = pending.has_content;
+    pending.start = None;
+    pending.has_cdata = false;
+    pending.blank_breaks = 0;
+    pending.has_content = false;
+    pending.raw.clear();
     let Some(scope) = scope else {
         if !text.trim().is_empty() {
             return Err(syntax(doc, file, start, "text outside the <materialx> element"));
@@ -493,9 +532,9 @@ fn flush_text(
         return Ok(());
     };
     let top_level = stack.len() <= 1;
-    if text.trim().is_empty() && !has_cdata {
+    if !has_content || (text.trim().is_empty() && !has_cdata) {
         // MaterialX keeps one blank-line element per empty line.
-        let breaks = text.bytes().filter(|&b| b == b'\n').count();
+        let breaks = if has_content { text.bytes().filter(|&b| b == b'\n').count() } else { blank_breaks };
         for _ in 1..breaks {
             let id = doc.push_raw(scope, ElementKind::Newline, "newline", "", Some((file, Span::new(start, start))));
             if top_level && include.is_some() {
@@ -554,6 +593,9 @@ fn resolve_include(
         ));
     };
     let key = canonical(&found);
+    if chain.len() == 1 {
+        chain[0] = canonical(&chain[0]);
+    }
     if let Some(pos) = chain.iter().position(|p| *p == key) {
         let mut cycle: Vec<PathBuf> = chain[pos..].to_vec();
         cycle.push(key);

@@ -1,0 +1,81 @@
+#!/usr/bin/env python3
+"""Reading, side by side: MaterialX 1.39.5's readFromXmlFile against mtlx's
+reader, on the same files, in one run, and the ratio.
+
+Both sides read every file of the corpus (libraries and example documents)
+in-process, repeatedly; the best pass of each counts. mtlx reads from
+memory (the file bytes are loaded before timing) and MaterialX from disk
+(it offers no in-memory reader that resolves includes), which favours
+MaterialX slightly.
+
+    python3 -m pip install materialx==1.39.5
+    python3 bench/read_vs_materialx.py [CORPUS] [--repeats N]
+
+CORPUS defaults to $MTLX_CORPUS, else ../shared/corpus beside the repository.
+"""
+import argparse
+import os
+import pathlib
+import subprocess
+import sys
+import time
+
+REPO = pathlib.Path(__file__).resolve().parent.parent
+
+
+def corpus_files(corpus):
+    root = corpus / "materialx-1.39.5"
+    return sorted(str(p) for p in root.rglob("*.mtlx"))
+
+
+def time_materialx(files, repeats):
+    import MaterialX as mx
+
+    best = float("inf")
+    for _ in range(repeats):
+        start = time.perf_counter()
+        for f in files:
+            doc = mx.createDocument()
+            try:
+                mx.readFromXmlFile(doc, f)
+            except mx.Exception:
+                pass
+        best = min(best, time.perf_counter() - start)
+    return best
+
+
+def time_mtlx(files, repeats):
+    subprocess.run(
+        ["cargo", "build", "--quiet", "--release", "-p", "mtlx", "--example", "read_timing"],
+        cwd=REPO,
+        check=True,
+    )
+    exe = REPO / "target" / "release" / "examples" / "read_timing"
+    out = subprocess.run([str(exe), str(repeats), *files], check=True, capture_output=True, text=True)
+    return float(out.stdout.strip())
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    default = os.environ.get("MTLX_CORPUS") or str(REPO.parent / "shared" / "corpus")
+    parser.add_argument("corpus", nargs="?", default=default)
+    parser.add_argument("--repeats", type=int, default=10)
+    args = parser.parse_args()
+    files = corpus_files(pathlib.Path(args.corpus))
+    if not files:
+        sys.exit(f"no .mtlx files under {args.corpus}")
+    size = sum(os.path.getsize(f) for f in files)
+    # Interleave the two so machine noise falls on both alike.
+    mx_times, rs_times = [], []
+    for _ in range(3):
+        mx_times.append(time_materialx(files, args.repeats))
+        rs_times.append(time_mtlx(files, args.repeats))
+    mx_best, rs_best = min(mx_times), min(rs_times)
+    print(f"files: {len(files)}, {size / 1e6:.2f} MB")
+    print(f"MaterialX readFromXmlFile: {mx_best * 1e3:8.2f} ms")
+    print(f"mtlx read:                 {rs_best * 1e3:8.2f} ms")
+    print(f"ratio (MaterialX / mtlx):  {mx_best / rs_best:8.1f}x")
+
+
+if __name__ == "__main__":
+    main()
