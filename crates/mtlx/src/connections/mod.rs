@@ -22,7 +22,7 @@
 //!
 //! [`Downstream`] is the reverse: the ports that refer to an element. Its
 //! index is built once per document and kept right by every edit (see
-//! [`index`]).
+//! `index`).
 
 mod index;
 

@@ -4,14 +4,14 @@
 //! MaterialX writes it.
 //!
 //! The steps are chained from the document's version: 1.22 → 1.23 → ... →
-//! 1.26 → 1.34 → 1.35 → 1.36 ([`early`]), 1.37 ([`to_1_37`]), 1.38
-//! ([`to_1_38`]) and 1.39 ([`to_1_39`]). A version no step starts from (1.30,
+//! 1.26 → 1.34 → 1.35 → 1.36 (`early`), 1.37 (`to_1_37`), 1.38
+//! (`to_1_38`) and 1.39 (`to_1_39`). A version no step starts from (1.30,
 //! say, or one that does not parse) is left as it is, as MaterialX leaves it;
 //! so is a document at 1.39 or later, or without a version (MaterialX takes a
 //! missing version to be the current one).
 //!
 //! Included files are upgraded first, each from its own version and over its
-//! own elements only ([`scope::Scope`]), nested includes before the files
+//! own elements only (`scope::Scope`), nested includes before the files
 //! that include them; then the document's own upgrade runs over everything,
 //! as MaterialX upgrades each included document before importing it and then
 //! upgrades the whole. The upgrade uses the document alone: it runs before
