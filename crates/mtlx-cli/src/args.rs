@@ -63,14 +63,18 @@ pub struct ValidateArgs {
 
 #[derive(Args, Debug)]
 pub struct FmtArgs {
-    /// The document.
-    pub file: PathBuf,
+    /// The document (with `--check`, any number of documents).
+    #[arg(required = true, value_name = "FILE")]
+    pub files: Vec<PathBuf>,
     /// Write to this file (atomically) instead of standard output.
     #[arg(short = 'o', long = "output", value_name = "OUT")]
     pub output: Option<PathBuf>,
     /// Write the content of each xi:include in its place.
     #[arg(long)]
     pub inline_includes: bool,
+    /// Write nothing; list the files whose text would change (exit 1 if any).
+    #[arg(long)]
+    pub check: bool,
     #[command(flatten)]
     pub read: ReadArgs,
 }

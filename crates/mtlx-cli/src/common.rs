@@ -28,8 +28,10 @@ impl Outcome {
 /// An error that ends a run, with the exit status it maps to.
 #[derive(Debug)]
 pub enum CliError {
-    /// Exit 2: unreadable file, malformed XML, bad usage.
+    /// Exit 2: unreadable file, malformed XML.
     Input(String),
+    /// Exit 2: arguments that do not fit together.
+    Usage(String),
     /// Exit 1: refused for a reason found in the document.
     Refused(String),
     /// Writing the output failed (exit 2).
@@ -52,7 +54,7 @@ impl CliError {
 impl fmt::Display for CliError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            CliError::Input(m) | CliError::Refused(m) => f.write_str(m),
+            CliError::Input(m) | CliError::Usage(m) | CliError::Refused(m) => f.write_str(m),
             CliError::Output(e) => write!(f, "cannot write output: {e}"),
         }
     }

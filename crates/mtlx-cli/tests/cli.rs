@@ -203,3 +203,32 @@ fn info_reports_definitions_and_graphs() {
     let text = stdout(&text);
     assert!(text.contains("version: 1.39") && text.contains("shading/odd"), "{text}");
 }
+
+#[test]
+fn fmt_check_lists_the_files_that_would_change() {
+    let dir = tempfile::tempdir().unwrap();
+    let clean = dir.path().join("clean.mtlx");
+    let messy = dir.path().join("messy.mtlx");
+    let broken = dir.path().join("broken.mtlx");
+    std::fs::copy(fixture("read/layout.expected.mtlx"), &clean).unwrap();
+    std::fs::copy(fixture("read/layout.mtlx"), &messy).unwrap();
+    std::fs::write(&broken, "<materialx>").unwrap();
+    let before = std::fs::read(&messy).unwrap();
+
+    let out = mtlx(&["fmt", "--check", clean.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    assert!(out.stdout.is_empty());
+
+    let out = mtlx(&["fmt", "--check", clean.to_str().unwrap(), messy.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(1), "{}", stderr(&out));
+    assert_eq!(stdout(&out).trim(), messy.to_str().unwrap());
+    assert_eq!(std::fs::read(&messy).unwrap(), before, "--check writes nothing");
+
+    let out = mtlx(&["fmt", "--check", clean.to_str().unwrap(), broken.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(stderr(&out).contains("broken.mtlx:1:"), "{}", stderr(&out));
+
+    // Without --check, fmt writes one document.
+    let out = mtlx(&["fmt", clean.to_str().unwrap(), messy.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+}
