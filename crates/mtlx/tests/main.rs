@@ -2,6 +2,7 @@
 
 mod support;
 
+mod hostile;
 mod read;
 mod types;
 mod upgrade;

@@ -190,6 +190,11 @@ fn parse_file(
         Ok(text) => text,
         Err(e) => return Err(syntax(doc, file, base + e.valid_up_to(), "the file is not valid UTF-8")),
     };
+    // XML forbids NUL anywhere in a document (and pugixml stops reading at
+    // one), so a NUL byte is malformed input, not data to carry.
+    if let Some(at) = memchr::memchr(0, body) {
+        return Err(syntax(doc, file, base + at, "the file contains a NUL character, which XML forbids"));
+    }
     if body.iter().all(|b| b.is_ascii_whitespace()) {
         return Err(syntax(doc, file, base, "the file is empty: no <materialx> element"));
     }

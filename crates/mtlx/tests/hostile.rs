@@ -1,0 +1,122 @@
+//! Hostile input: whatever arrives, the reader answers with a clear error or
+//! a correct result, promptly, without exhausting the stack or memory.
+
+use mtlx::{ReadOptions, WriteOptions, read_bytes, write_string};
+use std::path::Path;
+
+fn read(bytes: Vec<u8>) -> Result<mtlx::Document, mtlx::ReadError> {
+    read_bytes(bytes, Path::new("hostile.mtlx"), &ReadOptions::default())
+}
+
+#[test]
+fn dtd_entities_are_never_expanded() {
+    let text = "<?xml version=\"1.0\"?>\n<!DOCTYPE materialx [\n  <!ENTITY lol \"lol\">\n  <!ENTITY lol2 \"&lol;&lol;&lol;&lol;&lol;&lol;&lol;&lol;\">\n]>\n<materialx version=\"1.39\">\n  <constant name=\"c\" type=\"string\" value=\"&lol2;\" />\n</materialx>\n";
+    let err = read(text.as_bytes().to_vec()).expect_err("an undeclared-to-us entity is an error");
+    assert!(err.to_string().contains("&lol2;"), "{err}");
+    assert_eq!(err.line_col().map(|(l, _)| l), Some(7));
+}
+
+#[test]
+fn deep_nesting_is_refused_without_recursion() {
+    let depth = 200_000;
+    let mut text = String::from("<materialx version=\"1.39\">");
+    for _ in 0..depth {
+        text.push_str("<nodegraph name=\"g\">");
+    }
+    for _ in 0..depth {
+        text.push_str("</nodegraph>");
+    }
+    text.push_str("</materialx>");
+    let err = read(text.into_bytes()).expect_err("too deep");
+    assert!(err.to_string().contains("nested more than 256 deep"), "{err}");
+    // Within the limit, it reads and writes back.
+    let mut text = String::from("<materialx version=\"1.39\">");
+    for i in 0..200 {
+        text.push_str(&format!("<nodegraph name=\"g{i}\">"));
+    }
+    for _ in 0..200 {
+        text.push_str("</nodegraph>");
+    }
+    text.push_str("</materialx>");
+    let doc = read(text.into_bytes()).expect("200 deep is fine");
+    assert!(doc.find_path(&(0..200).map(|i| format!("g{i}")).collect::<Vec<_>>().join("/")).is_some());
+}
+
+#[test]
+fn a_huge_attribute_reads_and_writes_back() {
+    let value = "x".repeat(50 << 20);
+    let text = format!(
+        "<materialx version=\"1.39\">\n  <constant name=\"c\" type=\"string\" value=\"{value}\" />\n</materialx>\n"
+    );
+    let doc = read(text.into_bytes()).expect("50 MB attribute");
+    let c = doc.find_path("c").unwrap();
+    assert_eq!(doc.attribute(c, "value").map(str::len), Some(50 << 20));
+    assert!(write_string(&doc, &WriteOptions::default()).len() > 50 << 20);
+}
+
+#[test]
+fn many_inputs_on_one_node_stay_fast_to_find() {
+    let n = 300_000;
+    let mut text = String::with_capacity(n * 64);
+    text.push_str("<materialx version=\"1.39\">\n  <mystery name=\"wide\" type=\"float\">\n");
+    for i in 0..n {
+        text.push_str(&format!("    <input name=\"in{i}\" type=\"float\" value=\"{i}\" />\n"));
+    }
+    text.push_str("  </mystery>\n</materialx>\n");
+    let doc = read(text.into_bytes()).expect("wide node");
+    let node = doc.find_path("wide").unwrap();
+    // Name look-up is hashed: every input found, none by scanning.
+    for i in (0..n).step_by(997) {
+        assert!(doc.child(node, &format!("in{i}")).is_some());
+    }
+    assert_eq!(doc.child_elements(node).count(), n);
+}
+
+#[test]
+fn bom_crlf_and_bad_encodings() {
+    // A UTF-8 byte-order mark and CRLF line ends read as MaterialX reads
+    // them: attribute line breaks become spaces, positions count lines right.
+    let text = "\u{feff}<?xml version=\"1.0\"?>\r\n<materialx version=\"1.39\">\r\n  <constant name=\"c\" type=\"string\" value=\"a\r\nb\" />\r\n  <constant name=\"d\" type=\"float\" />\r\n</materialx>\r\n";
+    let doc = read(text.as_bytes().to_vec()).expect("BOM and CRLF");
+    let c = doc.find_path("c").unwrap();
+    assert_eq!(doc.attribute(c, "value"), Some("a b"), "CRLF is one line break, as pugixml reads it");
+    let (_, at) = doc.location(doc.find_path("d").unwrap()).unwrap();
+    assert_eq!((at.line, at.column), (5, 3));
+    // UTF-16 and invalid UTF-8 are errors that say so.
+    let err = read(vec![0xFF, 0xFE, b'<', 0]).unwrap_err();
+    assert!(err.to_string().contains("UTF-16"), "{err}");
+    let err = read(b"<materialx version=\"1.39\">\n  <c name=\"\xC3\x28\" />\n</materialx>".to_vec()).unwrap_err();
+    assert!(err.to_string().contains("UTF-8") && err.line_col() == Some((2, 12)), "{err}");
+}
+
+#[test]
+fn arbitrary_bytes_never_panic() {
+    // A cheap, deterministic sweep of mutations of a small document; the
+    // fuzz targets go much further.
+    let base = b"<?xml version=\"1.0\"?>\n<materialx version=\"1.39\">\n  <nodegraph name=\"g\">\n    <constant name=\"c\" type=\"float\" value=\"1\" />\n    <output name=\"out\" type=\"float\" nodename=\"c\" />\n  </nodegraph>\n  <xi:include href=\"x.mtlx\" />\n</materialx>\n";
+    let mut state: u64 = 0x9E37_79B9_7F4A_7C15;
+    let mut next = || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        state
+    };
+    for _ in 0..3000 {
+        let mut bytes = base.to_vec();
+        for _ in 0..(next() % 4 + 1) {
+            let at = (next() as usize) % bytes.len();
+            match next() % 3 {
+                0 => bytes[at] = next() as u8,
+                1 => {
+                    bytes.remove(at);
+                }
+                _ => bytes.insert(at, b"<>&\"'/=;#x"[(next() % 10) as usize]),
+            }
+        }
+        if let Ok(doc) = read(bytes) {
+            let text = write_string(&doc, &WriteOptions::default());
+            let again = read(text.clone().into_bytes()).unwrap_or_else(|e| panic!("{e}\n{text}"));
+            assert_eq!(write_string(&again, &WriteOptions::default()), text);
+        }
+    }
+}
