@@ -76,7 +76,11 @@ fn references(doc: &Document, port: ElementId) -> impl Iterator<Item = (RefKind,
     let nodename = attr("nodename");
     let nodegraph = attr("nodegraph");
     let interfacename = attr("interfacename");
-    let bare_output = if nodename.is_none() && nodegraph.is_none() { attr("output") } else { None };
+    let bare_output = if nodename.is_none() && nodegraph.is_none() {
+        attr("output")
+    } else {
+        None
+    };
     [
         nodename.map(|n| (RefKind::Node, n)),
         nodegraph.map(|n| (RefKind::Graph, n)),
@@ -99,7 +103,9 @@ impl ConnectionIndex {
 
     /// The ports registered under (scope, kind, name).
     pub fn ports(&self, scope: ElementId, kind: RefKind, name: &str) -> &[ElementId] {
-        self.ports.get(&KeyRef { scope, kind, name }).map_or(&[], Vec::as_slice)
+        self.ports
+            .get(&KeyRef { scope, kind, name })
+            .map_or(&[], Vec::as_slice)
     }
 
     /// Registers the references of `port` (a no-op for other elements).
@@ -107,13 +113,22 @@ impl ConnectionIndex {
         if !doc.kind(port).is_port() {
             return;
         }
-        let Some(scope) = port_scope(doc, port) else { return };
+        let Some(scope) = port_scope(doc, port) else {
+            return;
+        };
         for (kind, name) in references(doc, port) {
             let key = KeyRef { scope, kind, name };
             match self.ports.get_mut(&key) {
                 Some(list) => list.push(port),
                 None => {
-                    self.ports.insert(Key { scope, kind, name: name.into() }, vec![port]);
+                    self.ports.insert(
+                        Key {
+                            scope,
+                            kind,
+                            name: name.into(),
+                        },
+                        vec![port],
+                    );
                 }
             }
         }
@@ -125,7 +140,9 @@ impl ConnectionIndex {
         if !doc.kind(port).is_port() {
             return;
         }
-        let Some(scope) = port_scope(doc, port) else { return };
+        let Some(scope) = port_scope(doc, port) else {
+            return;
+        };
         for (kind, name) in references(doc, port) {
             let key = KeyRef { scope, kind, name };
             if let Some(list) = self.ports.get_mut(&key) {

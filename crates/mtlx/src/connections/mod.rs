@@ -20,14 +20,19 @@
 //! `interfacename`, `nodegraph`, `nodename`, bare `output`, which is the
 //! order MaterialX's `Input::getConnectedNode` tries them.
 //!
+//! [`connected_node`] follows a port through nodegraph boundaries to the
+//! node that feeds it: the relation upstream traversal walks.
+//!
 //! [`Downstream`] is the reverse: the ports that refer to an element. Its
 //! index is built once per document and kept right by every edit (see
 //! [`index`]).
 
+mod feed;
 mod index;
 
-pub use index::{ConnectionIndex, RefKind};
+pub use feed::connected_node;
 pub(crate) use index::is_binding_attribute;
+pub use index::{ConnectionIndex, RefKind};
 
 use crate::definitions::{DefRef, Definitions};
 use crate::document::{Document, ElementId, ElementKind};
@@ -139,19 +144,25 @@ pub fn port_scope(doc: &Document, port: ElementId) -> Option<ElementId> {
 /// What `port` is connected to: `Ok(None)` when it has no connection
 /// (a value, or nothing), `Err` when its binding refers to nothing.
 pub fn connection(doc: &Document, port: ElementId) -> Result<Option<Connection<'_>>, Broken> {
-    let Some(scope) = port_scope(doc, port) else { return Ok(None) };
+    let Some(scope) = port_scope(doc, port) else {
+        return Ok(None);
+    };
     let attr = |k: &str| doc.attribute(port, k).filter(|v| !v.is_empty());
     let output_name = attr("output");
     let scope_path = || doc.path(scope);
 
     if let Some(name) = attr("interfacename") {
         if doc.kind(port) == ElementKind::Input {
-            let input = interface_input(doc, scope, name).ok_or_else(|| Broken::NoSuchInterfaceInput {
-                name: name.to_owned(),
-                graph: scope_path(),
-            })?;
+            let input =
+                interface_input(doc, scope, name).ok_or_else(|| Broken::NoSuchInterfaceInput {
+                    name: name.to_owned(),
+                    graph: scope_path(),
+                })?;
             return Ok(Some(Connection {
-                source: Source::Interface { graph: scope, input },
+                source: Source::Interface {
+                    graph: scope,
+                    input,
+                },
                 output_name,
                 via: RefKind::Interface,
             }));
@@ -160,7 +171,10 @@ pub fn connection(doc: &Document, port: ElementId) -> Result<Option<Connection<'
     if let Some(name) = attr("nodegraph") {
         let graph = doc
             .child_of_kind(scope, name, ElementKind::NodeGraph)
-            .ok_or_else(|| Broken::NoSuchGraph { name: name.to_owned(), scope: scope_path() })?;
+            .ok_or_else(|| Broken::NoSuchGraph {
+                name: name.to_owned(),
+                scope: scope_path(),
+            })?;
         let output = match output_name {
             Some(o) => doc.child_of_kind(graph, o, ElementKind::Output),
             // MaterialX takes the graph's first output when none is named.
@@ -170,20 +184,37 @@ pub fn connection(doc: &Document, port: ElementId) -> Result<Option<Connection<'
             graph: doc.path(graph),
             name: output_name.unwrap_or("").to_owned(),
         })?;
-        return Ok(Some(Connection { source: Source::GraphOutput { graph, output }, output_name, via: RefKind::Graph }));
+        return Ok(Some(Connection {
+            source: Source::GraphOutput { graph, output },
+            output_name,
+            via: RefKind::Graph,
+        }));
     }
     if let Some(name) = attr("nodename") {
         let node = doc
             .child_of_kind(scope, name, ElementKind::Node)
-            .ok_or_else(|| Broken::NoSuchNode { name: name.to_owned(), scope: scope_path() })?;
+            .ok_or_else(|| Broken::NoSuchNode {
+                name: name.to_owned(),
+                scope: scope_path(),
+            })?;
         let output = output_name.and_then(|o| doc.child_of_kind(node, o, ElementKind::Output));
-        return Ok(Some(Connection { source: Source::Node { node, output }, output_name, via: RefKind::Node }));
+        return Ok(Some(Connection {
+            source: Source::Node { node, output },
+            output_name,
+            via: RefKind::Node,
+        }));
     }
     if let Some(name) = output_name {
         let output = doc
             .child_of_kind(ElementId::ROOT, name, ElementKind::Output)
-            .ok_or_else(|| Broken::NoSuchDocumentOutput { name: name.to_owned() })?;
-        return Ok(Some(Connection { source: Source::DocumentOutput { output }, output_name, via: RefKind::DocumentOutput }));
+            .ok_or_else(|| Broken::NoSuchDocumentOutput {
+                name: name.to_owned(),
+            })?;
+        return Ok(Some(Connection {
+            source: Source::DocumentOutput { output },
+            output_name,
+            via: RefKind::DocumentOutput,
+        }));
     }
     Ok(None)
 }
@@ -236,10 +267,16 @@ impl Bindings {
     /// How many bindings there are (MaterialX counts value, nodename,
     /// nodegraph, interfacename and a bare output).
     pub fn count(self) -> usize {
-        [self.value, self.nodename, self.nodegraph, self.interfacename, self.bare_output]
-            .into_iter()
-            .filter(|&b| b)
-            .count()
+        [
+            self.value,
+            self.nodename,
+            self.nodegraph,
+            self.interfacename,
+            self.bare_output,
+        ]
+        .into_iter()
+        .filter(|&b| b)
+        .count()
     }
 
     /// Whether any connection attribute is set.
@@ -259,7 +296,10 @@ pub struct Downstream<'a> {
 impl<'a> Downstream<'a> {
     /// The downstream view of `doc` (its index is built on first use).
     pub fn of(doc: &'a Document) -> Downstream<'a> {
-        Downstream { doc, index: doc.connection_index() }
+        Downstream {
+            doc,
+            index: doc.connection_index(),
+        }
     }
 
     /// The ports whose binding of kind `kind` names `name` in `scope`, in
@@ -275,7 +315,13 @@ impl<'a> Downstream<'a> {
         self.referring(scope, RefKind::Node, doc.name(node))
             .iter()
             .copied()
-            .filter(move |&p| resolves_to(doc, p, |s| matches!(s, Source::Node { node: n, .. } if n == node)))
+            .filter(move |&p| {
+                resolves_to(
+                    doc,
+                    p,
+                    |s| matches!(s, Source::Node { node: n, .. } if n == node),
+                )
+            })
     }
 
     /// The ports connected to output `output` of nodegraph `graph`
@@ -284,9 +330,16 @@ impl<'a> Downstream<'a> {
         let doc = self.doc;
         let graph = doc.parent(output).unwrap_or(ElementId::ROOT);
         let scope = doc.parent(graph).unwrap_or(ElementId::ROOT);
-        self.referring(scope, RefKind::Graph, doc.name(graph)).iter().copied().filter(move |&p| {
-            resolves_to(doc, p, |s| matches!(s, Source::GraphOutput { output: o, .. } if o == output))
-        })
+        self.referring(scope, RefKind::Graph, doc.name(graph))
+            .iter()
+            .copied()
+            .filter(move |&p| {
+                resolves_to(
+                    doc,
+                    p,
+                    |s| matches!(s, Source::GraphOutput { output: o, .. } if o == output),
+                )
+            })
     }
 
     /// The ports connected to any output of nodegraph `graph`.
@@ -296,12 +349,21 @@ impl<'a> Downstream<'a> {
         self.referring(scope, RefKind::Graph, doc.name(graph))
             .iter()
             .copied()
-            .filter(move |&p| resolves_to(doc, p, |s| matches!(s, Source::GraphOutput { graph: g, .. } if g == graph)))
+            .filter(move |&p| {
+                resolves_to(
+                    doc,
+                    p,
+                    |s| matches!(s, Source::GraphOutput { graph: g, .. } if g == graph),
+                )
+            })
     }
 
     /// The inner ports bound by `interfacename` to interface input `input`
     /// of its nodegraph.
-    pub fn ports_on_interface_input(self, input: ElementId) -> impl Iterator<Item = ElementId> + 'a {
+    pub fn ports_on_interface_input(
+        self,
+        input: ElementId,
+    ) -> impl Iterator<Item = ElementId> + 'a {
         let doc = self.doc;
         let graph = doc.parent(input).unwrap_or(ElementId::ROOT);
         self.referring(graph, RefKind::Interface, doc.name(input)).iter().copied().filter(move |&p| {
@@ -310,12 +372,21 @@ impl<'a> Downstream<'a> {
     }
 
     /// The ports connected to document-scope output `output` by a bare `output`.
-    pub fn ports_on_document_output(self, output: ElementId) -> impl Iterator<Item = ElementId> + 'a {
+    pub fn ports_on_document_output(
+        self,
+        output: ElementId,
+    ) -> impl Iterator<Item = ElementId> + 'a {
         let doc = self.doc;
         self.referring(ElementId::ROOT, RefKind::DocumentOutput, doc.name(output))
             .iter()
             .copied()
-            .filter(move |&p| resolves_to(doc, p, |s| matches!(s, Source::DocumentOutput { output: o } if o == output)))
+            .filter(move |&p| {
+                resolves_to(
+                    doc,
+                    p,
+                    |s| matches!(s, Source::DocumentOutput { output: o } if o == output),
+                )
+            })
     }
 }
 
