@@ -208,3 +208,105 @@ impl<'a> Downstream<'a> {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{ReadOptions, read_str};
+
+    const DOC: &str = r#"<?xml version="1.0"?>
+<materialx version="1.39">
+  <constant name="src" type="float" />
+  <nodegraph name="NG">
+    <input name="fed" type="float" nodename="src" />
+    <input name="held" type="float" value="1" />
+    <input name="both" type="float" value="1" />
+    <add name="add" type="float">
+      <input name="in1" type="float" interfacename="fed" />
+      <input name="in2" type="float" interfacename="held" nodename="mul" />
+    </add>
+    <multiply name="mul" type="float" />
+    <output name="out" type="float" nodename="add" />
+    <output name="second" type="float" nodename="mul" />
+    <output name="via_graph" type="float" nodegraph="NG" />
+  </nodegraph>
+  <separate3 name="sep" type="multioutput" />
+  <dot name="d1" type="float">
+    <input name="in" type="float" nodegraph="NG" />
+  </dot>
+  <dot name="d2" type="float">
+    <input name="in" type="float" nodegraph="NG" output="second" />
+  </dot>
+  <dot name="d3" type="float">
+    <input name="in" type="float" nodename="sep" output="outr" />
+  </dot>
+  <output name="top" type="float" nodename="d1" />
+  <dot name="d4" type="float">
+    <input name="in" type="float" output="top" />
+  </dot>
+  <dot name="d5" type="float">
+    <input name="in" type="float" value="0" />
+    <input name="gone" type="float" nodename="missing" />
+  </dot>
+</materialx>
+"#;
+
+    fn doc() -> Document {
+        read_str(DOC, "feed.mtlx", &ReadOptions::default()).unwrap()
+    }
+
+    fn fed(doc: &Document, port: &str) -> Option<String> {
+        let id = doc.find_path(port).unwrap_or_else(|| panic!("no {port}"));
+        connected_node(doc, id).map(|n| doc.path(n))
+    }
+
+    #[test]
+    fn connected_node_crosses_graph_boundaries() {
+        let doc = doc();
+        // Out through a connected interface input.
+        assert_eq!(fed(&doc, "NG/fed").as_deref(), Some("src"));
+        assert_eq!(fed(&doc, "NG/add/in1").as_deref(), Some("src"));
+        // A value-only interface input leaves the port's own nodename.
+        assert_eq!(fed(&doc, "NG/add/in2").as_deref(), Some("NG/mul"));
+        // Into a graph: its first output, or the one named.
+        assert_eq!(fed(&doc, "d1/in").as_deref(), Some("NG/add"));
+        assert_eq!(fed(&doc, "d2/in").as_deref(), Some("NG/mul"));
+        // A multi-output node without output children is fed as a whole.
+        assert_eq!(fed(&doc, "d3/in").as_deref(), Some("sep"));
+        // A bare output names a document output: the node behind it.
+        assert_eq!(fed(&doc, "d4/in").as_deref(), Some("d1"));
+        // Outputs connect by nodename only.
+        assert_eq!(fed(&doc, "NG/out").as_deref(), Some("NG/add"));
+        assert_eq!(fed(&doc, "NG/via_graph"), None);
+        // Values, nothing, and names of nothing.
+        assert_eq!(fed(&doc, "NG/held"), None);
+        assert_eq!(fed(&doc, "d5/in"), None);
+        assert_eq!(fed(&doc, "d5/gone"), None);
+        assert_eq!(fed(&doc, "sep"), None);
+    }
+
+    #[test]
+    fn ports_fed_by_node_invert_connected_node() {
+        let doc = doc();
+        let index = Downstream::of(&doc);
+        let paths = |node: &str| -> Vec<String> {
+            let id = doc.find_path(node).unwrap();
+            index.ports_fed_by_node(id).into_iter().map(|p| doc.path(p)).collect()
+        };
+        assert_eq!(paths("src"), ["NG/fed", "NG/add/in1"]);
+        assert_eq!(paths("NG/add"), ["NG/out", "d1/in"]);
+        assert_eq!(paths("NG/mul"), ["NG/add/in2", "NG/second", "d2/in"]);
+        assert_eq!(paths("d1"), ["top", "d4/in"]);
+        assert_eq!(paths("sep"), ["d3/in"]);
+        // Every port of the document is fed by the node it lists as fed.
+        for port in doc.all_elements().filter(|&e| doc.kind(e).is_port()) {
+            if let Some(node) = connected_node(&doc, port) {
+                assert!(index.ports_fed_by_node(node).contains(&port), "{}", doc.path(port));
+            }
+        }
+        let graph = doc.find_path("NG").unwrap();
+        let by_graph: Vec<String> = index.ports_fed_by_graph(graph).into_iter().map(|p| doc.path(p)).collect();
+        // NG/via_graph names a graph NG inside NG: there is none.
+        assert_eq!(by_graph, ["d1/in", "d2/in"]);
+    }
+}
