@@ -1,6 +1,6 @@
 //! Command-line arguments, as clap parses them.
 
-use clap::{Args, Parser, Subcommand, ValueEnum};
+use clap::{ArgGroup, Args, Parser, Subcommand, ValueEnum};
 use std::path::PathBuf;
 
 /// Read, check, walk, edit and draw MaterialX documents.
@@ -44,6 +44,8 @@ pub enum Command {
     Fmt(FmtArgs),
     /// Summarise a document: version, counts, materials, nodegraphs, definitions.
     Info(InfoArgs),
+    /// Walk a graph upstream (what feeds an element) or downstream (what it feeds).
+    Traverse(TraverseArgs),
 }
 
 #[derive(Args, Debug)]
@@ -79,6 +81,35 @@ pub struct FmtArgs {
 pub struct InfoArgs {
     /// The document.
     pub file: PathBuf,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t)]
+    pub format: TextOrJson,
+    #[command(flatten)]
+    pub read: ReadArgs,
+}
+
+#[derive(Args, Debug)]
+#[command(group(ArgGroup::new("start").required(true).args(["upstream", "downstream", "all_roots", "all_nodes"])))]
+pub struct TraverseArgs {
+    /// The document.
+    pub file: PathBuf,
+    /// The output or node to walk upstream from: MaterialX's traverseGraph edges.
+    #[arg(long, value_name = "PATH")]
+    pub upstream: Option<String>,
+    /// The node or nodegraph to walk downstream from: the ports it feeds, and
+    /// the edges from there on.
+    #[arg(long, value_name = "PATH")]
+    pub downstream: Option<String>,
+    /// Walk upstream from every root (document outputs, compound nodegraph
+    /// outputs, materials); JSON: an array of upstream results.
+    #[arg(long)]
+    pub all_roots: bool,
+    /// Walk downstream from every node; JSON: an array of downstream results.
+    #[arg(long)]
+    pub all_nodes: bool,
+    /// Upstream, descend into the functional nodegraphs that implement nodes.
+    #[arg(long)]
+    pub into_definitions: bool,
     /// Output format.
     #[arg(long, value_enum, default_value_t)]
     pub format: TextOrJson,

@@ -21,7 +21,7 @@ fn fixture(name: &str) -> PathBuf {
 
 fn read_fixture(name: &str) -> Document {
     let mut doc =
-        mtlx::read_file(&fixture(name), &mtlx::ReadOptions::default()).expect("fixture reads");
+        mtlx::read_file(fixture(name), &mtlx::ReadOptions::default()).expect("fixture reads");
     doc.set_library(support::standard_library());
     doc
 }

@@ -291,7 +291,11 @@ mod tests {
         let index = Downstream::of(&doc);
         let paths = |node: &str| -> Vec<String> {
             let id = doc.find_path(node).unwrap();
-            index.ports_fed_by_node(id).into_iter().map(|p| doc.path(p)).collect()
+            index
+                .ports_fed_by_node(id)
+                .into_iter()
+                .map(|p| doc.path(p))
+                .collect()
         };
         assert_eq!(paths("src"), ["NG/fed", "NG/add/in1"]);
         assert_eq!(paths("NG/add"), ["NG/out", "d1/in"]);
@@ -301,11 +305,19 @@ mod tests {
         // Every port of the document is fed by the node it lists as fed.
         for port in doc.all_elements().filter(|&e| doc.kind(e).is_port()) {
             if let Some(node) = connected_node(&doc, port) {
-                assert!(index.ports_fed_by_node(node).contains(&port), "{}", doc.path(port));
+                assert!(
+                    index.ports_fed_by_node(node).contains(&port),
+                    "{}",
+                    doc.path(port)
+                );
             }
         }
         let graph = doc.find_path("NG").unwrap();
-        let by_graph: Vec<String> = index.ports_fed_by_graph(graph).into_iter().map(|p| doc.path(p)).collect();
+        let by_graph: Vec<String> = index
+            .ports_fed_by_graph(graph)
+            .into_iter()
+            .map(|p| doc.path(p))
+            .collect();
         // NG/via_graph names a graph NG inside NG: there is none.
         assert_eq!(by_graph, ["d1/in", "d2/in"]);
     }
