@@ -26,9 +26,7 @@ pub const LIBRARY_PATH_VAR: &str = "MTLX_LIBRARY_PATH";
 /// MaterialX's own.
 pub fn default_library_dirs() -> Vec<PathBuf> {
     if let Some(v) = std::env::var_os(LIBRARY_PATH_VAR) {
-        let dirs: Vec<PathBuf> = std::env::split_paths(&v)
-            .filter(|p| !p.as_os_str().is_empty())
-            .collect();
+        let dirs: Vec<PathBuf> = std::env::split_paths(&v).filter(|p| !p.as_os_str().is_empty()).collect();
         if !dirs.is_empty() {
             return dirs;
         }
@@ -37,9 +35,7 @@ pub fn default_library_dirs() -> Vec<PathBuf> {
         .map(PathBuf::from)
         .filter(|p| p.is_absolute())
         .or_else(|| std::env::var_os("HOME").map(|h| PathBuf::from(h).join(".local/share")));
-    data_home
-        .map(|d| vec![d.join("mtlx").join("libraries")])
-        .unwrap_or_default()
+    data_home.map(|d| vec![d.join("mtlx").join("libraries")]).unwrap_or_default()
 }
 
 /// Every `.mtlx` file under `dir`, recursively, in sorted order.
@@ -64,18 +60,13 @@ pub fn library_files(dir: &Path) -> std::io::Result<Vec<PathBuf>> {
 pub fn load_libraries(dirs: &[PathBuf]) -> Result<Document, ReadError> {
     let mut library = Document::new();
     for dir in dirs {
-        let files = library_files(dir).map_err(|source| ReadError::Io {
-            path: dir.clone(),
-            source,
-        })?;
+        let files = library_files(dir).map_err(|source| ReadError::Io { path: dir.clone(), source })?;
         for file in files {
             let part = read_file(&file, &ReadOptions::default())?;
             import_library(&mut library, &part);
         }
     }
-    library
-        .set_attribute(ElementId::ROOT, "version", "1.39")
-        .ok();
+    library.set_attribute(ElementId::ROOT, "version", "1.39").ok();
     Ok(library)
 }
 
@@ -92,16 +83,11 @@ const INHERITED: [&str; 4] = ["fileprefix", "geomprefix", "colorspace", "namespa
 pub fn import_library(library: &mut Document, part: &Document) {
     let root_attrs: Vec<(String, String)> = INHERITED
         .iter()
-        .filter_map(|k| {
-            part.attribute(ElementId::ROOT, k)
-                .map(|v| ((*k).to_owned(), v.to_owned()))
-        })
+        .filter_map(|k| part.attribute(ElementId::ROOT, k).map(|v| ((*k).to_owned(), v.to_owned())))
         .collect();
     for child in part.child_elements(ElementId::ROOT).collect::<Vec<_>>() {
         let name = part.name(child);
-        let namespace = part
-            .attribute(child, "namespace")
-            .or_else(|| part.attribute(ElementId::ROOT, "namespace"));
+        let namespace = part.attribute(child, "namespace").or_else(|| part.attribute(ElementId::ROOT, "namespace"));
         let qualified = match namespace {
             Some(ns) if !ns.is_empty() => format!("{ns}:{name}"),
             _ => name.to_owned(),
@@ -109,13 +95,7 @@ pub fn import_library(library: &mut Document, part: &Document) {
         if library.child(ElementId::ROOT, &qualified).is_some() {
             continue;
         }
-        let Ok(copy) = library.copy_from_keeping_origin(
-            part,
-            child,
-            ElementId::ROOT,
-            &qualified,
-            Position::Last,
-        ) else {
+        let Ok(copy) = library.copy_from_keeping_origin(part, child, ElementId::ROOT, &qualified, Position::Last) else {
             continue;
         };
         for (k, v) in &root_attrs {

@@ -22,10 +22,7 @@ impl Span {
     /// A span from byte offsets (saturating at `u32::MAX`).
     pub fn new(start: usize, end: usize) -> Span {
         let clamp = |v: usize| u32::try_from(v).unwrap_or(u32::MAX);
-        Span {
-            start: clamp(start),
-            end: clamp(end),
-        }
+        Span { start: clamp(start), end: clamp(end) }
     }
 
     /// The span as a `usize` range.
@@ -77,13 +74,8 @@ impl LineIndex {
             Err(i) => i - 1,
         };
         let start = self.starts[line] as usize;
-        let column = String::from_utf8_lossy(&text[start..offset])
-            .chars()
-            .count();
-        LineCol {
-            line: line as u32 + 1,
-            column: column as u32 + 1,
-        }
+        let column = String::from_utf8_lossy(&text[start..offset]).chars().count();
+        LineCol { line: line as u32 + 1, column: column as u32 + 1 }
     }
 
     /// The byte range of 1-based line `line`, without its line break.
@@ -111,12 +103,7 @@ impl SourceFile {
     /// A source file holding `text`, read from `path`.
     pub fn new(path: PathBuf, text: Arc<[u8]>) -> SourceFile {
         let lines = LineIndex::new(&text);
-        SourceFile {
-            path,
-            text,
-            lines,
-            version: None,
-        }
+        SourceFile { path, text, lines, version: None }
     }
 
     /// The `version` attribute of the file's `<materialx>` element, as

@@ -76,11 +76,7 @@ fn references(doc: &Document, port: ElementId) -> impl Iterator<Item = (RefKind,
     let nodename = attr("nodename");
     let nodegraph = attr("nodegraph");
     let interfacename = attr("interfacename");
-    let bare_output = if nodename.is_none() && nodegraph.is_none() {
-        attr("output")
-    } else {
-        None
-    };
+    let bare_output = if nodename.is_none() && nodegraph.is_none() { attr("output") } else { None };
     [
         nodename.map(|n| (RefKind::Node, n)),
         nodegraph.map(|n| (RefKind::Graph, n)),
@@ -103,9 +99,7 @@ impl ConnectionIndex {
 
     /// The ports registered under (scope, kind, name).
     pub fn ports(&self, scope: ElementId, kind: RefKind, name: &str) -> &[ElementId] {
-        self.ports
-            .get(&KeyRef { scope, kind, name })
-            .map_or(&[], Vec::as_slice)
+        self.ports.get(&KeyRef { scope, kind, name }).map_or(&[], Vec::as_slice)
     }
 
     /// Registers the references of `port` (a no-op for other elements).
@@ -113,22 +107,13 @@ impl ConnectionIndex {
         if !doc.kind(port).is_port() {
             return;
         }
-        let Some(scope) = port_scope(doc, port) else {
-            return;
-        };
+        let Some(scope) = port_scope(doc, port) else { return };
         for (kind, name) in references(doc, port) {
             let key = KeyRef { scope, kind, name };
             match self.ports.get_mut(&key) {
                 Some(list) => list.push(port),
                 None => {
-                    self.ports.insert(
-                        Key {
-                            scope,
-                            kind,
-                            name: name.into(),
-                        },
-                        vec![port],
-                    );
+                    self.ports.insert(Key { scope, kind, name: name.into() }, vec![port]);
                 }
             }
         }
@@ -140,9 +125,7 @@ impl ConnectionIndex {
         if !doc.kind(port).is_port() {
             return;
         }
-        let Some(scope) = port_scope(doc, port) else {
-            return;
-        };
+        let Some(scope) = port_scope(doc, port) else { return };
         for (kind, name) in references(doc, port) {
             let key = KeyRef { scope, kind, name };
             if let Some(list) = self.ports.get_mut(&key) {

@@ -31,8 +31,8 @@ mod feed;
 mod index;
 
 pub use feed::connected_node;
-pub(crate) use index::is_binding_attribute;
 pub use index::{ConnectionIndex, RefKind};
+pub(crate) use index::is_binding_attribute;
 
 use crate::definitions::{DefRef, Definitions};
 use crate::document::{Document, ElementId, ElementKind};
@@ -144,25 +144,19 @@ pub fn port_scope(doc: &Document, port: ElementId) -> Option<ElementId> {
 /// What `port` is connected to: `Ok(None)` when it has no connection
 /// (a value, or nothing), `Err` when its binding refers to nothing.
 pub fn connection(doc: &Document, port: ElementId) -> Result<Option<Connection<'_>>, Broken> {
-    let Some(scope) = port_scope(doc, port) else {
-        return Ok(None);
-    };
+    let Some(scope) = port_scope(doc, port) else { return Ok(None) };
     let attr = |k: &str| doc.attribute(port, k).filter(|v| !v.is_empty());
     let output_name = attr("output");
     let scope_path = || doc.path(scope);
 
     if let Some(name) = attr("interfacename") {
         if doc.kind(port) == ElementKind::Input {
-            let input =
-                interface_input(doc, scope, name).ok_or_else(|| Broken::NoSuchInterfaceInput {
-                    name: name.to_owned(),
-                    graph: scope_path(),
-                })?;
+            let input = interface_input(doc, scope, name).ok_or_else(|| Broken::NoSuchInterfaceInput {
+                name: name.to_owned(),
+                graph: scope_path(),
+            })?;
             return Ok(Some(Connection {
-                source: Source::Interface {
-                    graph: scope,
-                    input,
-                },
+                source: Source::Interface { graph: scope, input },
                 output_name,
                 via: RefKind::Interface,
             }));
@@ -171,10 +165,7 @@ pub fn connection(doc: &Document, port: ElementId) -> Result<Option<Connection<'
     if let Some(name) = attr("nodegraph") {
         let graph = doc
             .child_of_kind(scope, name, ElementKind::NodeGraph)
-            .ok_or_else(|| Broken::NoSuchGraph {
-                name: name.to_owned(),
-                scope: scope_path(),
-            })?;
+            .ok_or_else(|| Broken::NoSuchGraph { name: name.to_owned(), scope: scope_path() })?;
         let output = match output_name {
             Some(o) => doc.child_of_kind(graph, o, ElementKind::Output),
             // MaterialX takes the graph's first output when none is named.
@@ -184,37 +175,20 @@ pub fn connection(doc: &Document, port: ElementId) -> Result<Option<Connection<'
             graph: doc.path(graph),
             name: output_name.unwrap_or("").to_owned(),
         })?;
-        return Ok(Some(Connection {
-            source: Source::GraphOutput { graph, output },
-            output_name,
-            via: RefKind::Graph,
-        }));
+        return Ok(Some(Connection { source: Source::GraphOutput { graph, output }, output_name, via: RefKind::Graph }));
     }
     if let Some(name) = attr("nodename") {
         let node = doc
             .child_of_kind(scope, name, ElementKind::Node)
-            .ok_or_else(|| Broken::NoSuchNode {
-                name: name.to_owned(),
-                scope: scope_path(),
-            })?;
+            .ok_or_else(|| Broken::NoSuchNode { name: name.to_owned(), scope: scope_path() })?;
         let output = output_name.and_then(|o| doc.child_of_kind(node, o, ElementKind::Output));
-        return Ok(Some(Connection {
-            source: Source::Node { node, output },
-            output_name,
-            via: RefKind::Node,
-        }));
+        return Ok(Some(Connection { source: Source::Node { node, output }, output_name, via: RefKind::Node }));
     }
     if let Some(name) = output_name {
         let output = doc
             .child_of_kind(ElementId::ROOT, name, ElementKind::Output)
-            .ok_or_else(|| Broken::NoSuchDocumentOutput {
-                name: name.to_owned(),
-            })?;
-        return Ok(Some(Connection {
-            source: Source::DocumentOutput { output },
-            output_name,
-            via: RefKind::DocumentOutput,
-        }));
+            .ok_or_else(|| Broken::NoSuchDocumentOutput { name: name.to_owned() })?;
+        return Ok(Some(Connection { source: Source::DocumentOutput { output }, output_name, via: RefKind::DocumentOutput }));
     }
     Ok(None)
 }
@@ -267,16 +241,10 @@ impl Bindings {
     /// How many bindings there are (MaterialX counts value, nodename,
     /// nodegraph, interfacename and a bare output).
     pub fn count(self) -> usize {
-        [
-            self.value,
-            self.nodename,
-            self.nodegraph,
-            self.interfacename,
-            self.bare_output,
-        ]
-        .into_iter()
-        .filter(|&b| b)
-        .count()
+        [self.value, self.nodename, self.nodegraph, self.interfacename, self.bare_output]
+            .into_iter()
+            .filter(|&b| b)
+            .count()
     }
 
     /// Whether any connection attribute is set.
@@ -296,10 +264,7 @@ pub struct Downstream<'a> {
 impl<'a> Downstream<'a> {
     /// The downstream view of `doc` (its index is built on first use).
     pub fn of(doc: &'a Document) -> Downstream<'a> {
-        Downstream {
-            doc,
-            index: doc.connection_index(),
-        }
+        Downstream { doc, index: doc.connection_index() }
     }
 
     /// The ports whose binding of kind `kind` names `name` in `scope`, in
@@ -315,13 +280,7 @@ impl<'a> Downstream<'a> {
         self.referring(scope, RefKind::Node, doc.name(node))
             .iter()
             .copied()
-            .filter(move |&p| {
-                resolves_to(
-                    doc,
-                    p,
-                    |s| matches!(s, Source::Node { node: n, .. } if n == node),
-                )
-            })
+            .filter(move |&p| resolves_to(doc, p, |s| matches!(s, Source::Node { node: n, .. } if n == node)))
     }
 
     /// The ports connected to output `output` of nodegraph `graph`
@@ -330,16 +289,9 @@ impl<'a> Downstream<'a> {
         let doc = self.doc;
         let graph = doc.parent(output).unwrap_or(ElementId::ROOT);
         let scope = doc.parent(graph).unwrap_or(ElementId::ROOT);
-        self.referring(scope, RefKind::Graph, doc.name(graph))
-            .iter()
-            .copied()
-            .filter(move |&p| {
-                resolves_to(
-                    doc,
-                    p,
-                    |s| matches!(s, Source::GraphOutput { output: o, .. } if o == output),
-                )
-            })
+        self.referring(scope, RefKind::Graph, doc.name(graph)).iter().copied().filter(move |&p| {
+            resolves_to(doc, p, |s| matches!(s, Source::GraphOutput { output: o, .. } if o == output))
+        })
     }
 
     /// The ports connected to any output of nodegraph `graph`.
@@ -349,21 +301,12 @@ impl<'a> Downstream<'a> {
         self.referring(scope, RefKind::Graph, doc.name(graph))
             .iter()
             .copied()
-            .filter(move |&p| {
-                resolves_to(
-                    doc,
-                    p,
-                    |s| matches!(s, Source::GraphOutput { graph: g, .. } if g == graph),
-                )
-            })
+            .filter(move |&p| resolves_to(doc, p, |s| matches!(s, Source::GraphOutput { graph: g, .. } if g == graph)))
     }
 
     /// The inner ports bound by `interfacename` to interface input `input`
     /// of its nodegraph.
-    pub fn ports_on_interface_input(
-        self,
-        input: ElementId,
-    ) -> impl Iterator<Item = ElementId> + 'a {
+    pub fn ports_on_interface_input(self, input: ElementId) -> impl Iterator<Item = ElementId> + 'a {
         let doc = self.doc;
         let graph = doc.parent(input).unwrap_or(ElementId::ROOT);
         self.referring(graph, RefKind::Interface, doc.name(input)).iter().copied().filter(move |&p| {
@@ -372,21 +315,12 @@ impl<'a> Downstream<'a> {
     }
 
     /// The ports connected to document-scope output `output` by a bare `output`.
-    pub fn ports_on_document_output(
-        self,
-        output: ElementId,
-    ) -> impl Iterator<Item = ElementId> + 'a {
+    pub fn ports_on_document_output(self, output: ElementId) -> impl Iterator<Item = ElementId> + 'a {
         let doc = self.doc;
         self.referring(ElementId::ROOT, RefKind::DocumentOutput, doc.name(output))
             .iter()
             .copied()
-            .filter(move |&p| {
-                resolves_to(
-                    doc,
-                    p,
-                    |s| matches!(s, Source::DocumentOutput { output: o } if o == output),
-                )
-            })
+            .filter(move |&p| resolves_to(doc, p, |s| matches!(s, Source::DocumentOutput { output: o } if o == output)))
     }
 }
 

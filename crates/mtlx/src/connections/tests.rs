@@ -39,25 +39,15 @@ fn doc() -> Document {
 }
 
 fn id(doc: &Document, path: &str) -> ElementId {
-    doc.find_path(path)
-        .unwrap_or_else(|| panic!("no element {path}"))
+    doc.find_path(path).unwrap_or_else(|| panic!("no element {path}"))
 }
 
 #[test]
 fn scopes_follow_the_owner() {
     let doc = doc();
-    assert_eq!(
-        port_scope(&doc, id(&doc, "outer/mul/in1")),
-        Some(id(&doc, "outer"))
-    );
-    assert_eq!(
-        port_scope(&doc, id(&doc, "outer/inner/src")),
-        Some(id(&doc, "outer"))
-    );
-    assert_eq!(
-        port_scope(&doc, id(&doc, "outer/inner/out")),
-        Some(id(&doc, "outer/inner"))
-    );
+    assert_eq!(port_scope(&doc, id(&doc, "outer/mul/in1")), Some(id(&doc, "outer")));
+    assert_eq!(port_scope(&doc, id(&doc, "outer/inner/src")), Some(id(&doc, "outer")));
+    assert_eq!(port_scope(&doc, id(&doc, "outer/inner/out")), Some(id(&doc, "outer/inner")));
     assert_eq!(port_scope(&doc, id(&doc, "top")), Some(ElementId::ROOT));
     assert_eq!(port_scope(&doc, id(&doc, "sep/in")), Some(ElementId::ROOT));
 }
@@ -66,57 +56,25 @@ fn scopes_follow_the_owner() {
 fn every_kind_of_binding_resolves() {
     let doc = doc();
     let c = |p: &str| connection(&doc, id(&doc, p)).unwrap().map(|c| c.source);
-    assert_eq!(
-        c("outer/mul/in1"),
-        Some(Source::Node {
-            node: id(&doc, "outer/img"),
-            output: None
-        })
-    );
+    assert_eq!(c("outer/mul/in1"), Some(Source::Node { node: id(&doc, "outer/img"), output: None }));
     assert_eq!(
         c("outer/mul/in2"),
-        Some(Source::Interface {
-            graph: id(&doc, "outer"),
-            input: DefRef::local(id(&doc, "outer/scale"))
-        })
+        Some(Source::Interface { graph: id(&doc, "outer"), input: DefRef::local(id(&doc, "outer/scale")) })
     );
     // An interface input of a nested graph is fed from the enclosing scope.
-    assert_eq!(
-        c("outer/inner/src"),
-        Some(Source::Node {
-            node: id(&doc, "outer/mul"),
-            output: None
-        })
-    );
+    assert_eq!(c("outer/inner/src"), Some(Source::Node { node: id(&doc, "outer/mul"), output: None }));
     assert_eq!(
         c("outer/out"),
-        Some(Source::GraphOutput {
-            graph: id(&doc, "outer/inner"),
-            output: id(&doc, "outer/inner/out")
-        })
+        Some(Source::GraphOutput { graph: id(&doc, "outer/inner"), output: id(&doc, "outer/inner/out") })
     );
     assert_eq!(
         c("sep/in"),
-        Some(Source::GraphOutput {
-            graph: id(&doc, "outer"),
-            output: id(&doc, "outer/out")
-        })
+        Some(Source::GraphOutput { graph: id(&doc, "outer"), output: id(&doc, "outer/out") })
     );
     let sep = connection(&doc, id(&doc, "c/value")).unwrap().unwrap();
-    assert_eq!(
-        sep.source,
-        Source::Node {
-            node: id(&doc, "sep"),
-            output: None
-        }
-    );
+    assert_eq!(sep.source, Source::Node { node: id(&doc, "sep"), output: None });
     assert_eq!(sep.output_name, Some("outr"));
-    assert_eq!(
-        c("d/value"),
-        Some(Source::DocumentOutput {
-            output: id(&doc, "top")
-        })
-    );
+    assert_eq!(c("d/value"), Some(Source::DocumentOutput { output: id(&doc, "top") }));
     assert_eq!(c("outer/scale"), None);
 }
 
@@ -124,13 +82,7 @@ fn every_kind_of_binding_resolves() {
 fn dangling_bindings_say_what_is_missing() {
     let doc = doc();
     let err = connection(&doc, id(&doc, "outer/broken")).unwrap_err();
-    assert_eq!(
-        err,
-        Broken::NoSuchNode {
-            name: "missing".into(),
-            scope: "outer".into()
-        }
-    );
+    assert_eq!(err, Broken::NoSuchNode { name: "missing".into(), scope: "outer".into() });
 }
 
 #[test]
@@ -138,44 +90,14 @@ fn downstream_queries_find_every_kind_of_link() {
     let doc = doc();
     let down = Downstream::of(&doc);
     let paths = |ids: Vec<ElementId>| ids.into_iter().map(|i| doc.path(i)).collect::<Vec<_>>();
-    assert_eq!(
-        paths(down.ports_on_node(id(&doc, "outer/img")).collect()),
-        ["outer/mul/in1"]
-    );
-    assert_eq!(
-        paths(down.ports_on_node(id(&doc, "outer/mul")).collect()),
-        ["outer/inner/src"]
-    );
-    assert_eq!(
-        paths(
-            down.ports_on_interface_input(id(&doc, "outer/scale"))
-                .collect()
-        ),
-        ["outer/mul/in2"]
-    );
-    assert_eq!(
-        paths(
-            down.ports_on_interface_input(id(&doc, "outer/inner/src"))
-                .collect()
-        ),
-        ["outer/inner/add/in1"]
-    );
-    assert_eq!(
-        paths(down.ports_on_graph_output(id(&doc, "outer/out")).collect()),
-        ["sep/in"]
-    );
-    assert_eq!(
-        paths(down.ports_on_graph(id(&doc, "outer/inner")).collect()),
-        ["outer/out"]
-    );
-    assert_eq!(
-        paths(down.ports_on_node(id(&doc, "sep")).collect()),
-        ["c/value"]
-    );
-    assert_eq!(
-        paths(down.ports_on_document_output(id(&doc, "top")).collect()),
-        ["d/value"]
-    );
+    assert_eq!(paths(down.ports_on_node(id(&doc, "outer/img")).collect()), ["outer/mul/in1"]);
+    assert_eq!(paths(down.ports_on_node(id(&doc, "outer/mul")).collect()), ["outer/inner/src"]);
+    assert_eq!(paths(down.ports_on_interface_input(id(&doc, "outer/scale")).collect()), ["outer/mul/in2"]);
+    assert_eq!(paths(down.ports_on_interface_input(id(&doc, "outer/inner/src")).collect()), ["outer/inner/add/in1"]);
+    assert_eq!(paths(down.ports_on_graph_output(id(&doc, "outer/out")).collect()), ["sep/in"]);
+    assert_eq!(paths(down.ports_on_graph(id(&doc, "outer/inner")).collect()), ["outer/out"]);
+    assert_eq!(paths(down.ports_on_node(id(&doc, "sep")).collect()), ["c/value"]);
+    assert_eq!(paths(down.ports_on_document_output(id(&doc, "top")).collect()), ["d/value"]);
 }
 
 #[test]
@@ -188,10 +110,7 @@ fn the_index_stays_right_across_edits() {
     doc.set_attribute(in1, "nodename", "inner").unwrap();
     assert_eq!(Downstream::of(&doc).ports_on_node(img).count(), 0);
     doc.set_attribute(in1, "nodename", "img").unwrap();
-    assert_eq!(
-        Downstream::of(&doc).ports_on_node(img).collect::<Vec<_>>(),
-        vec![in1]
-    );
+    assert_eq!(Downstream::of(&doc).ports_on_node(img).collect::<Vec<_>>(), vec![in1]);
     // A renamed target no longer matches; renaming back restores it.
     doc.rename(img, "picture").unwrap();
     assert_eq!(Downstream::of(&doc).ports_on_node(img).count(), 0);
@@ -199,9 +118,7 @@ fn the_index_stays_right_across_edits() {
     assert_eq!(Downstream::of(&doc).ports_on_node(img).count(), 1);
     // A new port is found once it has a binding.
     let outer = id(&doc, "outer");
-    let n = doc
-        .add_element(outer, "add", "extra", Position::Last)
-        .unwrap();
+    let n = doc.add_element(outer, "add", "extra", Position::Last).unwrap();
     let i = doc.add_element(n, "input", "in1", Position::Last).unwrap();
     doc.set_attribute(i, "type", "color3").unwrap();
     doc.set_attribute(i, "nodename", "img").unwrap();
@@ -211,24 +128,15 @@ fn the_index_stays_right_across_edits() {
     assert_eq!(Downstream::of(&doc).ports_on_node(img).count(), 1);
     // Moving the consumer out of scope: its nodename now names nothing there.
     let mul = id(&doc, "outer/mul");
-    doc.move_element(mul, ElementId::ROOT, Position::Last)
-        .unwrap();
+    doc.move_element(mul, ElementId::ROOT, Position::Last).unwrap();
     assert_eq!(Downstream::of(&doc).ports_on_node(img).count(), 0);
     // The index equals a fresh build.
     let fresh = crate::connections::ConnectionIndex::build(&doc);
     for p in doc.all_elements() {
-        for kind in [
-            RefKind::Node,
-            RefKind::Graph,
-            RefKind::Interface,
-            RefKind::DocumentOutput,
-        ] {
+        for kind in [RefKind::Node, RefKind::Graph, RefKind::Interface, RefKind::DocumentOutput] {
             let name = doc.name(p);
             let scope = doc.parent(p).unwrap_or(ElementId::ROOT);
-            assert_eq!(
-                doc.connection_index().ports(scope, kind, name),
-                fresh.ports(scope, kind, name)
-            );
+            assert_eq!(doc.connection_index().ports(scope, kind, name), fresh.ports(scope, kind, name));
         }
     }
 }

@@ -31,11 +31,7 @@ impl DefinitionIndex {
                 ElementKind::Implementation | ElementKind::NodeGraph => {
                     if let Some(nd) = doc.attribute(id, "nodedef").filter(|n| !n.is_empty()) {
                         let key = Definitions::qualified_name(doc, id, nd);
-                        index
-                            .implementations_by_nodedef
-                            .entry(key)
-                            .or_default()
-                            .push(id);
+                        index.implementations_by_nodedef.entry(key).or_default().push(id);
                     }
                     if doc.kind(id) == ElementKind::Implementation {
                         if let Some(g) = doc.attribute(id, "nodegraph").filter(|g| !g.is_empty()) {
@@ -52,16 +48,12 @@ impl DefinitionIndex {
 
     /// The nodedefs whose (qualified) `node` is `category`.
     pub fn nodedefs_for(&self, category: &str) -> &[ElementId] {
-        self.nodedefs_by_node
-            .get(category)
-            .map_or(&[], Vec::as_slice)
+        self.nodedefs_by_node.get(category).map_or(&[], Vec::as_slice)
     }
 
     /// The implementations and nodegraphs whose (qualified) `nodedef` is `nodedef`.
     pub fn implementations_for(&self, nodedef: &str) -> &[ElementId] {
-        self.implementations_by_nodedef
-            .get(nodedef)
-            .map_or(&[], Vec::as_slice)
+        self.implementations_by_nodedef.get(nodedef).map_or(&[], Vec::as_slice)
     }
 
     /// The implementation whose `nodegraph` names graph `graph`.

@@ -38,27 +38,17 @@ pub struct DefRef {
 impl DefRef {
     /// An element of the document itself.
     pub fn local(id: ElementId) -> DefRef {
-        DefRef {
-            in_library: false,
-            id,
-        }
+        DefRef { in_library: false, id }
     }
 
     /// An element of the data library.
     pub fn library(id: ElementId) -> DefRef {
-        DefRef {
-            in_library: true,
-            id,
-        }
+        DefRef { in_library: true, id }
     }
 
     /// The document the element lives in: `doc` or its library.
     pub fn doc<'a>(self, doc: &'a Document) -> &'a Document {
-        if self.in_library {
-            doc.library().unwrap_or(doc)
-        } else {
-            doc
-        }
+        if self.in_library { doc.library().unwrap_or(doc) } else { doc }
     }
 
     /// A view of the element.
@@ -88,15 +78,10 @@ pub struct NodeDefMatch {
 impl<'a> Definitions<'a> {
     /// The definitions of `doc` (indexes built on first use).
     pub fn of(doc: &'a Document) -> Definitions<'a> {
-        let own = doc
-            .derived
-            .definitions
-            .get_or_init(|| DefinitionIndex::build(doc));
-        let lib = doc.library().map(|l| {
-            l.derived
-                .definitions
-                .get_or_init(|| DefinitionIndex::build(l))
-        });
+        let own = doc.derived.definitions.get_or_init(|| DefinitionIndex::build(doc));
+        let lib = doc
+            .library()
+            .map(|l| l.derived.definitions.get_or_init(|| DefinitionIndex::build(l)));
         Definitions { doc, own, lib }
     }
 
@@ -125,21 +110,12 @@ impl<'a> Definitions<'a> {
     /// A top-level element of kind `kind` called `name`, as MaterialX's
     /// `resolveNameReference` from `context`: the qualified name first, then
     /// the plain one; the data library before the document.
-    pub fn resolve_top_level(
-        self,
-        context: DefRef,
-        name: &str,
-        kind: ElementKind,
-    ) -> Option<DefRef> {
+    pub fn resolve_top_level(self, context: DefRef, name: &str, kind: ElementKind) -> Option<DefRef> {
         if name.is_empty() {
             return None;
         }
         let qualified = Self::qualified_name(context.doc(self.doc), context.id, name);
-        let names: &[&str] = if qualified == name {
-            &[name]
-        } else {
-            &[qualified.as_str(), name]
-        };
+        let names: &[&str] = if qualified == name { &[name] } else { &[qualified.as_str(), name] };
         for n in names {
             if let Some(lib) = self.lib_doc() {
                 if let Some(id) = lib.child_of_kind(ElementId::ROOT, n, kind) {
@@ -163,32 +139,21 @@ impl<'a> Definitions<'a> {
     pub fn nodedefs_for(self, category: &str) -> impl Iterator<Item = DefRef> + 'a {
         let lib = self.lib.map(|l| l.nodedefs_for(category)).unwrap_or(&[]);
         let own = self.own.nodedefs_for(category);
-        lib.iter()
-            .map(|&id| DefRef::library(id))
-            .chain(own.iter().map(|&id| DefRef::local(id)))
+        lib.iter().map(|&id| DefRef::library(id)).chain(own.iter().map(|&id| DefRef::local(id)))
     }
 
     /// The nodedef of a node in the document, as `Node::getNodeDef()`.
     pub fn nodedef(self, node: ElementId) -> Option<DefRef> {
-        self.nodedef_match(DefRef::local(node), "", false)
-            .map(|m| m.nodedef)
+        self.nodedef_match(DefRef::local(node), "", false).map(|m| m.nodedef)
     }
 
     /// The nodedef of a node (in the document or the library), for `target`
     /// ("" for any), accepting a rough match when `allow_rough` is set (as
     /// MaterialX's validation does).
-    pub fn nodedef_match(
-        self,
-        node: DefRef,
-        target: &str,
-        allow_rough: bool,
-    ) -> Option<NodeDefMatch> {
+    pub fn nodedef_match(self, node: DefRef, target: &str, allow_rough: bool) -> Option<NodeDefMatch> {
         let ndoc = node.doc(self.doc);
         if let Some(name) = ndoc.attribute(node.id, "nodedef").filter(|n| !n.is_empty()) {
-            return self.nodedef_named(node, name).map(|nodedef| NodeDefMatch {
-                nodedef,
-                exact: true,
-            });
+            return self.nodedef_named(node, name).map(|nodedef| NodeDefMatch { nodedef, exact: true });
         }
         let category = ndoc.category(node.id);
         let qualified = Self::qualified_name(ndoc, node.id, category);
@@ -196,10 +161,7 @@ impl<'a> Definitions<'a> {
         let node_version = ndoc.attribute(node.id, "version").unwrap_or("");
         let mut rough = None;
         let candidates = self.nodedefs_for(&qualified).chain(
-            (qualified != category)
-                .then(|| self.nodedefs_for(category))
-                .into_iter()
-                .flatten(),
+            (qualified != category).then(|| self.nodedefs_for(category)).into_iter().flatten(),
         );
         for nd in candidates {
             let nd_doc = nd.doc(self.doc);
@@ -214,17 +176,11 @@ impl<'a> Definitions<'a> {
             }
             if !self.inputs_match_exactly(node, nd) {
                 if allow_rough && rough.is_none() {
-                    rough = Some(NodeDefMatch {
-                        nodedef: nd,
-                        exact: false,
-                    });
+                    rough = Some(NodeDefMatch { nodedef: nd, exact: false });
                 }
                 continue;
             }
-            return Some(NodeDefMatch {
-                nodedef: nd,
-                exact: true,
-            });
+            return Some(NodeDefMatch { nodedef: nd, exact: true });
         }
         rough
     }
@@ -250,16 +206,13 @@ impl<'a> Definitions<'a> {
     /// same type, if any.
     pub fn first_input_mismatch(self, node: DefRef, nodedef: DefRef) -> Option<ElementId> {
         let ndoc = node.doc(self.doc);
-        ndoc.children_of_kind(node.id, ElementKind::Input)
-            .find(|&input| {
-                let name = ndoc.name(input);
-                match self.active_input(nodedef, name) {
-                    Some(decl) => {
-                        decl.element(self.doc).type_name() != ndoc.attribute(input, "type")
-                    }
-                    None => true,
-                }
-            })
+        ndoc.children_of_kind(node.id, ElementKind::Input).find(|&input| {
+            let name = ndoc.name(input);
+            match self.active_input(nodedef, name) {
+                Some(decl) => decl.element(self.doc).type_name() != ndoc.attribute(input, "type"),
+                None => true,
+            }
+        })
     }
 
     /// The chain of elements `interface` inherits from (`inherit`),
@@ -267,15 +220,9 @@ impl<'a> Definitions<'a> {
     pub fn inheritance_chain(self, interface: DefRef) -> Vec<DefRef> {
         let mut chain = vec![interface];
         let mut cur = interface;
-        while let Some(name) = cur
-            .doc(self.doc)
-            .attribute(cur.id, "inherit")
-            .filter(|n| !n.is_empty())
-        {
+        while let Some(name) = cur.doc(self.doc).attribute(cur.id, "inherit").filter(|n| !n.is_empty()) {
             let kind = cur.doc(self.doc).kind(cur.id);
-            let Some(next) = self.resolve_top_level(cur, name, kind) else {
-                break;
-            };
+            let Some(next) = self.resolve_top_level(cur, name, kind) else { break };
             if chain.contains(&next) {
                 break;
             }
@@ -291,10 +238,7 @@ impl<'a> Definitions<'a> {
             let d = interface.doc(self.doc);
             return d
                 .children_of_kind(interface.id, kind)
-                .map(|c| DefRef {
-                    in_library: interface.in_library,
-                    id: c,
-                })
+                .map(|c| DefRef { in_library: interface.in_library, id: c })
                 .collect();
         }
         let mut seen = rustc_hash::FxHashSet::default();
@@ -303,10 +247,7 @@ impl<'a> Definitions<'a> {
             let d = link.doc(self.doc);
             for c in d.children_of_kind(link.id, kind) {
                 if seen.insert(d.name(c)) {
-                    out.push(DefRef {
-                        in_library: link.in_library,
-                        id: c,
-                    });
+                    out.push(DefRef { in_library: link.in_library, id: c });
                 }
             }
         }
@@ -336,26 +277,15 @@ impl<'a> Definitions<'a> {
     fn active_child(self, interface: DefRef, name: &str, kind: ElementKind) -> Option<DefRef> {
         let d = interface.doc(self.doc);
         if let Some(c) = d.child_of_kind(interface.id, name, kind) {
-            return Some(DefRef {
-                in_library: interface.in_library,
-                id: c,
-            });
+            return Some(DefRef { in_library: interface.in_library, id: c });
         }
-        if d.attribute(interface.id, "inherit")
-            .is_none_or(str::is_empty)
-        {
+        if d.attribute(interface.id, "inherit").is_none_or(str::is_empty) {
             return None;
         }
-        self.inheritance_chain(interface)
-            .into_iter()
-            .skip(1)
-            .find_map(|link| {
-                let ld = link.doc(self.doc);
-                ld.child_of_kind(link.id, name, kind).map(|c| DefRef {
-                    in_library: link.in_library,
-                    id: c,
-                })
-            })
+        self.inheritance_chain(interface).into_iter().skip(1).find_map(|link| {
+            let ld = link.doc(self.doc);
+            ld.child_of_kind(link.id, name, kind).map(|c| DefRef { in_library: link.in_library, id: c })
+        })
     }
 
     /// `NodeDef::getType`: the single output's type, `multioutput` for
@@ -388,18 +318,9 @@ impl<'a> Definitions<'a> {
         let mut out = Vec::new();
         let mut push_key = |key: &str| {
             if let Some(lib) = self.lib {
-                out.extend(
-                    lib.implementations_for(key)
-                        .iter()
-                        .map(|&id| DefRef::library(id)),
-                );
+                out.extend(lib.implementations_for(key).iter().map(|&id| DefRef::library(id)));
             }
-            out.extend(
-                self.own
-                    .implementations_for(key)
-                    .iter()
-                    .map(|&id| DefRef::local(id)),
-            );
+            out.extend(self.own.implementations_for(key).iter().map(|&id| DefRef::local(id)));
         };
         push_key(&qualified);
         if qualified != name {
@@ -425,11 +346,10 @@ impl<'a> Definitions<'a> {
                     })
                 })
                 .or_else(|| {
-                    candidates.iter().copied().find(|c| {
-                        c.doc(self.doc)
-                            .attribute(c.id, "target")
-                            .is_none_or(str::is_empty)
-                    })
+                    candidates
+                        .iter()
+                        .copied()
+                        .find(|c| c.doc(self.doc).attribute(c.id, "target").is_none_or(str::is_empty))
                 })
         }?;
         Some(self.resolve_implementation_graph(chosen))
@@ -440,13 +360,8 @@ impl<'a> Definitions<'a> {
     fn resolve_implementation_graph(self, implementation: DefRef) -> DefRef {
         let d = implementation.doc(self.doc);
         if d.kind(implementation.id) == ElementKind::Implementation {
-            if let Some(g) = d
-                .attribute(implementation.id, "nodegraph")
-                .filter(|g| !g.is_empty())
-            {
-                if let Some(graph) =
-                    self.resolve_top_level(implementation, g, ElementKind::NodeGraph)
-                {
+            if let Some(g) = d.attribute(implementation.id, "nodegraph").filter(|g| !g.is_empty()) {
+                if let Some(graph) = self.resolve_top_level(implementation, g, ElementKind::NodeGraph) {
                     return graph;
                 }
             }
@@ -461,10 +376,7 @@ impl<'a> Definitions<'a> {
             // MaterialX finds no candidates without a targetdef.
             return Vec::new();
         };
-        self.inheritance_chain(def)
-            .into_iter()
-            .map(|t| t.element(self.doc).name().to_owned())
-            .collect()
+        self.inheritance_chain(def).into_iter().map(|t| t.element(self.doc).name().to_owned()).collect()
     }
 
     /// The implementation of a node: its nodedef's implementation for `target`.
@@ -488,17 +400,10 @@ impl<'a> Definitions<'a> {
         if let Some(name) = d.attribute(graph.id, "nodedef").filter(|n| !n.is_empty()) {
             return self.nodedef_named(graph, name);
         }
-        let index = if graph.in_library {
-            self.lib?
-        } else {
-            self.own
-        };
+        let index = if graph.in_library { self.lib? } else { self.own };
         let key = Self::qualified_name(d, graph.id, d.name(graph.id));
         let implementation = index.implementation_naming_graph(&key)?;
-        let imp = DefRef {
-            in_library: graph.in_library,
-            id: implementation,
-        };
+        let imp = DefRef { in_library: graph.in_library, id: implementation };
         let nd_name = imp.doc(self.doc).attribute(imp.id, "nodedef")?;
         self.nodedef_named(imp, nd_name)
     }
@@ -507,9 +412,7 @@ impl<'a> Definitions<'a> {
     /// compound. A `nodedef` attribute makes it functional even if dangling.
     pub fn is_functional(self, graph: DefRef) -> bool {
         let d = graph.doc(self.doc);
-        d.attribute(graph.id, "nodedef")
-            .is_some_and(|n| !n.is_empty())
-            || self.nodegraph_nodedef(graph).is_some()
+        d.attribute(graph.id, "nodedef").is_some_and(|n| !n.is_empty()) || self.nodegraph_nodedef(graph).is_some()
     }
 
     /// `getDeclaration`: a node's nodedef; a nodegraph's nodedef, or the graph
@@ -519,10 +422,7 @@ impl<'a> Definitions<'a> {
         match d.kind(element.id) {
             ElementKind::Node => self.nodedef_match(element, "", false).map(|m| m.nodedef),
             ElementKind::NodeGraph => {
-                if d.attribute(element.id, "nodedef")
-                    .is_some_and(|n| !n.is_empty())
-                    || self.is_functional(element)
-                {
+                if d.attribute(element.id, "nodedef").is_some_and(|n| !n.is_empty()) || self.is_functional(element) {
                     self.nodegraph_nodedef(element)
                 } else {
                     Some(element)
@@ -539,11 +439,7 @@ impl<'a> Definitions<'a> {
 
     /// The geompropdef called `name`.
     pub fn geompropdef(self, name: &str) -> Option<DefRef> {
-        self.resolve_top_level(
-            DefRef::local(ElementId::ROOT),
-            name,
-            ElementKind::GeomPropDef,
-        )
+        self.resolve_top_level(DefRef::local(ElementId::ROOT), name, ElementKind::GeomPropDef)
     }
 
     /// The typedef called `name`.

@@ -53,9 +53,7 @@ fn doc(text: &str) -> Document {
 
 fn nodedef_name(doc: &Document, path: &str) -> Option<String> {
     let node = doc.find_path(path).unwrap();
-    Definitions::of(doc)
-        .nodedef(node)
-        .map(|nd| nd.element(doc).name().to_owned())
+    Definitions::of(doc).nodedef(node).map(|nd| nd.element(doc).name().to_owned())
 }
 
 #[test]
@@ -75,20 +73,11 @@ fn nodedefs_match_by_category_type_version_and_inputs() {
     assert_eq!(nodedef_name(&doc, "c").as_deref(), Some("ND_blend_color3"));
     assert_eq!(nodedef_name(&doc, "wrong_input"), None);
     assert_eq!(nodedef_name(&doc, "wrong_type"), None);
-    assert_eq!(
-        nodedef_name(&doc, "default_version").as_deref(),
-        Some("ND_shade_v2")
-    );
+    assert_eq!(nodedef_name(&doc, "default_version").as_deref(), Some("ND_shade_v2"));
     assert_eq!(nodedef_name(&doc, "v1").as_deref(), Some("ND_shade_v1"));
-    assert_eq!(
-        nodedef_name(&doc, "inherited_input").as_deref(),
-        Some("ND_shade_v2")
-    );
+    assert_eq!(nodedef_name(&doc, "inherited_input").as_deref(), Some("ND_shade_v2"));
     // An explicit nodedef wins without checks, as in MaterialX.
-    assert_eq!(
-        nodedef_name(&doc, "explicit").as_deref(),
-        Some("ND_blend_color3")
-    );
+    assert_eq!(nodedef_name(&doc, "explicit").as_deref(), Some("ND_blend_color3"));
     assert_eq!(nodedef_name(&doc, "multi").as_deref(), Some("ND_split"));
 
     let defs = Definitions::of(&doc);
@@ -103,10 +92,7 @@ fn implementations_by_target_with_inheritance() {
     let doc = doc(r#"<materialx version="1.39"><blend name="f" type="float" /></materialx>"#);
     let defs = Definitions::of(&doc);
     let nd = defs.nodedef(doc.find_path("f").unwrap()).unwrap();
-    let name = |t: &str| {
-        defs.implementation(nd, t)
-            .map(|i| i.element(&doc).name().to_owned())
-    };
+    let name = |t: &str| defs.implementation(nd, t).map(|i| i.element(&doc).name().to_owned());
     // No target: the first candidate.
     assert_eq!(name("").as_deref(), Some("IM_blend_float_genglsl"));
     assert_eq!(name("genosl").as_deref(), Some("IM_blend_float_genosl"));
@@ -119,9 +105,7 @@ fn implementations_by_target_with_inheritance() {
 
 #[test]
 fn implementation_elements_naming_graphs_stand_for_them() {
-    let doc = doc(
-        r#"<materialx version="1.39"><shade name="s" type="surfaceshader" version="1.0" /></materialx>"#,
-    );
+    let doc = doc(r#"<materialx version="1.39"><shade name="s" type="surfaceshader" version="1.0" /></materialx>"#);
     let defs = Definitions::of(&doc);
     let node = DefRef::local(doc.find_path("s").unwrap());
     let graph = defs.node_graph_implementation(node).unwrap();
@@ -144,11 +128,7 @@ fn compound_and_functional_graphs() {
     assert!(!defs.is_functional(g("compound")));
     assert!(defs.is_functional(g("functional")));
     assert_eq!(defs.declaration(g("compound")), Some(g("compound")));
-    assert_eq!(
-        defs.declaration(g("functional"))
-            .map(|d| d.element(&doc).name()),
-        Some("ND_blend_float")
-    );
+    assert_eq!(defs.declaration(g("functional")).map(|d| d.element(&doc).name()), Some("ND_blend_float"));
 }
 
 #[test]
@@ -157,11 +137,7 @@ fn active_inputs_follow_inheritance_and_nodedef_types() {
     let defs = Definitions::of(&doc);
     let lib = doc.library().unwrap();
     let v2 = DefRef::library(lib.find_path("ND_shade_v2").unwrap());
-    let names: Vec<&str> = defs
-        .active_inputs(v2)
-        .iter()
-        .map(|i| i.element(&doc).name())
-        .collect();
+    let names: Vec<&str> = defs.active_inputs(v2).iter().map(|i| i.element(&doc).name()).collect();
     assert_eq!(names, ["coat", "base"]);
     assert_eq!(defs.nodedef_type(v2), "surfaceshader");
     let split = DefRef::library(lib.find_path("ND_split").unwrap());

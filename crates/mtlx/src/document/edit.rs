@@ -51,11 +51,7 @@ impl Document {
     }
 
     fn check_live(&self, id: ElementId) -> Result<(), EditError> {
-        if self.is_live(id) {
-            Ok(())
-        } else {
-            Err(EditError::NoSuchElement(id))
-        }
+        if self.is_live(id) { Ok(()) } else { Err(EditError::NoSuchElement(id)) }
     }
 
     /// Records an edit of element `id` (of its attribute `attr`, or of its
@@ -75,10 +71,7 @@ impl Document {
                 | ElementKind::Document
         );
         let definition_attr = attr.is_none_or(|a| {
-            matches!(
-                a,
-                "node" | "nodedef" | "nodegraph" | "namespace" | "name" | "inherit" | "target"
-            )
+            matches!(a, "node" | "nodedef" | "nodegraph" | "namespace" | "name" | "inherit" | "target")
         });
         if definition_kind && definition_attr {
             self.derived.definitions = Default::default();
@@ -123,10 +116,7 @@ impl Document {
             flags: 0,
             category,
             name: name_ref,
-            attrs: AttrRange {
-                start: self.attrs.len() as u32,
-                len: 0,
-            },
+            attrs: AttrRange { start: self.attrs.len() as u32, len: 0 },
             parent: Some(parent),
             first_child: None,
             last_child: None,
@@ -147,11 +137,7 @@ impl Document {
         let sym = self.symbols.intern(name);
         let value = self.store_text(value);
         self.ensure_attrs_at_end(id);
-        self.attrs.push(AttrData {
-            name: sym,
-            value,
-            span,
-        });
+        self.attrs.push(AttrData { name: sym, value, span });
         self.data_mut(id).attrs.len += 1;
     }
 
@@ -168,8 +154,7 @@ impl Document {
             return;
         }
         let start = self.attrs.len() as u32;
-        self.attrs
-            .extend_from_within(r.start as usize..(r.start + r.len) as usize);
+        self.attrs.extend_from_within(r.start as usize..(r.start + r.len) as usize);
         self.data_mut(id).attrs = AttrRange { start, len: r.len };
     }
 
@@ -306,11 +291,7 @@ impl Document {
     }
 
     fn path_or_document(&self, id: ElementId) -> String {
-        if id == ElementId::ROOT {
-            String::new()
-        } else {
-            self.path(id)
-        }
+        if id == ElementId::ROOT { String::new() } else { self.path(id) }
     }
 
     /// Adds a new element `<category name=...>` under `parent` at `pos`.
@@ -380,12 +361,7 @@ impl Document {
     /// Sets attribute `name` to `value`, keeping its place if it exists,
     /// appending it otherwise. `name` itself is not an attribute: use
     /// [`Document::rename`].
-    pub fn set_attribute(
-        &mut self,
-        id: ElementId,
-        name: &str,
-        value: &str,
-    ) -> Result<(), EditError> {
+    pub fn set_attribute(&mut self, id: ElementId, name: &str, value: &str) -> Result<(), EditError> {
         self.check_live(id)?;
         if name == "name" {
             return self.rename(id, value);
@@ -403,11 +379,7 @@ impl Document {
             a.span = Span::default();
         } else {
             self.ensure_attrs_at_end(id);
-            self.attrs.push(AttrData {
-                name: sym,
-                value: value_ref,
-                span: Span::default(),
-            });
+            self.attrs.push(AttrData { name: sym, value: value_ref, span: Span::default() });
             self.data_mut(id).attrs.len += 1;
         }
         if binding {
@@ -420,14 +392,10 @@ impl Document {
     /// Removes attribute `name`; returns whether it was there.
     pub fn remove_attribute(&mut self, id: ElementId, name: &str) -> Result<bool, EditError> {
         self.check_live(id)?;
-        let Some(sym) = self.symbols.get(name) else {
-            return Ok(false);
-        };
+        let Some(sym) = self.symbols.get(name) else { return Ok(false) };
         let r = self.data(id).attrs;
         let slice = &mut self.attrs[r.start as usize..(r.start + r.len) as usize];
-        let Some(pos) = slice.iter().position(|a| a.name == sym) else {
-            return Ok(false);
-        };
+        let Some(pos) = slice.iter().position(|a| a.name == sym) else { return Ok(false) };
         let binding = is_binding_attribute(name);
         if binding {
             self.update_connections(|ix, doc| ix.remove_port(doc, id));
@@ -477,9 +445,7 @@ impl Document {
     pub fn remove(&mut self, id: ElementId) -> Result<(), EditError> {
         self.check_live(id)?;
         if id == ElementId::ROOT {
-            return Err(EditError::Refused(
-                "the document itself cannot be removed".into(),
-            ));
+            return Err(EditError::Refused("the document itself cannot be removed".into()));
         }
         self.update_connections(|ix, doc| ix.remove_subtree(doc, id));
         self.unindex_name(id);
@@ -515,9 +481,7 @@ impl Document {
         let mut cur = Some(new_parent);
         while let Some(c) = cur {
             if c == id {
-                return Err(EditError::Refused(
-                    "an element cannot move into itself".into(),
-                ));
+                return Err(EditError::Refused("an element cannot move into itself".into()));
             }
             cur = self.parent(c);
         }
@@ -602,13 +566,7 @@ impl Document {
             return Err(EditError::NoSuchElement(src));
         }
         let top = if from.kind(src).is_trivia() {
-            self.add_trivia(
-                parent,
-                from.kind(src),
-                from.category(src),
-                from.content(src),
-                pos,
-            )?
+            self.add_trivia(parent, from.kind(src), from.category(src), from.content(src), pos)?
         } else {
             self.add_element(parent, from.category(src), name, pos)?
         };
@@ -621,8 +579,7 @@ impl Document {
             self.copy_origin(from, s, d, files);
             for (k, v) in from.attributes(s) {
                 let span = if files.is_some() {
-                    from.attribute_origin(s, k)
-                        .map_or(Span::default(), |o| o.span)
+                    from.attribute_origin(s, k).map_or(Span::default(), |o| o.span)
                 } else {
                     Span::default()
                 };
@@ -644,13 +601,7 @@ impl Document {
         Ok(top)
     }
 
-    fn copy_origin(
-        &mut self,
-        from: &Document,
-        s: ElementId,
-        d: ElementId,
-        files: Option<&[FileId]>,
-    ) {
+    fn copy_origin(&mut self, from: &Document, s: ElementId, d: ElementId, files: Option<&[FileId]>) {
         let Some(map) = files else { return };
         let sd = from.data(s);
         if sd.file == NO_FILE {
@@ -671,13 +622,7 @@ impl Document {
     pub fn unique_child_name(&self, parent: ElementId, base: &str) -> String {
         let mut name: String = base
             .chars()
-            .map(|c| {
-                if c.is_ascii_alphanumeric() || c == '_' || c == ':' {
-                    c
-                } else {
-                    '_'
-                }
-            })
+            .map(|c| if c.is_ascii_alphanumeric() || c == '_' || c == ':' { c } else { '_' })
             .collect();
         if name.is_empty() {
             name.push('_');
@@ -700,9 +645,7 @@ impl Document {
     pub fn set_content(&mut self, id: ElementId, content: &str) -> Result<(), EditError> {
         self.check_live(id)?;
         if !matches!(self.kind(id), ElementKind::Comment | ElementKind::Text) {
-            return Err(EditError::Refused(
-                "only comments and text have content".into(),
-            ));
+            return Err(EditError::Refused("only comments and text have content".into()));
         }
         let r: TextRef = self.store_text(content);
         self.data_mut(id).name = r;
@@ -730,9 +673,7 @@ mod tests {
 
     fn doc_with_graph() -> (Document, ElementId) {
         let mut doc = Document::new();
-        let g = doc
-            .add_element(ElementId::ROOT, "nodegraph", "g", Position::Last)
-            .unwrap();
+        let g = doc.add_element(ElementId::ROOT, "nodegraph", "g", Position::Last).unwrap();
         (doc, g)
     }
 
@@ -741,9 +682,7 @@ mod tests {
         let (mut doc, g) = doc_with_graph();
         let n = doc.add_element(g, "image", "img", Position::Last).unwrap();
         assert_eq!(doc.kind(n), ElementKind::Node);
-        let look = doc
-            .add_element(ElementId::ROOT, "look", "l", Position::Last)
-            .unwrap();
+        let look = doc.add_element(ElementId::ROOT, "look", "l", Position::Last).unwrap();
         let other = doc.add_element(look, "image", "x", Position::Last).unwrap();
         assert_eq!(doc.kind(other), ElementKind::Generic);
     }
@@ -758,9 +697,7 @@ mod tests {
             Err(EditError::NameTaken { .. })
         ));
         // The same name in another scope is fine.
-        let top = doc
-            .add_element(ElementId::ROOT, "add", "a", Position::Last)
-            .unwrap();
+        let top = doc.add_element(ElementId::ROOT, "add", "a", Position::Last).unwrap();
         assert_eq!(doc.child(ElementId::ROOT, "a"), Some(top));
         doc.rename(a, "b").unwrap();
         assert_eq!(doc.child(g, "a"), None);
@@ -792,10 +729,7 @@ mod tests {
         doc.set_attribute(n, "ypos", "2").unwrap();
         doc.set_attribute(n, "type", "vector3").unwrap();
         let attrs: Vec<_> = doc.attributes(n).collect();
-        assert_eq!(
-            attrs,
-            vec![("type", "vector3"), ("xpos", "1"), ("ypos", "2")]
-        );
+        assert_eq!(attrs, vec![("type", "vector3"), ("xpos", "1"), ("ypos", "2")]);
         assert!(doc.remove_attribute(n, "xpos").unwrap());
         let attrs: Vec<_> = doc.attributes(n).collect();
         assert_eq!(attrs, vec![("type", "vector3"), ("ypos", "2")]);
@@ -813,10 +747,7 @@ mod tests {
         assert!(!doc.is_live(i));
         assert_eq!(doc.children(g).collect::<Vec<_>>(), vec![b]);
         assert_eq!(doc.child(g, "a"), None);
-        assert_eq!(
-            doc.set_attribute(a, "x", "1"),
-            Err(EditError::NoSuchElement(a))
-        );
+        assert_eq!(doc.set_attribute(a, "x", "1"), Err(EditError::NoSuchElement(a)));
     }
 
     #[test]
@@ -827,8 +758,7 @@ mod tests {
         let b = doc.add_element(g, "add", "b", Position::Before(c)).unwrap();
         let z = doc.add_element(g, "add", "z", Position::First).unwrap();
         assert_eq!(doc.children(g).collect::<Vec<_>>(), vec![z, a, b, c]);
-        doc.move_element(b, ElementId::ROOT, Position::Last)
-            .unwrap();
+        doc.move_element(b, ElementId::ROOT, Position::Last).unwrap();
         assert_eq!(doc.children(g).collect::<Vec<_>>(), vec![z, a, c]);
         assert_eq!(doc.child(ElementId::ROOT, "b"), Some(b));
         assert_eq!(doc.child(g, "b"), None);

@@ -195,10 +195,7 @@ impl Document {
         }
         let start = self.text.len();
         self.text.push_str(s);
-        TextRef {
-            start: start as u32,
-            len: s.len() as u32,
-        }
+        TextRef { start: start as u32, len: s.len() as u32 }
     }
 
     /// The document element, [`ElementId::ROOT`].
@@ -213,9 +210,7 @@ impl Document {
 
     /// Whether `id` names a live element of this document (not removed, in range).
     pub fn is_live(&self, id: ElementId) -> bool {
-        self.elements
-            .get(id.index())
-            .is_some_and(|d| d.flags & FLAG_REMOVED == 0)
+        self.elements.get(id.index()).is_some_and(|d| d.flags & FLAG_REMOVED == 0)
     }
 
     /// Number of arena slots, removed elements included: ids are below this.
@@ -269,10 +264,7 @@ impl Document {
     /// not an attribute here: see [`Document::name`].
     pub fn attribute(&self, id: ElementId, name: &str) -> Option<&str> {
         let sym = self.symbols.get(name)?;
-        self.attr_slice(id)
-            .iter()
-            .find(|a| a.name == sym)
-            .map(|a| self.text_of(a.value))
+        self.attr_slice(id).iter().find(|a| a.name == sym).map(|a| self.text_of(a.value))
     }
 
     /// Whether the element has attribute `name` (possibly empty).
@@ -303,19 +295,13 @@ impl Document {
         if attr.span == Span::default() {
             return None;
         }
-        Some(Origin {
-            file: FileId(data.file),
-            span: attr.span,
-        })
+        Some(Origin { file: FileId(data.file), span: attr.span })
     }
 
     /// Where the element's start tag is in its source, if it was read.
     pub fn origin(&self, id: ElementId) -> Option<Origin> {
         let data = self.data(id);
-        (data.file != NO_FILE).then_some(Origin {
-            file: FileId(data.file),
-            span: data.span,
-        })
+        (data.file != NO_FILE).then_some(Origin { file: FileId(data.file), span: data.span })
     }
 
     /// The file, line and column of the element's start tag, if it was read.
@@ -363,16 +349,12 @@ impl Document {
 
     /// Every child, trivia included, in order.
     pub fn children(&self, id: ElementId) -> Children<'_> {
-        Children {
-            doc: self,
-            next: self.data(id).first_child,
-        }
+        Children { doc: self, next: self.data(id).first_child }
     }
 
     /// The children that are MaterialX elements (no trivia), in order.
     pub fn child_elements(&self, id: ElementId) -> impl Iterator<Item = ElementId> + '_ {
-        self.children(id)
-            .filter(move |&c| !self.kind(c).is_trivia())
+        self.children(id).filter(move |&c| !self.kind(c).is_trivia())
     }
 
     /// The children of one kind, in order.
@@ -406,29 +388,19 @@ impl Document {
         }
         let hash = name_hash(parent, name);
         self.child_index
-            .find(hash, |&id| {
-                self.data(id).parent == Some(parent) && self.name(id) == name
-            })
+            .find(hash, |&id| self.data(id).parent == Some(parent) && self.name(id) == name)
             .copied()
     }
 
     /// The child of `parent` called `name`, if it is of kind `kind`.
-    pub fn child_of_kind(
-        &self,
-        parent: ElementId,
-        name: &str,
-        kind: ElementKind,
-    ) -> Option<ElementId> {
+    pub fn child_of_kind(&self, parent: ElementId, name: &str, kind: ElementKind) -> Option<ElementId> {
         self.child(parent, name).filter(|&c| self.kind(c) == kind)
     }
 
     /// The element and its descendants in document order (pre-order), trivia
     /// excluded: MaterialX's `traverseTree`.
     pub fn descendants(&self, id: ElementId) -> Descendants<'_> {
-        Descendants {
-            doc: self,
-            stack: vec![id],
-        }
+        Descendants { doc: self, stack: vec![id] }
     }
 
     /// Every live element of the document in document order, the document
@@ -452,9 +424,7 @@ impl Document {
     /// The document's connection index (built on first use, then kept
     /// right by every edit).
     pub fn connection_index(&self) -> &crate::connections::ConnectionIndex {
-        self.derived
-            .connections
-            .get_or_init(|| crate::connections::ConnectionIndex::build(self))
+        self.derived.connections.get_or_init(|| crate::connections::ConnectionIndex::build(self))
     }
 
     // ----- the data library ---------------------------------------------

@@ -47,15 +47,9 @@ mod tests {
     #[test]
     fn paths_round_trip() {
         let mut doc = Document::new();
-        let g = doc
-            .add_element(ElementId::ROOT, "nodegraph", "my_nodegraph", Position::Last)
-            .unwrap();
-        let inner = doc
-            .add_element(g, "nodegraph", "nodegraph1", Position::Last)
-            .unwrap();
-        let n = doc
-            .add_element(inner, "add", "node2", Position::Last)
-            .unwrap();
+        let g = doc.add_element(ElementId::ROOT, "nodegraph", "my_nodegraph", Position::Last).unwrap();
+        let inner = doc.add_element(g, "nodegraph", "nodegraph1", Position::Last).unwrap();
+        let n = doc.add_element(inner, "add", "node2", Position::Last).unwrap();
         assert_eq!(doc.path(n), "my_nodegraph/nodegraph1/node2");
         assert_eq!(doc.find_path("my_nodegraph/nodegraph1/node2"), Some(n));
         assert_eq!(doc.find_path("/my_nodegraph"), Some(g));

@@ -95,22 +95,18 @@ impl<'a> Element<'a> {
     /// Child elements (trivia excluded), in order.
     pub fn children(self) -> impl Iterator<Item = Element<'a>> + 'a {
         let doc = self.doc;
-        doc.child_elements(self.id)
-            .map(move |c| Element::new(doc, c))
+        doc.child_elements(self.id).map(move |c| Element::new(doc, c))
     }
 
     /// Children of one kind, in order.
     pub fn children_of_kind(self, kind: ElementKind) -> impl Iterator<Item = Element<'a>> + 'a {
         let doc = self.doc;
-        doc.children_of_kind(self.id, kind)
-            .map(move |c| Element::new(doc, c))
+        doc.children_of_kind(self.id, kind).map(move |c| Element::new(doc, c))
     }
 
     /// The child called `name`.
     pub fn child(self, name: &str) -> Option<Element<'a>> {
-        self.doc
-            .child(self.id, name)
-            .map(|c| Element::new(self.doc, c))
+        self.doc.child(self.id, name).map(|c| Element::new(self.doc, c))
     }
 
     /// Whether this is the document element.
@@ -402,8 +398,7 @@ impl<'a> Input<'a> {
 
     /// Whether the input belongs to a nodegraph (an interface input).
     pub fn is_graph_input(self) -> bool {
-        self.parent()
-            .is_some_and(|p| p.kind() == ElementKind::NodeGraph)
+        self.parent().is_some_and(|p| p.kind() == ElementKind::NodeGraph)
     }
 }
 

@@ -33,8 +33,7 @@ pub fn decode_text(raw: &str) -> Result<Cow<'_, str>, BadReference> {
 }
 
 fn decode(raw: &str, normalise_whitespace: bool) -> Result<Cow<'_, str>, BadReference> {
-    let needs_work =
-        |b: u8| b == b'&' || b == b'\r' || (normalise_whitespace && (b == b'\n' || b == b'\t'));
+    let needs_work = |b: u8| b == b'&' || b == b'\r' || (normalise_whitespace && (b == b'\n' || b == b'\t'));
     if !raw.bytes().any(needs_work) {
         return Ok(Cow::Borrowed(raw));
     }
@@ -90,12 +89,11 @@ fn expand_reference(name: &str) -> Option<char> {
         "quot" => Some('"'),
         "apos" => Some('\''),
         _ => {
-            let code =
-                if let Some(hex) = name.strip_prefix("#x").or_else(|| name.strip_prefix("#X")) {
-                    u32::from_str_radix(hex, 16).ok()?
-                } else {
-                    name.strip_prefix('#')?.parse::<u32>().ok()?
-                };
+            let code = if let Some(hex) = name.strip_prefix("#x").or_else(|| name.strip_prefix("#X")) {
+                u32::from_str_radix(hex, 16).ok()?
+            } else {
+                name.strip_prefix('#')?.parse::<u32>().ok()?
+            };
             // XML forbids NUL in documents.
             if code == 0 {
                 return None;
@@ -148,15 +146,9 @@ mod tests {
     fn attribute_whitespace_is_normalised_before_references() {
         assert_eq!(decode_attribute("a\tb\nc\r\nd").unwrap(), "a b c d");
         assert_eq!(decode_attribute("a&#10;b&#9;c").unwrap(), "a\nb\tc");
-        assert_eq!(
-            decode_attribute("1 &amp; &lt;2&gt; &quot;&apos;").unwrap(),
-            "1 & <2> \"'"
-        );
+        assert_eq!(decode_attribute("1 &amp; &lt;2&gt; &quot;&apos;").unwrap(), "1 & <2> \"'");
         assert_eq!(decode_attribute("&#x41;&#66;").unwrap(), "AB");
-        assert!(matches!(
-            decode_attribute("grid.<UDIM>.png").unwrap(),
-            Cow::Borrowed(_)
-        ));
+        assert!(matches!(decode_attribute("grid.<UDIM>.png").unwrap(), Cow::Borrowed(_)));
     }
 
     #[test]

@@ -107,20 +107,12 @@ pub fn read_file(path: impl AsRef<Path>, options: &ReadOptions) -> Result<Docume
 
 /// Reads a document from `text`, as if it were the file `path` (which is
 /// used for messages and to resolve relative includes).
-pub fn read_str(
-    text: &str,
-    path: impl AsRef<Path>,
-    options: &ReadOptions,
-) -> Result<Document, ReadError> {
+pub fn read_str(text: &str, path: impl AsRef<Path>, options: &ReadOptions) -> Result<Document, ReadError> {
     read_bytes(text.as_bytes().to_vec(), path.as_ref(), options)
 }
 
 /// Reads a document from raw bytes, as if they were the file `path`.
-pub fn read_bytes(
-    bytes: Vec<u8>,
-    path: &Path,
-    options: &ReadOptions,
-) -> Result<Document, ReadError> {
+pub fn read_bytes(bytes: Vec<u8>, path: &Path, options: &ReadOptions) -> Result<Document, ReadError> {
     let mut doc = Document::new();
     let mut chain = vec![canonical(path)];
     let file = doc.add_file(SourceFile::new(path.to_path_buf(), Arc::from(bytes)));
@@ -132,10 +124,7 @@ pub fn read_bytes(
 }
 
 fn read_bytes_from(path: &Path, options: &ReadOptions) -> Result<Vec<u8>, ReadError> {
-    let io = |source| ReadError::Io {
-        path: path.to_path_buf(),
-        source,
-    };
+    let io = |source| ReadError::Io { path: path.to_path_buf(), source };
     let meta = std::fs::metadata(path).map_err(io)?;
     if meta.is_dir() {
         return Err(io(std::io::Error::other("is a directory")));
@@ -166,8 +155,7 @@ fn syntax(doc: &Document, file: FileId, offset: usize, message: impl Into<String
     }
 }
 
-const INHERITED_ROOT_ATTRIBUTES: [&str; 4] =
-    ["fileprefix", "geomprefix", "colorspace", "namespace"];
+const INHERITED_ROOT_ATTRIBUTES: [&str; 4] = ["fileprefix", "geomprefix", "colorspace", "namespace"];
 
 /// Where the parser is inside one file.
 struct Frame {
@@ -193,29 +181,14 @@ fn parse_file(
     if source.starts_with(&[0xEF, 0xBB, 0xBF]) {
         base = 3;
     } else if source.starts_with(&[0xFF, 0xFE]) || source.starts_with(&[0xFE, 0xFF]) {
-        return Err(syntax(
-            doc,
-            file,
-            0,
-            "the file is UTF-16; MaterialX documents are UTF-8",
-        ));
+        return Err(syntax(doc, file, 0, "the file is UTF-16; MaterialX documents are UTF-8"));
     }
     let body = &source[base..];
     if let Err(e) = std::str::from_utf8(body) {
-        return Err(syntax(
-            doc,
-            file,
-            base + e.valid_up_to(),
-            "the file is not valid UTF-8",
-        ));
+        return Err(syntax(doc, file, base + e.valid_up_to(), "the file is not valid UTF-8"));
     }
     if body.iter().all(|b| b.is_ascii_whitespace()) {
-        return Err(syntax(
-            doc,
-            file,
-            base,
-            "the file is empty: no <materialx> element",
-        ));
+        return Err(syntax(doc, file, base, "the file is empty: no <materialx> element"));
     }
     let mut reader = Reader::from_reader(body);
     reader.config_mut().check_end_names = true;
@@ -256,13 +229,7 @@ fn parse_file(
                 flush_text(doc, file, &mut pending, scope, include, &stack)?;
                 if let Some(scope) = scope {
                     let text = &*c;
-                    let id = doc.push_raw(
-                        scope,
-                        ElementKind::Comment,
-                        "comment",
-                        text,
-                        Some((file, Span::new(start, end))),
-                    );
+                    let id = doc.push_raw(scope, ElementKind::Comment, "comment", text, Some((file, Span::new(start, end))));
                     if stack.len() <= 1 {
                         mark_included(doc, id, include, &mut included_tops);
                     }
@@ -270,9 +237,7 @@ fn parse_file(
             }
             ev @ (Event::Start(_) | Event::Empty(_)) => {
                 let is_empty = matches!(ev, Event::Empty(_));
-                let (Event::Start(e) | Event::Empty(e)) = ev else {
-                    continue;
-                };
+                let (Event::Start(e) | Event::Empty(e)) = ev else { continue };
                 let scope = current_scope(&stack);
                 flush_text(doc, file, &mut pending, scope, include, &stack)?;
                 let tag = e.name().0.to_owned();
@@ -281,28 +246,13 @@ fn parse_file(
                 if stack.is_empty() {
                     // The document element.
                     if seen_root {
-                        return Err(syntax(
-                            doc,
-                            file,
-                            start,
-                            format!(
-                                "a second root element <{tag}>; a document has one <materialx> element"
-                            ),
-                        ));
+                        return Err(syntax(doc, file, start, format!("a second root element <{tag}>; a document has one <materialx> element")));
                     }
                     if tag != "materialx" {
-                        return Err(syntax(
-                            doc,
-                            file,
-                            start,
-                            format!("the root element is <{tag}>, not <materialx>"),
-                        ));
+                        return Err(syntax(doc, file, start, format!("the root element is <{tag}>, not <materialx>")));
                     }
                     seen_root = true;
-                    let version = attrs
-                        .iter()
-                        .find(|(k, _, _)| k == "version")
-                        .map(|(_, v, _)| v.clone());
+                    let version = attrs.iter().find(|(k, _, _)| k == "version").map(|(_, v, _)| v.clone());
                     doc.file_mut(file).set_version(version);
                     if include.is_none() {
                         doc.set_origin(ElementId::ROOT, file, Span::new(start, end));
@@ -312,87 +262,41 @@ fn parse_file(
                             }
                         }
                     } else {
-                        root_attrs = attrs
-                            .iter()
-                            .map(|(k, v, _)| (k.clone(), v.clone()))
-                            .collect();
+                        root_attrs = attrs.iter().map(|(k, v, _)| (k.clone(), v.clone())).collect();
                     }
                     if !is_empty {
-                        let element = if include.is_none() {
-                            ElementId::ROOT
-                        } else {
-                            parent
-                        };
-                        stack.push(Frame {
-                            element,
-                            tag,
-                            start,
-                        });
+                        let element = if include.is_none() { ElementId::ROOT } else { parent };
+                        stack.push(Frame { element, tag, start });
                     }
                     continue;
                 }
 
                 let depth = stack.len();
                 if depth > options.max_depth {
-                    return Err(syntax(
-                        doc,
-                        file,
-                        start,
-                        format!("elements are nested more than {} deep", options.max_depth),
-                    ));
+                    return Err(syntax(doc, file, start, format!("elements are nested more than {} deep", options.max_depth)));
                 }
                 let scope = stack.last().map_or(parent, |f| f.element);
                 let id = if tag == "xi:include" {
-                    let id = add_element(
-                        doc,
-                        file,
-                        scope,
-                        ElementKind::Include,
-                        &tag,
-                        "",
-                        &attrs,
-                        Span::new(start, end),
-                    );
+                    let id = add_element(doc, file, scope, ElementKind::Include, &tag, "", &attrs, Span::new(start, end));
                     resolve_include(doc, file, id, scope, &attrs, start, chain, options)?;
                     id
                 } else {
                     let parent_kind = doc.kind(scope);
-                    let kind = if tag == "materialx" {
-                        ElementKind::Generic
-                    } else {
-                        ElementKind::classify(&tag, parent_kind)
-                    };
-                    let name = attrs
-                        .iter()
-                        .find(|(k, _, _)| k == "name")
-                        .map(|(_, v, _)| v.as_str())
-                        .unwrap_or("");
+                    let kind = if tag == "materialx" { ElementKind::Generic } else { ElementKind::classify(&tag, parent_kind) };
+                    let name = attrs.iter().find(|(k, _, _)| k == "name").map(|(_, v, _)| v.as_str()).unwrap_or("");
                     let name: Cow<str> = if name.is_empty() {
                         // MaterialX names an unnamed element after its category.
                         Cow::Owned(doc.unique_child_name(scope, &format!("{tag}1")))
                     } else {
                         Cow::Borrowed(name)
                     };
-                    add_element(
-                        doc,
-                        file,
-                        scope,
-                        kind,
-                        &tag,
-                        &name,
-                        &attrs,
-                        Span::new(start, end),
-                    )
+                    add_element(doc, file, scope, kind, &tag, &name, &attrs, Span::new(start, end))
                 };
                 if depth == 1 {
                     mark_included(doc, id, include, &mut included_tops);
                 }
                 if !is_empty {
-                    stack.push(Frame {
-                        element: id,
-                        tag,
-                        start,
-                    });
+                    stack.push(Frame { element: id, tag, start });
                 }
             }
             Event::End(e) => {
@@ -402,16 +306,9 @@ fn parse_file(
                 match stack.pop() {
                     Some(frame) if frame.tag == tag => {}
                     Some(frame) => {
-                        return Err(syntax(
-                            doc,
-                            file,
-                            start,
-                            format!("</{tag}> closes <{}>", frame.tag),
-                        ));
+                        return Err(syntax(doc, file, start, format!("</{tag}> closes <{}>", frame.tag)));
                     }
-                    None => {
-                        return Err(syntax(doc, file, start, format!("</{tag}> closes nothing")));
-                    }
+                    None => return Err(syntax(doc, file, start, format!("</{tag}> closes nothing"))),
                 }
             }
         }
@@ -423,10 +320,7 @@ fn parse_file(
             doc,
             file,
             at,
-            format!(
-                "the file ends inside <{}>, opened at line {} column {}",
-                frame.tag, lc.line, lc.column
-            ),
+            format!("the file ends inside <{}>, opened at line {} column {}", frame.tag, lc.line, lc.column),
         ));
     }
     if !seen_root {
@@ -438,9 +332,7 @@ fn parse_file(
                 continue;
             }
             for (k, v) in &root_attrs {
-                if INHERITED_ROOT_ATTRIBUTES.contains(&k.as_str())
-                    && doc.attribute(top, k).is_none()
-                {
+                if INHERITED_ROOT_ATTRIBUTES.contains(&k.as_str()) && doc.attribute(top, k).is_none() {
                     doc.push_attr_raw(top, k, v, Span::default());
                 }
             }
@@ -454,12 +346,7 @@ fn current_scope(stack: &[Frame]) -> Option<ElementId> {
     stack.last().map(|f| f.element)
 }
 
-fn mark_included(
-    doc: &mut Document,
-    id: ElementId,
-    include: Option<ElementId>,
-    tops: &mut Vec<ElementId>,
-) {
+fn mark_included(doc: &mut Document, id: ElementId, include: Option<ElementId>, tops: &mut Vec<ElementId>) {
     if let Some(marker) = include {
         doc.set_include_origin(id, marker);
         tops.push(id);
@@ -504,21 +391,13 @@ fn parse_attributes(
                 | quick_xml::events::attributes::AttrError::Duplicated(p, _) => *p,
             };
             // Offsets count from the tag name, one byte after '<'.
-            syntax(
-                doc,
-                file,
-                tag_start + 1 + offset,
-                format!("bad attribute: {err}"),
-            )
+            syntax(doc, file, tag_start + 1 + offset, format!("bad attribute: {err}"))
         })?;
         let key = attr.key.0.to_owned();
         let raw: &str = &attr.value;
         let raw_bytes = raw.as_bytes();
         // The value borrows from the source: its offset there is its span.
-        let value_start = (raw_bytes.as_ptr() as usize)
-            .checked_sub(source.as_ptr() as usize)
-            .filter(|&o| o <= source.len())
-            .unwrap_or(tag_start);
+        let value_start = (raw_bytes.as_ptr() as usize).checked_sub(source.as_ptr() as usize).filter(|&o| o <= source.len()).unwrap_or(tag_start);
         let span = Span::new(value_start, value_start + raw_bytes.len());
         let value = decode_attribute(raw).map_err(|BadReference { offset, message }| {
             syntax(doc, file, value_start + offset, message)
@@ -576,9 +455,7 @@ fn flush_text(
     include: Option<ElementId>,
     stack: &[Frame],
 ) -> Result<(), ReadError> {
-    let Some(start) = pending.start else {
-        return Ok(());
-    };
+    let Some(start) = pending.start else { return Ok(()) };
     if let Err(BadReference { offset, message }) = pending.flush_raw_into_decoded() {
         return Err(syntax(doc, file, start + offset, message));
     }
@@ -587,12 +464,7 @@ fn flush_text(
     *pending = PendingText::default();
     let Some(scope) = scope else {
         if !text.trim().is_empty() {
-            return Err(syntax(
-                doc,
-                file,
-                start,
-                "text outside the <materialx> element",
-            ));
+            return Err(syntax(doc, file, start, "text outside the <materialx> element"));
         }
         return Ok(());
     };
@@ -601,25 +473,13 @@ fn flush_text(
         // MaterialX keeps one blank-line element per empty line.
         let breaks = text.bytes().filter(|&b| b == b'\n').count();
         for _ in 1..breaks {
-            let id = doc.push_raw(
-                scope,
-                ElementKind::Newline,
-                "newline",
-                "",
-                Some((file, Span::new(start, start))),
-            );
+            let id = doc.push_raw(scope, ElementKind::Newline, "newline", "", Some((file, Span::new(start, start))));
             if top_level && include.is_some() {
                 doc.set_include_origin(id, include.unwrap_or(ElementId::ROOT));
             }
         }
     } else {
-        let id = doc.push_raw(
-            scope,
-            ElementKind::Text,
-            "text",
-            text.trim(),
-            Some((file, Span::new(start, start))),
-        );
+        let id = doc.push_raw(scope, ElementKind::Text, "text", text.trim(), Some((file, Span::new(start, start))));
         if top_level && include.is_some() {
             doc.set_include_origin(id, include.unwrap_or(ElementId::ROOT));
         }
@@ -642,49 +502,26 @@ fn resolve_include(
         return Err(syntax(doc, file, at, "<xi:include> without an href"));
     };
     if chain.len() > options.max_include_depth {
-        return Err(syntax(
-            doc,
-            file,
-            at,
-            format!(
-                "includes are nested more than {} deep",
-                options.max_include_depth
-            ),
-        ));
+        return Err(syntax(doc, file, at, format!("includes are nested more than {} deep", options.max_include_depth)));
     }
     let href_path = Path::new(href);
     let outside = href_path.is_absolute()
-        || href_path
-            .components()
-            .any(|c| matches!(c, Component::ParentDir | Component::Prefix(_)));
+        || href_path.components().any(|c| matches!(c, Component::ParentDir | Component::Prefix(_)));
     if outside && !options.allow_outside_includes {
         return Err(syntax(
             doc,
             file,
             at,
-            format!(
-                "include '{href}' reaches outside the including file's folder (absolute or '..'); allow it explicitly to read it"
-            ),
+            format!("include '{href}' reaches outside the including file's folder (absolute or '..'); allow it explicitly to read it"),
         ));
     }
     let including = doc.file(file).path().to_path_buf();
-    let beside = including
-        .parent()
-        .map(|d| d.join(href_path))
-        .unwrap_or_else(|| href_path.to_path_buf());
+    let beside = including.parent().map(|d| d.join(href_path)).unwrap_or_else(|| href_path.to_path_buf());
     let found = std::iter::once(beside)
         .chain(options.search_path.iter().map(|d| d.join(href_path)))
         .find(|p| p.is_file());
     let Some(found) = found else {
-        return Err(syntax(
-            doc,
-            file,
-            at,
-            format!(
-                "included file '{href}' not found beside {} or on the search path",
-                including.display()
-            ),
-        ));
+        return Err(syntax(doc, file, at, format!("included file '{href}' not found beside {} or on the search path", including.display())));
     };
     let key = canonical(&found);
     if let Some(pos) = chain.iter().position(|p| *p == key) {
@@ -717,3 +554,4 @@ fn describe_xml_error(e: &quick_xml::Error) -> String {
         other => format!("malformed XML: {other}"),
     }
 }
+

@@ -72,10 +72,7 @@ pub fn write_string(doc: &Document, options: &WriteOptions) -> String {
             escape_attribute_into(&mut out, value);
             out.push('"');
         }
-        let children: Vec<ElementId> = doc
-            .children(id)
-            .filter(|&c| written(doc, c, options))
-            .collect();
+        let children: Vec<ElementId> = doc.children(id).filter(|&c| written(doc, c, options)).collect();
         if children.is_empty() {
             out.push_str(" />\n");
             continue;
