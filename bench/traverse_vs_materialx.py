@@ -12,7 +12,11 @@ nodes, a shader and a material per group; no nested graphs, which
 MaterialX does not traverse) is walked by both sides:
   upstream    traverseGraph from every root (compound nodegraph outputs and
               materials), every edge visited; the edge counts must agree
-  ports       the downstream ports of every node (Node.getDownstreamPorts)
+  ports       the downstream ports of every node (Node.getDownstreamPorts).
+              MaterialX's call costs time proportional to the document, so
+              over every node of a large document it would run for many
+              minutes: it is timed on an evenly spaced sample of nodes
+              (--sample) and scaled to all of them, marked "est."
   end to end  the whole run, reading included: MaterialX reading and
               walking every root in Python, against `mtlx traverse FILE
               --all-roots --format json` (process start, library loading and
@@ -43,7 +47,7 @@ def materialx_roots(doc):
     return out
 
 
-def time_materialx(path):
+def time_materialx(path, sample):
     t = time.perf_counter()
     doc = mx.createDocument()
     mx.readFromXmlFile(doc, path)
@@ -58,13 +62,17 @@ def time_materialx(path):
     upstream = time.perf_counter() - t
 
     nodes = [e for e in doc.traverseTree() if e.isA(mx.Node)]
+    step = max(1, len(nodes) // sample) if sample else 1
+    chosen = nodes[::step]
     t = time.perf_counter()
     ports = 0
-    for n in nodes:
+    for n in chosen:
         ports += len(n.getDownstreamPorts())
-    ports_time = time.perf_counter() - t
+    scale = len(nodes) / len(chosen) if chosen else 1.0
+    ports_time = (time.perf_counter() - t) * scale
     return {"read": read, "roots": len(roots), "upstream": upstream, "upstream_edges": edges,
-            "nodes": len(nodes), "ports": ports_time, "port_count": ports}
+            "nodes": len(nodes), "ports": ports_time, "port_count": ports, "port_scale": scale,
+            "sampled": len(chosen)}
 
 
 def end_to_end_materialx(path):
@@ -84,6 +92,8 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--nodes", type=int, default=100000)
     ap.add_argument("--target", default=os.environ.get("CARGO_TARGET_DIR", os.path.join(ROOT, "target")))
+    ap.add_argument("--sample", type=int, default=1000,
+                    help="nodes whose MaterialX downstream ports are timed (0: all)")
     ap.add_argument("--library", help="data-library folder for `mtlx traverse` (default: its own discovery)")
     args = ap.parse_args()
     release = os.path.join(args.target, "release")
@@ -98,12 +108,12 @@ def main():
         subprocess.run([helper, "generate", str(args.nodes), path], check=True)
         print(f"MaterialX {mx.getVersionString()}; document: {os.path.getsize(path) / 1e6:.1f} MB")
 
-        theirs = time_materialx(path)
+        theirs = time_materialx(path, args.sample)
         ours = json.loads(subprocess.run([helper, "time", path], check=True, capture_output=True, text=True).stdout)
         if (theirs["upstream_edges"], theirs["roots"]) != (ours["upstream_edges"], ours["roots"]):
             sys.exit(f"the walks differ: MaterialX {theirs['roots']} roots, {theirs['upstream_edges']} edges; "
                      f"mtlx {ours['roots']} roots, {ours['upstream_edges']} edges")
-        if ours["port_count"] < theirs["port_count"]:
+        if theirs["sampled"] == theirs["nodes"] and ours["port_count"] < theirs["port_count"]:
             sys.exit(f"mtlx finds fewer downstream ports ({ours['port_count']} < {theirs['port_count']})")
 
         mx_e2e = end_to_end_materialx(path)
@@ -114,12 +124,14 @@ def main():
         subprocess.run(command, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
         cli_e2e = time.perf_counter() - t
 
+    sampled = theirs["sampled"] < theirs["nodes"]
+    where = f" on {theirs['sampled']} sampled nodes" if sampled else ""
     print(f"{theirs['nodes']} nodes, {theirs['roots']} roots, {theirs['upstream_edges']} upstream edges; "
-          f"downstream ports: MaterialX {theirs['port_count']}, mtlx {ours['port_count']}")
+          f"downstream ports: MaterialX {theirs['port_count']}{where}, mtlx {ours['port_count']} on all")
     rows = [
         ("read (for reference)", theirs["read"], ours["read"]),
         ("upstream, every root", theirs["upstream"], ours["upstream"]),
-        ("downstream ports, every node", theirs["ports"], ours["ports"]),
+        ("downstream ports, every node" + (" (est.)" if sampled else ""), theirs["ports"], ours["ports"]),
         ("end to end: read + every root + JSON", mx_e2e, cli_e2e),
     ]
     print(f"{'':40} {'MaterialX':>11} {'mtlx':>11} {'ratio':>8}")

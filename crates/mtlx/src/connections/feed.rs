@@ -33,6 +33,35 @@ fn nonempty<'a>(doc: &'a Document, id: ElementId, key: &str) -> Option<&'a str> 
     doc.attribute(id, key).filter(|v| !v.is_empty())
 }
 
+/// The binding attributes of a port (non-empty ones only), read in one
+/// pass over its attributes: traversal asks for several of them per input.
+#[derive(Default)]
+struct Binding<'a> {
+    nodename: Option<&'a str>,
+    nodegraph: Option<&'a str>,
+    interfacename: Option<&'a str>,
+    output: Option<&'a str>,
+}
+
+impl<'a> Binding<'a> {
+    fn of(doc: &'a Document, port: ElementId) -> Binding<'a> {
+        let mut b = Binding::default();
+        for (key, value) in doc.attributes(port) {
+            if value.is_empty() {
+                continue;
+            }
+            match key {
+                "nodename" => b.nodename = Some(value),
+                "nodegraph" => b.nodegraph = Some(value),
+                "interfacename" => b.interfacename = Some(value),
+                "output" => b.output = Some(value),
+                _ => {}
+            }
+        }
+        b
+    }
+}
+
 fn node_in(doc: &Document, scope: ElementId, name: &str) -> Option<ElementId> {
     doc.child_of_kind(scope, name, ElementKind::Node)
 }
@@ -58,58 +87,52 @@ fn output_node(doc: &Document, output: ElementId) -> Option<ElementId> {
 fn input_node(doc: &Document, input: ElementId) -> Option<ElementId> {
     let scope = port_scope(doc, input)?;
     let owner = doc.parent(input)?;
+    let binding = Binding::of(doc, input);
 
     // Out of a compound nodegraph through a connected interface input. Each
     // step climbs one scope, so this ends.
-    if let Some(name) = nonempty(doc, input, "interfacename") {
+    if let Some(name) = binding.interfacename {
         if doc.kind(scope) == ElementKind::NodeGraph {
             if let Some(interface) = doc.child_of_kind(scope, name, ElementKind::Input) {
-                if nonempty(doc, interface, "nodename").is_some()
-                    || nonempty(doc, interface, "nodegraph").is_some()
-                {
+                let outer = Binding::of(doc, interface);
+                if outer.nodename.is_some() || outer.nodegraph.is_some() {
                     return input_node(doc, interface);
                 }
             }
         }
     }
 
-    let nodename = nonempty(doc, input, "nodename");
     // An interface input fed from the graph's parent scope.
     if doc.kind(owner) == ElementKind::NodeGraph {
-        if let Some(node) = nodename.and_then(|n| node_in(doc, scope, n)) {
+        if let Some(node) = binding.nodename.and_then(|n| node_in(doc, scope, n)) {
             return Some(node);
         }
     }
 
     // Through an output, into a nodegraph.
-    if let Some(output) = connected_output(doc, input, scope, nodename) {
+    if let Some(output) = connected_output(doc, &binding, scope) {
         if let Some(node) = output_node(doc, output) {
             return Some(node);
         }
     }
 
-    node_in(doc, scope, nodename?)
+    node_in(doc, scope, binding.nodename?)
 }
 
 /// The output an input is connected to, as MaterialX's
 /// `PortElement::getConnectedOutput`: a nodegraph's (named or first), else
 /// an output child of the node named by `nodename` (named or first), else
 /// the document-scope output named by `output`.
-fn connected_output(
-    doc: &Document,
-    input: ElementId,
-    scope: ElementId,
-    nodename: Option<&str>,
-) -> Option<ElementId> {
-    let output_name = nonempty(doc, input, "output");
+fn connected_output(doc: &Document, binding: &Binding<'_>, scope: ElementId) -> Option<ElementId> {
+    let output_name = binding.output;
     let pick = |owner: ElementId| match output_name {
         Some(name) => doc.child_of_kind(owner, name, ElementKind::Output),
         None => doc.children_of_kind(owner, ElementKind::Output).next(),
     };
-    let found = if let Some(graph) = nonempty(doc, input, "nodegraph") {
+    let found = if let Some(graph) = binding.nodegraph {
         doc.child_of_kind(scope, graph, ElementKind::NodeGraph)
             .and_then(pick)
-    } else if let Some(node) = nodename {
+    } else if let Some(node) = binding.nodename {
         node_in(doc, scope, node).and_then(pick)
     } else {
         None
@@ -179,7 +202,8 @@ impl<'a> Downstream<'a> {
     /// keeping those `keep` accepts.
     fn pass_through(self, found: &mut Vec<ElementId>, keep: impl Fn(ElementId) -> bool) {
         let doc = self.doc;
-        let mut seen: rustc_hash::FxHashSet<ElementId> = found.iter().copied().collect();
+        // Built on the first candidate: most nodes feed no pass-through port.
+        let mut seen: Option<rustc_hash::FxHashSet<ElementId>> = None;
         let mut next = 0;
         while next < found.len() {
             let port = found[next];
@@ -201,6 +225,7 @@ impl<'a> Downstream<'a> {
                 _ => &[],
             };
             for &candidate in candidates {
+                let seen = seen.get_or_insert_with(|| found.iter().copied().collect());
                 if keep(candidate) && seen.insert(candidate) {
                     found.push(candidate);
                 }
