@@ -35,6 +35,8 @@ pub mod definitions;
 pub mod document;
 pub mod library;
 pub mod source;
+pub mod synthetic;
+pub mod traverse;
 pub mod types;
 pub mod xml;
 

@@ -4,5 +4,6 @@ mod support;
 
 mod hostile;
 mod read;
+mod traverse;
 mod types;
 mod upgrade;

@@ -214,6 +214,7 @@ fn includes_relative_and_nested() {
     let doc = read_fixture("include/main.mtlx");
     let nodedef = doc.find_path("ND_tint_color3").expect("from lib/definitions.mtlx");
     let outer = doc.find_path("from_outer").expect("from nested/outer.mtlx");
+    assert!(doc.included_by(outer).is_some());
     let inner = doc.find_path("from_inner").expect("from nested/inner.mtlx, relative to outer.mtlx");
     assert!(doc.included_by(nodedef).is_some());
     assert!(doc.included_by(inner).is_some());

@@ -20,12 +20,17 @@
 //! `interfacename`, `nodegraph`, `nodename`, bare `output`, which is the
 //! order MaterialX's `Input::getConnectedNode` tries them.
 //!
+//! [`connected_node`] follows a port through nodegraph boundaries to the
+//! node that feeds it: the relation upstream traversal walks.
+//!
 //! [`Downstream`] is the reverse: the ports that refer to an element. Its
 //! index is built once per document and kept right by every edit (see
 //! `index`).
 
+mod feed;
 mod index;
 
+pub use feed::connected_node;
 pub(crate) use index::is_binding_attribute;
 pub use index::{ConnectionIndex, RefKind};
 
