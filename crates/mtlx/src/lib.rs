@@ -32,9 +32,11 @@
 
 pub mod connections;
 pub mod definitions;
+pub mod diagnostic;
 pub mod document;
 pub mod library;
 pub mod source;
+pub mod validate;
 pub mod xml;
 
 pub use document::{
@@ -42,5 +44,7 @@ pub use document::{
     Interface, Node, NodeDef, NodeGraph, Output, Port, Position, Token, TypeDef,
 };
 pub use definitions::{DefRef, Definitions};
+pub use diagnostic::{Code, Diagnostic, Severity};
 pub use source::{FileId, LineCol, Origin, SourceFile, Span};
+pub use validate::validate;
 pub use xml::{ReadError, ReadOptions, WriteOptions, read_bytes, read_file, read_str, write_string};
