@@ -84,6 +84,10 @@ macro_rules! codes {
 }
 
 codes! {
+    /// A file that cannot be read, or is not well-formed MaterialX XML
+    /// (reported by the command line; [`crate::validate::validate`] only
+    /// sees documents that were read).
+    Unreadable = "MTLX-E000", Error, "the file cannot be read, or is not well-formed MaterialX XML";
     /// A name with a character outside `[A-Za-z0-9_]`.
     InvalidName = "MTLX-E001", Error, "a name holds a character other than A-Z, a-z, 0-9 and _";
     /// A name starting with a digit.
