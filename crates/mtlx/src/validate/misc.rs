@@ -93,13 +93,19 @@ pub(super) fn check_collection_cycles(c: &mut Checker<'_>, elements: &[ElementId
                         stack.push((w, inc, 0));
                     }
                     ON_PATH => {
-                        let e = *e;
-                        c.report_at(
-                            Code::CollectionCycle,
-                            e,
-                            "includecollection",
-                            format!("the collection '{}' includes '{}', which includes it back", doc.name(e), doc.name(w)),
-                        );
+                        // `w` is on the path from the search's start, so it
+                        // comes first in document order among the cycle's.
+                        let closing = *e;
+                        let message = if closing == w {
+                            format!("the collection '{}' includes itself", doc.name(w))
+                        } else {
+                            format!("the collection '{}' includes itself through '{}'", doc.name(w), doc.name(closing))
+                        };
+                        let d = c
+                            .diagnostic(Code::CollectionCycle, w, message)
+                            .at_attribute(doc, "includecollection")
+                            .with_label(doc, closing, "includes it back");
+                        c.push(d);
                     }
                     _ => {}
                 }
