@@ -1,4 +1,6 @@
 //! Integration tests: one binary, one module per area.
 
 mod support;
+mod read;
+mod types;
 mod validate;
