@@ -178,6 +178,9 @@ codes! {
     InvalidValue = "MTLX-E401", Error, "a value does not parse as its type";
     /// A type that is neither standard nor declared by a typedef.
     UnknownType = "MTLX-W402", Warning, "a type is neither a standard type nor declared by a typedef";
+    /// A value MaterialX reads only in part (text after a number, an empty
+    /// list item) or that mtlx reads more strictly than MaterialX.
+    SloppyValue = "MTLX-W405", Warning, "a value MaterialX reads only in part, or reads where mtlx does not";
     /// `unittype` names no unittypedef.
     NoSuchUnitType = "MTLX-E403", Error, "unittype names no unittypedef";
     /// `unit` names no unit of its unit type.

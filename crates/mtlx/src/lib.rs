@@ -36,22 +36,16 @@ pub mod diagnostic;
 pub mod document;
 pub mod library;
 pub mod source;
-<<<<<<< HEAD
-pub mod validate;
-=======
 pub mod types;
->>>>>>> main
+pub mod validate;
 pub mod xml;
 
 pub use definitions::{DefRef, Definitions};
-<<<<<<< HEAD
 pub use diagnostic::{Code, Diagnostic, Severity};
-=======
 pub use document::{
     Document, EditError, Element, ElementId, ElementKind, GeomPropDef, Implementation, Input, Interface, Node, NodeDef,
     NodeGraph, Output, Port, Position, Token, TypeDef,
 };
->>>>>>> main
 pub use source::{FileId, LineCol, Origin, SourceFile, Span};
 pub use validate::validate;
 pub use xml::{ReadError, ReadOptions, WriteOptions, read_bytes, read_file, read_str, write_string};

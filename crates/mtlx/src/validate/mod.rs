@@ -16,7 +16,7 @@
 //! - [`graphs`]: nodegraphs, functional ones against their nodedefs;
 //! - [`defs`]: nodedefs, implementations, `defaultgeomprop`;
 //! - [`inheritance`]: `inherit` targets and chains;
-//! - [`values`]: units;
+//! - [`values`]: types, values and units;
 //! - [`misc`]: collections and backdrops.
 //!
 //! Cost: linear in the size of the document. Every look-up by name goes
@@ -37,6 +37,7 @@ mod values;
 use crate::definitions::{Definitions, NodeDefMatch};
 use crate::diagnostic::{Code, Diagnostic};
 use crate::document::{Document, ElementId, ElementKind};
+use crate::types::TypeRegistry;
 
 /// Every problem in `doc`: errors and warnings, in document order.
 ///
@@ -102,7 +103,9 @@ impl<'a> Checker<'a> {
         }
 
         names::check_document(self);
+        let registry = TypeRegistry::new(doc);
         for &id in &elements {
+            values::check_type_and_value(self, &registry, id);
             names::check_element(self, id);
             match doc.kind(id) {
                 ElementKind::Node => nodes::check_node(self, id),

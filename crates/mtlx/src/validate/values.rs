@@ -1,11 +1,20 @@
-//! Values and units: `unittype` names a unittypedef and `unit` one of the
-//! units that type's unitdefs declare (MaterialX's "Unit type definition
-//! does not exist in document", "Unit definition does not exist in
-//! document").
+//! Types, values and units.
+//!
+//! - A `type` is a standard type or declared by a typedef (MaterialX does not
+//!   check; here it is a warning).
+//! - A `value` parses as its type, by [`crate::types`], which reads values as
+//!   MaterialX's `createValueFromStrings` does ("Invalid value"). Where
+//!   MaterialX reads a value only in part (`1.5x`, `1,,2`), or accepts what
+//!   mtlx's reader refuses (a vector array whose length is no multiple of
+//!   its item's), the value is a warning instead.
+//! - `unittype` names a unittypedef and `unit` one of the units that type's
+//!   unitdefs declare (MaterialX's "Unit type definition does not exist in
+//!   document", "Unit definition does not exist in document").
 
 use super::Checker;
 use crate::diagnostic::Code;
 use crate::document::{Document, ElementId, ElementKind};
+use crate::types::{TypeRegistry, ValueProblem};
 use rustc_hash::{FxHashMap, FxHashSet};
 
 /// The unit types and units of a document and its library, gathered once.
@@ -63,5 +72,58 @@ pub(super) fn check_units(c: &mut Checker<'_>, id: ElementId) {
             "unit",
             format!("'{}' has unit '{unit}', which no unitdef of unit type '{unittype}' declares", doc.name(id)),
         );
+    }
+}
+
+/// Elements whose `type` names the type of something.
+fn is_typed(kind: ElementKind) -> bool {
+    kind.is_value_element() || matches!(kind, ElementKind::Node | ElementKind::GeomPropDef)
+}
+
+pub(super) fn check_type_and_value(c: &mut Checker<'_>, registry: &TypeRegistry, id: ElementId) {
+    let doc = c.doc;
+    let kind = doc.kind(id);
+    if !is_typed(kind) {
+        return;
+    }
+    let Some(type_name) = doc.attribute(id, "type").filter(|t| !t.is_empty()) else { return };
+    let Some(ty) = registry.resolve(type_name) else {
+        c.report_at(
+            Code::UnknownType,
+            id,
+            "type",
+            format!("'{}' is of type '{type_name}', which is neither a standard type nor declared by a typedef", doc.name(id)),
+        );
+        return;
+    };
+    if !kind.is_value_element() {
+        return;
+    }
+    let Some(text) = doc.attribute(id, "value") else { return };
+    match ty.parse_value(text) {
+        Err(e) if !e.materialx_accepts() => {
+            c.report_at(Code::InvalidValue, id, "value", format!("'{}' has value {text:?}, which is no {type_name}: {}", doc.name(id), e));
+        }
+        Err(e) => c.report_at(
+            Code::SloppyValue,
+            id,
+            "value",
+            format!("'{}' has value {text:?}, which MaterialX accepts but is no well-formed {type_name}: {e}", doc.name(id)),
+        ),
+        Ok(_) => {
+            if let Err(e) = ty.parse_value_strict(text) {
+                // An empty value on a shader or closure input is how
+                // MaterialX writes "not connected".
+                let empty_shader = text.is_empty() && matches!(e.problem(), ValueProblem::NotAValueType);
+                if !empty_shader {
+                    c.report_at(
+                        Code::SloppyValue,
+                        id,
+                        "value",
+                        format!("'{}' has value {text:?}, which MaterialX reads only in part: {e}", doc.name(id)),
+                    );
+                }
+            }
+        }
     }
 }
