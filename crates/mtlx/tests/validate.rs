@@ -183,3 +183,294 @@ fn a_correct_graph_has_no_errors() {
         diagnostics.iter().filter(|d| d.code != Code::NoDefinition).map(|d| d.to_string()).collect();
     assert!(unexpected.is_empty(), "{unexpected:#?}");
 }
+
+// ----- mutations of corpus documents ------------------------------------
+
+/// Whether MaterialX 1.39.5's `validate` reports a mutation, as checked with
+/// its Python package over every mutated corpus document (the mutated texts
+/// are written to `$MTLX_MUTATIONS_OUT` when it is set, for that check).
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+enum MaterialX {
+    /// MaterialX reports an error in every mutated document.
+    Reports,
+    /// Only where the broken element is upstream of an output (a cycle it
+    /// finds by traversing from outputs).
+    ReportsWhenReachable,
+    /// MaterialX accepts the mutated document: only the project's stricter
+    /// rules catch it.
+    Silent,
+}
+
+struct Mutation {
+    name: &'static str,
+    /// Applies the mutation to the first place in the document it fits,
+    /// returning the mutated text and the path where the error belongs
+    /// (`None` when any element of the change may carry it).
+    apply: fn(&mtlx::Document) -> Option<(String, Option<String>)>,
+    expect: Code,
+    materialx: MaterialX,
+}
+
+use mtlx::connections::{Source, connection};
+use mtlx::document::{ElementId, ElementKind, Position};
+
+fn written(doc: &mtlx::Document) -> String {
+    mtlx::write_string(doc, &mtlx::WriteOptions { inline_includes: true })
+}
+
+/// Node inputs of the document, in document order.
+fn node_inputs(doc: &mtlx::Document) -> impl Iterator<Item = ElementId> + '_ {
+    doc.all_elements().filter(move |&e| {
+        doc.kind(e) == ElementKind::Input && doc.parent(e).is_some_and(|p| doc.kind(p) == ElementKind::Node)
+    })
+}
+
+fn has(doc: &mtlx::Document, id: ElementId, attr: &str) -> bool {
+    doc.attribute(id, attr).is_some_and(|v| !v.is_empty())
+}
+
+/// Makes `input` connect to node `target` by nodename alone.
+fn rebind(doc: &mut mtlx::Document, input: ElementId, target: &str) {
+    for attr in ["value", "interfacename", "nodegraph", "output"] {
+        doc.remove_attribute(input, attr).expect("live input");
+    }
+    doc.set_attribute(input, "nodename", target).expect("live input");
+}
+
+fn node_connected_to_node(doc: &mtlx::Document) -> Option<(ElementId, ElementId)> {
+    node_inputs(doc).find_map(|i| match connection(doc, i) {
+        Ok(Some(c)) => match c.source {
+            Source::Node { node, .. } if Some(node) != doc.parent(i) => Some((i, node)),
+            _ => None,
+        },
+        _ => None,
+    })
+}
+
+const MUTATIONS: &[Mutation] = &[
+    Mutation {
+        name: "dangling nodename",
+        apply: |doc| {
+            let input = node_inputs(doc).find(|&i| has(doc, i, "nodename"))?;
+            let mut doc = doc.clone();
+            doc.set_attribute(input, "nodename", "no_such_node").ok()?;
+            Some((written(&doc), Some(doc.path(input))))
+        },
+        expect: Code::DanglingConnection,
+        materialx: MaterialX::Reports,
+    },
+    Mutation {
+        name: "wrong type on a connected input",
+        apply: |doc| {
+            let (input, node) = node_connected_to_node(doc)?;
+            if doc.attribute(node, "type") == Some("multioutput") {
+                return None;
+            }
+            let mut doc = doc.clone();
+            let new_type = if doc.attribute(input, "type") == Some("float") { "color3" } else { "float" };
+            doc.set_attribute(input, "type", new_type).ok()?;
+            Some((written(&doc), Some(doc.path(input))))
+        },
+        expect: Code::ConnectionTypeMismatch,
+        materialx: MaterialX::Reports,
+    },
+    Mutation {
+        name: "cycle between two nodes",
+        apply: |doc| {
+            let (input, upstream) = node_connected_to_node(doc)?;
+            let down = doc.parent(input)?;
+            let back = doc.children_of_kind(upstream, ElementKind::Input).next()?;
+            let mut doc = doc.clone();
+            let down_name = doc.name(down).to_owned();
+            rebind(&mut doc, back, &down_name);
+            Some((written(&doc), None))
+        },
+        expect: Code::Cycle,
+        materialx: MaterialX::ReportsWhenReachable,
+    },
+    Mutation {
+        name: "self-connection",
+        apply: |doc| {
+            let input = node_inputs(doc).next()?;
+            let node = doc.parent(input)?;
+            let mut doc = doc.clone();
+            let name = doc.name(node).to_owned();
+            rebind(&mut doc, input, &name);
+            Some((written(&doc), Some(doc.path(input))))
+        },
+        expect: Code::SelfConnection,
+        materialx: MaterialX::ReportsWhenReachable,
+    },
+    Mutation {
+        name: "cycle no output reaches",
+        apply: |doc| {
+            let mut doc = doc.clone();
+            let root = doc.root();
+            for (name, other) in [("mtlx_cycle_a", "mtlx_cycle_b"), ("mtlx_cycle_b", "mtlx_cycle_a")] {
+                let node = doc.add_element(root, "add", name, Position::Last).ok()?;
+                doc.set_attribute(node, "type", "float").ok()?;
+                let input = doc.add_element(node, "input", "in1", Position::Last).ok()?;
+                doc.set_attribute(input, "type", "float").ok()?;
+                doc.set_attribute(input, "nodename", other).ok()?;
+            }
+            Some((written(&doc), Some("mtlx_cycle_a".to_owned())))
+        },
+        expect: Code::Cycle,
+        materialx: MaterialX::Silent,
+    },
+    Mutation {
+        name: "name with a space",
+        apply: |doc| {
+            let node = doc.all_elements().find(|&e| doc.kind(e) == ElementKind::Node)?;
+            let mut doc = doc.clone();
+            doc.rename(node, "bad name").ok()?;
+            Some((written(&doc), Some(doc.path(node))))
+        },
+        expect: Code::InvalidName,
+        materialx: MaterialX::Reports,
+    },
+    Mutation {
+        name: "duplicate sibling name",
+        apply: |doc| {
+            let node = doc.child_elements(doc.root()).find(|&e| doc.kind(e) == ElementKind::Node)?;
+            let name = doc.name(node).to_owned();
+            let mut doc = doc.clone();
+            let root = doc.root();
+            let marker = doc.add_element(root, "constant", "mtlx_duplicate_marker", Position::Last).ok()?;
+            doc.set_attribute(marker, "type", "float").ok()?;
+            let text = written(&doc).replace("name=\"mtlx_duplicate_marker\"", &format!("name=\"{name}\""));
+            Some((text, Some(name)))
+        },
+        expect: Code::DuplicateName,
+        materialx: MaterialX::Silent,
+    },
+    Mutation {
+        name: "interfacename naming nothing",
+        apply: |doc| {
+            let input = node_inputs(doc).find(|&i| has(doc, i, "interfacename"))?;
+            let mut doc = doc.clone();
+            doc.set_attribute(input, "interfacename", "no_such_input").ok()?;
+            Some((written(&doc), Some(doc.path(input))))
+        },
+        expect: Code::NoSuchInterfaceInput,
+        materialx: MaterialX::Reports,
+    },
+    Mutation {
+        name: "input the definition does not declare",
+        apply: |doc| {
+            let defs = mtlx::Definitions::of(doc);
+            let node = doc.all_elements().find(|&e| doc.kind(e) == ElementKind::Node && defs.nodedef(e).is_some())?;
+            let mut doc = doc.clone();
+            let input = doc.add_element(node, "input", "no_such_input", Position::Last).ok()?;
+            doc.set_attribute(input, "type", "float").ok()?;
+            doc.set_attribute(input, "value", "0").ok()?;
+            Some((written(&doc), Some(doc.path(input))))
+        },
+        expect: Code::UndeclaredInput,
+        materialx: MaterialX::Reports,
+    },
+    Mutation {
+        name: "value that is no number",
+        apply: |doc| {
+            let input = node_inputs(doc).find(|&i| doc.attribute(i, "type") == Some("float") && has(doc, i, "value"))?;
+            let mut doc = doc.clone();
+            doc.set_attribute(input, "value", "not_a_number").ok()?;
+            Some((written(&doc), Some(doc.path(input))))
+        },
+        expect: Code::InvalidValue,
+        materialx: MaterialX::Reports,
+    },
+    Mutation {
+        name: "output naming no output of a nodegraph",
+        apply: |doc| {
+            let input = doc.all_elements().find(|&i| doc.kind(i) == ElementKind::Input && has(doc, i, "nodegraph"))?;
+            let mut doc = doc.clone();
+            doc.set_attribute(input, "output", "no_such_output").ok()?;
+            Some((written(&doc), Some(doc.path(input))))
+        },
+        expect: Code::NoSuchOutput,
+        materialx: MaterialX::Reports,
+    },
+    Mutation {
+        name: "connection to a multi-output node without output",
+        apply: |doc| {
+            let input = node_inputs(doc).find(|&i| {
+                has(doc, i, "output")
+                    && matches!(connection(doc, i), Ok(Some(c)) if matches!(c.source, Source::Node { node, .. } if doc.attribute(node, "type") == Some("multioutput")))
+            })?;
+            let mut doc = doc.clone();
+            doc.remove_attribute(input, "output").ok()?;
+            Some((written(&doc), Some(doc.path(input))))
+        },
+        expect: Code::MissingOutputName,
+        materialx: MaterialX::Silent,
+    },
+    Mutation {
+        name: "value beside a connection",
+        apply: |doc| {
+            let input = node_inputs(doc).find(|&i| has(doc, i, "nodename") && !has(doc, i, "value"))?;
+            let mut doc = doc.clone();
+            doc.set_attribute(input, "value", "").ok()?;
+            Some((written(&doc), Some(doc.path(input))))
+        },
+        expect: Code::TooManyBindings,
+        materialx: MaterialX::Reports,
+    },
+    Mutation {
+        name: "input with no binding",
+        apply: |doc| {
+            let input = node_inputs(doc).find(|&i| mtlx::connections::Bindings::of(doc, i).count() == 1 && doc.attribute(i, "value").is_some())?;
+            let mut doc = doc.clone();
+            doc.remove_attribute(input, "value").ok()?;
+            Some((written(&doc), Some(doc.path(input))))
+        },
+        expect: Code::UnboundInput,
+        materialx: MaterialX::Reports,
+    },
+];
+
+#[test]
+fn mutated_corpus_documents_are_rejected() {
+    let docs = support::corpus_documents();
+    if docs.is_empty() {
+        return;
+    }
+    let out_dir = std::env::var_os("MTLX_MUTATIONS_OUT").map(std::path::PathBuf::from);
+    let mut failures = Vec::new();
+    for mutation in MUTATIONS {
+        let mut applied = 0;
+        for path in &docs {
+            let doc = support::read_with_library(path);
+            if doc.version_numbers().is_some_and(|v| v < (1, 39)) {
+                continue;
+            }
+            let Some((text, site)) = (mutation.apply)(&doc) else { continue };
+            applied += 1;
+            if let Some(dir) = &out_dir {
+                let slug: String = mutation.name.chars().map(|c| if c.is_ascii_alphanumeric() { c } else { '_' }).collect();
+                let file = dir.join(&slug).join(support::short(path).replace('/', "__"));
+                std::fs::create_dir_all(file.parent().expect("a folder")).expect("mutation folder");
+                std::fs::write(&file, &text).expect("mutated document written");
+            }
+            let mutated = support::parse_with_library(&text);
+            let diagnostics = validate(&mutated);
+            let hit = diagnostics.iter().any(|d| d.code == mutation.expect && (site.is_none() || d.path == site));
+            if !hit {
+                let errors: Vec<String> = diagnostics.iter().filter(|d| d.is_error()).map(|d| format!("    {d}")).collect();
+                failures.push(format!(
+                    "{} on {}: no {} at {site:?}; got\n{}",
+                    mutation.name,
+                    support::short(path),
+                    mutation.expect,
+                    errors.join("\n")
+                ));
+            }
+            if mutation.materialx != MaterialX::Silent || mutation.expect.severity() == mtlx::Severity::Error {
+                // Every mutation breaks a rule that is an error, whatever MaterialX says.
+                assert!(!is_valid(&diagnostics), "{} on {} validates", mutation.name, support::short(path));
+            }
+        }
+        assert!(applied >= 5, "{} applies to only {applied} corpus documents", mutation.name);
+    }
+    assert!(failures.is_empty(), "{} failures:\n{}", failures.len(), failures.join("\n"));
+}
