@@ -474,3 +474,54 @@ fn mutated_corpus_documents_are_rejected() {
     }
     assert!(failures.is_empty(), "{} failures:\n{}", failures.len(), failures.join("\n"));
 }
+
+// ----- size -------------------------------------------------------------
+
+#[path = "../benches/support/synthetic.rs"]
+mod synthetic;
+
+fn synthetic_doc(nodes: usize) -> mtlx::Document {
+    let text = synthetic::synthetic_document(nodes);
+    let mut doc = mtlx::read_str(&text, "synthetic.mtlx", &mtlx::ReadOptions::default()).expect("synthetic document");
+    doc.set_library(support::standard_library());
+    doc
+}
+
+/// The best of three runs, in seconds.
+fn best_time(doc: &mtlx::Document) -> f64 {
+    (0..3)
+        .map(|_| {
+            let start = std::time::Instant::now();
+            std::hint::black_box(validate(doc));
+            start.elapsed().as_secs_f64()
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
+#[test]
+fn validation_time_grows_linearly() {
+    if support::standard_library().is_none() {
+        return;
+    }
+    let small = synthetic_doc(10_000);
+    let large = synthetic_doc(100_000);
+    let diagnostics = validate(&large);
+    assert!(diagnostics.is_empty(), "{:?}", &diagnostics[..diagnostics.len().min(5)]);
+    let ratio = best_time(&large) / best_time(&small);
+    // Ten times the nodes: linear is about 10; quadratic would be 100.
+    assert!(ratio < 25.0, "100 000 nodes take {ratio:.1} times as long as 10 000");
+}
+
+#[test]
+fn every_problem_of_a_large_document_is_reported() {
+    if support::standard_library().is_none() {
+        return;
+    }
+    // Break every graph's chain in the same place: one diagnostic each.
+    let text = synthetic::synthetic_document(20_000).replace("nodename=\"n41\"", "nodename=\"missing\"");
+    let mut doc = mtlx::read_str(&text, "synthetic.mtlx", &mtlx::ReadOptions::default()).expect("synthetic document");
+    doc.set_library(support::standard_library());
+    let graphs = text.matches("<nodegraph ").count();
+    let dangling = validate(&doc).iter().filter(|d| d.code == Code::DanglingConnection).count();
+    assert_eq!(dangling, graphs);
+}
