@@ -203,3 +203,98 @@ fn info_reports_definitions_and_graphs() {
     let text = stdout(&text);
     assert!(text.contains("version: 1.39") && text.contains("shading/odd"), "{text}");
 }
+
+// ----- validate ------------------------------------------------------------
+
+fn validate_fixture(name: &str) -> String {
+    fixture(&format!("validate/{name}.mtlx")).to_str().unwrap().to_owned()
+}
+
+#[test]
+fn validate_json_reports_every_file_with_code_element_and_line() {
+    let dangling = validate_fixture("e101_err_dangling_nodename");
+    let warning = validate_fixture("w201_warn_no_definition");
+    let good = validate_fixture("ok_graph");
+    let out = mtlx(&["validate", "--format", "json", &dangling, &warning, &good]);
+    assert_eq!(out.status.code(), Some(1), "{}", stderr(&out));
+    let report: Value = serde_json::from_slice(&out.stdout).expect("JSON on stdout");
+    let files = report.as_array().expect("one entry per file");
+    assert_eq!(files.len(), 3);
+    assert_eq!(files[0]["file"], dangling.as_str());
+    assert_eq!(files[0]["ok"], false);
+    let d = &files[0]["diagnostics"][0];
+    assert_eq!(d["severity"], "error");
+    assert_eq!(d["code"], "MTLX-E101");
+    assert_eq!(d["element"], "n/in");
+    assert_eq!(d["line"], 8);
+    // The value of nodename="missing" starts at column 45 of that line (4 spaces, then 40 characters before it).
+    assert_eq!(d["column"], 45);
+    assert!(d["message"].as_str().unwrap().contains("missing"));
+    assert_eq!(files[1]["ok"], true, "a warning leaves a file ok");
+    assert_eq!(files[1]["diagnostics"][0]["severity"], "warning");
+    assert_eq!(files[2]["ok"], true);
+}
+
+#[test]
+fn validate_strict_fails_on_warnings() {
+    let warning = validate_fixture("w201_warn_no_definition");
+    assert_eq!(mtlx(&["validate", &warning]).status.code(), Some(0));
+    let out = mtlx(&["validate", "--strict", "--format", "json", &warning]);
+    assert_eq!(out.status.code(), Some(1));
+    let report: Value = serde_json::from_slice(&out.stdout).expect("JSON on stdout");
+    assert_eq!(report[0]["ok"], false);
+}
+
+#[test]
+fn validate_text_shows_the_source_line_and_a_caret() {
+    let out = mtlx(&["validate", &validate_fixture("e101_err_dangling_nodename")]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(stdout(&out).is_empty(), "text diagnostics go to stderr");
+    let text = stderr(&out);
+    assert!(text.contains("error[MTLX-E101]"), "{text}");
+    assert!(text.contains("e101_err_dangling_nodename.mtlx:8:45"), "{text}");
+    assert!(text.contains(r#"<input name="in" type="float" nodename="missing" />"#), "{text}");
+    assert!(text.contains("^^^^^^^ n/in"), "{text}");
+    assert!(text.contains("invalid, 1 error"), "{text}");
+}
+
+#[test]
+fn validate_exits_2_on_unreadable_files_and_still_reports_the_others() {
+    let dir = tempfile::tempdir().unwrap();
+    let broken = dir.path().join("broken.mtlx");
+    std::fs::write(&broken, "<materialx version=\"1.39\"><add name=\"a\"></materialx>").unwrap();
+    let missing = dir.path().join("missing.mtlx");
+    let good = validate_fixture("ok_graph");
+    let out = mtlx(&["validate", "--format", "json", broken.to_str().unwrap(), missing.to_str().unwrap(), &good]);
+    assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
+    let report: Value = serde_json::from_slice(&out.stdout).expect("JSON on stdout");
+    assert_eq!(report[0]["ok"], false);
+    assert_eq!(report[0]["diagnostics"][0]["code"], "MTLX-E000");
+    assert!(report[0]["diagnostics"][0]["line"].is_number());
+    assert_eq!(report[1]["diagnostics"][0]["code"], "MTLX-E000");
+    assert_eq!(report[2]["ok"], true);
+}
+
+#[test]
+fn validate_agrees_with_materialx_over_the_corpus() {
+    let Some(corpus) = corpus() else { return };
+    let library = corpus.join("materialx-1.39.5/libraries");
+    let docs = corpus_documents(&corpus);
+    let mut args = vec!["validate".to_owned(), "--format".into(), "json".into(), "--library".into()];
+    args.push(library.to_str().unwrap().to_owned());
+    args.extend(docs.iter().map(|d| d.to_str().unwrap().to_owned()));
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    let out = mtlx(&args);
+    let report: Value = serde_json::from_slice(&out.stdout).expect("JSON on stdout");
+    let mut differ = Vec::new();
+    for (doc, entry) in docs.iter().zip(report.as_array().unwrap()) {
+        if golden(&corpus, doc)["validate"]["ok"] != entry["ok"] {
+            differ.push(doc.file_name().unwrap().to_string_lossy().into_owned());
+        }
+    }
+    differ.sort();
+    // Where the project's stricter rules fire (listed with their rules in
+    // the library's validation tests).
+    assert_eq!(differ, ["cascade_nodegraphs.mtlx", "top_level_input.mtlx"]);
+    assert_eq!(out.status.code(), Some(1));
+}
