@@ -47,7 +47,12 @@ fn corpus_validates_as_materialx_does() {
         let diagnostics = validate(&doc);
         let errors: BTreeSet<Code> = diagnostics.iter().filter(|d| d.is_error()).map(|d| d.code).collect();
         let shown = || {
-            diagnostics.iter().filter(|d| d.is_error()).map(|d| format!("  {d} (line {:?})", d.line())).collect::<Vec<_>>().join("\n")
+            diagnostics
+                .iter()
+                .filter(|d| d.is_error())
+                .map(|d| format!("  {d} (line {:?})", d.line()))
+                .collect::<Vec<_>>()
+                .join("\n")
         };
         match STRICTER.iter().find(|(p, _, _)| *p == short) {
             Some((_, expected, rule)) => {
@@ -66,7 +71,11 @@ fn corpus_validates_as_materialx_does() {
         }
     }
     if !not_upgraded.is_empty() {
-        eprintln!("note: {} documents older than 1.39 are not compared until they are upgraded on reading: {}", not_upgraded.len(), not_upgraded.join(", "));
+        eprintln!(
+            "note: {} documents older than 1.39 are not compared until they are upgraded on reading: {}",
+            not_upgraded.len(),
+            not_upgraded.join(", ")
+        );
     }
     assert!(checked > 150, "only {checked} corpus documents were compared");
     assert!(failures.is_empty(), "{} of {checked} documents differ:\n{}", failures.len(), failures.join("\n"));
@@ -147,10 +156,14 @@ fn every_fixture_reports_its_rule_where_it_is_broken() {
     for &(name, code, element, line) in FIXTURES {
         let doc = read_fixture(name);
         let diagnostics = validate(&doc);
-        let found = diagnostics.iter().any(|d| d.code == code && d.path.as_deref() == element && d.line() == Some(line));
+        let found =
+            diagnostics.iter().any(|d| d.code == code && d.path.as_deref() == element && d.line() == Some(line));
         // Nothing else may be wrong in a fixture, so that each shows one rule.
-        let others: Vec<String> =
-            diagnostics.iter().filter(|d| d.code != code && d.code != Code::NoDefinition).map(|d| d.to_string()).collect();
+        let others: Vec<String> = diagnostics
+            .iter()
+            .filter(|d| d.code != code && d.code != Code::NoDefinition)
+            .map(|d| d.to_string())
+            .collect();
         if !found || !others.is_empty() {
             let all: Vec<String> = diagnostics.iter().map(|d| format!("  {d} (line {:?})", d.line())).collect();
             failures.push(format!("{name}: expected {code} on {element:?} at line {line}; got\n{}", all.join("\n")));
@@ -189,6 +202,10 @@ fn a_correct_graph_has_no_errors() {
 /// Whether MaterialX 1.39.5's `validate` reports a mutation, as checked with
 /// its Python package over every mutated corpus document (the mutated texts
 /// are written to `$MTLX_MUTATIONS_OUT` when it is set, for that check).
+///
+/// Last check: every mutation marked `Reports` was reported in every mutated
+/// document; "cycle between two nodes" in 140 of 142 and "self-connection"
+/// in 180 of 186 (the others feed no output); the `Silent` ones in none.
 #[derive(Copy, Clone, Debug, PartialEq, Eq)]
 enum MaterialX {
     /// MaterialX reports an error in every mutated document.
@@ -201,12 +218,14 @@ enum MaterialX {
     Silent,
 }
 
+/// The mutated text, and the path where the error belongs (`None` when any
+/// element of the change may carry it).
+type Mutated = Option<(String, Option<String>)>;
+
 struct Mutation {
     name: &'static str,
-    /// Applies the mutation to the first place in the document it fits,
-    /// returning the mutated text and the path where the error belongs
-    /// (`None` when any element of the change may carry it).
-    apply: fn(&mtlx::Document) -> Option<(String, Option<String>)>,
+    /// Applies the mutation to the first place in the document it fits.
+    apply: fn(&mtlx::Document) -> Mutated,
     expect: Code,
     materialx: MaterialX,
 }
@@ -372,7 +391,8 @@ const MUTATIONS: &[Mutation] = &[
     Mutation {
         name: "value that is no number",
         apply: |doc| {
-            let input = node_inputs(doc).find(|&i| doc.attribute(i, "type") == Some("float") && has(doc, i, "value"))?;
+            let input =
+                node_inputs(doc).find(|&i| doc.attribute(i, "type") == Some("float") && has(doc, i, "value"))?;
             let mut doc = doc.clone();
             doc.set_attribute(input, "value", "not_a_number").ok()?;
             Some((written(&doc), Some(doc.path(input))))
@@ -419,7 +439,9 @@ const MUTATIONS: &[Mutation] = &[
     Mutation {
         name: "input with no binding",
         apply: |doc| {
-            let input = node_inputs(doc).find(|&i| mtlx::connections::Bindings::of(doc, i).count() == 1 && doc.attribute(i, "value").is_some())?;
+            let input = node_inputs(doc).find(|&i| {
+                mtlx::connections::Bindings::of(doc, i).count() == 1 && doc.attribute(i, "value").is_some()
+            })?;
             let mut doc = doc.clone();
             doc.remove_attribute(input, "value").ok()?;
             Some((written(&doc), Some(doc.path(input))))
@@ -447,7 +469,8 @@ fn mutated_corpus_documents_are_rejected() {
             let Some((text, site)) = (mutation.apply)(&doc) else { continue };
             applied += 1;
             if let Some(dir) = &out_dir {
-                let slug: String = mutation.name.chars().map(|c| if c.is_ascii_alphanumeric() { c } else { '_' }).collect();
+                let slug: String =
+                    mutation.name.chars().map(|c| if c.is_ascii_alphanumeric() { c } else { '_' }).collect();
                 let file = dir.join(&slug).join(support::short(path).replace('/', "__"));
                 std::fs::create_dir_all(file.parent().expect("a folder")).expect("mutation folder");
                 std::fs::write(&file, &text).expect("mutated document written");
@@ -456,7 +479,8 @@ fn mutated_corpus_documents_are_rejected() {
             let diagnostics = validate(&mutated);
             let hit = diagnostics.iter().any(|d| d.code == mutation.expect && (site.is_none() || d.path == site));
             if !hit {
-                let errors: Vec<String> = diagnostics.iter().filter(|d| d.is_error()).map(|d| format!("    {d}")).collect();
+                let errors: Vec<String> =
+                    diagnostics.iter().filter(|d| d.is_error()).map(|d| format!("    {d}")).collect();
                 failures.push(format!(
                     "{} on {}: no {} at {site:?}; got\n{}",
                     mutation.name,

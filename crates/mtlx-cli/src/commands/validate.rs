@@ -31,7 +31,11 @@ impl Checked {
     fn ok(&self, strict: bool) -> bool {
         match self {
             Checked::Read { diagnostics, .. } => {
-                if strict { diagnostics.is_empty() } else { !diagnostics.iter().any(Diagnostic::is_error) }
+                if strict {
+                    diagnostics.is_empty()
+                } else {
+                    !diagnostics.iter().any(Diagnostic::is_error)
+                }
             }
             Checked::Unreadable(_) => false,
         }
@@ -58,7 +62,9 @@ pub fn run(args: ValidateArgs) -> CliResult {
         .collect();
 
     match args.format {
-        TextOrJson::Json => print_json(&Value::Array(results.iter().map(|(p, c)| file_json(p, c, args.strict)).collect()))?,
+        TextOrJson::Json => {
+            print_json(&Value::Array(results.iter().map(|(p, c)| file_json(p, c, args.strict)).collect()))?
+        }
         TextOrJson::Text => print_text(&results, args.strict).map_err(CliError::Output)?,
     }
 
@@ -103,21 +109,24 @@ fn file_json(path: &Path, checked: &Checked, strict: bool) -> Value {
 }
 
 fn print_text(results: &[(PathBuf, Checked)], strict: bool) -> std::io::Result<()> {
-    let choice = if std::io::stderr().is_terminal() { termcolor::ColorChoice::Auto } else { termcolor::ColorChoice::Never };
+    let choice =
+        if std::io::stderr().is_terminal() { termcolor::ColorChoice::Auto } else { termcolor::ColorChoice::Never };
     let stream = termcolor::StandardStream::stderr(choice);
     let mut out = stream.lock();
     let config = term::Config::default();
     for (path, checked) in results {
         match checked {
             Checked::Unreadable(e) => {
-                let rendered = cs::Diagnostic::<usize>::error().with_code(Code::Unreadable.as_str()).with_message(e.to_string());
+                let rendered =
+                    cs::Diagnostic::<usize>::error().with_code(Code::Unreadable.as_str()).with_message(e.to_string());
                 let files: SimpleFiles<String, String> = SimpleFiles::new();
                 term::emit_to_write_style(&mut out, &config, &files, &rendered).map_err(std::io::Error::other)?;
             }
             Checked::Read { doc, diagnostics } => {
                 let files = source_files(doc, diagnostics);
                 for d in diagnostics {
-                    term::emit_to_write_style(&mut out, &config, &files, &render(doc, d)).map_err(std::io::Error::other)?;
+                    term::emit_to_write_style(&mut out, &config, &files, &render(doc, d))
+                        .map_err(std::io::Error::other)?;
                 }
                 use std::io::Write;
                 writeln!(out, "{}: {}", path.display(), summary(diagnostics, checked.ok(strict)))?;

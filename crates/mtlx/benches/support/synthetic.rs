@@ -28,7 +28,11 @@ pub fn synthetic_document(nodes: usize) -> String {
             }
             out.push_str("      <input name=\"in2\" type=\"float\" interfacename=\"scale\" />\n    </multiply>\n");
         }
-        let _ = writeln!(out, "    <output name=\"out\" type=\"float\" nodename=\"n{}\" />\n  </nodegraph>", per_graph.saturating_sub(3));
+        let _ = writeln!(
+            out,
+            "    <output name=\"out\" type=\"float\" nodename=\"n{}\" />\n  </nodegraph>",
+            per_graph.saturating_sub(3)
+        );
         let _ = writeln!(out, "  <add name=\"sum{g}\" type=\"float\">");
         let _ = writeln!(out, "    <input name=\"in1\" type=\"float\" nodegraph=\"graph{g}\" output=\"out\" />");
         if g > 0 {

@@ -65,7 +65,11 @@ fn build(c: &mut Checker<'_>, elements: &[ElementId]) -> Graph {
                     .diagnostic(
                         Code::SelfConnection,
                         port,
-                        format!("the input '{}' of node '{}' connects to the node itself", doc.name(port), doc.path(id)),
+                        format!(
+                            "the input '{}' of node '{}' connects to the node itself",
+                            doc.name(port),
+                            doc.path(id)
+                        ),
                     )
                     .at_attribute(doc, "nodename");
                 c.push(d);
@@ -88,7 +92,9 @@ fn upstream_element(c: &Checker<'_>, port: ElementId) -> Option<ElementId> {
         Source::GraphOutput { output, .. } | Source::DocumentOutput { output } => Some(output),
         // A functional graph's interface is its nodedef's, outside the graph
         // of dependencies; a compound graph's interface inputs are vertices.
-        Source::Interface { input, .. } => (!input.in_library && doc.kind(input.id) == ElementKind::Input).then_some(input.id),
+        Source::Interface { input, .. } => {
+            (!input.in_library && doc.kind(input.id) == ElementKind::Input).then_some(input.id)
+        }
     }
 }
 
@@ -193,11 +199,8 @@ fn report_cycle(c: &mut Checker<'_>, graph: &Graph, elements: &[ElementId], comp
     }
     names.push(doc.path(elements[start as usize]));
     let first = elements[start as usize];
-    let mut d = c.diagnostic(
-        Code::Cycle,
-        first,
-        format!("'{}' depends on itself: {}", doc.path(first), names.join(" <- ")),
-    );
+    let mut d =
+        c.diagnostic(Code::Cycle, first, format!("'{}' depends on itself: {}", doc.path(first), names.join(" <- ")));
     for &v in cycle.iter().skip(1).take(SHOWN) {
         d = d.with_label(doc, elements[v as usize], "on the cycle");
     }

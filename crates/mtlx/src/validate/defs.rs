@@ -14,7 +14,10 @@ pub(super) fn check_nodedef(c: &mut Checker<'_>, nodedef: ElementId) {
             Code::NodeDefType,
             nodedef,
             "type",
-            format!("the nodedef '{}' has type '{t}'; a nodedef's type is given by its <output> elements", doc.name(nodedef)),
+            format!(
+                "the nodedef '{}' has type '{t}'; a nodedef's type is given by its <output> elements",
+                doc.name(nodedef)
+            ),
         );
     }
 }

@@ -13,13 +13,23 @@ pub(super) fn check_nodegraph(c: &mut Checker<'_>, graph: ElementId) {
     let doc = c.doc;
     let name = doc.name(graph);
     if doc.attribute(graph, "version").is_some_and(|v| !v.is_empty()) {
-        c.report_at(Code::NodeGraphVersion, graph, "version", format!("the nodegraph '{name}' has a version; versions belong on its nodedef"));
+        c.report_at(
+            Code::NodeGraphVersion,
+            graph,
+            "version",
+            format!("the nodegraph '{name}' has a version; versions belong on its nodedef"),
+        );
     }
     let outputs: Vec<ElementId> = doc.children_of_kind(graph, ElementKind::Output).collect();
     let nodedef_attr = doc.attribute(graph, "nodedef").filter(|n| !n.is_empty());
     let nodedef = c.defs.nodegraph_nodedef(DefRef::local(graph));
     if let (Some(nd_name), None) = (nodedef_attr, nodedef) {
-        c.report_at(Code::NoSuchNodeDef, graph, "nodedef", format!("the nodegraph '{name}' implements nodedef '{nd_name}', which does not exist"));
+        c.report_at(
+            Code::NoSuchNodeDef,
+            graph,
+            "nodedef",
+            format!("the nodegraph '{name}' implements nodedef '{nd_name}', which does not exist"),
+        );
     }
     let Some(nodedef) = nodedef else {
         if outputs.is_empty() && nodedef_attr.is_none() {
@@ -40,7 +50,11 @@ pub(super) fn check_nodegraph(c: &mut Checker<'_>, graph: ElementId) {
         c.report(
             Code::NodeGraphOutputCount,
             graph,
-            format!("the nodegraph '{name}' has {} outputs, but the nodedef it implements, {nd_name}, has {}", outputs.len(), declared.len()),
+            format!(
+                "the nodegraph '{name}' has {} outputs, but the nodedef it implements, {nd_name}, has {}",
+                outputs.len(),
+                declared.len()
+            ),
         );
     }
     if let ([output], [decl]) = (outputs.as_slice(), declared.as_slice()) {
@@ -51,7 +65,10 @@ pub(super) fn check_nodegraph(c: &mut Checker<'_>, graph: ElementId) {
                 Code::NodeGraphOutputType,
                 *output,
                 "type",
-                format!("the output '{}' is of type '{actual}', but {nd_name} outputs '{declared_type}'", doc.name(*output)),
+                format!(
+                    "the output '{}' is of type '{actual}', but {nd_name} outputs '{declared_type}'",
+                    doc.name(*output)
+                ),
             );
         }
         return;

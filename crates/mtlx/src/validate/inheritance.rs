@@ -87,7 +87,11 @@ fn report_cycle(c: &mut Checker<'_>, cycle: &[ElementId]) {
     let mut names: Vec<&str> = cycle[at..].iter().chain(&cycle[..at]).map(|&e| doc.name(e)).collect();
     names.push(doc.name(first));
     let mut d = c
-        .diagnostic(Code::InheritanceCycle, first, format!("'{}' inherits from itself: {}", doc.name(first), names.join(" -> ")))
+        .diagnostic(
+            Code::InheritanceCycle,
+            first,
+            format!("'{}' inherits from itself: {}", doc.name(first), names.join(" -> ")),
+        )
         .at_attribute(doc, "inherit");
     for &e in cycle.iter().filter(|&&e| e != first) {
         d = d.with_label(doc, e, "on the chain");

@@ -43,13 +43,17 @@ pub(super) fn check_backdrop(c: &mut Checker<'_>, backdrop: ElementId) {
     let Some(contains) = doc.attribute(backdrop, "contains").filter(|n| !n.is_empty()) else { return };
     let scope = doc.parent(backdrop).unwrap_or(doc.root());
     for name in contains.split(',').map(str::trim).filter(|n| !n.is_empty()) {
-        let found = doc.child(scope, name).is_some_and(|e| matches!(doc.kind(e), ElementKind::Node | ElementKind::NodeGraph));
+        let found =
+            doc.child(scope, name).is_some_and(|e| matches!(doc.kind(e), ElementKind::Node | ElementKind::NodeGraph));
         if !found {
             c.report_at(
                 Code::InvalidBackdropContains,
                 backdrop,
                 "contains",
-                format!("the backdrop '{}' contains '{name}', which is no node or nodegraph of its scope", doc.name(backdrop)),
+                format!(
+                    "the backdrop '{}' contains '{name}', which is no node or nodegraph of its scope",
+                    doc.name(backdrop)
+                ),
             );
         }
     }

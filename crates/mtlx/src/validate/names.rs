@@ -41,11 +41,7 @@ pub(super) fn check_element(c: &mut Checker<'_>, id: ElementId) {
     if name.is_empty() {
         c.report(Code::InvalidName, id, format!("the <{}> element has an empty name", doc.category(id)));
     } else if let Some(bad) = name.chars().find(|&ch| !(ch.is_ascii_alphanumeric() || ch == '_')) {
-        c.report(
-            Code::InvalidName,
-            id,
-            format!("the name '{name}' holds {}, which names may not", describe_char(bad)),
-        );
+        c.report(Code::InvalidName, id, format!("the name '{name}' holds {}, which names may not", describe_char(bad)));
     } else if name.starts_with(|ch: char| ch.is_ascii_digit()) {
         c.report(Code::NameLeadingDigit, id, format!("the name '{name}' starts with a digit"));
     }
@@ -54,10 +50,7 @@ pub(super) fn check_element(c: &mut Checker<'_>, id: ElementId) {
         let mut d = c.diagnostic(
             Code::DuplicateName,
             id,
-            format!(
-                "{} has two children named '{name}' (MaterialX keeps only the first)",
-                c.describe(parent)
-            ),
+            format!("{} has two children named '{name}' (MaterialX keeps only the first)", c.describe(parent)),
         );
         if let Some(first) = doc.child(parent, name) {
             d = d.with_label(doc, first, "the first one");
@@ -65,7 +58,11 @@ pub(super) fn check_element(c: &mut Checker<'_>, id: ElementId) {
         c.push(d);
     }
     if doc.category(id) == "materialx" {
-        c.report(Code::NestedDocument, id, "a <materialx> element inside the document (MaterialX ignores it and everything in it)");
+        c.report(
+            Code::NestedDocument,
+            id,
+            "a <materialx> element inside the document (MaterialX ignores it and everything in it)",
+        );
     }
     if doc.kind(id) == ElementKind::Input && doc.parent(id) == Some(doc.root()) {
         c.report(

@@ -24,7 +24,12 @@ pub(super) fn check_node(c: &mut Checker<'_>, node: ElementId) {
     }
     if let Some(name) = doc.attribute(node, "nodedef").filter(|n| !n.is_empty()) {
         if c.defs.nodedef_named(DefRef::local(node), name).is_none() {
-            c.report_at(Code::NoSuchNodeDef, node, "nodedef", format!("the node '{}' names nodedef '{name}', which does not exist", doc.name(node)));
+            c.report_at(
+                Code::NoSuchNodeDef,
+                node,
+                "nodedef",
+                format!("the node '{}' names nodedef '{name}', which does not exist", doc.name(node)),
+            );
             return;
         }
     }
@@ -43,7 +48,10 @@ pub(super) fn check_node(c: &mut Checker<'_>, node: ElementId) {
                     .diagnostic(
                         Code::UndeclaredInput,
                         input,
-                        format!("the node '{}' has an input '{name}', which its definition {nd_name} does not declare", doc.name(node)),
+                        format!(
+                            "the node '{}' has an input '{name}', which its definition {nd_name} does not declare",
+                            doc.name(node)
+                        ),
                     )
                     .with_note("MaterialX reports this as a node interface error");
                 c.push(d);
@@ -73,7 +81,10 @@ pub(super) fn check_node(c: &mut Checker<'_>, node: ElementId) {
                     Code::NodeTypeMismatch,
                     node,
                     "type",
-                    format!("the node '{}' is of type '{node_type}', but its definition {nd_name} outputs '{out_type}'", doc.name(node)),
+                    format!(
+                        "the node '{}' is of type '{node_type}', but its definition {nd_name} outputs '{out_type}'",
+                        doc.name(node)
+                    ),
                 );
             }
         }
@@ -98,7 +109,11 @@ pub(super) fn check_node(c: &mut Checker<'_>, node: ElementId) {
             c.report(
                 Code::UndeclaredOutput,
                 output,
-                format!("the node '{}' has an output '{}', which its definition {nd_name} does not declare", doc.name(node), doc.name(output)),
+                format!(
+                    "the node '{}' has an output '{}', which its definition {nd_name} does not declare",
+                    doc.name(node),
+                    doc.name(output)
+                ),
             );
         }
     }

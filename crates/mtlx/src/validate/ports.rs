@@ -132,15 +132,24 @@ fn report_broken(c: &mut Checker<'_>, port: ElementId, broken: &Broken) {
             let (attr, message) = if name.is_empty() {
                 ("nodegraph", format!("'{port_name}' connects to nodegraph '{graph}', which has no output"))
             } else {
-                ("output", format!("'{port_name}' connects to output '{name}' of nodegraph '{graph}', which has no such output"))
+                (
+                    "output",
+                    format!(
+                        "'{port_name}' connects to output '{name}' of nodegraph '{graph}', which has no such output"
+                    ),
+                )
             };
             c.report_at(Code::NoSuchOutput, port, attr, message);
         }
         Broken::NoSuchInterfaceInput { name, graph } => {
             let message = if graph.is_empty() {
-                format!("'{port_name}' is bound to interface input '{name}', but at document scope there is no interface")
+                format!(
+                    "'{port_name}' is bound to interface input '{name}', but at document scope there is no interface"
+                )
             } else {
-                format!("'{port_name}' is bound to interface input '{name}', which nodegraph '{graph}' does not declare")
+                format!(
+                    "'{port_name}' is bound to interface input '{name}', which nodegraph '{graph}' does not declare"
+                )
             };
             c.report_at(Code::NoSuchInterfaceInput, port, "interfacename", message);
         }
@@ -290,13 +299,11 @@ fn node_arrival(
         return Some(Arrival { from: node, type_name: doc.attribute(node, "type").map(str::to_owned) });
     };
     // The output: the instance's own `<output>` child, else the definition's.
-    let declared = instance_output
-        .map(|o| (o, doc.attribute(o, "type").unwrap_or("").to_owned()))
-        .or_else(|| {
-            let nd = nodedef?;
-            let out = c.defs.active_output(nd, name)?;
-            Some((node, out.element(doc).type_name().unwrap_or("").to_owned()))
-        });
+    let declared = instance_output.map(|o| (o, doc.attribute(o, "type").unwrap_or("").to_owned())).or_else(|| {
+        let nd = nodedef?;
+        let out = c.defs.active_output(nd, name)?;
+        Some((node, out.element(doc).type_name().unwrap_or("").to_owned()))
+    });
     match declared {
         Some((from, type_name)) => {
             if node_type != "multioutput" {
@@ -321,7 +328,10 @@ fn node_arrival(
                     .diagnostic(
                         Code::NoSuchOutput,
                         port,
-                        format!("'{port_name}' connects to output '{name}' of node '{}', which has no such output", doc.path(node)),
+                        format!(
+                            "'{port_name}' connects to output '{name}' of node '{}', which has no such output",
+                            doc.path(node)
+                        ),
                     )
                     .at_attribute(doc, "output")
                     .with_label(doc, node, "this node");
@@ -355,12 +365,10 @@ fn check_uniform(c: &mut Checker<'_>, port: ElementId, source: Source) {
     let doc = c.doc;
     let upstream = match source {
         Source::Node { node, .. } => Some(node),
-        Source::GraphOutput { output, .. } | Source::DocumentOutput { output } => {
-            match connection(doc, output) {
-                Ok(Some(Connection { source: Source::Node { node, .. }, .. })) => Some(node),
-                _ => None,
-            }
-        }
+        Source::GraphOutput { output, .. } | Source::DocumentOutput { output } => match connection(doc, output) {
+            Ok(Some(Connection { source: Source::Node { node, .. }, .. })) => Some(node),
+            _ => None,
+        },
         Source::Interface { .. } => return,
     };
     let Some(node) = upstream else { return };
@@ -398,9 +406,16 @@ pub(super) fn check_token(c: &mut Checker<'_>, token: ElementId) {
     let graph = doc.enclosing_graph(owner);
     if interface_input(doc, graph, name).is_none() {
         let message = if graph == doc.root() {
-            format!("the token '{}' is bound to interface input '{name}', but at document scope there is no interface", doc.name(token))
+            format!(
+                "the token '{}' is bound to interface input '{name}', but at document scope there is no interface",
+                doc.name(token)
+            )
         } else {
-            format!("the token '{}' is bound to interface input '{name}', which nodegraph '{}' does not declare", doc.name(token), doc.path(graph))
+            format!(
+                "the token '{}' is bound to interface input '{name}', which nodegraph '{}' does not declare",
+                doc.name(token),
+                doc.path(graph)
+            )
         };
         c.report_at(Code::NoSuchInterfaceInput, token, "interfacename", message);
     }
@@ -416,6 +431,10 @@ pub(super) fn check_interfacename_allowed(c: &mut Checker<'_>, id: ElementId) {
         Code::InterfaceNameNotAllowed,
         id,
         "interfacename",
-        format!("the <{}> '{}' has an interfacename; only inputs and tokens bind to an interface", doc.category(id), doc.name(id)),
+        format!(
+            "the <{}> '{}' has an interfacename; only inputs and tokens bind to an interface",
+            doc.category(id),
+            doc.name(id)
+        ),
     );
 }

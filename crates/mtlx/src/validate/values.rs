@@ -92,7 +92,10 @@ pub(super) fn check_type_and_value(c: &mut Checker<'_>, registry: &TypeRegistry,
             Code::UnknownType,
             id,
             "type",
-            format!("'{}' is of type '{type_name}', which is neither a standard type nor declared by a typedef", doc.name(id)),
+            format!(
+                "'{}' is of type '{type_name}', which is neither a standard type nor declared by a typedef",
+                doc.name(id)
+            ),
         );
         return;
     };
@@ -102,13 +105,21 @@ pub(super) fn check_type_and_value(c: &mut Checker<'_>, registry: &TypeRegistry,
     let Some(text) = doc.attribute(id, "value") else { return };
     match ty.parse_value(text) {
         Err(e) if !e.materialx_accepts() => {
-            c.report_at(Code::InvalidValue, id, "value", format!("'{}' has value {text:?}, which is no {type_name}: {}", doc.name(id), e));
+            c.report_at(
+                Code::InvalidValue,
+                id,
+                "value",
+                format!("'{}' has value {text:?}, which is no {type_name}: {}", doc.name(id), e),
+            );
         }
         Err(e) => c.report_at(
             Code::SloppyValue,
             id,
             "value",
-            format!("'{}' has value {text:?}, which MaterialX accepts but is no well-formed {type_name}: {e}", doc.name(id)),
+            format!(
+                "'{}' has value {text:?}, which MaterialX accepts but is no well-formed {type_name}: {e}",
+                doc.name(id)
+            ),
         ),
         Ok(_) => {
             if let Err(e) = ty.parse_value_strict(text) {
