@@ -549,3 +549,11 @@ fn every_problem_of_a_large_document_is_reported() {
     let dangling = validate(&doc).iter().filter(|d| d.code == Code::DanglingConnection).count();
     assert_eq!(dangling, graphs);
 }
+
+#[test]
+fn the_design_note_lists_every_code() {
+    let note = std::fs::read_to_string(support::repo_root().join("docs/validation.md")).expect("docs/validation.md");
+    for &code in Code::ALL {
+        assert!(note.contains(&format!("| {code} |")), "docs/validation.md does not list {code}");
+    }
+}
