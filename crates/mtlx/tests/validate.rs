@@ -511,15 +511,10 @@ fn synthetic_doc(nodes: usize) -> mtlx::Document {
     doc
 }
 
-/// The best of three runs, in seconds.
-fn best_time(doc: &mtlx::Document) -> f64 {
-    (0..3)
-        .map(|_| {
-            let start = std::time::Instant::now();
-            std::hint::black_box(validate(doc));
-            start.elapsed().as_secs_f64()
-        })
-        .fold(f64::INFINITY, f64::min)
+fn seconds(doc: &mtlx::Document) -> f64 {
+    let start = std::time::Instant::now();
+    std::hint::black_box(validate(doc));
+    start.elapsed().as_secs_f64()
 }
 
 #[test]
@@ -527,13 +522,20 @@ fn validation_time_grows_linearly() {
     if support::standard_library().is_none() {
         return;
     }
-    let small = synthetic_doc(10_000);
+    let small = synthetic_doc(20_000);
     let large = synthetic_doc(100_000);
     let diagnostics = validate(&large);
     assert!(diagnostics.is_empty(), "{:?}", &diagnostics[..diagnostics.len().min(5)]);
-    let ratio = best_time(&large) / best_time(&small);
-    // Ten times the nodes: linear is about 10; quadratic would be 100.
-    assert!(ratio < 25.0, "100 000 nodes take {ratio:.1} times as long as 10 000");
+    // Best of five each, interleaved so that other work on the machine
+    // weighs on both alike.
+    let (mut best_small, mut best_large) = (f64::INFINITY, f64::INFINITY);
+    for _ in 0..5 {
+        best_small = best_small.min(seconds(&small));
+        best_large = best_large.min(seconds(&large));
+    }
+    let ratio = best_large / best_small;
+    // Five times the nodes: linear is about 5; quadratic would be 25.
+    assert!(ratio < 12.0, "100 000 nodes take {ratio:.1} times as long as 20 000");
 }
 
 #[test]
