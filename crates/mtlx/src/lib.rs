@@ -32,18 +32,22 @@
 
 pub mod connections;
 pub mod definitions;
+pub mod diagnostic;
 pub mod document;
 pub mod library;
 pub mod source;
 pub mod synthetic;
 pub mod traverse;
 pub mod types;
+pub mod validate;
 pub mod xml;
 
 pub use definitions::{DefRef, Definitions};
+pub use diagnostic::{Code, Diagnostic, Severity};
 pub use document::{
     Document, EditError, Element, ElementId, ElementKind, GeomPropDef, Implementation, Input, Interface, Node, NodeDef,
     NodeGraph, Output, Port, Position, Token, TypeDef,
 };
 pub use source::{FileId, LineCol, Origin, SourceFile, Span};
+pub use validate::validate;
 pub use xml::{ReadError, ReadOptions, WriteOptions, read_bytes, read_file, read_str, write_string};

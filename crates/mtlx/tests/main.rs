@@ -7,3 +7,4 @@ mod read;
 mod traverse;
 mod types;
 mod upgrade;
+mod validate;
