@@ -1,14 +1,13 @@
 //! Validation: every corpus document (read once, against the standard
-//! libraries), and synthetic documents of 10 000 and 100 000 nodes, whose
-//! times should grow linearly.
+//! libraries), and synthetic documents of 10 000 and 100 000 nodes
+//! (`SyntheticSpec::validation`, valid throughout), whose times should grow
+//! linearly.
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
+use mtlx::synthetic::{SyntheticSpec, generate};
 use mtlx::{Document, ReadOptions, read_file, read_str, validate};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
-
-#[path = "support/synthetic.rs"]
-mod synthetic;
 
 fn corpus() -> Option<PathBuf> {
     let dir = std::env::var_os("MTLX_CORPUS")
@@ -64,7 +63,8 @@ fn bench_validate(c: &mut Criterion) {
         })
     });
     for nodes in [10_000usize, 100_000] {
-        let text = synthetic::synthetic_document(nodes);
+        // The shape bench/compare.py validates with MaterialX too: no diagnostic.
+        let text = generate(&SyntheticSpec::validation(nodes));
         let mut doc = read_str(&text, "synthetic.mtlx", &ReadOptions::default()).expect("synthetic document");
         doc.set_library(Some(library.clone()));
         group.throughput(Throughput::Elements(nodes as u64));

@@ -16,8 +16,15 @@
 //!   standard library implements with a functional nodegraph), and a wide
 //!   fan-out: [`SyntheticSpec::fan_out`] `add` nodes that all read the hub
 //!   and fold the chain's end into one result, the graph's output `out`;
+//! - with [`SyntheticSpec::textures`], a uniform `filename` interface input
+//!   `file` passed through a `dot` into an `image`, which the hub reads as
+//!   its second input;
 //! - with [`SyntheticSpec::materials`], a `standard_surface` reading
 //!   `graph_<g>/out` by `nodegraph` + `output`, and a `surfacematerial`.
+//!
+//! [`SyntheticSpec::validation`] is the shape the validation benchmarks use:
+//! every node has a standard-library definition and every rule holds, so
+//! the document validates with no diagnostic at all.
 //!
 //! The roots are `graph_<g>/out` (and `mat_<g>` with materials). Everything
 //! is `float` but the shading nodes, so every connection type-checks.
@@ -49,18 +56,48 @@ pub struct SyntheticSpec {
     pub functional_every: usize,
     /// Whether each group ends in a shader and a material.
     pub materials: bool,
+    /// Whether each group's innermost graph reads an image through a
+    /// uniform filename interface input.
+    pub textures: bool,
 }
 
 impl Default for SyntheticSpec {
     fn default() -> Self {
-        SyntheticSpec { nodes: 1000, chain_length: 20, fan_out: 8, nesting: 1, functional_every: 5, materials: true }
+        SyntheticSpec {
+            nodes: 1000,
+            chain_length: 20,
+            fan_out: 8,
+            nesting: 1,
+            functional_every: 5,
+            materials: true,
+            textures: false,
+        }
     }
 }
 
 impl SyntheticSpec {
+    /// About `nodes` nodes in groups of 100 (a chain of 90, a fan-out of 4,
+    /// one nested graph, a texture, a material), which validate against the
+    /// standard libraries with no diagnostic.
+    pub fn validation(nodes: usize) -> SyntheticSpec {
+        SyntheticSpec {
+            nodes,
+            chain_length: 90,
+            fan_out: 4,
+            nesting: 1,
+            functional_every: 10,
+            materials: true,
+            textures: true,
+        }
+    }
+
     /// Nodes in one group.
     pub fn nodes_per_group(&self) -> usize {
-        1 + self.chain_length.max(1) + self.fan_out + self.nesting + if self.materials { 2 } else { 0 }
+        1 + self.chain_length.max(1)
+            + self.fan_out
+            + self.nesting
+            + if self.materials { 2 } else { 0 }
+            + if self.textures { 2 } else { 0 }
     }
 
     /// How many groups the document has.
@@ -98,6 +135,13 @@ fn group(spec: &SyntheticSpec, g: usize, out: &mut String) {
     );
     let _ = writeln!(out, "  <nodegraph name=\"graph_{g}\">");
     let _ = writeln!(out, "    <input name=\"in\" type=\"float\" nodename=\"src_{g}\" />");
+    if spec.textures {
+        let _ = writeln!(
+            out,
+            "    <input name=\"file\" type=\"filename\" uniform=\"true\" value=\"texture_{}.png\" />",
+            g % 16
+        );
+    }
     level(spec, 0, 2, out);
     out.push_str("  </nodegraph>\n");
     if spec.materials {
@@ -120,6 +164,12 @@ fn level(spec: &SyntheticSpec, depth: usize, indent: usize, out: &mut String) {
         let inner = format!("level{}", depth + 1);
         let _ = writeln!(out, "{pad}<nodegraph name=\"{inner}\">");
         let _ = writeln!(out, "{pad}  <input name=\"in\" type=\"float\" interfacename=\"in\" />");
+        if spec.textures {
+            let _ = writeln!(
+                out,
+                "{pad}  <input name=\"file\" type=\"filename\" uniform=\"true\" interfacename=\"file\" />"
+            );
+        }
         level(spec, depth + 1, indent + 1, out);
         let _ = writeln!(out, "{pad}</nodegraph>");
         let _ = writeln!(
@@ -129,9 +179,22 @@ fn level(spec: &SyntheticSpec, depth: usize, indent: usize, out: &mut String) {
         let _ = writeln!(out, "{pad}<output name=\"out\" type=\"float\" nodename=\"pass\" />");
         return;
     }
+    let hub_in2 = if spec.textures {
+        let _ = writeln!(
+            out,
+            "{pad}<dot name=\"file_dot\" type=\"filename\">\n{pad}  <input name=\"in\" type=\"filename\" interfacename=\"file\" />\n{pad}</dot>"
+        );
+        let _ = writeln!(
+            out,
+            "{pad}<image name=\"img\" type=\"float\">\n{pad}  <input name=\"file\" type=\"filename\" nodename=\"file_dot\" />\n{pad}</image>"
+        );
+        "nodename=\"img\""
+    } else {
+        "value=\"1.0\""
+    };
     let _ = writeln!(
         out,
-        "{pad}<add name=\"n0\" type=\"float\">\n{pad}  <input name=\"in1\" type=\"float\" interfacename=\"in\" />\n{pad}  <input name=\"in2\" type=\"float\" value=\"1.0\" />\n{pad}</add>"
+        "{pad}<add name=\"n0\" type=\"float\">\n{pad}  <input name=\"in1\" type=\"float\" interfacename=\"in\" />\n{pad}  <input name=\"in2\" type=\"float\" {hub_in2} />\n{pad}</add>"
     );
     let chain = spec.chain_length.max(1);
     for k in 1..chain {
@@ -179,8 +242,15 @@ mod tests {
 
     #[test]
     fn flat_groups_without_materials() {
-        let spec =
-            SyntheticSpec { nodes: 10, chain_length: 3, fan_out: 0, nesting: 0, functional_every: 0, materials: false };
+        let spec = SyntheticSpec {
+            nodes: 10,
+            chain_length: 3,
+            fan_out: 0,
+            nesting: 0,
+            functional_every: 0,
+            materials: false,
+            textures: false,
+        };
         let doc = generate_document(&spec).unwrap();
         assert_eq!(spec.groups(), 2);
         assert_eq!(doc.attribute(doc.find_path("graph_1/out").unwrap(), "nodename"), Some("n2"));

@@ -501,11 +501,10 @@ fn mutated_corpus_documents_are_rejected() {
 
 // ----- size -------------------------------------------------------------
 
-#[path = "../benches/support/synthetic.rs"]
-mod synthetic;
+use mtlx::synthetic::{SyntheticSpec, generate};
 
 fn synthetic_doc(nodes: usize) -> mtlx::Document {
-    let text = synthetic::synthetic_document(nodes);
+    let text = generate(&SyntheticSpec::validation(nodes));
     let mut doc = mtlx::read_str(&text, "synthetic.mtlx", &mtlx::ReadOptions::default()).expect("synthetic document");
     doc.set_library(support::standard_library());
     doc
@@ -543,13 +542,14 @@ fn every_problem_of_a_large_document_is_reported() {
     if support::standard_library().is_none() {
         return;
     }
-    // Break every graph's chain in the same place: one diagnostic each.
-    let text = synthetic::synthetic_document(20_000).replace("nodename=\"n41\"", "nodename=\"missing\"");
+    // Break every group's chain in the same place: one diagnostic each.
+    let spec = SyntheticSpec::validation(20_000);
+    let text = generate(&spec).replace("nodename=\"n41\"", "nodename=\"missing\"");
     let mut doc = mtlx::read_str(&text, "synthetic.mtlx", &mtlx::ReadOptions::default()).expect("synthetic document");
     doc.set_library(support::standard_library());
-    let graphs = text.matches("<nodegraph ").count();
     let dangling = validate(&doc).iter().filter(|d| d.code == Code::DanglingConnection).count();
-    assert_eq!(dangling, graphs);
+    assert_eq!(dangling, spec.groups());
+    assert_eq!(text.matches("nodename=\"missing\"").count(), spec.groups());
 }
 
 #[test]

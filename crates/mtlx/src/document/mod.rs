@@ -281,8 +281,10 @@ impl Document {
     /// The value of attribute `name`, if the element has it. `name` itself is
     /// not an attribute here: see [`Document::name`].
     pub fn attribute(&self, id: ElementId, name: &str) -> Option<&str> {
-        let sym = self.symbols.get(name)?;
-        self.attr_slice(id).iter().find(|a| a.name == sym).map(|a| self.text_of(a.value))
+        // Elements have a handful of attributes: comparing their (interned,
+        // cache-resident) names is cheaper than hashing `name` to find its
+        // symbol, above all when the attribute is absent, the common case.
+        self.attr_slice(id).iter().find(|a| self.symbols.resolve(a.name) == name).map(|a| self.text_of(a.value))
     }
 
     /// Whether the element has attribute `name` (possibly empty).
