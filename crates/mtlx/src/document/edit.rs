@@ -2,8 +2,8 @@
 //! the name index and the revision counter are always right.
 
 use super::{
-    AttrData, AttrRange, Document, ElementData, ElementId, ElementKind, FLAG_DUPLICATE, FLAG_REMOVED, NO_FILE, TextRef,
-    name_hash,
+    AttrData, AttrRange, ChildIndex, Document, ElementData, ElementId, ElementKind, FLAG_DUPLICATE, FLAG_REMOVED,
+    NO_FILE, SCAN_LIMIT, TextRef, WIDE, name_hash,
 };
 use crate::connections::{ConnectionIndex, is_binding_attribute};
 use crate::source::{FileId, SourceFile, Span};
@@ -61,6 +61,7 @@ impl Document {
     /// edits keep it.
     pub(crate) fn touched(&mut self, id: ElementId, attr: Option<&str>) {
         self.revision += 1;
+        self.derived.library_types = Default::default();
         let definition_kind = matches!(
             self.kind(id),
             ElementKind::NodeDef
@@ -125,6 +126,7 @@ impl Document {
             file,
             span,
             include: None,
+            names: 0,
         });
         self.link(id, parent, Position::Last);
         self.index_name(id);
@@ -165,26 +167,50 @@ impl Document {
         }
         let Some(parent) = data.parent else { return };
         let name = self.text_of(data.name);
-        let hash = name_hash(parent, name);
-        let existing = self
-            .child_index
-            .find(hash, |&other| self.data(other).parent == Some(parent) && self.name(other) == name)
-            .copied();
+        let names = self.data(parent).names;
+        if names & WIDE == 0 {
+            if self.scan_children(parent, name, Some(id)).is_some() {
+                self.data_mut(id).flags |= FLAG_DUPLICATE;
+                self.duplicates += 1;
+            }
+            return;
+        }
+        let hash = name_hash(name);
+        let table = &self.name_tables[(names & !WIDE) as usize];
+        let existing = table.find(hash, |other| self.text_of(self.data(other).name) == name);
         match existing {
             Some(_) => {
                 self.data_mut(id).flags |= FLAG_DUPLICATE;
                 self.duplicates += 1;
             }
-            None => {
-                let elements = &self.elements;
-                let text = &self.text;
-                self.child_index.insert_unique(hash, id, |&e| {
-                    let d = &elements[e.index()];
-                    let n = &text[d.name.start as usize..(d.name.start + d.name.len) as usize];
-                    name_hash(d.parent.unwrap_or(ElementId::ROOT), n)
-                });
+            None => self.name_tables[(names & !WIDE) as usize].insert(hash, id),
+        }
+    }
+
+    /// Counts a child linked under `parent` other than `id`; past
+    /// [`SCAN_LIMIT`], gives `parent` a name table of its indexed children
+    /// (`id` is indexed by the caller after linking, or already is when it
+    /// only moves within `parent`, which cannot cross the limit).
+    fn count_child(&mut self, parent: ElementId, id: ElementId) {
+        let names = self.data(parent).names;
+        if names & WIDE != 0 {
+            return;
+        }
+        if names < SCAN_LIMIT {
+            self.data_mut(parent).names = names + 1;
+            return;
+        }
+        let mut table = ChildIndex::default();
+        table.reserve(names as usize * 2);
+        for c in self.children(parent) {
+            let d = self.data(c);
+            if c != id && !d.kind.is_trivia() && d.name.len != 0 && d.flags & FLAG_DUPLICATE == 0 {
+                table.insert(name_hash(self.text_of(d.name)), c);
             }
         }
+        let index = self.name_tables.len() as u32;
+        self.name_tables.push(table);
+        self.data_mut(parent).names = WIDE | index;
     }
 
     /// Removes the element from the name index; if a duplicate sibling of the
@@ -205,9 +231,10 @@ impl Document {
             return;
         }
         let name = self.text_of(data.name).to_owned();
-        let hash = name_hash(parent, &name);
-        if let Ok(entry) = self.child_index.find_entry(hash, |&e| e == id) {
-            entry.remove();
+        let hash = name_hash(&name);
+        let names = self.data(parent).names;
+        if names & WIDE != 0 {
+            self.name_tables[(names & !WIDE) as usize].remove(hash, id);
         }
         // Promote the next sibling of the same name, if any. The scan is
         // skipped unless the document has duplicates at all, so removing
@@ -221,13 +248,9 @@ impl Document {
         if let Some(s) = successor {
             self.data_mut(s).flags &= !FLAG_DUPLICATE;
             self.duplicates -= 1;
-            let elements = &self.elements;
-            let text = &self.text;
-            self.child_index.insert_unique(hash, s, |&e| {
-                let d = &elements[e.index()];
-                let n = &text[d.name.start as usize..(d.name.start + d.name.len) as usize];
-                name_hash(d.parent.unwrap_or(ElementId::ROOT), n)
-            });
+            if names & WIDE != 0 {
+                self.name_tables[(names & !WIDE) as usize].insert(hash, s);
+            }
         }
     }
 
@@ -252,6 +275,7 @@ impl Document {
             Some(n) => self.data_mut(n).prev = Some(id),
             None => self.data_mut(parent).last_child = Some(id),
         }
+        self.count_child(parent, id);
     }
 
     fn unlink(&mut self, id: ElementId) {
@@ -271,6 +295,11 @@ impl Document {
         let d = self.data_mut(id);
         d.prev = None;
         d.next = None;
+        // A name table, once made, stays: the count matters only below the limit.
+        let names = self.data(parent).names;
+        if names & WIDE == 0 {
+            self.data_mut(parent).names = names.saturating_sub(1);
+        }
     }
 
     fn check_position(&self, parent: ElementId, pos: Position) -> Result<(), EditError> {

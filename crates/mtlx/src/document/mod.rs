@@ -25,6 +25,7 @@
 //! ([`Document::library`]), as MaterialX's `setDataLibrary` does: library
 //! elements are never children of the document and never written with it.
 
+mod child_index;
 mod edit;
 mod id;
 mod interner;
@@ -38,9 +39,10 @@ pub use kind::ElementKind;
 pub use views::*;
 
 use crate::source::{FileId, LineCol, Origin, SourceFile, Span};
-use hashbrown::HashTable;
+use child_index::ChildIndex;
 use interner::{Interner, Sym};
-use std::hash::{BuildHasher, Hash, Hasher};
+use std::hash::BuildHasher;
+
 use std::path::Path;
 use std::sync::Arc;
 
@@ -88,7 +90,17 @@ struct ElementData {
     span: Span,
     /// For an element brought in by an `xi:include`, the include directive.
     include: Option<ElementId>,
+    /// How its children are found by name: while it has at most
+    /// [`SCAN_LIMIT`] children, by scanning them (this holds the count);
+    /// after, through its own table (`WIDE` | index in `Document::name_tables`).
+    names: u32,
 }
+
+/// Children that are scanned for a name rather than indexed: most elements
+/// (nodes, with their few inputs) have fewer.
+const SCAN_LIMIT: u32 = 8;
+/// In `ElementData::names`: the children are indexed.
+const WIDE: u32 = 1 << 31;
 
 /// A MaterialX document: elements in an arena, with their sources.
 ///
@@ -100,7 +112,8 @@ pub struct Document {
     attrs: Vec<AttrData>,
     text: String,
     symbols: Interner,
-    child_index: HashTable<ElementId>,
+    /// The name tables of elements with many children (see `ElementData::names`).
+    name_tables: Vec<ChildIndex>,
     files: Vec<SourceFile>,
     library: Option<Arc<Document>>,
     revision: u64,
@@ -118,6 +131,9 @@ pub struct Document {
 pub(crate) struct Derived {
     pub(crate) definitions: std::sync::OnceLock<crate::definitions::DefinitionIndex>,
     pub(crate) connections: std::sync::OnceLock<crate::connections::ConnectionIndex>,
+    /// The registry of this document's own typedefs, as a data library
+    /// (dropped by every edit).
+    pub(crate) library_types: std::sync::OnceLock<crate::types::TypeRegistry>,
 }
 
 impl Default for Document {
@@ -136,11 +152,8 @@ impl std::fmt::Debug for Document {
     }
 }
 
-fn name_hash(parent: ElementId, name: &str) -> u64 {
-    let mut h = rustc_hash::FxBuildHasher.build_hasher();
-    parent.hash(&mut h);
-    name.hash(&mut h);
-    h.finish()
+fn name_hash(name: &str) -> u64 {
+    rustc_hash::FxBuildHasher.hash_one(name)
 }
 
 impl Document {
@@ -151,7 +164,7 @@ impl Document {
             attrs: Vec::new(),
             text: String::new(),
             symbols: Interner::default(),
-            child_index: HashTable::new(),
+            name_tables: Vec::new(),
             files: Vec::new(),
             library: None,
             revision: 0,
@@ -173,6 +186,7 @@ impl Document {
             file: NO_FILE,
             span: Span::default(),
             include: None,
+            names: 0,
         });
         doc
     }
@@ -196,15 +210,6 @@ impl Document {
         self.elements.reserve(bytes / 60);
         self.attrs.reserve(bytes / 30);
         self.text.reserve(bytes / 3);
-        let elements = &self.elements;
-        let text = &self.text;
-        self.child_index.reserve(bytes / 60, |&e| {
-            let d = &elements[e.index()];
-            name_hash(
-                d.parent.unwrap_or(ElementId::ROOT),
-                &text[d.name.start as usize..(d.name.start + d.name.len) as usize],
-            )
-        });
     }
 
     fn store_text(&mut self, s: &str) -> TextRef {
@@ -281,10 +286,9 @@ impl Document {
     /// The value of attribute `name`, if the element has it. `name` itself is
     /// not an attribute here: see [`Document::name`].
     pub fn attribute(&self, id: ElementId, name: &str) -> Option<&str> {
-        // Elements have a handful of attributes: comparing their (interned,
-        // cache-resident) names is cheaper than hashing `name` to find its
-        // symbol, above all when the attribute is absent, the common case.
-        self.attr_slice(id).iter().find(|a| self.symbols.resolve(a.name) == name).map(|a| self.text_of(a.value))
+        // The symbol of a common name comes without hashing (see interner.rs).
+        let sym = self.symbols.get(name)?;
+        self.attr_slice(id).iter().find(|a| a.name == sym).map(|a| self.text_of(a.value))
     }
 
     /// Whether the element has attribute `name` (possibly empty).
@@ -400,8 +404,24 @@ impl Document {
         if name.is_empty() {
             return None;
         }
-        let hash = name_hash(parent, name);
-        self.child_index.find(hash, |&id| self.data(id).parent == Some(parent) && self.name(id) == name).copied()
+        let data = self.data(parent);
+        if data.flags & FLAG_REMOVED != 0 {
+            return None;
+        }
+        if data.names & WIDE == 0 {
+            return self.scan_children(parent, name, None);
+        }
+        let table = &self.name_tables[(data.names & !WIDE) as usize];
+        table.find(name_hash(name), |id| self.text_of(self.data(id).name) == name)
+    }
+
+    /// The indexed child of `parent` called `name` (not a duplicate, not
+    /// trivia), other than `except`, found by walking the children.
+    fn scan_children(&self, parent: ElementId, name: &str, except: Option<ElementId>) -> Option<ElementId> {
+        self.children(parent).find(|&c| {
+            let d = self.data(c);
+            Some(c) != except && !d.kind.is_trivia() && d.flags & FLAG_DUPLICATE == 0 && self.text_of(d.name) == name
+        })
     }
 
     /// The child of `parent` called `name`, if it is of kind `kind`.

@@ -694,10 +694,21 @@ impl TypeRegistry {
     /// The registry of `doc`: the standard types, then the typedefs of
     /// `doc`'s data library, then `doc`'s own.
     pub fn new(doc: &Document) -> TypeRegistry {
-        let mut registry = TypeRegistry::default();
-        if let Some(library) = doc.library() {
-            registry.add_typedefs(library, TypeSource::Library);
-        }
+        // The library's part is made once per library (and edit of it):
+        // finding its typedefs means scanning its thousands of top-level
+        // elements, where a document has a few.
+        let mut registry = match doc.library() {
+            Some(library) => library
+                .derived
+                .library_types
+                .get_or_init(|| {
+                    let mut part = TypeRegistry::default();
+                    part.add_typedefs(library, TypeSource::Library);
+                    part
+                })
+                .clone(),
+            None => TypeRegistry::default(),
+        };
         registry.add_typedefs(doc, TypeSource::Document);
         registry.revision = Some(doc.revision());
         registry
