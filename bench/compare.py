@@ -30,9 +30,10 @@ Areas:
               script and `mtlx shadergraph` exist
   memory      peak resident memory per element of a --memory-nodes document
               read (and, on both sides, validated and traversed), each side
-              in a child process whose peak comes from os.wait4 (the child's
-              getrusage), less the peak of the same child on an empty
-              document
+              in a child process whose peak comes from getrusage
+              (RUSAGE_CHILDREN, in a small launcher process), less the peak
+              of the same child on an empty document; and the times of the
+              three steps at that size
 
 CORPUS defaults to $MTLX_CORPUS, else ../shared/corpus beside the repository.
 """
@@ -346,16 +347,27 @@ def materialx_child(library_dir, path, phases):
     print(json.dumps(out))
 
 
+# Run by a fresh, small interpreter: Linux keeps a process's peak resident
+# size across exec, so a child forked from this (large) process would start
+# from this one's size. The launcher runs the command and reports its peak
+# from getrusage(RUSAGE_CHILDREN).
+LAUNCHER = """
+import json, resource, subprocess, sys
+run = subprocess.run(sys.argv[1:], capture_output=True, text=True)
+if run.returncode:
+    sys.exit(run.stderr)
+print(json.dumps({"stdout": run.stdout, "peak": resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss * 1024}))
+"""
+
+
 def peak_of(command):
     """Run `command`; its standard output (JSON) and its peak resident set
-    in bytes, from the kernel's accounting of the child (wait4's rusage)."""
-    child = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    stdout, stderr = child.stdout.read(), child.stderr.read()
-    _, status, usage = os.wait4(child.pid, 0)
-    child.returncode = os.waitstatus_to_exitcode(status)
-    if child.returncode != 0:
-        sys.exit(f"{command[0]} failed: {stderr}")
-    return json.loads(stdout), usage.ru_maxrss * 1024
+    in bytes."""
+    run = subprocess.run([sys.executable, "-S", "-c", LAUNCHER, *command], capture_output=True, text=True)
+    if run.returncode:
+        sys.exit(f"{command[0]} failed: {run.stderr}")
+    out = json.loads(run.stdout)
+    return json.loads(out["stdout"]), out["peak"]
 
 
 def area_memory(ctx):
@@ -372,8 +384,9 @@ def area_memory(ctx):
         for phases in ["read", "all"]:
             _, mx_base = peak_of(me + [empty, phases])
             theirs, mx_peak = peak_of(me + [path, phases])
-            _, rs_base = peak_of([scaling, "measure", ctx.library_dir, empty])
-            ours, rs_peak = peak_of([scaling, "measure", ctx.library_dir, path])
+            only = ["read"] if phases == "read" else []
+            _, rs_base = peak_of([scaling, "measure", ctx.library_dir, empty, *only])
+            ours, rs_peak = peak_of([scaling, "measure", ctx.library_dir, path, *only])
             elements = theirs["elements"]
             a = (mx_peak - mx_base) / elements
             b = (rs_peak - rs_base) / elements
@@ -385,7 +398,8 @@ def area_memory(ctx):
                                 ours["validate"], 50))
                 rows.append(Row("scaling", f"{ctx.memory_nodes} nodes: traverse", theirs["traverse"],
                                 ours["traverse"], 10,
-                                "" if theirs["upstream_edges"] == ours["upstream_edges"] else "EDGE COUNTS DIFFER"))
+                                f"{ours['upstream_edges']} edges" if theirs["upstream_edges"] == ours["upstream_edges"]
+                                else f"EDGE COUNTS DIFFER: {theirs['upstream_edges']} / {ours['upstream_edges']}"))
     return rows
 
 

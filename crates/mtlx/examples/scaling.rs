@@ -3,7 +3,7 @@
 //! ```text
 //! scaling [--library DIR] [--sizes 1000,10000,100000,1000000] [--json]
 //! scaling generate NODES OUT.mtlx
-//! scaling measure LIBRARY_DIR FILE
+//! scaling measure LIBRARY_DIR FILE [read]
 //! ```
 //!
 //! The first form writes a synthetic document of each size
@@ -20,7 +20,9 @@
 //! cost, the libraries excluded. `read_peak` is taken right after reading;
 //! `peak` after all phases.
 //!
-//! `generate` writes one document, for bench/compare.py and MaterialX.
+//! With `read`, `measure` stops after reading (for the peak memory of the
+//! document alone). `generate` writes one document, for bench/compare.py
+//! and MaterialX.
 
 #![forbid(unsafe_code)]
 
@@ -44,8 +46,12 @@ fn main() -> Result<()> {
             Ok(())
         }
         Some("measure") => {
-            let [_, library, file] = args.as_slice() else { return Err(USAGE.into()) };
-            let m = measure(Path::new(library), Path::new(file))?;
+            let (library, file, read_only) = match args.as_slice() {
+                [_, library, file] => (library, file, false),
+                [_, library, file, phase] if phase == "read" => (library, file, true),
+                _ => return Err(USAGE.into()),
+            };
+            let m = measure(Path::new(library), Path::new(file), read_only)?;
             println!("{}", m.json());
             Ok(())
         }
@@ -54,7 +60,7 @@ fn main() -> Result<()> {
 }
 
 const USAGE: &str =
-    "usage: scaling [--library DIR] [--sizes N,N,...] [--json] | generate NODES OUT | measure LIBRARY FILE";
+    "usage: scaling [--library DIR] [--sizes N,N,...] [--json] | generate NODES OUT | measure LIBRARY FILE [read]";
 
 fn sweep(args: &[String]) -> Result<()> {
     let mut library: Option<PathBuf> = None;
@@ -154,7 +160,7 @@ impl Measurement {
     }
 }
 
-fn measure(library: &Path, file: &Path) -> Result<Measurement> {
+fn measure(library: &Path, file: &Path, read_only: bool) -> Result<Measurement> {
     let library = mtlx::library::load_shared(&[library.to_path_buf()])?;
     let bytes = std::fs::metadata(file)?.len();
     let baseline = status_kib("VmRSS:").ok_or("no /proc/self/status")?;
@@ -167,6 +173,20 @@ fn measure(library: &Path, file: &Path) -> Result<Measurement> {
     let read = clock.elapsed();
     let read_peak = status_kib("VmHWM:").unwrap_or(0).saturating_sub(baseline) * 1024;
     doc.set_library(Some(library));
+    if read_only {
+        return Ok(Measurement {
+            nodes: 0,
+            elements: doc.element_count(),
+            bytes,
+            diagnostics: 0,
+            edges: 0,
+            read,
+            validate: (0.0, 0.0),
+            traverse: (0.0, 0.0),
+            read_peak,
+            peak: read_peak,
+        });
+    }
 
     let clock = Clock::start();
     let diagnostics = validate(&doc).len();

@@ -76,15 +76,16 @@ impl Default for SyntheticSpec {
 }
 
 impl SyntheticSpec {
-    /// About `nodes` nodes in groups of 100 (a chain of 90, a fan-out of 4,
-    /// one nested graph, a texture, a material), which validate against the
-    /// standard libraries with no diagnostic.
+    /// About `nodes` nodes in groups of 100 (a chain of 90, a fan-out of 5,
+    /// a texture, a material), which validate against the standard libraries
+    /// with no diagnostic, for mtlx and MaterialX alike (no nested graphs:
+    /// MaterialX looks up `nodegraph` bindings at document scope only).
     pub fn validation(nodes: usize) -> SyntheticSpec {
         SyntheticSpec {
             nodes,
             chain_length: 90,
-            fan_out: 4,
-            nesting: 1,
+            fan_out: 5,
+            nesting: 0,
             functional_every: 10,
             materials: true,
             textures: true,

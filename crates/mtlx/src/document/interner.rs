@@ -94,21 +94,13 @@ fn well_known(s: &str) -> Option<Sym> {
     Some(Sym(index))
 }
 
-/// A string interner. Strings are never removed.
-#[derive(Clone)]
+/// A string interner. Strings are never removed. The [`WELL_KNOWN`] ones
+/// are there from the start without being stored: their symbols come first.
+#[derive(Clone, Default)]
 pub(crate) struct Interner {
     map: HashMap<Box<str>, Sym, FxBuildHasher>,
+    /// The strings after the well-known ones.
     strings: Vec<Box<str>>,
-}
-
-impl Default for Interner {
-    fn default() -> Self {
-        let mut interner = Interner { map: HashMap::default(), strings: Vec::new() };
-        for s in WELL_KNOWN {
-            interner.insert(s);
-        }
-        interner
-    }
 }
 
 impl Interner {
@@ -116,11 +108,8 @@ impl Interner {
         if let Some(sym) = self.get(s) {
             return sym;
         }
-        self.insert(s)
-    }
-
-    fn insert(&mut self, s: &str) -> Sym {
-        let sym = Sym(u32::try_from(self.strings.len()).expect("interner overflow"));
+        let index = WELL_KNOWN.len() + self.strings.len();
+        let sym = Sym(u32::try_from(index).expect("interner overflow"));
         self.strings.push(s.into());
         self.map.insert(s.into(), sym);
         sym
@@ -133,7 +122,11 @@ impl Interner {
 
     #[inline]
     pub(crate) fn resolve(&self, sym: Sym) -> &str {
-        &self.strings[sym.0 as usize]
+        let index = sym.0 as usize;
+        match WELL_KNOWN.get(index) {
+            Some(s) => s,
+            None => &self.strings[index - WELL_KNOWN.len()],
+        }
     }
 }
 
