@@ -10,9 +10,11 @@ Both reuse their document's definition indexes across runs (MaterialX's
 document cache, mtlx's derived tables).
 
 Two workloads: every corpus document (times summed), and a synthetic
-document of 50 000 nodes written by this script (compound nodegraphs of
-chains fed through interface inputs; every node has a standard definition),
-which MaterialX validates once (a run takes it tens of seconds).
+document of 50 000 nodes (`SyntheticSpec::validation`, written by the
+`scaling` example: compound nodegraphs of chains fed through interface
+inputs, a texture through a uniform filename input, a material; valid on
+both sides), which MaterialX validates once. bench/compare.py runs this
+with every other area.
 
 Usage:  python3 bench/validate_vs_materialx.py [--corpus DIR] [--repeats N] [--nodes N]
 Needs:  python3 -m pip install materialx==1.39.5
@@ -34,29 +36,15 @@ except ImportError:
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 
-def synthetic_document(nodes, per_graph=100):
-    """The same shape as crates/mtlx/benches/support/synthetic.rs."""
-    graphs = max(nodes // (per_graph + 1), 1)
-    out = ['<?xml version="1.0"?>\n<materialx version="1.39">\n']
-    for g in range(graphs):
-        out.append(f'  <nodegraph name="graph{g}">\n')
-        out.append('    <input name="scale" type="float" value="0.5" />\n')
-        out.append('    <input name="file" type="filename" uniform="true" value="texture.png" />\n')
-        out.append('    <dot name="file_dot" type="filename">\n      <input name="in" type="filename" interfacename="file" />\n    </dot>\n')
-        out.append('    <image name="img" type="float">\n      <input name="file" type="filename" nodename="file_dot" />\n    </image>\n')
-        for n in range(per_graph - 2):
-            upstream = "img" if n == 0 else f"n{n - 1}"
-            out.append(f'    <multiply name="n{n}" type="float">\n')
-            out.append(f'      <input name="in1" type="float" nodename="{upstream}" />\n')
-            out.append('      <input name="in2" type="float" interfacename="scale" />\n    </multiply>\n')
-        out.append(f'    <output name="out" type="float" nodename="n{per_graph - 3}" />\n  </nodegraph>\n')
-        out.append(f'  <add name="sum{g}" type="float">\n')
-        out.append(f'    <input name="in1" type="float" nodegraph="graph{g}" output="out" />\n')
-        if g > 0:
-            out.append(f'    <input name="in2" type="float" nodename="sum{g - 1}" />\n')
-        out.append('  </add>\n')
-    out.append(f'  <output name="result" type="float" nodename="sum{graphs - 1}" />\n</materialx>\n')
-    return "".join(out)
+def synthetic_document(nodes, path):
+    """Writes the document of SyntheticSpec::validation (crates/mtlx/src/synthetic.rs)
+    with about `nodes` nodes to `path`, through the `scaling` example."""
+    exe = os.path.join(target_dir(), "release", "examples", "scaling")
+    subprocess.run([exe, "generate", str(nodes), path], check=True, capture_output=True)
+
+
+def target_dir():
+    return os.environ.get("CARGO_TARGET_DIR", os.path.join(ROOT, "target"))
 
 
 def materialx_times(library_dir, files, repeats):
@@ -80,9 +68,7 @@ def materialx_times(library_dir, files, repeats):
 
 
 def mtlx_times(library_dir, files, repeats):
-    subprocess.run(["cargo", "build", "--release", "-q", "-p", "mtlx", "--example", "validate_timing"], cwd=ROOT, check=True)
-    target = os.environ.get("CARGO_TARGET_DIR", os.path.join(ROOT, "target"))
-    exe = os.path.join(target, "release", "examples", "validate_timing")
+    exe = os.path.join(target_dir(), "release", "examples", "validate_timing")
     out = subprocess.run([exe, library_dir, str(repeats), *files], check=True, capture_output=True, text=True).stdout
     return json.loads(out)
 
@@ -99,10 +85,11 @@ def main():
     corpus = sorted(
         os.path.join(d, f) for d, _, fs in os.walk(os.path.join(base, "resources")) for f in fs if f.endswith(".mtlx")
     )
+    subprocess.run(["cargo", "build", "--release", "-q", "-p", "mtlx", "--example", "validate_timing",
+                    "--example", "scaling"], cwd=ROOT, check=True)
     with tempfile.TemporaryDirectory() as tmp:
         big = os.path.join(tmp, f"synthetic_{args.nodes}.mtlx")
-        with open(big, "w") as f:
-            f.write(synthetic_document(args.nodes))
+        synthetic_document(args.nodes, big)
         files = corpus + [big]
         ours = mtlx_times(library_dir, files, args.repeats)
         theirs = materialx_times(library_dir, corpus, args.repeats)
