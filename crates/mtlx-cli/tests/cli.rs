@@ -200,3 +200,5 @@ fn info_reports_definitions_and_graphs() {
     let text = stdout(&text);
     assert!(text.contains("version: 1.39") && text.contains("shading/odd"), "{text}");
 }
+
+mod traverse;

@@ -2,4 +2,5 @@
 
 mod support;
 mod read;
+mod traverse;
 mod types;
