@@ -46,6 +46,8 @@ pub enum Command {
     Info(InfoArgs),
     /// Walk a graph upstream (what feeds an element) or downstream (what it feeds).
     Traverse(TraverseArgs),
+    /// Draw the graph upstream of a root, or of every root: Mermaid, DOT, SVG, HTML or JSON.
+    Graph(GraphArgs),
 }
 
 #[derive(Args, Debug)]
@@ -113,6 +115,55 @@ pub struct TraverseArgs {
     /// Output format.
     #[arg(long, value_enum, default_value_t)]
     pub format: TextOrJson,
+    #[command(flatten)]
+    pub read: ReadArgs,
+}
+
+#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum GraphFormat {
+    #[default]
+    Mermaid,
+    Dot,
+    Svg,
+    Html,
+    Json,
+}
+
+#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum GraphDirection {
+    #[default]
+    #[value(name = "TD")]
+    Td,
+    #[value(name = "LR")]
+    Lr,
+    #[value(name = "BT")]
+    Bt,
+    #[value(name = "RL")]
+    Rl,
+}
+
+#[derive(Args, Debug)]
+pub struct GraphArgs {
+    /// The document.
+    pub file: PathBuf,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t)]
+    pub format: GraphFormat,
+    /// The output or node to draw upstream of (default: every root).
+    #[arg(long, value_name = "PATH")]
+    pub root: Option<String>,
+    /// Which way the graph flows.
+    #[arg(long, value_enum, default_value_t, ignore_case = true)]
+    pub direction: GraphDirection,
+    /// Show the values of unconnected inputs.
+    #[arg(long)]
+    pub values: bool,
+    /// Descend into the functional nodegraphs that implement nodes.
+    #[arg(long)]
+    pub into_definitions: bool,
+    /// Write to this file (atomically) instead of standard output.
+    #[arg(short = 'o', long = "output", value_name = "OUT")]
+    pub output: Option<PathBuf>,
     #[command(flatten)]
     pub read: ReadArgs,
 }

@@ -33,6 +33,7 @@
 pub mod connections;
 pub mod definitions;
 pub mod document;
+pub mod export;
 pub mod library;
 pub mod source;
 pub mod synthetic;

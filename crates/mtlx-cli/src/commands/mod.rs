@@ -1,6 +1,7 @@
 //! One module per subcommand.
 
 mod fmt;
+mod graph;
 mod info;
 mod traverse;
 mod validate;
@@ -11,6 +12,7 @@ use crate::common::CliResult;
 pub fn run(cli: Cli) -> CliResult {
     match cli.command {
         Command::Fmt(a) => fmt::run(a),
+        Command::Graph(a) => graph::run(a),
         Command::Info(a) => info::run(a),
         Command::Traverse(a) => traverse::run(a),
         Command::Validate(a) => validate::run(a),
