@@ -69,11 +69,10 @@ const KEYWORDS: &[&str] = &[
     "_top",
 ];
 
-/// Whether `id` is a Mermaid keyword (or begins with `end`, which Mermaid's
-/// lexer can split off a longer word before a shape or an arrow).
+/// Whether `id` is a Mermaid keyword. Words that merely begin with one
+/// (`endpoint`, `graph_x`) are fine: the browser test renders them.
 pub fn is_reserved(id: &str) -> bool {
-    let lower = id.to_ascii_lowercase();
-    KEYWORDS.contains(&lower.as_str()) || lower.starts_with("end")
+    KEYWORDS.contains(&id.to_ascii_lowercase().as_str())
 }
 
 /// The Mermaid text of `diagram`, flowing in `direction`.
@@ -241,7 +240,7 @@ mod tests {
         for word in ["end", "END", "End", "graph", "subgraph", "style", "class", "classDef", "click"] {
             assert!(is_reserved(word), "{word}");
         }
-        assert!(is_reserved("endpoint"));
+        assert!(!is_reserved("endpoint"));
         assert!(!is_reserved("graph_end"));
         assert!(!is_reserved("my_node"));
     }

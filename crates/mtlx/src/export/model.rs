@@ -188,8 +188,9 @@ impl Diagram {
     }
 
     /// Identifiers for every cluster and node, unique together and free of
-    /// reserved words, readable (derived from the path) where possible. The
-    /// first `reserved.len()` names are taken before any element's.
+    /// reserved words, readable (derived from the path) where possible.
+    /// `taken` are taken before any element's; `is_reserved` must not hold
+    /// for a word that begins with `n_`.
     pub fn identifiers(&self, taken: &[&str], is_reserved: fn(&str) -> bool) -> Identifiers {
         let mut ids = IdAllocator::default();
         for t in taken {
@@ -211,8 +212,9 @@ pub struct Identifiers {
 }
 
 /// Hands out identifiers: the path with every character other than an
-/// ASCII letter, digit or `_` made `_`, then `_2`, `_3`... on a collision
-/// (`a/b_c` and `a_b/c` both come out `a_b_c`) or a reserved word.
+/// ASCII letter, digit or `_` made `_` (and `n` before a leading digit),
+/// `n_` before a reserved word, then `_2`, `_3`... on a collision (`a/b_c`
+/// and `a_b/c` both come out `a_b_c`).
 #[derive(Default)]
 struct IdAllocator {
     used: FxHashSet<String>,
@@ -225,9 +227,12 @@ impl IdAllocator {
         if base.is_empty() || base.starts_with(|c: char| c.is_ascii_digit()) {
             base.insert(0, 'n');
         }
+        if is_reserved(&base) {
+            base.insert_str(0, "n_");
+        }
         let mut candidate = base.clone();
         let mut k = 2;
-        while is_reserved(&candidate) || self.used.contains(&candidate) {
+        while self.used.contains(&candidate) {
             candidate = format!("{base}_{k}");
             k += 1;
         }
@@ -378,7 +383,8 @@ mod tests {
     #[test]
     fn reserved_identifiers_are_escaped() {
         let mut ids = IdAllocator::default();
-        assert_eq!(ids.allocate("end", |s| s == "end"), "end_2");
+        assert_eq!(ids.allocate("end", |s| s == "end"), "n_end");
+        assert_eq!(ids.allocate("n/end", |s| s == "end"), "n_end_2");
         assert_eq!(ids.allocate("g/end", |s| s == "end"), "g_end");
     }
 }
