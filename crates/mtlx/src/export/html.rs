@@ -79,7 +79,10 @@ const SCRIPT: &str = r#"
     t.remove();
     g.addEventListener('pointerenter', function () { tip.textContent = g.dataset.tip; tip.style.display = 'block'; });
     g.addEventListener('pointermove', function (e) {
-      tip.style.left = (e.clientX + 14) + 'px'; tip.style.top = (e.clientY + 14) + 'px';
+      var x = e.clientX + 14, y = e.clientY + 14;
+      if (x + tip.offsetWidth > innerWidth) x = Math.max(0, e.clientX - 14 - tip.offsetWidth);
+      if (y + tip.offsetHeight > innerHeight) y = Math.max(0, e.clientY - 14 - tip.offsetHeight);
+      tip.style.left = x + 'px'; tip.style.top = y + 'px';
     });
     g.addEventListener('pointerleave', function () { tip.style.display = 'none'; });
   });

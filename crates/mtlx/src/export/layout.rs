@@ -204,17 +204,17 @@ pub fn layout(diagram: &Diagram, sizes: &[(f64, f64)], direction: Direction, spa
         hint: vec![f64::NEG_INFINITY; items.len()],
         u: vec![0.0; items.len()],
         cluster_u: vec![(0.0, 0.0); top],
+        mirror: false,
     };
+    packer.pack();
     for _ in 0..SWEEPS {
-        packer.pack();
         let bary = packer.barycentres();
         let keys = cluster_keys(diagram, &items, &bary);
         for list in &mut packer.children {
             list.sort_by(|x, y| key(x, &bary, &keys).total_cmp(&key(y, &bary, &keys)));
         }
-        packer.hint = bary.iter().zip(&items).map(|(b, it)| b - it.u_ext / 2.0).collect();
+        packer.pack_balanced(&bary);
     }
-    packer.pack();
     let u = packer.u;
     let cluster_u = packer.cluster_u;
 
@@ -509,6 +509,11 @@ fn cluster_keys(diagram: &Diagram, items: &[Item], bary: &[f64]) -> Vec<f64> {
     sum.iter().zip(&count).map(|(s, &n)| if n == 0 { 0.0 } else { s / n as f64 }).collect()
 }
 
+/// Where nothing constrains a block, it starts at 0.
+fn finite(u: f64) -> f64 {
+    if u.is_finite() { u } else { 0.0 }
+}
+
 fn key(b: &Block, bary: &[f64], keys: &[f64]) -> f64 {
     match *b {
         Block::Item(i) => bary[i],
@@ -530,9 +535,35 @@ struct Packer<'a> {
     u: Vec<f64>,
     /// Where each cluster's box starts and ends.
     cluster_u: Vec<(f64, f64)>,
+    /// Packing from the other end: children in reverse order, coordinates
+    /// negated (see [`Packer::pack_balanced`]).
+    mirror: bool,
 }
 
 impl Packer<'_> {
+    /// The mean of a packing that pulls each block right towards its
+    /// barycentre and one that pulls it left (the same packing, mirrored).
+    /// Both keep every block's order and gaps, which are linear
+    /// constraints, so their mean keeps them too; and it centres chains
+    /// between the two pulls instead of leaving them all on one side.
+    fn pack_balanced(&mut self, bary: &[f64]) {
+        self.hint = bary.iter().zip(self.items).map(|(b, it)| b - it.u_ext / 2.0).collect();
+        self.pack();
+        let (right_u, right_c) = (self.u.clone(), self.cluster_u.clone());
+        self.hint = bary.iter().zip(self.items).map(|(b, it)| -(b + it.u_ext / 2.0)).collect();
+        self.mirror = true;
+        self.pack();
+        self.mirror = false;
+        for (i, it) in self.items.iter().enumerate() {
+            let left = -self.u[i] - it.u_ext;
+            self.u[i] = (right_u[i] + left) / 2.0;
+        }
+        for (c, cu) in self.cluster_u.iter_mut().enumerate() {
+            let (start, end) = (-cu.1, -cu.0);
+            *cu = ((right_c[c].0 + start) / 2.0, (right_c[c].1 + end) / 2.0);
+        }
+    }
+
     /// Places every block (see the module docs, step 4).
     fn pack(&mut self) {
         let mut cluster_hint = vec![f64::INFINITY; self.parents.len()];
@@ -544,7 +575,7 @@ impl Packer<'_> {
             }
         }
         let mut skyline = vec![f64::NEG_INFINITY; self.layer_count];
-        self.pack_children(self.parents.len(), &mut skyline, 0.0, &cluster_hint);
+        self.pack_children(self.parents.len(), &mut skyline, f64::NEG_INFINITY, &cluster_hint);
     }
 
     fn after(&self, edge: f64) -> f64 {
@@ -552,24 +583,29 @@ impl Packer<'_> {
     }
 
     fn pack_children(&mut self, list: usize, skyline: &mut [f64], floor: f64, cluster_hint: &[f64]) {
-        for k in 0..self.children[list].len() {
+        let (pad_start, pad_end) =
+            if self.mirror { (self.pads.u_end, self.pads.u_start) } else { (self.pads.u_start, self.pads.u_end) };
+        let count = self.children[list].len();
+        for k in 0..count {
+            let k = if self.mirror { count - 1 - k } else { k };
             match self.children[list][k] {
                 Block::Item(i) => {
                     let l = self.items[i].layer;
-                    let start = self.after(skyline[l]).max(floor).max(self.hint[i]);
+                    let start = finite(self.after(skyline[l]).max(floor).max(self.hint[i]));
                     self.u[i] = start;
                     skyline[l] = start + self.items[i].u_ext;
                 }
                 Block::Cluster(c) => {
                     let Some((lo, hi)) = self.span[c] else { continue };
-                    let mut start = floor.max(cluster_hint[c] - self.pads.u_start);
+                    let mut start = floor.max(cluster_hint[c] - pad_start);
                     for edge in &skyline[lo..=hi] {
                         start = start.max(self.after(*edge));
                     }
-                    let inner_floor = start + self.pads.u_start;
+                    let start = finite(start);
+                    let inner_floor = start + pad_start;
                     let mut inner = vec![f64::NEG_INFINITY; self.layer_count];
                     self.pack_children(c, &mut inner, inner_floor, cluster_hint);
-                    let right = inner[lo..=hi].iter().copied().fold(inner_floor, f64::max) + self.pads.u_end;
+                    let right = inner[lo..=hi].iter().copied().fold(inner_floor, f64::max) + pad_end;
                     self.cluster_u[c] = (start, right);
                     for edge in &mut skyline[lo..=hi] {
                         *edge = right;

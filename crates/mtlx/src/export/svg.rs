@@ -19,7 +19,7 @@ use std::fmt::Write;
 /// character counts.
 const CHAR: f64 = 7.2;
 const LINE: f64 = 16.0;
-const SMALL_CHAR: f64 = 5.6;
+const SMALL_CHAR: f64 = 6.1;
 const PORT_ROW: f64 = 13.0;
 const PAD: f64 = 8.0;
 
@@ -99,7 +99,7 @@ pub fn render(diagram: &Diagram, direction: Direction) -> String {
         h = lay.height
     );
     out.push_str(
-        r##"<defs><marker id="mtlx-arrow" viewBox="0 0 10 10" refX="10" refY="5" markerWidth="7" markerHeight="7" orient="auto-start-reverse"><path d="M0,0 L10,5 L0,10 z" fill="#556"/></marker></defs>
+        r##"<defs><marker id="mtlx-arrow" viewBox="0 0 10 10" refX="10" refY="5" markerUnits="userSpaceOnUse" markerWidth="9" markerHeight="9" orient="auto-start-reverse"><path d="M0,0 L10,5 L0,10 z" fill="#556"/></marker></defs>
 "##,
     );
     out.push_str(r##"<rect class="background" width="100%" height="100%" fill="#fff"/>"##);
