@@ -325,21 +325,31 @@ impl Builder<'_> {
     }
 
     /// The edges into `element` (diagram node `ix`) from the interface
-    /// inputs its inputs are bound to.
+    /// inputs its inputs are bound to; for an interface input itself bound
+    /// to the enclosing graph's interface (a nested nodegraph), the edge
+    /// from that one. Each interface input drawn is expanded in turn; each
+    /// step climbs one nodegraph, so this ends.
     fn interface_edges(&mut self, element: DefRef, ix: NodeIx) {
         let d = element.doc(self.doc);
-        if d.kind(element.id) != ElementKind::Node {
-            return;
-        }
+        let ports: Vec<(ElementId, Option<String>)> = match d.kind(element.id) {
+            ElementKind::Node => d
+                .children_of_kind(element.id, ElementKind::Input)
+                .map(|i| (i, Some(d.name(i).to_owned())))
+                .collect(),
+            ElementKind::Input => vec![(element.id, None)],
+            _ => return,
+        };
         let wrap = |r: DefRef| DefRef { in_library: element.in_library || r.in_library, id: r.id };
-        let inputs: Vec<ElementId> = d.children_of_kind(element.id, ElementKind::Input).collect();
-        for input in inputs {
-            let Ok(Some(conn)) = connections::connection(d, input) else { continue };
+        for (port, name) in ports {
+            let Ok(Some(conn)) = connections::connection(d, port) else { continue };
             let Source::Interface { graph, input: interface } = conn.source else { continue };
             let graph = DefRef { in_library: element.in_library, id: graph };
-            let (from, _) = self.node(wrap(interface), Some(graph));
-            let name = d.name(input).to_owned();
-            self.push_edge(DiagramEdge { from, to: ix, input: Some(name), kind: EdgeKind::Interface });
+            let interface = wrap(interface);
+            let (from, new) = self.node(interface, Some(graph));
+            self.push_edge(DiagramEdge { from, to: ix, input: name, kind: EdgeKind::Interface });
+            if new {
+                self.interface_edges(interface, from);
+            }
         }
     }
 }

@@ -48,10 +48,14 @@ try {
       try {
         await mermaid.parse(d.text);
         const { svg } = await mermaid.render('diagram' + i, d.text);
-        const doc = new DOMParser().parseFromString(svg, 'image/svg+xml');
-        entry.nodes = doc.querySelectorAll('g.node').length;
-        entry.clusters = doc.querySelectorAll('g.cluster').length;
-        entry.edges = doc.querySelectorAll('path.flowchart-link').length;
+        // Counted in the page's own (HTML) parse: Mermaid's SVG text can
+        // hold HTML such as <br>, which an XML parser rejects.
+        const holder = document.getElementById('out');
+        holder.innerHTML = svg;
+        entry.nodes = holder.querySelectorAll('g.node').length;
+        entry.clusters = holder.querySelectorAll('g.cluster').length;
+        entry.edges = holder.querySelectorAll('path.flowchart-link').length;
+        holder.innerHTML = '';
       } catch (e) {
         entry.error = String((e && e.message) || e);
       }
