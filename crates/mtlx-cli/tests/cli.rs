@@ -202,3 +202,4 @@ fn info_reports_definitions_and_graphs() {
 }
 
 mod traverse;
+mod graph;

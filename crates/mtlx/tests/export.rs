@@ -152,7 +152,8 @@ fn declared_ids(text: &str) -> HashMap<String, String> {
         for token in ends {
             let at = token.find(['[', '(']).expect("a shape");
             let (id, label) = token.split_at(at);
-            let label = label.trim_start_matches('(').trim_start_matches('[').trim_end_matches(')').trim_end_matches(']');
+            let label =
+                label.trim_start_matches('(').trim_start_matches('[').trim_end_matches(')').trim_end_matches(']');
             if let Some(previous) = out.insert(id.to_owned(), label.to_owned()) {
                 assert_eq!(previous, label, "identifier {id} names two nodes");
             }
@@ -241,7 +242,11 @@ fn values_and_definitions() {
     assert!(edges.contains(&(inner.into(), "-->".into(), "[NG_twice_float/out]".into())), "{text}");
     // The functional graph's interface is its nodedef's.
     assert!(
-        edges.contains(&("([ND_twice_float/in])".into(), "==.in1==>".into(), "[\"NG_twice_float/m<br/>in2 = 2\"]".into())),
+        edges.contains(&(
+            "([ND_twice_float/in])".into(),
+            "==.in1==>".into(),
+            "[\"NG_twice_float/m<br/>in2 = 2\"]".into()
+        )),
         "{text}"
     );
     let graph = deep.clusters.iter().find(|c| c.path == "NG_twice_float").expect("the definition's box");
@@ -258,10 +263,7 @@ fn a_cycle_is_reported_and_drawn_up_to_it() {
     let diagram = Diagram::of_document(&doc, DiagramOptions::default());
     assert_eq!(diagram.errors.len(), 1);
     let text = mermaid::render(&diagram, Direction::TD);
-    assert_eq!(
-        mermaid_edges(&text),
-        edges(&[("[a]", "-->", "[out]"), ("[b]", "--.in1-->", "[a]")]),
-    );
+    assert_eq!(mermaid_edges(&text), edges(&[("[a]", "-->", "[out]"), ("[b]", "--.in1-->", "[a]")]),);
     // The layout still places everything.
     let lay = svg::layout_of(&diagram, Direction::TD);
     assert!(lay.nodes.iter().all(|r| r.w > 0.0 && r.x.is_finite() && r.y.is_finite()));
@@ -301,7 +303,9 @@ fn json_lists_the_model() {
     assert_eq!(first["from"], "outer/sum");
     assert_eq!(first["to"], "outer/out");
     assert_eq!(first["kind"], "output");
-    assert!(value["nodes"].as_array().unwrap().iter().any(|n| n["kind"] == "interface_input" && n["path"] == "outer/base"));
+    assert!(
+        value["nodes"].as_array().unwrap().iter().any(|n| n["kind"] == "interface_input" && n["path"] == "outer/base")
+    );
 }
 
 /// What an SVG shows: node paths, edges (from, to, input), cluster paths.
@@ -560,7 +564,10 @@ fn svg_and_layout_over_the_corpus() {
                 for edge in edges.as_array().into_iter().flatten() {
                     let (Some(up), Some(down)) = (edge[0].as_str(), edge[2].as_str()) else { continue };
                     let input = edge[1].as_str().map(|c| c.rsplit('/').next().unwrap_or(c).to_owned());
-                    assert!(have.contains(&(up.to_owned(), down.to_owned(), input.clone())), "{name}: {up} {input:?} {down}");
+                    assert!(
+                        have.contains(&(up.to_owned(), down.to_owned(), input.clone())),
+                        "{name}: {up} {input:?} {down}"
+                    );
                 }
             }
         }
@@ -583,7 +590,8 @@ fn browser_dir() -> PathBuf {
 /// Whether node, Chromium and the npm packages are here; a loud skip when
 /// not, a failure under CI (where `tests/browser/run.sh` installs them).
 fn browser_available() -> bool {
-    let chromium = std::env::var_os("CHROMIUM").map(PathBuf::from).unwrap_or_else(|| PathBuf::from("/usr/bin/chromium"));
+    let chromium =
+        std::env::var_os("CHROMIUM").map(PathBuf::from).unwrap_or_else(|| PathBuf::from("/usr/bin/chromium"));
     let node = std::process::Command::new("node").arg("--version").output().is_ok_and(|o| o.status.success());
     let packages = browser_dir().join("node_modules/mermaid/dist/mermaid.min.js").is_file()
         && browser_dir().join("node_modules/playwright-core").is_dir();

@@ -93,12 +93,8 @@ const SCRIPT: &str = r#"
 pub fn render(diagram: &Diagram, direction: Direction, title: &str) -> String {
     let svg = svg::render(diagram, direction);
     let title = escape(title);
-    let summary = format!(
-        "{} nodes, {} edges, {} nodegraphs",
-        diagram.nodes.len(),
-        diagram.edges.len(),
-        diagram.clusters.len()
-    );
+    let summary =
+        format!("{} nodes, {} edges, {} nodegraphs", diagram.nodes.len(), diagram.edges.len(), diagram.clusters.len());
     format!(
         "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>{title}</title>\n\
          <style>{STYLE}</style>\n</head>\n<body>\n<header><span class=\"title\">{title} — {summary}</span>\

@@ -166,13 +166,7 @@ pub fn layout(diagram: &Diagram, sizes: &[(f64, f64)], direction: Direction, spa
         if a != b {
             let cluster = common_cluster(diagram, items[a].cluster, items[b].cluster);
             for layer in items[a].layer + 1..items[b].layer {
-                items.push(Item {
-                    layer,
-                    cluster,
-                    u_ext: spacing.dummy_width,
-                    v_ext: 0.0,
-                    neighbours: Vec::new(),
-                });
+                items.push(Item { layer, cluster, u_ext: spacing.dummy_width, v_ext: 0.0, neighbours: Vec::new() });
                 chain.push(items.len() - 1);
             }
             chain.push(b);
@@ -273,7 +267,8 @@ pub fn layout(diagram: &Diagram, sizes: &[(f64, f64)], direction: Direction, spa
         .fold(0.0f64, f64::max);
     let u_total = u_max - u_min;
     let m = spacing.margin;
-    let (width, height) = if horizontal { (v_total + 2.0 * m, u_total + 2.0 * m) } else { (u_total + 2.0 * m, v_total + 2.0 * m) };
+    let (width, height) =
+        if horizontal { (v_total + 2.0 * m, u_total + 2.0 * m) } else { (u_total + 2.0 * m, v_total + 2.0 * m) };
     let to_screen = |r: (f64, f64, f64, f64)| -> Rect {
         let (u, v, ue, ve) = (r.0 - u_min, r.1, r.2, r.3);
         match direction {

@@ -186,8 +186,7 @@ fn is_word(s: &str) -> bool {
 
 /// Labels that stand unquoted between brackets: a path of plain names.
 fn is_plain(s: &str) -> bool {
-    s.starts_with(|c: char| c.is_ascii_alphanumeric() || c == '_')
-        && s.split('/').all(is_word)
+    s.starts_with(|c: char| c.is_ascii_alphanumeric() || c == '_') && s.split('/').all(is_word)
 }
 
 /// `s` as a quoted Mermaid string.

@@ -332,10 +332,9 @@ impl Builder<'_> {
     fn interface_edges(&mut self, element: DefRef, ix: NodeIx) {
         let d = element.doc(self.doc);
         let ports: Vec<(ElementId, Option<String>)> = match d.kind(element.id) {
-            ElementKind::Node => d
-                .children_of_kind(element.id, ElementKind::Input)
-                .map(|i| (i, Some(d.name(i).to_owned())))
-                .collect(),
+            ElementKind::Node => {
+                d.children_of_kind(element.id, ElementKind::Input).map(|i| (i, Some(d.name(i).to_owned()))).collect()
+            }
             ElementKind::Input => vec![(element.id, None)],
             _ => return,
         };

@@ -211,9 +211,7 @@ fn draw_node(out: &mut String, diagram: &Diagram, i: usize, r: Rect, ports: &[(S
     if !ports.is_empty() {
         match direction {
             Direction::TD => y += PORT_ROW,
-            Direction::LR => {
-                x += ports.iter().map(|(n, _)| text_width(n, SMALL_CHAR)).fold(0.0, f64::max) + PAD
-            }
+            Direction::LR => x += ports.iter().map(|(n, _)| text_width(n, SMALL_CHAR)).fold(0.0, f64::max) + PAD,
             Direction::BT | Direction::RL => {}
         }
     }
@@ -221,11 +219,8 @@ fn draw_node(out: &mut String, diagram: &Diagram, i: usize, r: Rect, ports: &[(S
     let small_ink = if n.kind == NodeKind::Node { "#667" } else { ink };
     let mut line_y = y + LINE - 2.0;
     for line in std::iter::once(&t.subtitle).chain(&t.values) {
-        let _ = write!(
-            out,
-            r#"<text x="{x:.1}" y="{line_y:.1}" fill="{small_ink}" font-size="10">{}</text>"#,
-            text(line)
-        );
+        let _ =
+            write!(out, r#"<text x="{x:.1}" y="{line_y:.1}" fill="{small_ink}" font-size="10">{}</text>"#, text(line));
         line_y += LINE;
     }
     for (name, p) in ports {
