@@ -2,11 +2,11 @@
 //! boxes around their contents.
 //!
 //! 1. **Layers.** Cycles (only in broken documents) are broken by
-//!    reversing the back edges of a depth-first search. Each node's rank is
-//!    its longest path to a sink, and layers count down from the deepest:
-//!    the roots sit in the last layer, and each node sits one layer before
-//!    the nearest node it feeds... at the latest (an interface input right
-//!    above the node bound to it).
+//!    reversing the back edges of a depth-first search. Each sink (a root)
+//!    takes the layer its longest path from a source gives, so an output
+//!    sits right after its node; every other node then moves as late as the
+//!    nodes it feeds allow, so an interface input sits right before the
+//!    node bound to it.
 //! 2. **Dummies.** An edge that spans several layers gets a dummy item in
 //!    each layer between, in the innermost nodegraph holding both ends, so
 //!    that it is routed through a slot of its own and never through a box.
@@ -380,7 +380,11 @@ fn back_edges(n: usize, edges: &[(usize, usize)]) -> Vec<bool> {
     back
 }
 
-/// Layers from the sinks: `max rank - longest path to a sink`.
+/// Layers: each sink as early as its longest path from a source allows
+/// (an output right after its node), then every other node as late as what
+/// it feeds allows (an interface input right before its node). Edges then
+/// span as few layers as this simple scheme gives, and a long chain with
+/// many roots does not stretch every root's edge to the last layer.
 fn assign_layers(n: usize, edges: &[(usize, usize)]) -> Vec<usize> {
     let mut out_edges: Vec<Vec<usize>> = vec![Vec::new(); n];
     let mut indegree = vec![0usize; n];
@@ -402,12 +406,18 @@ fn assign_layers(n: usize, edges: &[(usize, usize)]) -> Vec<usize> {
             }
         }
     }
-    let mut rank = vec![0usize; n];
-    for &v in order.iter().rev() {
-        rank[v] = out_edges[v].iter().map(|&w| rank[w] + 1).max().unwrap_or(0);
+    let mut layer = vec![0usize; n];
+    for &v in &order {
+        for &w in &out_edges[v] {
+            layer[w] = layer[w].max(layer[v] + 1);
+        }
     }
-    let max = rank.iter().copied().max().unwrap_or(0);
-    rank.iter().map(|r| max - r).collect()
+    for &v in order.iter().rev() {
+        if let Some(latest) = out_edges[v].iter().map(|&w| layer[w]).min() {
+            layer[v] = latest.saturating_sub(1).max(layer[v]);
+        }
+    }
+    layer
 }
 
 fn ancestors(diagram: &Diagram, c: Option<usize>) -> Vec<usize> {
@@ -570,14 +580,17 @@ impl Packer<'_> {
             }
         }
         let mut skyline = vec![f64::NEG_INFINITY; self.layer_count];
-        self.pack_children(self.parents.len(), &mut skyline, f64::NEG_INFINITY, &cluster_hint);
+        self.pack_children(self.parents.len(), &mut skyline, 0, f64::NEG_INFINITY, &cluster_hint);
     }
 
     fn after(&self, edge: f64) -> f64 {
         if edge == f64::NEG_INFINITY { edge } else { edge + self.gap }
     }
 
-    fn pack_children(&mut self, list: usize, skyline: &mut [f64], floor: f64, cluster_hint: &[f64]) {
+    /// Packs the children of `list` against `skyline`, the right edge so
+    /// far of each layer from `base` on (a box's skyline covers only its
+    /// own layers, which keeps packing linear in the drawing's size).
+    fn pack_children(&mut self, list: usize, skyline: &mut [f64], base: usize, floor: f64, cluster_hint: &[f64]) {
         let (pad_start, pad_end) =
             if self.mirror { (self.pads.u_end, self.pads.u_start) } else { (self.pads.u_start, self.pads.u_end) };
         let count = self.children[list].len();
@@ -585,7 +598,7 @@ impl Packer<'_> {
             let k = if self.mirror { count - 1 - k } else { k };
             match self.children[list][k] {
                 Block::Item(i) => {
-                    let l = self.items[i].layer;
+                    let l = self.items[i].layer - base;
                     let start = finite(self.after(skyline[l]).max(floor).max(self.hint[i]));
                     self.u[i] = start;
                     skyline[l] = start + self.items[i].u_ext;
@@ -593,16 +606,16 @@ impl Packer<'_> {
                 Block::Cluster(c) => {
                     let Some((lo, hi)) = self.span[c] else { continue };
                     let mut start = floor.max(cluster_hint[c] - pad_start);
-                    for edge in &skyline[lo..=hi] {
+                    for edge in &skyline[lo - base..=hi - base] {
                         start = start.max(self.after(*edge));
                     }
                     let start = finite(start);
                     let inner_floor = start + pad_start;
-                    let mut inner = vec![f64::NEG_INFINITY; self.layer_count];
-                    self.pack_children(c, &mut inner, inner_floor, cluster_hint);
-                    let right = inner[lo..=hi].iter().copied().fold(inner_floor, f64::max) + pad_end;
+                    let mut inner = vec![f64::NEG_INFINITY; hi - lo + 1];
+                    self.pack_children(c, &mut inner, lo, inner_floor, cluster_hint);
+                    let right = inner.iter().copied().fold(inner_floor, f64::max) + pad_end;
                     self.cluster_u[c] = (start, right);
-                    for edge in &mut skyline[lo..=hi] {
+                    for edge in &mut skyline[lo - base..=hi - base] {
                         *edge = right;
                     }
                 }

@@ -148,8 +148,15 @@ impl Diagram {
         let walk_options = UpstreamOptions { into_definitions: options.into_definitions };
         let Some(&first) = roots.first() else { return builder.diagram };
         let mut walk = Upstream::new(doc, first, walk_options);
+        let mut clean = true;
         for &root in roots {
-            walk.restart(root);
+            // Edges the earlier walks drew are not walked again.
+            if clean {
+                walk.continue_from(root);
+            } else {
+                walk.restart(root);
+                clean = true;
+            }
             let (ix, new) = builder.node(DefRef::local(root), None);
             builder.diagram.nodes[ix].root = true;
             if !builder.diagram.roots.contains(&ix) {
@@ -161,7 +168,10 @@ impl Diagram {
             for step in walk.by_ref() {
                 match step {
                     Ok(edge) => builder.traversal_edge(edge),
-                    Err(error) => builder.diagram.errors.push(error),
+                    Err(error) => {
+                        builder.diagram.errors.push(error);
+                        clean = false;
+                    }
                 }
             }
         }

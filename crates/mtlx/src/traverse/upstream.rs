@@ -95,6 +95,22 @@ impl<'a> Upstream<'a> {
         self.stack.push(frame);
     }
 
+    /// Walks on from another root, keeping what earlier walks expanded: an
+    /// element already done ends an edge but is not walked again, so the
+    /// walks from many roots cost the union of their graphs rather than the
+    /// sum, and yield each edge of the union once (diagrams of every root).
+    /// After a walk stopped by a cycle, use [`Upstream::restart`] instead.
+    pub fn continue_from(&mut self, root: ElementId) {
+        self.stack.clear();
+        let root = DefRef::local(root);
+        if self.marks.get(root) == Mark::Done {
+            return;
+        }
+        self.marks.set(root, Mark::OnPath);
+        let frame = self.frame(root);
+        self.stack.push(frame);
+    }
+
     /// The options of the walk.
     pub fn options(&self) -> UpstreamOptions {
         self.options
