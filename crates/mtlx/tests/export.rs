@@ -571,12 +571,24 @@ fn svg_and_layout_over_the_corpus() {
                 }
             }
         }
+        // Walking every root at once draws the union of each root's diagram.
+        let key = |d: &Diagram, e: &mtlx::export::DiagramEdge| {
+            (d.nodes[e.from].path.clone(), d.nodes[e.to].path.clone(), e.input.clone(), e.kind)
+        };
+        let all: HashSet<_> = diagram.edges.iter().map(|e| key(&diagram, e)).collect();
+        let mut union = HashSet::new();
+        for r in mtlx::traverse::roots(doc) {
+            let one = Diagram::upstream(doc, &[r], DiagramOptions::default());
+            union.extend(one.edges.iter().map(|e| key(&one, e)));
+        }
+        assert_eq!(all, union, "{name}");
         for (i, n) in diagram.nodes.iter().enumerate() {
             if n.kind == NodeKind::InterfaceInput {
                 assert!(diagram.edges.iter().any(|e| e.from == i && e.kind == EdgeKind::Interface), "{name}");
             }
         }
     }
+    eprintln!("{} documents, {nodes} nodes drawn", docs.len());
     assert!(docs.len() > 150, "only {} documents", docs.len());
     assert!(nodes > 1000, "only {nodes} nodes drawn");
 }
