@@ -329,3 +329,53 @@ fn validate_agrees_with_materialx_over_the_corpus() {
     assert_eq!(differ, ["cascade_nodegraphs.mtlx", "top_level_input.mtlx"]);
     assert_eq!(out.status.code(), Some(1));
 }
+
+// ----- robustness ----------------------------------------------------------
+
+/// Every subcommand on every regression case (hostile or broken documents
+/// of our own, and minimised fuzz findings): a result or a clear error, the
+/// exit status of the contract, never a panic.
+#[test]
+fn no_subcommand_panics_on_a_regression_case() {
+    let dir = fixture("regressions");
+    let mut cases: Vec<PathBuf> = std::fs::read_dir(&dir)
+        .expect("regression cases")
+        .flatten()
+        .map(|e| e.path())
+        .filter(|p| p.extension().is_some_and(|e| e == "mtlx"))
+        .collect();
+    cases.sort();
+    assert!(cases.len() >= 7);
+    let library = corpus().map(|c| c.join("materialx-1.39.5/libraries"));
+    for case in &cases {
+        let file = case.to_str().unwrap();
+        let doc = std::fs::read_to_string(case).unwrap_or_default();
+        // Some path in the document to aim element-taking subcommands at.
+        let some_path = ["mat", "out", "result", "loop", "g", "c", "m"]
+            .into_iter()
+            .find(|p| doc.contains(&format!("name=\"{p}\"")))
+            .unwrap_or("out");
+        let runs: Vec<Vec<&str>> = vec![
+            vec!["validate", file],
+            vec!["validate", "--format", "json", "--strict", file],
+            vec!["info", "--format", "json", file],
+            vec!["fmt", file],
+            vec!["fmt", "--check", file],
+            vec!["traverse", file, "--upstream", some_path],
+            vec!["traverse", file, "--downstream", some_path, "--format", "json"],
+            vec!["traverse", file, "--upstream", some_path, "--into-definitions"],
+        ];
+        for mut args in runs {
+            if let Some(lib) = &library {
+                args.extend(["--library", lib.to_str().unwrap()]);
+            }
+            let out = mtlx(&args);
+            let code = out.status.code();
+            assert!(matches!(code, Some(0..=2)), "{args:?}: exit {code:?}\n{}", stderr(&out));
+            assert!(!stderr(&out).contains("panicked"), "{args:?}:\n{}", stderr(&out));
+            if code == Some(2) {
+                assert!(!stderr(&out).trim().is_empty(), "{args:?}: exit 2 says why");
+            }
+        }
+    }
+}
