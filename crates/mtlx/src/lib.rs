@@ -28,19 +28,25 @@
 
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
-#![cfg_attr(not(test), deny(clippy::print_stdout, clippy::print_stderr, clippy::exit))]
+#![cfg_attr(
+    not(test),
+    deny(clippy::print_stdout, clippy::print_stderr, clippy::exit)
+)]
 
 pub mod connections;
 pub mod definitions;
 pub mod document;
+pub mod edit;
 pub mod library;
 pub mod source;
 pub mod xml;
 
+pub use definitions::{DefRef, Definitions};
 pub use document::{
     Document, EditError, Element, ElementId, ElementKind, GeomPropDef, Implementation, Input,
     Interface, Node, NodeDef, NodeGraph, Output, Port, Position, Token, TypeDef,
 };
-pub use definitions::{DefRef, Definitions};
 pub use source::{FileId, LineCol, Origin, SourceFile, Span};
-pub use xml::{ReadError, ReadOptions, WriteOptions, read_bytes, read_file, read_str, write_string};
+pub use xml::{
+    ReadError, ReadOptions, WriteOptions, read_bytes, read_file, read_str, write_string,
+};

@@ -7,7 +7,8 @@
 //! are imported (first one of a name wins; the file root's `colorspace`,
 //! `fileprefix`, `geomprefix` and `namespace` pass to each imported element
 //! that lacks its own; a `namespace` qualifies the imported name as
-//! `ns:name`). Files are taken in sorted path order, so the result does not
+//! `ns:name`). Files are taken in MaterialX's order (a folder's files before
+//! its subfolders'), sorted within each folder, so the result does not
 //! depend on the file system's listing order. The library is then attached
 //! to documents with [`Document::set_library`], held apart from them.
 
@@ -26,7 +27,9 @@ pub const LIBRARY_PATH_VAR: &str = "MTLX_LIBRARY_PATH";
 /// MaterialX's own.
 pub fn default_library_dirs() -> Vec<PathBuf> {
     if let Some(v) = std::env::var_os(LIBRARY_PATH_VAR) {
-        let dirs: Vec<PathBuf> = std::env::split_paths(&v).filter(|p| !p.as_os_str().is_empty()).collect();
+        let dirs: Vec<PathBuf> = std::env::split_paths(&v)
+            .filter(|p| !p.as_os_str().is_empty())
+            .collect();
         if !dirs.is_empty() {
             return dirs;
         }
@@ -35,24 +38,38 @@ pub fn default_library_dirs() -> Vec<PathBuf> {
         .map(PathBuf::from)
         .filter(|p| p.is_absolute())
         .or_else(|| std::env::var_os("HOME").map(|h| PathBuf::from(h).join(".local/share")));
-    data_home.map(|d| vec![d.join("mtlx").join("libraries")]).unwrap_or_default()
+    data_home
+        .map(|d| vec![d.join("mtlx").join("libraries")])
+        .unwrap_or_default()
 }
 
-/// Every `.mtlx` file under `dir`, recursively, in sorted order.
+/// Every `.mtlx` file under `dir`, recursively, in MaterialX's order: a
+/// folder's own files before those of its subfolders (`loadLibrary` walks
+/// `getSubDirectories`, the folder first, and reads each folder's files in
+/// turn), each level sorted by name so the order never depends on the file
+/// system. The order matters: the first implementation of a nodedef is the
+/// one `getImplementation` picks, and `stdlib/stdlib_ng.mtlx` must come
+/// before `stdlib/genosl/...`.
 pub fn library_files(dir: &Path) -> std::io::Result<Vec<PathBuf>> {
     let mut files = Vec::new();
     let mut pending = vec![dir.to_path_buf()];
     while let Some(d) = pending.pop() {
+        let mut here = Vec::new();
+        let mut subdirs = Vec::new();
         for entry in std::fs::read_dir(&d)? {
             let path = entry?.path();
             if path.is_dir() {
-                pending.push(path);
+                subdirs.push(path);
             } else if path.extension().is_some_and(|e| e == "mtlx") {
-                files.push(path);
+                here.push(path);
             }
         }
+        here.sort();
+        files.extend(here);
+        // Pre-order: the first subfolder (by name) is walked next.
+        subdirs.sort();
+        pending.extend(subdirs.into_iter().rev());
     }
-    files.sort();
     Ok(files)
 }
 
@@ -60,13 +77,18 @@ pub fn library_files(dir: &Path) -> std::io::Result<Vec<PathBuf>> {
 pub fn load_libraries(dirs: &[PathBuf]) -> Result<Document, ReadError> {
     let mut library = Document::new();
     for dir in dirs {
-        let files = library_files(dir).map_err(|source| ReadError::Io { path: dir.clone(), source })?;
+        let files = library_files(dir).map_err(|source| ReadError::Io {
+            path: dir.clone(),
+            source,
+        })?;
         for file in files {
             let part = read_file(&file, &ReadOptions::default())?;
             import_library(&mut library, &part);
         }
     }
-    library.set_attribute(ElementId::ROOT, "version", "1.39").ok();
+    library
+        .set_attribute(ElementId::ROOT, "version", "1.39")
+        .ok();
     Ok(library)
 }
 
@@ -83,11 +105,16 @@ const INHERITED: [&str; 4] = ["fileprefix", "geomprefix", "colorspace", "namespa
 pub fn import_library(library: &mut Document, part: &Document) {
     let root_attrs: Vec<(String, String)> = INHERITED
         .iter()
-        .filter_map(|k| part.attribute(ElementId::ROOT, k).map(|v| ((*k).to_owned(), v.to_owned())))
+        .filter_map(|k| {
+            part.attribute(ElementId::ROOT, k)
+                .map(|v| ((*k).to_owned(), v.to_owned()))
+        })
         .collect();
     for child in part.child_elements(ElementId::ROOT).collect::<Vec<_>>() {
         let name = part.name(child);
-        let namespace = part.attribute(child, "namespace").or_else(|| part.attribute(ElementId::ROOT, "namespace"));
+        let namespace = part
+            .attribute(child, "namespace")
+            .or_else(|| part.attribute(ElementId::ROOT, "namespace"));
         let qualified = match namespace {
             Some(ns) if !ns.is_empty() => format!("{ns}:{name}"),
             _ => name.to_owned(),
@@ -95,7 +122,13 @@ pub fn import_library(library: &mut Document, part: &Document) {
         if library.child(ElementId::ROOT, &qualified).is_some() {
             continue;
         }
-        let Ok(copy) = library.copy_from_keeping_origin(part, child, ElementId::ROOT, &qualified, Position::Last) else {
+        let Ok(copy) = library.copy_from_keeping_origin(
+            part,
+            child,
+            ElementId::ROOT,
+            &qualified,
+            Position::Last,
+        ) else {
             continue;
         };
         for (k, v) in &root_attrs {

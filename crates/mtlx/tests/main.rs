@@ -1,3 +1,5 @@
 //! Integration tests: one binary, one module per area.
 
 mod support;
+
+mod flatten;

@@ -3,6 +3,8 @@
 
 #![allow(dead_code)]
 
+pub mod signature;
+
 use mtlx::{Document, ReadOptions};
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, OnceLock};
@@ -23,9 +25,15 @@ pub fn corpus() -> Option<PathBuf> {
         return Some(candidate);
     }
     if std::env::var_os("CI").is_some() {
-        panic!("the conformance corpus is missing at {} (set MTLX_CORPUS)", candidate.display());
+        panic!(
+            "the conformance corpus is missing at {} (set MTLX_CORPUS)",
+            candidate.display()
+        );
     }
-    eprintln!("SKIPPED: conformance corpus not found at {} (set MTLX_CORPUS to run these tests)", candidate.display());
+    eprintln!(
+        "SKIPPED: conformance corpus not found at {} (set MTLX_CORPUS to run these tests)",
+        candidate.display()
+    );
     None
 }
 
@@ -47,11 +55,15 @@ pub fn standard_library() -> Option<Arc<Document>> {
 
 /// Every corpus document (`resources/**/*.mtlx`), sorted.
 pub fn corpus_documents() -> Vec<PathBuf> {
-    let Some(corpus) = corpus() else { return Vec::new() };
+    let Some(corpus) = corpus() else {
+        return Vec::new();
+    };
     let mut out = Vec::new();
     let mut pending = vec![corpus.join("materialx-1.39.5/resources")];
     while let Some(dir) = pending.pop() {
-        let Ok(entries) = std::fs::read_dir(&dir) else { continue };
+        let Ok(entries) = std::fs::read_dir(&dir) else {
+            continue;
+        };
         for entry in entries.flatten() {
             let path = entry.path();
             if path.is_dir() {
@@ -90,7 +102,8 @@ pub fn read_with_library(path: &Path) -> Document {
 
 /// Reads a document from text with the standard library attached.
 pub fn parse_with_library(text: &str) -> Document {
-    let mut doc = mtlx::read_str(text, "fixture.mtlx", &ReadOptions::default()).unwrap_or_else(|e| panic!("{e}"));
+    let mut doc = mtlx::read_str(text, "fixture.mtlx", &ReadOptions::default())
+        .unwrap_or_else(|e| panic!("{e}"));
     doc.set_library(standard_library());
     doc
 }

@@ -1,0 +1,807 @@
+//! Flattening: node instances into the contents of their functional
+//! nodegraphs, and compound nodegraphs into their parent scope.
+//!
+//! Both operations keep the meaning of every root that survives (what flows
+//! into it), and leave no residue: no `output=""`, no `interfacename=""`, no
+//! interface element of a dissolved graph.
+//!
+//! **Flattening a node instance** `N` in scope `S`, implemented by graph `G`:
+//! 1. Every node (and nested nodegraph) of `G` is copied into `S` just before
+//!    `N`, under its own name if `S` has it free, else a fresh one
+//!    ([`Namer`]); connections between the copies follow the renames.
+//! 2. Each copied input bound to `G`'s interface (`interfacename="x"`) takes
+//!    `N`'s binding for `x` (its value, or its connection, with its
+//!    `colorspace`, `unit` and `unittype`), or the definition's default for
+//!    `x` when `N` leaves it out. A `defaultgeomprop` becomes the
+//!    geometric-property node its `<geompropdef>` describes (`UV0` is a
+//!    `texcoord` with `index` 0, `Nworld` a `normal` with `space` world...),
+//!    one per scope, geometric property and type.
+//! 3. Every port connected to `N` is reconnected to what feeds the output of
+//!    `G` it asked for (`output=`, or `G`'s first output).
+//! 4. `N` is removed.
+//!
+//! [`Flattener::flatten_all_nodes`] repeats this at document scope and in
+//! every compound nodegraph, the copies included, until no node has a
+//! nodegraph implementation. Functional graphs themselves are definitions
+//! and are left alone.
+//!
+//! **Dissolving a compound nodegraph** `H` into its parent scope `S`: its
+//! nodes move to `S` (renamed where `S` has the name taken), every inner
+//! input bound to `H`'s interface takes that interface input's binding, and
+//! every port connected to an output of `H` is reconnected to what feeds it.
+//! At document scope each output of `H` is kept as a document-scope
+//! `<output>` named `H_output`, so that what `H` computed stays a root.
+//!
+//! Every look-up goes through [`crate::connections`] (what a port is
+//! connected to, who is connected to an element) and
+//! [`crate::definitions`] (nodedefs, implementations, geompropdefs); every
+//! change goes through the document's edit primitives, which keep the
+//! indexes right, so each step costs what it touches and flattening a whole
+//! document is linear in its size (plus what the copies add).
+
+use super::namer::Namer;
+use crate::connections::{self, Downstream, Source};
+use crate::definitions::{DefRef, Definitions};
+use crate::document::{Document, EditError, ElementId, ElementKind, Position};
+use rustc_hash::FxHashMap;
+use std::rc::Rc;
+use std::sync::Arc;
+
+/// Attributes that bind a port: a value, or one connection.
+const BINDING_ATTRIBUTES: [&str; 5] = ["value", "nodename", "nodegraph", "output", "interfacename"];
+/// Attributes that travel with a binding.
+const QUALIFIERS: [&str; 3] = ["colorspace", "unit", "unittype"];
+
+/// Why a flattening was refused.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[non_exhaustive]
+pub enum FlattenError {
+    /// The element to flatten is not a node.
+    #[error("'{0}' is not a node")]
+    NotANode(String),
+    /// The node's implementation is not a nodegraph (or it has none).
+    #[error("node '{0}' has no nodegraph implementation")]
+    NotGraphImplemented(String),
+    /// The element to dissolve is not a compound nodegraph.
+    #[error("'{0}' is not a compound nodegraph")]
+    NotCompound(String),
+    /// A port asks for an output the implementation does not have.
+    #[error(
+        "'{port}' asks for output '{output}' of '{node}', which its implementation '{graph}' does not have"
+    )]
+    NoSuchOutput {
+        /// The downstream port's path.
+        port: String,
+        /// The output it names.
+        output: String,
+        /// The node being flattened.
+        node: String,
+        /// The implementation graph.
+        graph: String,
+    },
+    /// The implementation instantiates, directly or not, the node it implements.
+    #[error(
+        "node '{node}' is implemented by '{graph}', which instantiates it again: flattening would never end"
+    )]
+    Recursive {
+        /// The node being flattened.
+        node: String,
+        /// The implementation graph.
+        graph: String,
+    },
+    /// An edit failed.
+    #[error(transparent)]
+    Edit(#[from] EditError),
+}
+
+/// What a flattening did.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct FlattenSummary {
+    /// Node instances replaced by their implementation's contents.
+    pub nodes_flattened: usize,
+    /// Compound nodegraphs dissolved into their parent scope.
+    pub nodegraphs_dissolved: usize,
+    /// Top-level elements created (copies, geometric-property nodes, outputs).
+    pub elements_created: usize,
+}
+
+/// A binding of a port, captured before the edits that move it elsewhere.
+#[derive(Debug, Clone, Default)]
+struct Binding {
+    /// Binding attributes and qualifiers, in a fixed order.
+    attrs: Vec<(&'static str, String)>,
+    /// A `defaultgeomprop` that stands for the port's value.
+    geomprop: Option<String>,
+}
+
+impl Binding {
+    fn of(doc: &Document, port: ElementId) -> Binding {
+        let mut attrs = Vec::new();
+        for k in BINDING_ATTRIBUTES.into_iter().chain(QUALIFIERS) {
+            if let Some(v) = doc.attribute(port, k) {
+                // An empty reference binds nothing: never carry it along.
+                if v.is_empty() && k != "value" {
+                    continue;
+                }
+                attrs.push((k, v.to_owned()));
+            }
+        }
+        let bound = attrs.iter().any(|(k, _)| BINDING_ATTRIBUTES.contains(k));
+        let geomprop = if bound {
+            None
+        } else {
+            doc.attribute(port, "defaultgeomprop")
+                .filter(|g| !g.is_empty())
+                .map(str::to_owned)
+        };
+        Binding { attrs, geomprop }
+    }
+
+    /// Only the value and its qualifiers (what an unconnected output offers).
+    fn value_only(mut self) -> Binding {
+        self.attrs
+            .retain(|(k, _)| *k == "value" || QUALIFIERS.contains(k));
+        self
+    }
+}
+
+/// What an output of a graph delivers.
+#[derive(Debug, Clone)]
+enum Feed {
+    /// An output of a node of the graph (`output` for one of several).
+    Node {
+        name: String,
+        output: Option<String>,
+    },
+    /// An output of a nodegraph nested in the graph.
+    Graph { name: String, output: String },
+    /// No connection: a value, or nothing.
+    Value(Binding),
+}
+
+impl Feed {
+    fn of(doc: &Document, output: ElementId) -> Feed {
+        match connections::connection(doc, output) {
+            Ok(Some(c)) => match c.source {
+                Source::Node { node, .. } => Feed::Node {
+                    name: doc.name(node).to_owned(),
+                    output: c.output_name.map(str::to_owned),
+                },
+                Source::GraphOutput { graph, output } => Feed::Graph {
+                    name: doc.name(graph).to_owned(),
+                    output: doc.name(output).to_owned(),
+                },
+                Source::Interface { .. } | Source::DocumentOutput { .. } => {
+                    Feed::Value(Binding::of(doc, output).value_only())
+                }
+            },
+            Ok(None) | Err(_) => Feed::Value(Binding::of(doc, output).value_only()),
+        }
+    }
+}
+
+/// A functional graph, ready to be copied: its document, its items and
+/// what each of its outputs delivers.
+struct Template {
+    doc: Arc<Document>,
+    graph: ElementId,
+    /// Nodes and nested nodegraphs, in order.
+    items: Vec<ElementId>,
+    /// Output name → feed, and the first output's name.
+    feeds: FxHashMap<String, Feed>,
+    first_output: Option<String>,
+}
+
+/// Flattens nodes and nodegraphs, remembering across calls the names it
+/// issued, the graphs it has prepared for copying and the
+/// geometric-property nodes it has made.
+#[derive(Default)]
+pub struct Flattener {
+    namer: Namer,
+    templates: FxHashMap<DefRef, Rc<Template>>,
+    defaults: FxHashMap<DefRef, Rc<FxHashMap<String, Binding>>>,
+    geom_nodes: FxHashMap<(ElementId, String, String), ElementId>,
+    /// For nodes made by flattening: the expansion they came from, to stop
+    /// a definition that instantiates itself.
+    chain_of: FxHashMap<ElementId, usize>,
+    /// Expansions: (graph expanded, the expansion it happened in).
+    chains: Vec<(DefRef, Option<usize>)>,
+    summary: FlattenSummary,
+}
+
+impl Flattener {
+    /// A flattener with no memory.
+    pub fn new() -> Flattener {
+        Flattener::default()
+    }
+
+    /// What this flattener has done so far.
+    pub fn summary(&self) -> FlattenSummary {
+        self.summary
+    }
+
+    /// Flattens node instance `node`: replaces it by a copy of its
+    /// functional nodegraph's contents (one level: nodes of the copy that
+    /// are themselves implemented by nodegraphs stay as they are). Returns
+    /// the top-level elements made.
+    pub fn flatten_node(
+        &mut self,
+        doc: &mut Document,
+        node: ElementId,
+    ) -> Result<Vec<ElementId>, FlattenError> {
+        if !doc.is_live(node) || doc.kind(node) != ElementKind::Node {
+            return Err(FlattenError::NotANode(doc_path(doc, node)));
+        }
+        self.expand(doc, node)?
+            .ok_or_else(|| FlattenError::NotGraphImplemented(doc.path(node)))
+    }
+
+    /// Flattens every node whose implementation is a nodegraph, at document
+    /// scope and in every compound nodegraph, recursively (the copies
+    /// included), until none is left.
+    pub fn flatten_all_nodes(
+        &mut self,
+        doc: &mut Document,
+    ) -> Result<FlattenSummary, FlattenError> {
+        let before = self.summary;
+        let mut scopes = vec![ElementId::ROOT];
+        while let Some(scope) = scopes.pop() {
+            if !doc.is_live(scope) {
+                continue;
+            }
+            let children: Vec<ElementId> = doc.child_elements(scope).collect();
+            let defs = Definitions::of(doc);
+            let mut work: Vec<ElementId> = Vec::new();
+            for &c in children.iter().rev() {
+                match doc.kind(c) {
+                    // A material node at document scope is a root: replacing
+                    // it would lose the root. What feeds it is flattened.
+                    ElementKind::Node if scope == ElementId::ROOT && is_material(doc, c) => {}
+                    ElementKind::Node => work.push(c),
+                    ElementKind::NodeGraph if !defs.is_functional(DefRef::local(c)) => {
+                        scopes.push(c)
+                    }
+                    _ => {}
+                }
+            }
+            while let Some(n) = work.pop() {
+                if !doc.is_live(n) {
+                    continue;
+                }
+                let Some(made) = self.expand(doc, n)? else {
+                    continue;
+                };
+                for &m in made.iter().rev() {
+                    match doc.kind(m) {
+                        ElementKind::Node => work.push(m),
+                        ElementKind::NodeGraph => scopes.push(m),
+                        _ => {}
+                    }
+                }
+            }
+        }
+        Ok(self.since(before))
+    }
+
+    /// Dissolves compound nodegraph `graph` into its parent scope.
+    pub fn flatten_nodegraph(
+        &mut self,
+        doc: &mut Document,
+        graph: ElementId,
+    ) -> Result<FlattenSummary, FlattenError> {
+        let compound = doc.is_live(graph)
+            && doc.kind(graph) == ElementKind::NodeGraph
+            && !Definitions::of(doc).is_functional(DefRef::local(graph));
+        if !compound {
+            return Err(FlattenError::NotCompound(doc_path(doc, graph)));
+        }
+        let before = self.summary;
+        self.dissolve(doc, graph)?;
+        Ok(self.since(before))
+    }
+
+    /// Dissolves every compound nodegraph (nested ones first), leaving none.
+    pub fn flatten_all_nodegraphs(
+        &mut self,
+        doc: &mut Document,
+    ) -> Result<FlattenSummary, FlattenError> {
+        let before = self.summary;
+        // Decided once, before any edit: dissolving never makes or unmakes
+        // a functional graph, and asking again after each removal would
+        // rebuild the definition index every time.
+        let graphs = compound_graphs_innermost_first(doc);
+        for g in graphs {
+            self.dissolve(doc, g)?;
+        }
+        Ok(self.since(before))
+    }
+
+    fn since(&self, before: FlattenSummary) -> FlattenSummary {
+        FlattenSummary {
+            nodes_flattened: self.summary.nodes_flattened - before.nodes_flattened,
+            nodegraphs_dissolved: self.summary.nodegraphs_dissolved - before.nodegraphs_dissolved,
+            elements_created: self.summary.elements_created - before.elements_created,
+        }
+    }
+
+    // ----- node instances -------------------------------------------------
+
+    /// Replaces `node` by its implementation's contents; `None` when its
+    /// implementation is not a nodegraph.
+    fn expand(
+        &mut self,
+        doc: &mut Document,
+        node: ElementId,
+    ) -> Result<Option<Vec<ElementId>>, FlattenError> {
+        let defs = Definitions::of(doc);
+        let Some(nodedef) = defs.nodedef(node) else {
+            return Ok(None);
+        };
+        let Some(graph) = defs.implementation(nodedef, "") else {
+            return Ok(None);
+        };
+        if graph.doc(doc).kind(graph.id) != ElementKind::NodeGraph {
+            return Ok(None);
+        }
+        let chain = self.chain_of.get(&node).copied();
+        if self.chain_contains(chain, graph) {
+            return Err(FlattenError::Recursive {
+                node: doc.path(node),
+                graph: graph.element(doc).path(),
+            });
+        }
+        let template = self.template(doc, graph)?;
+        let defaults = self.defaults(doc, nodedef);
+        let scope = doc.parent(node).unwrap_or(ElementId::ROOT);
+        let bindings: FxHashMap<String, Binding> = doc
+            .children_of_kind(node, ElementKind::Input)
+            .map(|i| (doc.name(i).to_owned(), Binding::of(doc, i)))
+            .collect();
+
+        // Where each downstream port is to be reconnected, decided before
+        // anything changes, so a bad request refuses the whole step.
+        let mut downstream = Vec::new();
+        for port in Downstream::of(doc).ports_on_node(node).collect::<Vec<_>>() {
+            let wanted = doc.attribute(port, "output").filter(|o| !o.is_empty());
+            let feed = match wanted {
+                Some(o) => template.feeds.get(o),
+                None => template
+                    .first_output
+                    .as_ref()
+                    .and_then(|o| template.feeds.get(o)),
+            };
+            let Some(feed) = feed else {
+                return Err(FlattenError::NoSuchOutput {
+                    port: doc.path(port),
+                    output: wanted.unwrap_or("").to_owned(),
+                    node: doc.path(node),
+                    graph: template.doc.path(template.graph),
+                });
+            };
+            downstream.push((port, feed.clone()));
+        }
+
+        // Copies, under fresh names where the scope has the name taken.
+        let mut renamed: FxHashMap<String, String> = FxHashMap::default();
+        let mut made = Vec::with_capacity(template.items.len());
+        for &item in &template.items {
+            let old = template.doc.name(item);
+            let name = self.namer.fresh(doc, scope, old);
+            let copy = doc.copy_from(&template.doc, item, scope, &name, Position::Before(node))?;
+            renamed.insert(old.to_owned(), name);
+            made.push(copy);
+        }
+
+        // Connections of the copies: among themselves, and to the interface.
+        for &copy in &made {
+            // A node's ports and a nested graph's interface inputs live in
+            // the scope; a nested graph's outputs look inside it.
+            let is_graph = doc.kind(copy) == ElementKind::NodeGraph;
+            let ports: Vec<ElementId> = doc
+                .children(copy)
+                .filter(|&p| match doc.kind(p) {
+                    ElementKind::Input => true,
+                    ElementKind::Output => !is_graph,
+                    _ => false,
+                })
+                .collect();
+            for port in ports {
+                for attr in ["nodename", "nodegraph"] {
+                    let new = doc
+                        .attribute(port, attr)
+                        .and_then(|n| renamed.get(n))
+                        .cloned();
+                    if let Some(new) = new {
+                        doc.set_attribute(port, attr, &new)?;
+                    }
+                }
+                let Some(name) = doc.attribute(port, "interfacename").map(str::to_owned) else {
+                    continue;
+                };
+                if doc.kind(port) != ElementKind::Input {
+                    continue;
+                }
+                match bindings.get(&name).or_else(|| defaults.get(&name)) {
+                    Some(binding) => self.bind(doc, port, binding, scope, node)?,
+                    // Bound to nothing the definition declares: keep the
+                    // port's own value, drop the dangling reference.
+                    None => {
+                        doc.remove_attribute(port, "interfacename")?;
+                    }
+                }
+            }
+        }
+
+        for (port, feed) in downstream {
+            connect_to_feed(doc, port, &feed, &renamed)?;
+        }
+        doc.remove(node)?;
+
+        let expansion = self.chains.len();
+        self.chains.push((graph, chain));
+        for &m in &made {
+            self.chain_of.insert(m, expansion);
+            if doc.kind(m) == ElementKind::NodeGraph {
+                for inner in doc
+                    .descendants(m)
+                    .filter(|&e| doc.kind(e) == ElementKind::Node)
+                    .collect::<Vec<_>>()
+                {
+                    self.chain_of.insert(inner, expansion);
+                }
+            }
+        }
+        self.chain_of.remove(&node);
+        self.summary.nodes_flattened += 1;
+        self.summary.elements_created += made.len();
+        Ok(Some(made))
+    }
+
+    fn chain_contains(&self, mut chain: Option<usize>, graph: DefRef) -> bool {
+        while let Some(c) = chain {
+            let (g, parent) = self.chains[c];
+            if g == graph {
+                return true;
+            }
+            chain = parent;
+        }
+        false
+    }
+
+    /// The graph prepared for copying. A graph of the data library is
+    /// copied from the library itself; one of the document is first copied
+    /// once into a document of its own, so copies can be taken from it
+    /// while the document changes.
+    fn template(&mut self, doc: &Document, graph: DefRef) -> Result<Rc<Template>, FlattenError> {
+        if let Some(t) = self.templates.get(&graph) {
+            return Ok(Rc::clone(t));
+        }
+        let (tdoc, id) = match (graph.in_library, doc.library_arc()) {
+            (true, Some(lib)) => (Arc::clone(lib), graph.id),
+            _ => {
+                let mut scratch = Document::new();
+                scratch.set_library(doc.library_arc().cloned());
+                let id = scratch.copy_from(
+                    doc,
+                    graph.id,
+                    ElementId::ROOT,
+                    doc.name(graph.id),
+                    Position::Last,
+                )?;
+                (Arc::new(scratch), id)
+            }
+        };
+        let items = tdoc
+            .child_elements(id)
+            .filter(|&c| matches!(tdoc.kind(c), ElementKind::Node | ElementKind::NodeGraph))
+            .collect();
+        let mut feeds = FxHashMap::default();
+        let mut first_output = None;
+        for o in tdoc.children_of_kind(id, ElementKind::Output) {
+            first_output.get_or_insert_with(|| tdoc.name(o).to_owned());
+            feeds
+                .entry(tdoc.name(o).to_owned())
+                .or_insert_with(|| Feed::of(&tdoc, o));
+        }
+        let t = Rc::new(Template {
+            doc: tdoc,
+            graph: id,
+            items,
+            feeds,
+            first_output,
+        });
+        self.templates.insert(graph, Rc::clone(&t));
+        Ok(t)
+    }
+
+    /// The default binding of every input of a nodedef (inherited ones included).
+    fn defaults(&mut self, doc: &Document, nodedef: DefRef) -> Rc<FxHashMap<String, Binding>> {
+        if let Some(d) = self.defaults.get(&nodedef) {
+            return Rc::clone(d);
+        }
+        let defs = Definitions::of(doc);
+        let map: FxHashMap<String, Binding> = defs
+            .active_inputs(nodedef)
+            .into_iter()
+            .map(|decl| {
+                let d = decl.doc(doc);
+                (d.name(decl.id).to_owned(), Binding::of(d, decl.id))
+            })
+            .collect();
+        let map = Rc::new(map);
+        self.defaults.insert(nodedef, Rc::clone(&map));
+        map
+    }
+
+    /// Gives `port` the binding `binding`, replacing its own; a geometric
+    /// property becomes a connection to its node in `scope`.
+    fn bind(
+        &mut self,
+        doc: &mut Document,
+        port: ElementId,
+        binding: &Binding,
+        scope: ElementId,
+        before: ElementId,
+    ) -> Result<(), FlattenError> {
+        for k in BINDING_ATTRIBUTES.into_iter().chain(["defaultgeomprop"]) {
+            doc.remove_attribute(port, k)?;
+        }
+        for (k, v) in &binding.attrs {
+            doc.set_attribute(port, k, v)?;
+        }
+        if let Some(geomprop) = &binding.geomprop {
+            let ty = doc.attribute(port, "type").unwrap_or("").to_owned();
+            match self.geom_node(doc, scope, geomprop, &ty, before)? {
+                Some(node) => {
+                    let name = doc.name(node).to_owned();
+                    doc.set_attribute(port, "nodename", &name)?;
+                }
+                // No such geompropdef: keep the reference as it was.
+                None => doc.set_attribute(port, "defaultgeomprop", geomprop)?,
+            }
+        }
+        Ok(())
+    }
+
+    /// The node that computes geometric property `name` as type `ty` in
+    /// `scope`, made (before `before`) on first use: the category its
+    /// `<geompropdef>` names, with its `space` and `index` where the node's
+    /// definition declares them.
+    fn geom_node(
+        &mut self,
+        doc: &mut Document,
+        scope: ElementId,
+        name: &str,
+        ty: &str,
+        before: ElementId,
+    ) -> Result<Option<ElementId>, FlattenError> {
+        let key = (scope, name.to_owned(), ty.to_owned());
+        if let Some(&node) = self.geom_nodes.get(&key) {
+            if doc.is_live(node) {
+                return Ok(Some(node));
+            }
+        }
+        let defs = Definitions::of(doc);
+        let Some(gpd) = defs.geompropdef(name) else {
+            return Ok(None);
+        };
+        let g = gpd.element(doc);
+        let Some(category) = g.nonempty("geomprop").map(str::to_owned) else {
+            return Ok(None);
+        };
+        let ty = if ty.is_empty() {
+            g.type_name().unwrap_or("").to_owned()
+        } else {
+            ty.to_owned()
+        };
+        let nodedef = defs
+            .nodedefs_for(&category)
+            .find(|&nd| defs.nodedef_type(nd) == ty);
+        let mut inputs = Vec::new();
+        for input in ["space", "index"] {
+            let Some(value) = g.attribute(input) else {
+                continue;
+            };
+            let Some(decl) = nodedef.and_then(|nd| defs.active_input(nd, input)) else {
+                continue;
+            };
+            let decl_type = decl.element(doc).type_name().unwrap_or("string").to_owned();
+            inputs.push((input, decl_type, value.to_owned()));
+        }
+        let node_name = self.namer.fresh(doc, scope, &format!("geomNode_{name}"));
+        let node = doc.add_element(scope, &category, &node_name, Position::Before(before))?;
+        doc.set_attribute(node, "type", &ty)?;
+        for (input, decl_type, value) in inputs {
+            let i = doc.add_element(node, "input", input, Position::Last)?;
+            doc.set_attribute(i, "type", &decl_type)?;
+            doc.set_attribute(i, "value", &value)?;
+        }
+        self.geom_nodes.insert(key, node);
+        self.summary.elements_created += 1;
+        Ok(Some(node))
+    }
+
+    // ----- compound nodegraphs --------------------------------------------
+
+    fn dissolve(&mut self, doc: &mut Document, graph: ElementId) -> Result<(), FlattenError> {
+        let scope = doc.parent(graph).unwrap_or(ElementId::ROOT);
+        let items: Vec<ElementId> = doc
+            .children(graph)
+            .filter(|&c| {
+                !matches!(
+                    doc.kind(c),
+                    ElementKind::Input | ElementKind::Output | ElementKind::Token
+                )
+            })
+            .collect();
+        let inputs: Vec<ElementId> = doc.children_of_kind(graph, ElementKind::Input).collect();
+        let outputs: Vec<ElementId> = doc.children_of_kind(graph, ElementKind::Output).collect();
+
+        // Everything that is connected through the graph's boundary, found
+        // before anything changes.
+        let ds = Downstream::of(doc);
+        let mut bound = Vec::new();
+        for &i in &inputs {
+            let binding = Binding::of(doc, i);
+            for port in ds.ports_on_interface_input(i) {
+                bound.push((port, binding.clone()));
+            }
+        }
+        let mut outside = Vec::new();
+        for (k, &o) in outputs.iter().enumerate() {
+            outside.extend(ds.ports_on_graph_output(o).map(|p| (p, k)));
+        }
+        // Items whose name the parent scope already uses, and who refers to them.
+        let mut renames = Vec::new();
+        for &item in &items {
+            let kind = doc.kind(item);
+            if kind.is_trivia()
+                || doc.name(item).is_empty()
+                || doc.child(scope, doc.name(item)).is_none()
+            {
+                continue;
+            }
+            let refs: Vec<(ElementId, &'static str)> = match kind {
+                ElementKind::Node => ds.ports_on_node(item).map(|p| (p, "nodename")).collect(),
+                ElementKind::NodeGraph => {
+                    ds.ports_on_graph(item).map(|p| (p, "nodegraph")).collect()
+                }
+                _ => Vec::new(),
+            };
+            renames.push((item, refs));
+        }
+
+        for (item, refs) in renames {
+            let new = self.namer.fresh_where(doc, scope, doc.name(item), |n| {
+                doc.child(graph, n).is_none_or(|other| other == item)
+            });
+            doc.rename(item, &new)?;
+            for (port, attr) in refs {
+                doc.set_attribute(port, attr, &new)?;
+            }
+        }
+        let feeds: Vec<Feed> = outputs.iter().map(|&o| Feed::of(doc, o)).collect();
+        for &item in &items {
+            doc.move_element(item, scope, Position::Before(graph))?;
+        }
+        for (port, binding) in bound {
+            self.bind(doc, port, &binding, scope, graph)?;
+        }
+        let none = FxHashMap::default();
+        for (port, k) in outside {
+            connect_to_feed(doc, port, &feeds[k], &none)?;
+        }
+        if scope == ElementId::ROOT {
+            // What the graph computed stays a root of the document.
+            let graph_name = doc.name(graph).to_owned();
+            for (&o, feed) in outputs.iter().zip(&feeds) {
+                let name = self
+                    .namer
+                    .fresh(doc, scope, &format!("{graph_name}_{}", doc.name(o)));
+                let ty = doc.attribute(o, "type").map(str::to_owned);
+                let out = doc.add_element(scope, "output", &name, Position::Before(graph))?;
+                if let Some(ty) = ty {
+                    doc.set_attribute(out, "type", &ty)?;
+                }
+                connect_to_feed(doc, out, feed, &none)?;
+                self.summary.elements_created += 1;
+            }
+        }
+        doc.remove(graph)?;
+        self.summary.nodegraphs_dissolved += 1;
+        Ok(())
+    }
+}
+
+/// Reconnects `port` to what `feed` delivers, names passed through `renamed`.
+fn connect_to_feed(
+    doc: &mut Document,
+    port: ElementId,
+    feed: &Feed,
+    renamed: &FxHashMap<String, String>,
+) -> Result<(), FlattenError> {
+    for k in BINDING_ATTRIBUTES {
+        doc.remove_attribute(port, k)?;
+    }
+    let mapped = |n: &String| renamed.get(n).unwrap_or(n).clone();
+    match feed {
+        Feed::Node { name, output } => {
+            doc.set_attribute(port, "nodename", &mapped(name))?;
+            if let Some(o) = output {
+                doc.set_attribute(port, "output", o)?;
+            }
+        }
+        Feed::Graph { name, output } => {
+            doc.set_attribute(port, "nodegraph", &mapped(name))?;
+            doc.set_attribute(port, "output", output)?;
+        }
+        Feed::Value(binding) => {
+            for (k, v) in &binding.attrs {
+                doc.set_attribute(port, k, v)?;
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Every compound nodegraph at document scope or nested in one, each after
+/// the compound graphs inside it.
+fn compound_graphs_innermost_first(doc: &Document) -> Vec<ElementId> {
+    let defs = Definitions::of(doc);
+    let compound = |g: ElementId| {
+        doc.kind(g) == ElementKind::NodeGraph && !defs.is_functional(DefRef::local(g))
+    };
+    let mut out = Vec::new();
+    // (graph, children done)
+    let mut stack: Vec<(ElementId, bool)> = doc
+        .child_elements(ElementId::ROOT)
+        .filter(|&g| compound(g))
+        .map(|g| (g, false))
+        .collect();
+    stack.reverse();
+    while let Some((g, done)) = stack.pop() {
+        if done {
+            out.push(g);
+            continue;
+        }
+        stack.push((g, true));
+        let inner: Vec<ElementId> = doc.child_elements(g).filter(|&c| compound(c)).collect();
+        stack.extend(inner.into_iter().rev().map(|c| (c, false)));
+    }
+    out
+}
+
+fn is_material(doc: &Document, node: ElementId) -> bool {
+    doc.attribute(node, "type") == Some("material")
+}
+
+fn doc_path(doc: &Document, id: ElementId) -> String {
+    if doc.is_live(id) {
+        doc.path(id)
+    } else {
+        format!("{id:?}")
+    }
+}
+
+/// Flattens node instance `node` (see [`Flattener::flatten_node`]).
+pub fn flatten_node(doc: &mut Document, node: ElementId) -> Result<Vec<ElementId>, FlattenError> {
+    Flattener::new().flatten_node(doc, node)
+}
+
+/// Flattens every graph-implemented node (see [`Flattener::flatten_all_nodes`]).
+pub fn flatten_all_nodes(doc: &mut Document) -> Result<FlattenSummary, FlattenError> {
+    Flattener::new().flatten_all_nodes(doc)
+}
+
+/// Dissolves one compound nodegraph (see [`Flattener::flatten_nodegraph`]).
+pub fn flatten_nodegraph(
+    doc: &mut Document,
+    graph: ElementId,
+) -> Result<FlattenSummary, FlattenError> {
+    Flattener::new().flatten_nodegraph(doc, graph)
+}
+
+/// Dissolves every compound nodegraph (see [`Flattener::flatten_all_nodegraphs`]).
+pub fn flatten_all_nodegraphs(doc: &mut Document) -> Result<FlattenSummary, FlattenError> {
+    Flattener::new().flatten_all_nodegraphs(doc)
+}

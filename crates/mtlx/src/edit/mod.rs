@@ -1,0 +1,27 @@
+//! Graph editing operations: changes of a document's graphs that keep the
+//! meaning of every root that survives them.
+//!
+//! Each operation is built from the document's edit primitives
+//! ([`Document::add_element`], [`Document::set_attribute`],
+//! [`Document::move_element`], [`Document::copy_from`]...), which keep the
+//! name and connection indexes right, and asks [`crate::connections`] and
+//! [`crate::definitions`] whatever it needs to know about ports and
+//! definitions.
+//!
+//! - [`flatten`]: node instances into their functional nodegraphs'
+//!   contents; compound nodegraphs into their parent scope.
+//! - [`Namer`]: fresh names for elements that move into a scope.
+//!
+//! [`Document::add_element`]: crate::Document::add_element
+//! [`Document::set_attribute`]: crate::Document::set_attribute
+//! [`Document::move_element`]: crate::Document::move_element
+//! [`Document::copy_from`]: crate::Document::copy_from
+
+pub mod flatten;
+mod namer;
+
+pub use flatten::{
+    FlattenError, FlattenSummary, Flattener, flatten_all_nodegraphs, flatten_all_nodes,
+    flatten_node, flatten_nodegraph,
+};
+pub use namer::Namer;

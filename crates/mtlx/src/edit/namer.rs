@@ -1,0 +1,100 @@
+//! Fresh element names, issued without rescanning a scope.
+//!
+//! A name is kept when it is free; a taken one is bumped as MaterialX's
+//! `createValidChildName` bumps it (`add1` → `add2`, `mix` → `mix2`). The
+//! namer remembers the last name it issued for each (scope, base), so
+//! flattening the same graph thousands of times into one scope starts each
+//! search where the previous one stopped instead of walking `add2`, `add3`...
+//! again: naming stays linear in the number of names issued.
+
+use crate::document::{Document, ElementId, increment_name};
+use rustc_hash::FxHashMap;
+
+/// Issues names that are free in a scope. See the [module docs](self).
+#[derive(Debug, Default, Clone)]
+pub struct Namer {
+    last: FxHashMap<(ElementId, String), String>,
+}
+
+impl Namer {
+    /// A namer with no memory.
+    pub fn new() -> Namer {
+        Namer::default()
+    }
+
+    /// A name free among `scope`'s children, made from `base`.
+    pub fn fresh(&mut self, doc: &Document, scope: ElementId, base: &str) -> String {
+        self.fresh_where(doc, scope, base, |_| true)
+    }
+
+    /// A name free among `scope`'s children for which `also_free` holds too
+    /// (say, free in a second scope the element passes through).
+    pub fn fresh_where(
+        &mut self,
+        doc: &Document,
+        scope: ElementId,
+        base: &str,
+        also_free: impl Fn(&str) -> bool,
+    ) -> String {
+        let base = sanitise(base);
+        let free = |n: &str| doc.child(scope, n).is_none() && also_free(n);
+        if free(&base) {
+            return base;
+        }
+        let key = (scope, base);
+        let mut candidate = match self.last.get(&key) {
+            Some(last) => increment_name(last),
+            None => increment_name(&key.1),
+        };
+        while !free(&candidate) {
+            candidate = increment_name(&candidate);
+        }
+        self.last.insert(key, candidate.clone());
+        candidate
+    }
+}
+
+/// A valid MaterialX name made from `base`: characters other than letters,
+/// digits, `_` and `:` become `_`; an empty name becomes `_`.
+fn sanitise(base: &str) -> String {
+    let name: String = base
+        .chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '_' || c == ':' {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect();
+    if name.is_empty() {
+        "_".to_owned()
+    } else {
+        name
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::document::Position;
+
+    #[test]
+    fn free_names_are_kept_and_taken_ones_bumped() {
+        let mut doc = Document::new();
+        let root = ElementId::ROOT;
+        let mut namer = Namer::new();
+        assert_eq!(namer.fresh(&doc, root, "add1"), "add1");
+        doc.add_element(root, "add", "add1", Position::Last)
+            .unwrap();
+        doc.add_element(root, "add", "add2", Position::Last)
+            .unwrap();
+        let n = namer.fresh(&doc, root, "add1");
+        assert_eq!(n, "add3");
+        doc.add_element(root, "add", &n, Position::Last).unwrap();
+        // The search resumes after the last issued name.
+        assert_eq!(namer.fresh(&doc, root, "add1"), "add4");
+        assert_eq!(namer.fresh(&doc, root, "a b"), "a_b");
+        assert_eq!(namer.fresh_where(&doc, root, "x", |n| n != "x"), "x2");
+    }
+}
