@@ -7,9 +7,7 @@
 //! are imported (first one of a name wins; the file root's `colorspace`,
 //! `fileprefix`, `geomprefix` and `namespace` pass to each imported element
 //! that lacks its own; a `namespace` qualifies the imported name as
-//! `ns:name`). Files are taken in MaterialX's order (a folder's files before
-//! its subfolders'), sorted within each folder, so the result does not
-//! depend on the file system's listing order. The library is then attached
+//! `ns:name`). Files are taken in the order of [`library_files`]. The library is then attached
 //! to documents with [`Document::set_library`], held apart from them.
 
 use crate::document::{Document, ElementId, Position};
@@ -27,9 +25,7 @@ pub const LIBRARY_PATH_VAR: &str = "MTLX_LIBRARY_PATH";
 /// MaterialX's own.
 pub fn default_library_dirs() -> Vec<PathBuf> {
     if let Some(v) = std::env::var_os(LIBRARY_PATH_VAR) {
-        let dirs: Vec<PathBuf> = std::env::split_paths(&v)
-            .filter(|p| !p.as_os_str().is_empty())
-            .collect();
+        let dirs: Vec<PathBuf> = std::env::split_paths(&v).filter(|p| !p.as_os_str().is_empty()).collect();
         if !dirs.is_empty() {
             return dirs;
         }
@@ -38,18 +34,16 @@ pub fn default_library_dirs() -> Vec<PathBuf> {
         .map(PathBuf::from)
         .filter(|p| p.is_absolute())
         .or_else(|| std::env::var_os("HOME").map(|h| PathBuf::from(h).join(".local/share")));
-    data_home
-        .map(|d| vec![d.join("mtlx").join("libraries")])
-        .unwrap_or_default()
+    data_home.map(|d| vec![d.join("mtlx").join("libraries")]).unwrap_or_default()
 }
 
-/// Every `.mtlx` file under `dir`, recursively, in MaterialX's order: a
-/// folder's own files before those of its subfolders (`loadLibrary` walks
-/// `getSubDirectories`, the folder first, and reads each folder's files in
-/// turn), each level sorted by name so the order never depends on the file
-/// system. The order matters: the first implementation of a nodedef is the
-/// one `getImplementation` picks, and `stdlib/stdlib_ng.mtlx` must come
-/// before `stdlib/genosl/...`.
+/// Every `.mtlx` file under `dir`, in MaterialX's order: a folder's own files
+/// before those of its subfolders (as `FilePath::getSubDirectories` lists
+/// folders, parent first), names sorted within each folder so the result
+/// does not depend on the file system. The order matters: where two
+/// implementations serve one nodedef, the first one read is the one
+/// MaterialX picks for an untargeted look-up (`stdlib_ng.mtlx` before
+/// `genglsl/`).
 pub fn library_files(dir: &Path) -> std::io::Result<Vec<PathBuf>> {
     let mut files = Vec::new();
     let mut pending = vec![dir.to_path_buf()];
@@ -66,9 +60,9 @@ pub fn library_files(dir: &Path) -> std::io::Result<Vec<PathBuf>> {
         }
         here.sort();
         files.extend(here);
-        // Pre-order: the first subfolder (by name) is walked next.
-        subdirs.sort();
-        pending.extend(subdirs.into_iter().rev());
+        // Pushed in reverse so the stack yields subfolders in sorted order.
+        subdirs.sort_by(|a, b| b.cmp(a));
+        pending.extend(subdirs);
     }
     Ok(files)
 }
@@ -77,18 +71,13 @@ pub fn library_files(dir: &Path) -> std::io::Result<Vec<PathBuf>> {
 pub fn load_libraries(dirs: &[PathBuf]) -> Result<Document, ReadError> {
     let mut library = Document::new();
     for dir in dirs {
-        let files = library_files(dir).map_err(|source| ReadError::Io {
-            path: dir.clone(),
-            source,
-        })?;
+        let files = library_files(dir).map_err(|source| ReadError::Io { path: dir.clone(), source })?;
         for file in files {
             let part = read_file(&file, &ReadOptions::default())?;
             import_library(&mut library, &part);
         }
     }
-    library
-        .set_attribute(ElementId::ROOT, "version", "1.39")
-        .ok();
+    library.set_attribute(ElementId::ROOT, "version", "1.39").ok();
     Ok(library)
 }
 
@@ -105,16 +94,11 @@ const INHERITED: [&str; 4] = ["fileprefix", "geomprefix", "colorspace", "namespa
 pub fn import_library(library: &mut Document, part: &Document) {
     let root_attrs: Vec<(String, String)> = INHERITED
         .iter()
-        .filter_map(|k| {
-            part.attribute(ElementId::ROOT, k)
-                .map(|v| ((*k).to_owned(), v.to_owned()))
-        })
+        .filter_map(|k| part.attribute(ElementId::ROOT, k).map(|v| ((*k).to_owned(), v.to_owned())))
         .collect();
     for child in part.child_elements(ElementId::ROOT).collect::<Vec<_>>() {
         let name = part.name(child);
-        let namespace = part
-            .attribute(child, "namespace")
-            .or_else(|| part.attribute(ElementId::ROOT, "namespace"));
+        let namespace = part.attribute(child, "namespace").or_else(|| part.attribute(ElementId::ROOT, "namespace"));
         let qualified = match namespace {
             Some(ns) if !ns.is_empty() => format!("{ns}:{name}"),
             _ => name.to_owned(),
@@ -122,13 +106,8 @@ pub fn import_library(library: &mut Document, part: &Document) {
         if library.child(ElementId::ROOT, &qualified).is_some() {
             continue;
         }
-        let Ok(copy) = library.copy_from_keeping_origin(
-            part,
-            child,
-            ElementId::ROOT,
-            &qualified,
-            Position::Last,
-        ) else {
+        let Ok(copy) = library.copy_from_keeping_origin(part, child, ElementId::ROOT, &qualified, Position::Last)
+        else {
             continue;
         };
         for (k, v) in &root_attrs {
