@@ -66,9 +66,7 @@ pub enum FlattenError {
     #[error("'{0}' is not a compound nodegraph")]
     NotCompound(String),
     /// A port asks for an output the implementation does not have.
-    #[error(
-        "'{port}' asks for output '{output}' of '{node}', which its implementation '{graph}' does not have"
-    )]
+    #[error("'{port}' asks for output '{output}' of '{node}', which its implementation '{graph}' does not have")]
     NoSuchOutput {
         /// The downstream port's path.
         port: String,
@@ -80,9 +78,7 @@ pub enum FlattenError {
         graph: String,
     },
     /// The implementation instantiates, directly or not, the node it implements.
-    #[error(
-        "node '{node}' is implemented by '{graph}', which instantiates it again: flattening would never end"
-    )]
+    #[error("node '{node}' is implemented by '{graph}', which instantiates it again: flattening would never end")]
     Recursive {
         /// The node being flattened.
         node: String,
@@ -126,21 +122,24 @@ impl Binding {
                 attrs.push((k, v.to_owned()));
             }
         }
-        let bound = attrs.iter().any(|(k, _)| BINDING_ATTRIBUTES.contains(k));
-        let geomprop = if bound {
+        // A connection wins; then a geometric property (a nodedef input may
+        // carry both `value` and `defaultgeomprop`: the property is what
+        // MaterialX uses); then the value.
+        let connected = attrs.iter().any(|(k, _)| *k != "value" && BINDING_ATTRIBUTES.contains(k));
+        let geomprop = if connected {
             None
         } else {
-            doc.attribute(port, "defaultgeomprop")
-                .filter(|g| !g.is_empty())
-                .map(str::to_owned)
+            doc.attribute(port, "defaultgeomprop").filter(|g| !g.is_empty()).map(str::to_owned)
         };
+        if geomprop.is_some() {
+            attrs.retain(|(k, _)| *k != "value");
+        }
         Binding { attrs, geomprop }
     }
 
     /// Only the value and its qualifiers (what an unconnected output offers).
     fn value_only(mut self) -> Binding {
-        self.attrs
-            .retain(|(k, _)| *k == "value" || QUALIFIERS.contains(k));
+        self.attrs.retain(|(k, _)| *k == "value" || QUALIFIERS.contains(k));
         self
     }
 }
@@ -149,10 +148,7 @@ impl Binding {
 #[derive(Debug, Clone)]
 enum Feed {
     /// An output of a node of the graph (`output` for one of several).
-    Node {
-        name: String,
-        output: Option<String>,
-    },
+    Node { name: String, output: Option<String> },
     /// An output of a nodegraph nested in the graph.
     Graph { name: String, output: String },
     /// No connection: a value, or nothing.
@@ -163,14 +159,12 @@ impl Feed {
     fn of(doc: &Document, output: ElementId) -> Feed {
         match connections::connection(doc, output) {
             Ok(Some(c)) => match c.source {
-                Source::Node { node, .. } => Feed::Node {
-                    name: doc.name(node).to_owned(),
-                    output: c.output_name.map(str::to_owned),
-                },
-                Source::GraphOutput { graph, output } => Feed::Graph {
-                    name: doc.name(graph).to_owned(),
-                    output: doc.name(output).to_owned(),
-                },
+                Source::Node { node, .. } => {
+                    Feed::Node { name: doc.name(node).to_owned(), output: c.output_name.map(str::to_owned) }
+                }
+                Source::GraphOutput { graph, output } => {
+                    Feed::Graph { name: doc.name(graph).to_owned(), output: doc.name(output).to_owned() }
+                }
                 Source::Interface { .. } | Source::DocumentOutput { .. } => {
                     Feed::Value(Binding::of(doc, output).value_only())
                 }
@@ -178,6 +172,15 @@ impl Feed {
             Ok(None) | Err(_) => Feed::Value(Binding::of(doc, output).value_only()),
         }
     }
+}
+
+/// Whether flattening a node removes it.
+#[derive(Copy, Clone, PartialEq, Eq, Debug)]
+enum Keep {
+    /// The node is replaced by its copy.
+    Nothing,
+    /// The node stays (a root); its downstream ports move to the copy.
+    Node,
 }
 
 /// A functional graph, ready to be copied: its document, its items and
@@ -224,25 +227,17 @@ impl Flattener {
     /// functional nodegraph's contents (one level: nodes of the copy that
     /// are themselves implemented by nodegraphs stay as they are). Returns
     /// the top-level elements made.
-    pub fn flatten_node(
-        &mut self,
-        doc: &mut Document,
-        node: ElementId,
-    ) -> Result<Vec<ElementId>, FlattenError> {
+    pub fn flatten_node(&mut self, doc: &mut Document, node: ElementId) -> Result<Vec<ElementId>, FlattenError> {
         if !doc.is_live(node) || doc.kind(node) != ElementKind::Node {
             return Err(FlattenError::NotANode(doc_path(doc, node)));
         }
-        self.expand(doc, node)?
-            .ok_or_else(|| FlattenError::NotGraphImplemented(doc.path(node)))
+        self.expand(doc, node, Keep::Nothing)?.ok_or_else(|| FlattenError::NotGraphImplemented(doc.path(node)))
     }
 
     /// Flattens every node whose implementation is a nodegraph, at document
     /// scope and in every compound nodegraph, recursively (the copies
     /// included), until none is left.
-    pub fn flatten_all_nodes(
-        &mut self,
-        doc: &mut Document,
-    ) -> Result<FlattenSummary, FlattenError> {
+    pub fn flatten_all_nodes(&mut self, doc: &mut Document) -> Result<FlattenSummary, FlattenError> {
         let before = self.summary;
         let mut scopes = vec![ElementId::ROOT];
         while let Some(scope) = scopes.pop() {
@@ -252,23 +247,30 @@ impl Flattener {
             let children: Vec<ElementId> = doc.child_elements(scope).collect();
             let defs = Definitions::of(doc);
             let mut work: Vec<ElementId> = Vec::new();
+            let mut kept: Vec<ElementId> = Vec::new();
             for &c in children.iter().rev() {
                 match doc.kind(c) {
                     // A material node at document scope is a root: replacing
-                    // it would lose the root. What feeds it is flattened.
-                    ElementKind::Node if scope == ElementId::ROOT && is_material(doc, c) => {}
+                    // it would lose the root. What feeds it is flattened, and
+                    // what it feeds gets a flattened copy of it.
+                    ElementKind::Node if scope == ElementId::ROOT && is_material(doc, c) => kept.push(c),
                     ElementKind::Node => work.push(c),
-                    ElementKind::NodeGraph if !defs.is_functional(DefRef::local(c)) => {
-                        scopes.push(c)
-                    }
+                    ElementKind::NodeGraph if !defs.is_functional(DefRef::local(c)) => scopes.push(c),
                     _ => {}
+                }
+            }
+            for &root in kept.iter().rev() {
+                if Downstream::of(doc).ports_on_node(root).next().is_some() {
+                    if let Some(made) = self.expand(doc, root, Keep::Node)? {
+                        work.extend(made.iter().rev().filter(|&&m| doc.kind(m) == ElementKind::Node));
+                    }
                 }
             }
             while let Some(n) = work.pop() {
                 if !doc.is_live(n) {
                     continue;
                 }
-                let Some(made) = self.expand(doc, n)? else {
+                let Some(made) = self.expand(doc, n, Keep::Nothing)? else {
                     continue;
                 };
                 for &m in made.iter().rev() {
@@ -284,11 +286,7 @@ impl Flattener {
     }
 
     /// Dissolves compound nodegraph `graph` into its parent scope.
-    pub fn flatten_nodegraph(
-        &mut self,
-        doc: &mut Document,
-        graph: ElementId,
-    ) -> Result<FlattenSummary, FlattenError> {
+    pub fn flatten_nodegraph(&mut self, doc: &mut Document, graph: ElementId) -> Result<FlattenSummary, FlattenError> {
         let compound = doc.is_live(graph)
             && doc.kind(graph) == ElementKind::NodeGraph
             && !Definitions::of(doc).is_functional(DefRef::local(graph));
@@ -301,10 +299,7 @@ impl Flattener {
     }
 
     /// Dissolves every compound nodegraph (nested ones first), leaving none.
-    pub fn flatten_all_nodegraphs(
-        &mut self,
-        doc: &mut Document,
-    ) -> Result<FlattenSummary, FlattenError> {
+    pub fn flatten_all_nodegraphs(&mut self, doc: &mut Document) -> Result<FlattenSummary, FlattenError> {
         let before = self.summary;
         // Decided once, before any edit: dissolving never makes or unmakes
         // a functional graph, and asking again after each removal would
@@ -328,10 +323,13 @@ impl Flattener {
 
     /// Replaces `node` by its implementation's contents; `None` when its
     /// implementation is not a nodegraph.
+    /// With [`Keep::Node`], the node stays where it is and only what it
+    /// feeds is reconnected to the copy.
     fn expand(
         &mut self,
         doc: &mut Document,
         node: ElementId,
+        keep: Keep,
     ) -> Result<Option<Vec<ElementId>>, FlattenError> {
         let defs = Definitions::of(doc);
         let Some(nodedef) = defs.nodedef(node) else {
@@ -345,10 +343,7 @@ impl Flattener {
         }
         let chain = self.chain_of.get(&node).copied();
         if self.chain_contains(chain, graph) {
-            return Err(FlattenError::Recursive {
-                node: doc.path(node),
-                graph: graph.element(doc).path(),
-            });
+            return Err(FlattenError::Recursive { node: doc.path(node), graph: graph.element(doc).path() });
         }
         let template = self.template(doc, graph)?;
         let defaults = self.defaults(doc, nodedef);
@@ -365,10 +360,7 @@ impl Flattener {
             let wanted = doc.attribute(port, "output").filter(|o| !o.is_empty());
             let feed = match wanted {
                 Some(o) => template.feeds.get(o),
-                None => template
-                    .first_output
-                    .as_ref()
-                    .and_then(|o| template.feeds.get(o)),
+                None => template.first_output.as_ref().and_then(|o| template.feeds.get(o)),
             };
             let Some(feed) = feed else {
                 return Err(FlattenError::NoSuchOutput {
@@ -407,10 +399,7 @@ impl Flattener {
                 .collect();
             for port in ports {
                 for attr in ["nodename", "nodegraph"] {
-                    let new = doc
-                        .attribute(port, attr)
-                        .and_then(|n| renamed.get(n))
-                        .cloned();
+                    let new = doc.attribute(port, attr).and_then(|n| renamed.get(n)).cloned();
                     if let Some(new) = new {
                         doc.set_attribute(port, attr, &new)?;
                     }
@@ -435,23 +424,23 @@ impl Flattener {
         for (port, feed) in downstream {
             connect_to_feed(doc, port, &feed, &renamed)?;
         }
-        doc.remove(node)?;
+        if keep == Keep::Nothing {
+            doc.remove(node)?;
+        }
 
         let expansion = self.chains.len();
         self.chains.push((graph, chain));
         for &m in &made {
             self.chain_of.insert(m, expansion);
             if doc.kind(m) == ElementKind::NodeGraph {
-                for inner in doc
-                    .descendants(m)
-                    .filter(|&e| doc.kind(e) == ElementKind::Node)
-                    .collect::<Vec<_>>()
-                {
+                for inner in doc.descendants(m).filter(|&e| doc.kind(e) == ElementKind::Node).collect::<Vec<_>>() {
                     self.chain_of.insert(inner, expansion);
                 }
             }
         }
-        self.chain_of.remove(&node);
+        if keep == Keep::Nothing {
+            self.chain_of.remove(&node);
+        }
         self.summary.nodes_flattened += 1;
         self.summary.elements_created += made.len();
         Ok(Some(made))
@@ -481,13 +470,7 @@ impl Flattener {
             _ => {
                 let mut scratch = Document::new();
                 scratch.set_library(doc.library_arc().cloned());
-                let id = scratch.copy_from(
-                    doc,
-                    graph.id,
-                    ElementId::ROOT,
-                    doc.name(graph.id),
-                    Position::Last,
-                )?;
+                let id = scratch.copy_from(doc, graph.id, ElementId::ROOT, doc.name(graph.id), Position::Last)?;
                 (Arc::new(scratch), id)
             }
         };
@@ -499,17 +482,9 @@ impl Flattener {
         let mut first_output = None;
         for o in tdoc.children_of_kind(id, ElementKind::Output) {
             first_output.get_or_insert_with(|| tdoc.name(o).to_owned());
-            feeds
-                .entry(tdoc.name(o).to_owned())
-                .or_insert_with(|| Feed::of(&tdoc, o));
+            feeds.entry(tdoc.name(o).to_owned()).or_insert_with(|| Feed::of(&tdoc, o));
         }
-        let t = Rc::new(Template {
-            doc: tdoc,
-            graph: id,
-            items,
-            feeds,
-            first_output,
-        });
+        let t = Rc::new(Template { doc: tdoc, graph: id, items, feeds, first_output });
         self.templates.insert(graph, Rc::clone(&t));
         Ok(t)
     }
@@ -589,14 +564,8 @@ impl Flattener {
         let Some(category) = g.nonempty("geomprop").map(str::to_owned) else {
             return Ok(None);
         };
-        let ty = if ty.is_empty() {
-            g.type_name().unwrap_or("").to_owned()
-        } else {
-            ty.to_owned()
-        };
-        let nodedef = defs
-            .nodedefs_for(&category)
-            .find(|&nd| defs.nodedef_type(nd) == ty);
+        let ty = if ty.is_empty() { g.type_name().unwrap_or("").to_owned() } else { ty.to_owned() };
+        let nodedef = defs.nodedefs_for(&category).find(|&nd| defs.nodedef_type(nd) == ty);
         let mut inputs = Vec::new();
         for input in ["space", "index"] {
             let Some(value) = g.attribute(input) else {
@@ -627,12 +596,7 @@ impl Flattener {
         let scope = doc.parent(graph).unwrap_or(ElementId::ROOT);
         let items: Vec<ElementId> = doc
             .children(graph)
-            .filter(|&c| {
-                !matches!(
-                    doc.kind(c),
-                    ElementKind::Input | ElementKind::Output | ElementKind::Token
-                )
-            })
+            .filter(|&c| !matches!(doc.kind(c), ElementKind::Input | ElementKind::Output | ElementKind::Token))
             .collect();
         let inputs: Vec<ElementId> = doc.children_of_kind(graph, ElementKind::Input).collect();
         let outputs: Vec<ElementId> = doc.children_of_kind(graph, ElementKind::Output).collect();
@@ -655,26 +619,21 @@ impl Flattener {
         let mut renames = Vec::new();
         for &item in &items {
             let kind = doc.kind(item);
-            if kind.is_trivia()
-                || doc.name(item).is_empty()
-                || doc.child(scope, doc.name(item)).is_none()
-            {
+            if kind.is_trivia() || doc.name(item).is_empty() || doc.child(scope, doc.name(item)).is_none() {
                 continue;
             }
             let refs: Vec<(ElementId, &'static str)> = match kind {
                 ElementKind::Node => ds.ports_on_node(item).map(|p| (p, "nodename")).collect(),
-                ElementKind::NodeGraph => {
-                    ds.ports_on_graph(item).map(|p| (p, "nodegraph")).collect()
-                }
+                ElementKind::NodeGraph => ds.ports_on_graph(item).map(|p| (p, "nodegraph")).collect(),
                 _ => Vec::new(),
             };
             renames.push((item, refs));
         }
 
         for (item, refs) in renames {
-            let new = self.namer.fresh_where(doc, scope, doc.name(item), |n| {
-                doc.child(graph, n).is_none_or(|other| other == item)
-            });
+            let new = self
+                .namer
+                .fresh_where(doc, scope, doc.name(item), |n| doc.child(graph, n).is_none_or(|other| other == item));
             doc.rename(item, &new)?;
             for (port, attr) in refs {
                 doc.set_attribute(port, attr, &new)?;
@@ -695,9 +654,7 @@ impl Flattener {
             // What the graph computed stays a root of the document.
             let graph_name = doc.name(graph).to_owned();
             for (&o, feed) in outputs.iter().zip(&feeds) {
-                let name = self
-                    .namer
-                    .fresh(doc, scope, &format!("{graph_name}_{}", doc.name(o)));
+                let name = self.namer.fresh(doc, scope, &format!("{graph_name}_{}", doc.name(o)));
                 let ty = doc.attribute(o, "type").map(str::to_owned);
                 let out = doc.add_element(scope, "output", &name, Position::Before(graph))?;
                 if let Some(ty) = ty {
@@ -748,16 +705,11 @@ fn connect_to_feed(
 /// the compound graphs inside it.
 fn compound_graphs_innermost_first(doc: &Document) -> Vec<ElementId> {
     let defs = Definitions::of(doc);
-    let compound = |g: ElementId| {
-        doc.kind(g) == ElementKind::NodeGraph && !defs.is_functional(DefRef::local(g))
-    };
+    let compound = |g: ElementId| doc.kind(g) == ElementKind::NodeGraph && !defs.is_functional(DefRef::local(g));
     let mut out = Vec::new();
     // (graph, children done)
-    let mut stack: Vec<(ElementId, bool)> = doc
-        .child_elements(ElementId::ROOT)
-        .filter(|&g| compound(g))
-        .map(|g| (g, false))
-        .collect();
+    let mut stack: Vec<(ElementId, bool)> =
+        doc.child_elements(ElementId::ROOT).filter(|&g| compound(g)).map(|g| (g, false)).collect();
     stack.reverse();
     while let Some((g, done)) = stack.pop() {
         if done {
@@ -776,11 +728,7 @@ fn is_material(doc: &Document, node: ElementId) -> bool {
 }
 
 fn doc_path(doc: &Document, id: ElementId) -> String {
-    if doc.is_live(id) {
-        doc.path(id)
-    } else {
-        format!("{id:?}")
-    }
+    if doc.is_live(id) { doc.path(id) } else { format!("{id:?}") }
 }
 
 /// Flattens node instance `node` (see [`Flattener::flatten_node`]).
@@ -794,10 +742,7 @@ pub fn flatten_all_nodes(doc: &mut Document) -> Result<FlattenSummary, FlattenEr
 }
 
 /// Dissolves one compound nodegraph (see [`Flattener::flatten_nodegraph`]).
-pub fn flatten_nodegraph(
-    doc: &mut Document,
-    graph: ElementId,
-) -> Result<FlattenSummary, FlattenError> {
+pub fn flatten_nodegraph(doc: &mut Document, graph: ElementId) -> Result<FlattenSummary, FlattenError> {
     Flattener::new().flatten_nodegraph(doc, graph)
 }
 

@@ -21,7 +21,6 @@ pub mod flatten;
 mod namer;
 
 pub use flatten::{
-    FlattenError, FlattenSummary, Flattener, flatten_all_nodegraphs, flatten_all_nodes,
-    flatten_node, flatten_nodegraph,
+    FlattenError, FlattenSummary, Flattener, flatten_all_nodegraphs, flatten_all_nodes, flatten_node, flatten_nodegraph,
 };
 pub use namer::Namer;

@@ -57,21 +57,9 @@ impl Namer {
 /// A valid MaterialX name made from `base`: characters other than letters,
 /// digits, `_` and `:` become `_`; an empty name becomes `_`.
 fn sanitise(base: &str) -> String {
-    let name: String = base
-        .chars()
-        .map(|c| {
-            if c.is_ascii_alphanumeric() || c == '_' || c == ':' {
-                c
-            } else {
-                '_'
-            }
-        })
-        .collect();
-    if name.is_empty() {
-        "_".to_owned()
-    } else {
-        name
-    }
+    let name: String =
+        base.chars().map(|c| if c.is_ascii_alphanumeric() || c == '_' || c == ':' { c } else { '_' }).collect();
+    if name.is_empty() { "_".to_owned() } else { name }
 }
 
 #[cfg(test)]
@@ -85,10 +73,8 @@ mod tests {
         let root = ElementId::ROOT;
         let mut namer = Namer::new();
         assert_eq!(namer.fresh(&doc, root, "add1"), "add1");
-        doc.add_element(root, "add", "add1", Position::Last)
-            .unwrap();
-        doc.add_element(root, "add", "add2", Position::Last)
-            .unwrap();
+        doc.add_element(root, "add", "add1", Position::Last).unwrap();
+        doc.add_element(root, "add", "add2", Position::Last).unwrap();
         let n = namer.fresh(&doc, root, "add1");
         assert_eq!(n, "add3");
         doc.add_element(root, "add", &n, Position::Last).unwrap();

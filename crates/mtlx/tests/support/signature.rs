@@ -41,21 +41,14 @@ thread_local! {
 /// in order: for comparing with the oracle's own (debugging a mismatch).
 pub fn trace(doc: &Document, path: &str, deep: bool) -> (String, Vec<String>) {
     TRACE.with(|t| *t.borrow_mut() = Some(Vec::new()));
-    let h = doc
-        .find_path(path)
-        .map(|r| Signer::new(doc, deep).root(DefRef::local(r)))
-        .unwrap_or_default();
+    let h = doc.find_path(path).map(|r| Signer::new(doc, deep).root(DefRef::local(r))).unwrap_or_default();
     let log = TRACE.with(|t| t.borrow_mut().take()).unwrap_or_default();
     (h, log)
 }
 
 /// The oracle's `normalise`: comma-separated components, trimmed.
 fn normalise(value: &str) -> String {
-    value
-        .split(',')
-        .map(|v| v.trim())
-        .collect::<Vec<_>>()
-        .join(",")
+    value.split(',').map(|v| v.trim()).collect::<Vec<_>>().join(",")
 }
 
 /// The roots of a document: outputs at document scope, outputs of compound
@@ -63,29 +56,24 @@ fn normalise(value: &str) -> String {
 /// nodes at document scope; as the oracle lists them.
 pub fn roots(doc: &Document) -> Vec<ElementId> {
     let own: Vec<ElementId> = doc.child_elements(ElementId::ROOT).collect();
-    let mut out: Vec<ElementId> = own
-        .iter()
-        .copied()
-        .filter(|&e| doc.kind(e) == ElementKind::Output)
-        .collect();
+    let mut out: Vec<ElementId> = own.iter().copied().filter(|&e| doc.kind(e) == ElementKind::Output).collect();
     for &g in &own {
         if doc.kind(g) == ElementKind::NodeGraph && !doc.has_attribute(g, "nodedef") {
             out.extend(doc.children_of_kind(g, ElementKind::Output));
         }
     }
-    out.extend(own.iter().copied().filter(|&e| {
-        doc.kind(e) == ElementKind::Node && doc.attribute(e, "type") == Some("material")
-    }));
+    out.extend(
+        own.iter()
+            .copied()
+            .filter(|&e| doc.kind(e) == ElementKind::Node && doc.attribute(e, "type") == Some("material")),
+    );
     out
 }
 
 /// The signature of every root, by path (the oracle's `signatures`).
 pub fn signatures(doc: &Document, deep: bool) -> BTreeMap<String, String> {
     let mut signer = Signer::new(doc, deep);
-    roots(doc)
-        .into_iter()
-        .map(|r| (doc.path(r), signer.root(DefRef::local(r))))
-        .collect()
+    roots(doc).into_iter().map(|r| (doc.path(r), signer.root(DefRef::local(r)))).collect()
 }
 
 /// One pass of hashing over a document (memoised per element and binding
@@ -105,14 +93,7 @@ impl<'a> Signer<'a> {
     pub fn new(doc: &'a Document, deep: bool) -> Signer<'a> {
         let mut context_ids = HashMap::new();
         context_ids.insert(Vec::new(), 0);
-        Signer {
-            doc,
-            defs: Definitions::of(doc),
-            deep,
-            memo: HashMap::new(),
-            contexts: vec![Vec::new()],
-            context_ids,
-        }
+        Signer { doc, defs: Definitions::of(doc), deep, memo: HashMap::new(), contexts: vec![Vec::new()], context_ids }
     }
 
     /// The signature of one root.
@@ -125,21 +106,13 @@ impl<'a> Signer<'a> {
     }
 
     fn child_of(&self, parent: DefRef, name: &str, kind: ElementKind) -> Option<DefRef> {
-        self.d(parent)
-            .child_of_kind(parent.id, name, kind)
-            .map(|id| DefRef {
-                in_library: parent.in_library,
-                id,
-            })
+        self.d(parent).child_of_kind(parent.id, name, kind).map(|id| DefRef { in_library: parent.in_library, id })
     }
 
     fn children_of(&self, parent: DefRef, kind: ElementKind) -> Vec<DefRef> {
         self.d(parent)
             .children_of_kind(parent.id, kind)
-            .map(|id| DefRef {
-                in_library: parent.in_library,
-                id,
-            })
+            .map(|id| DefRef { in_library: parent.in_library, id })
             .collect()
     }
 
@@ -152,10 +125,7 @@ impl<'a> Signer<'a> {
     }
 
     fn parent(&self, e: DefRef) -> Option<DefRef> {
-        self.d(e).parent(e.id).map(|id| DefRef {
-            in_library: e.in_library,
-            id,
-        })
+        self.d(e).parent(e.id).map(|id| DefRef { in_library: e.in_library, id })
     }
 
     fn intern(&mut self, ctx: Vec<(String, String)>) -> usize {
@@ -190,11 +160,7 @@ impl<'a> Signer<'a> {
 
     fn via_node(&mut self, node: DefRef, output: Option<&str>, ctx: usize) -> String {
         let nd = self.nodedef(node);
-        let implementation = if self.deep {
-            nd.and_then(|nd| self.defs.implementation(nd, ""))
-        } else {
-            None
-        };
+        let implementation = if self.deep { nd.and_then(|nd| self.defs.implementation(nd, "")) } else { None };
         if let (Some(nd), Some(graph)) = (nd, implementation) {
             if self.d(graph).kind(graph.id) == ElementKind::NodeGraph {
                 let mut bindings = Vec::new();
@@ -213,10 +179,7 @@ impl<'a> Signer<'a> {
                     None => outs.first().copied(),
                 };
                 let Some(out) = out else {
-                    return digest(&format!(
-                        "missing-output:{}",
-                        output.map_or("None".to_owned(), str::to_owned)
-                    ));
+                    return digest(&format!("missing-output:{}", output.map_or("None".to_owned(), str::to_owned)));
                 };
                 let inner = self.intern(bindings);
                 return self.element(out, inner);
@@ -233,17 +196,10 @@ impl<'a> Signer<'a> {
             d.attribute(node.id, "type").unwrap_or("").to_owned(),
             nd.map_or("?".to_owned(), |nd| self.d(nd).name(nd.id).to_owned()),
         ];
-        let mut names: Vec<String> = d
-            .children_of_kind(node.id, ElementKind::Input)
-            .map(|i| d.name(i).to_owned())
-            .collect();
+        let mut names: Vec<String> =
+            d.children_of_kind(node.id, ElementKind::Input).map(|i| d.name(i).to_owned()).collect();
         if let Some(nd) = nd {
-            names.extend(
-                self.defs
-                    .active_inputs(nd)
-                    .into_iter()
-                    .map(|i| self.d(i).name(i.id).to_owned()),
-            );
+            names.extend(self.defs.active_inputs(nd).into_iter().map(|i| self.d(i).name(i.id).to_owned()));
         }
         names.sort();
         names.dedup();
@@ -275,15 +231,9 @@ impl<'a> Signer<'a> {
             return format!("geomprop:{name}");
         };
         let category = self.attr_or_empty(gpd, "geomprop");
-        let nd = self
-            .defs
-            .nodedefs_for(category)
-            .find(|&nd| self.defs.nodedef_type(nd) == ty);
-        let mut parts = vec![
-            category.to_owned(),
-            ty.to_owned(),
-            nd.map_or("?".to_owned(), |nd| self.d(nd).name(nd.id).to_owned()),
-        ];
+        let nd = self.defs.nodedefs_for(category).find(|&nd| self.defs.nodedef_type(nd) == ty);
+        let mut parts =
+            vec![category.to_owned(), ty.to_owned(), nd.map_or("?".to_owned(), |nd| self.d(nd).name(nd.id).to_owned())];
         let mut decls = nd.map(|nd| self.defs.active_inputs(nd)).unwrap_or_default();
         decls.sort_by(|a, b| self.d(*a).name(a.id).cmp(self.d(*b).name(b.id)));
         for decl in decls {
@@ -301,28 +251,15 @@ impl<'a> Signer<'a> {
     /// `Element::resolveNameReference<T>(name, scope)`: the qualified name,
     /// then the plain one, among `scope`'s children; with no scope, or
     /// nothing found there, among the children of the port's own parent.
-    fn resolve_reference(
-        &self,
-        port: DefRef,
-        name: &str,
-        scope: Option<DefRef>,
-        kind: ElementKind,
-    ) -> Option<DefRef> {
+    fn resolve_reference(&self, port: DefRef, name: &str, scope: Option<DefRef>, kind: ElementKind) -> Option<DefRef> {
         let qualified = Definitions::qualified_name(self.d(port), port.id, name);
-        let look = |within: DefRef| {
-            self.child_of(within, &qualified, kind)
-                .or_else(|| self.child_of(within, name, kind))
-        };
-        scope
-            .and_then(look)
-            .or_else(|| self.parent(port).and_then(look))
+        let look =
+            |within: DefRef| self.child_of(within, &qualified, kind).or_else(|| self.child_of(within, name, kind));
+        scope.and_then(look).or_else(|| self.parent(port).and_then(look))
     }
 
     fn document_output(&self, context: DefRef, name: &str) -> Option<DefRef> {
-        let root = DefRef {
-            in_library: context.in_library,
-            id: ElementId::ROOT,
-        };
+        let root = DefRef { in_library: context.in_library, id: ElementId::ROOT };
         self.child_of(root, name, ElementKind::Output)
     }
 
@@ -370,21 +307,15 @@ impl<'a> Signer<'a> {
         let nodename = self.attr_or_empty(port, "nodename");
         let d = self.d(port);
         if d.kind(port.id) == ElementKind::Input {
-            let parent_is_graph = self
-                .parent(port)
-                .is_some_and(|p| self.d(p).kind(p.id) == ElementKind::NodeGraph);
+            let parent_is_graph = self.parent(port).is_some_and(|p| self.d(p).kind(p.id) == ElementKind::NodeGraph);
             if parent_is_graph {
-                let root = DefRef {
-                    in_library: port.in_library,
-                    id: ElementId::ROOT,
-                };
+                let root = DefRef { in_library: port.in_library, id: ElementId::ROOT };
                 if let Some(n) = self.child_of(root, nodename, ElementKind::Node) {
                     return Some(n);
                 }
             }
         }
-        self.graph_element(port)
-            .and_then(|g| self.child_of(g, nodename, ElementKind::Node))
+        self.graph_element(port).and_then(|g| self.child_of(g, nodename, ElementKind::Node))
     }
 
     fn port(&mut self, port: DefRef, ctx: usize) -> String {
@@ -400,9 +331,7 @@ impl<'a> Signer<'a> {
                 }
                 // `Input::getInterfaceInput`: an input of the nearest graph
                 // element (a nodegraph, or the document itself).
-                let iface = self
-                    .graph_element(port)
-                    .and_then(|g| self.child_of(g, iname, ElementKind::Input));
+                let iface = self.graph_element(port).and_then(|g| self.child_of(g, iname, ElementKind::Input));
                 if let Some(iface) = iface {
                     return self.element(iface, ctx);
                 }
@@ -427,9 +356,6 @@ impl<'a> Signer<'a> {
                 return digest(&self.geomprop(g, ty));
             }
         }
-        digest(&format!(
-            "v:{ty}:{}",
-            normalise(d.attribute(port.id, "value").unwrap_or(""))
-        ))
+        digest(&format!("v:{ty}:{}", normalise(d.attribute(port.id, "value").unwrap_or(""))))
     }
 }
