@@ -44,6 +44,8 @@ pub enum Command {
     Fmt(FmtArgs),
     /// Summarise a document: version, counts, materials, nodegraphs, definitions.
     Info(InfoArgs),
+    /// Flatten node instances into their nodegraphs, or nodegraphs into their parent scope.
+    Flatten(FlattenArgs),
 }
 
 #[derive(Args, Debug)]
@@ -82,6 +84,26 @@ pub struct InfoArgs {
     /// Output format.
     #[arg(long, value_enum, default_value_t)]
     pub format: TextOrJson,
+    #[command(flatten)]
+    pub read: ReadArgs,
+}
+
+#[derive(Args, Debug)]
+pub struct FlattenArgs {
+    /// The document.
+    pub file: PathBuf,
+    /// Flatten only this node instance (a path; repeatable).
+    #[arg(long = "node", value_name = "PATH")]
+    pub nodes: Vec<String>,
+    /// Dissolve this compound nodegraph into its parent scope (a name or path; repeatable).
+    #[arg(long = "nodegraph", value_name = "NAME")]
+    pub nodegraphs: Vec<String>,
+    /// Dissolve every compound nodegraph.
+    #[arg(long)]
+    pub all_nodegraphs: bool,
+    /// Write to this file (atomically) instead of standard output.
+    #[arg(short = 'o', long = "output", value_name = "OUT")]
+    pub output: Option<PathBuf>,
     #[command(flatten)]
     pub read: ReadArgs,
 }

@@ -1,5 +1,6 @@
 //! One module per subcommand.
 
+mod flatten;
 mod fmt;
 mod info;
 mod validate;
@@ -9,6 +10,7 @@ use crate::common::CliResult;
 
 pub fn run(cli: Cli) -> CliResult {
     match cli.command {
+        Command::Flatten(a) => flatten::run(a),
         Command::Fmt(a) => fmt::run(a),
         Command::Info(a) => info::run(a),
         Command::Validate(a) => validate::run(a),

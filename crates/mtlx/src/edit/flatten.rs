@@ -40,7 +40,7 @@
 //! document is linear in its size (plus what the copies add).
 
 use super::namer::Namer;
-use crate::connections::{self, Downstream, Source};
+use crate::connections::{self, Downstream, RefKind, Source};
 use crate::definitions::{DefRef, Definitions};
 use crate::document::{Document, EditError, ElementId, ElementKind, Position};
 use rustc_hash::FxHashMap;
@@ -99,6 +99,9 @@ pub struct FlattenSummary {
     pub nodegraphs_dissolved: usize,
     /// Top-level elements created (copies, geometric-property nodes, outputs).
     pub elements_created: usize,
+    /// Inputs bound to an interface input that carries no value, given
+    /// their type's zero so the document stays valid.
+    pub values_filled: usize,
 }
 
 /// A binding of a port, captured before the edits that move it elsewhere.
@@ -316,6 +319,7 @@ impl Flattener {
             nodes_flattened: self.summary.nodes_flattened - before.nodes_flattened,
             nodegraphs_dissolved: self.summary.nodegraphs_dissolved - before.nodegraphs_dissolved,
             elements_created: self.summary.elements_created - before.elements_created,
+            values_filled: self.summary.values_filled - before.values_filled,
         }
     }
 
@@ -531,8 +535,22 @@ impl Flattener {
                     let name = doc.name(node).to_owned();
                     doc.set_attribute(port, "nodename", &name)?;
                 }
-                // No such geompropdef: keep the reference as it was.
-                None => doc.set_attribute(port, "defaultgeomprop", geomprop)?,
+                // No such geompropdef: nothing to compute it with. A node
+                // input may not carry `defaultgeomprop` (MaterialX:
+                // "Invalid defaultgeomprop on non-definition input"), so
+                // the port is left with an empty value below.
+                None => {}
+            }
+        }
+        // A node input must bind something ("Node input binds no value or
+        // connection"), and a numeric value must parse: an interface input
+        // that carries nothing passes on its type's zero, as MaterialX's
+        // shader generation reads a missing value.
+        if !BINDING_ATTRIBUTES.iter().any(|k| doc.has_attribute(port, k)) {
+            let zero = zero_value(doc.attribute(port, "type").unwrap_or(""));
+            doc.set_attribute(port, "value", zero)?;
+            if !zero.is_empty() {
+                self.summary.values_filled += 1;
             }
         }
         Ok(())
@@ -615,6 +633,14 @@ impl Flattener {
         for (k, &o) in outputs.iter().enumerate() {
             outside.extend(ds.ports_on_graph_output(o).map(|p| (p, k)));
         }
+        // A `nodename` naming the graph is no connection (MaterialX
+        // validation lets it pass while a graph of that name exists, but
+        // connects nothing through it): once the graph is gone it would
+        // dangle, so it goes, with its `output`.
+        let mut dangling = Vec::new();
+        if doc.child_of_kind(scope, doc.name(graph), ElementKind::Node).is_none() {
+            dangling.extend_from_slice(ds.referring(scope, RefKind::Node, doc.name(graph)));
+        }
         // Items whose name the parent scope already uses, and who refers to them.
         let mut renames = Vec::new();
         for &item in &items {
@@ -647,6 +673,10 @@ impl Flattener {
             self.bind(doc, port, &binding, scope, graph)?;
         }
         let none = FxHashMap::default();
+        for port in dangling {
+            doc.remove_attribute(port, "nodename")?;
+            doc.remove_attribute(port, "output")?;
+        }
         for (port, k) in outside {
             connect_to_feed(doc, port, &feeds[k], &none)?;
         }
@@ -721,6 +751,21 @@ fn compound_graphs_innermost_first(doc: &Document) -> Vec<ElementId> {
         stack.extend(inner.into_iter().rev().map(|c| (c, false)));
     }
     out
+}
+
+/// The value a port of type `ty` holds when nothing is bound: zero for
+/// numbers and tuples, false for booleans, empty for strings and others.
+fn zero_value(ty: &str) -> &'static str {
+    match ty {
+        "float" | "integer" => "0",
+        "boolean" => "false",
+        "vector2" | "color2" | "integer2" => "0, 0",
+        "vector3" | "color3" | "integer3" => "0, 0, 0",
+        "vector4" | "color4" | "integer4" => "0, 0, 0, 0",
+        "matrix33" => "0, 0, 0, 0, 0, 0, 0, 0, 0",
+        "matrix44" => "0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0",
+        _ => "",
+    }
 }
 
 fn is_material(doc: &Document, node: ElementId) -> bool {
