@@ -217,3 +217,198 @@ fn dissolving_every_nodegraph_keeps_every_document_root() {
     }
     assert!(failures.is_empty(), "{} failures:\n{}", failures.len(), failures.join("\n"));
 }
+
+// ----- fixtures: one per binding case -------------------------------------------
+
+fn attr<'a>(doc: &'a Document, path: &str, name: &str) -> Option<&'a str> {
+    doc.find_path(path).and_then(|e| doc.attribute(e, name))
+}
+
+/// Deep signatures (what each root computes once everything is flattened)
+/// are the same before and after a flattening step, root by root.
+fn assert_meaning_kept(before: &BTreeMap<String, String>, after: &Document) {
+    let after = signatures(after, true);
+    let differ = mismatches(before, &after);
+    assert!(differ.is_empty(), "roots changed meaning:\n{}", differ.join("\n"));
+}
+
+#[test]
+fn an_instance_passes_values_with_colorspace_and_unit() {
+    if standard_library().is_none() {
+        return;
+    }
+    let mut doc = fixture("bindings.mtlx");
+    let before = signatures(&doc, true);
+    let node = doc.find_path("t_value").unwrap();
+    let made = flatten_node(&mut doc, node).unwrap();
+    assert_eq!(made.len(), 3, "three nodes copied");
+    assert!(doc.find_path("t_value").is_none(), "the instance is gone");
+    // `scaled` was taken at document scope: the copy is renamed.
+    assert_eq!(doc.category(doc.find_path("scaled").unwrap()), "constant");
+    assert_eq!(attr(&doc, "scaled2/in1", "value"), Some("0.2, 0.4, 0.6"));
+    assert_eq!(attr(&doc, "scaled2/in1", "colorspace"), Some("srgb_texture"));
+    assert_eq!(attr(&doc, "scaled2/in2", "value"), Some("2"));
+    assert_eq!(attr(&doc, "scaled2/in2", "unit"), Some("meter"));
+    assert_eq!(attr(&doc, "scaled2/in2", "interfacename"), None);
+    // Each downstream port follows the output it asked for.
+    assert_eq!(attr(&doc, "o_value", "nodename"), Some("scaled2"));
+    assert_eq!(attr(&doc, "o_coords", "nodename"), Some("shifted"));
+    assert_eq!(attr(&doc, "o_dir", "nodename"), Some("unit"));
+    assert_eq!(attr(&doc, "o_value", "output"), None, "no output=\"\" left behind");
+    let doc = reread(&doc);
+    assert!(residue(&doc).is_empty(), "{:?}", residue(&doc));
+    assert_meaning_kept(&before, &doc);
+}
+
+#[test]
+fn defaults_and_geometric_properties_come_from_the_definition() {
+    if standard_library().is_none() {
+        return;
+    }
+    let mut doc = fixture("bindings.mtlx");
+    let before = signatures(&doc, true);
+    let node = doc.find_path("t_conn").unwrap();
+    flatten_node(&mut doc, node).unwrap();
+    let multiply = doc.find_path("o_conn").and_then(|o| doc.attribute(o, "nodename")).unwrap().to_owned();
+    assert_eq!(attr(&doc, &format!("{multiply}/in1"), "nodename"), Some("red"), "a connection passes through");
+    assert_eq!(attr(&doc, &format!("{multiply}/in2"), "value"), Some("0.25"), "the definition's default");
+    // defaultgeomprop="UV0": a texcoord node with index 0.
+    let uv = doc.find_path("geomNode_UV0").expect("a node for UV0");
+    assert_eq!(doc.category(uv), "texcoord");
+    assert_eq!(doc.attribute(uv, "type"), Some("vector2"));
+    assert_eq!(attr(&doc, "geomNode_UV0/index", "value"), Some("0"));
+    assert_eq!(attr(&doc, "shifted/in1", "nodename"), Some("geomNode_UV0"));
+    // defaultgeomprop="Nworld" wins over the input's value: a world-space normal.
+    let n = doc.find_path("geomNode_Nworld").expect("a node for Nworld");
+    assert_eq!(doc.category(n), "normal");
+    assert_eq!(attr(&doc, "geomNode_Nworld/space", "value"), Some("world"));
+    assert_eq!(attr(&doc, "unit/in", "value"), None);
+    assert_meaning_kept(&before, &reread(&doc));
+}
+
+#[test]
+fn an_instance_inside_a_nodegraph_passes_its_interface_on() {
+    if standard_library().is_none() {
+        return;
+    }
+    let mut doc = fixture("bindings.mtlx");
+    let before = signatures(&doc, true);
+    let node = doc.find_path("outer/t_iface").unwrap();
+    flatten_node(&mut doc, node).unwrap();
+    // Inside `outer`, no name clashes: the copies keep their names.
+    assert_eq!(attr(&doc, "outer/scaled/in1", "interfacename"), Some("tone"));
+    assert_eq!(attr(&doc, "outer/result", "nodename"), Some("scaled"));
+    assert!(doc.find_path("outer/geomNode_UV0").is_some(), "geometric nodes go in the instance's scope");
+    assert_meaning_kept(&before, &reread(&doc));
+}
+
+#[test]
+fn flattening_everything_leaves_no_graph_implemented_node() {
+    if standard_library().is_none() {
+        return;
+    }
+    for name in ["bindings.mtlx", "nested.mtlx"] {
+        let mut doc = fixture(name);
+        let before = signatures(&doc, true);
+        let summary = flatten_all_nodes(&mut doc).unwrap();
+        assert!(summary.nodes_flattened >= 3, "{name}: {summary:?}");
+        let doc = reread(&doc);
+        assert_eq!(graph_implemented_nodes(&doc), Vec::<String>::new(), "{name}");
+        assert!(residue(&doc).is_empty(), "{name}: {:?}", residue(&doc));
+        assert_meaning_kept(&before, &doc);
+    }
+}
+
+#[test]
+fn nested_definitions_flatten_one_level_at_a_time() {
+    if standard_library().is_none() {
+        return;
+    }
+    let mut doc = fixture("nested.mtlx");
+    let b = doc.find_path("b").unwrap();
+    flatten_node(&mut doc, b).unwrap();
+    // One level: the inner instances are there, themselves graph-implemented.
+    assert_eq!(doc.category(doc.find_path("first").unwrap()), "brighten");
+    assert_eq!(attr(&doc, "first/in", "value"), Some("0.7"));
+    assert_eq!(attr(&doc, "result", "nodename"), Some("second"));
+    let mut doc2 = fixture("nested.mtlx");
+    let summary = flatten_all_nodes(&mut doc2).unwrap();
+    assert_eq!(summary.nodes_flattened, 3, "brighten_twice, then both brightens");
+    // The two copies of `sum` get distinct names.
+    assert!(doc2.find_path("sum").is_some() && doc2.find_path("sum2").is_some());
+}
+
+#[test]
+fn a_definition_that_instantiates_itself_is_refused() {
+    if standard_library().is_none() {
+        return;
+    }
+    let mut doc = fixture("recursive.mtlx");
+    let err = flatten_all_nodes(&mut doc).unwrap_err();
+    assert!(matches!(err, FlattenError::Recursive { .. }), "{err}");
+}
+
+#[test]
+fn only_graph_implemented_nodes_can_be_flattened() {
+    if standard_library().is_none() {
+        return;
+    }
+    let mut doc = fixture("bindings.mtlx");
+    let red = doc.find_path("red").unwrap();
+    assert!(matches!(flatten_node(&mut doc, red), Err(FlattenError::NotGraphImplemented(_))));
+    let output = doc.find_path("o_conn").unwrap();
+    assert!(matches!(flatten_node(&mut doc, output), Err(FlattenError::NotANode(_))));
+    let functional = doc.find_path("NG_tint").unwrap();
+    assert!(matches!(flatten_nodegraph(&mut doc, functional), Err(FlattenError::NotCompound(_))));
+}
+
+#[test]
+fn a_nodegraph_dissolves_through_its_interface_and_outputs() {
+    if standard_library().is_none() {
+        return;
+    }
+    let mut doc = fixture("dissolve.mtlx");
+    let before = signatures(&doc, false);
+    let mut flattener = Flattener::new();
+    let summary = flattener.flatten_all_nodegraphs(&mut doc).unwrap();
+    assert_eq!(summary.nodegraphs_dissolved, 2, "inner, then g");
+    assert!(compound_graphs(&doc).is_empty());
+    // `plus` was taken at document scope: the graph's `plus` is renamed, and
+    // what referred to it follows.
+    assert_eq!(attr(&doc, "mul/in1", "nodename"), Some("base"), "bound through the interface");
+    assert_eq!(attr(&doc, "mul/in2", "value"), Some("2"));
+    assert_eq!(attr(&doc, "plus2/in1", "value"), Some("4"), "through inner's interface");
+    assert_eq!(attr(&doc, "user/in1", "nodename"), Some("plus2"));
+    assert_eq!(attr(&doc, "user/in1", "nodegraph"), None);
+    assert_eq!(attr(&doc, "user/in2", "nodename"), Some("plus"), "the document's own node");
+    assert_eq!(attr(&doc, "offset/in1", "value"), Some("0.1, 0.2"));
+    // The graph's outputs live on at document scope.
+    assert_eq!(attr(&doc, "g_out", "nodename"), Some("plus2"));
+    assert_eq!(attr(&doc, "g_coords", "nodename"), Some("offset"));
+    let doc = reread(&doc);
+    assert!(residue(&doc).is_empty(), "{:?}", residue(&doc));
+    let after = signatures(&doc, false);
+    assert_eq!(after.get("result"), before.get("result"));
+    assert_eq!(after.get("g_out"), before.get("g/out"));
+    assert_eq!(after.get("g_coords"), before.get("g/coords"));
+    assert_eq!(after.get("g_product"), before.get("g/product"));
+    assert_eq!(attr(&doc, "g_product", "nodename"), Some("mul"));
+}
+
+#[test]
+fn one_nodegraph_dissolves_into_its_parent_graph() {
+    if standard_library().is_none() {
+        return;
+    }
+    let mut doc = fixture("dissolve.mtlx");
+    let before = signatures(&doc, false);
+    let inner = doc.find_path("g/inner").unwrap();
+    flatten_nodegraph(&mut doc, inner).unwrap();
+    assert!(doc.find_path("g/inner").is_none());
+    // Inside a nodegraph, the dissolved graph's outputs are not kept: the
+    // parent's output now reads the node directly.
+    assert_eq!(attr(&doc, "g/out", "nodename"), Some("plus"));
+    assert_eq!(attr(&doc, "g/plus/in1", "value"), Some("4"));
+    assert!(doc.find_path("g/inner_out").is_none());
+    assert_eq!(signatures(&reread(&doc), false), before);
+}
