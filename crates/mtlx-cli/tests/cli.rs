@@ -200,3 +200,45 @@ fn info_reports_definitions_and_graphs() {
     let text = stdout(&text);
     assert!(text.contains("version: 1.39") && text.contains("shading/odd"), "{text}");
 }
+
+#[test]
+fn flatten_writes_a_flattened_document_and_refuses_bad_selectors() {
+    let Some(corpus) = corpus() else { return };
+    let library = corpus.join("materialx-1.39.5/libraries");
+    let lib = library.to_str().unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let out_path = dir.path().join("flat.mtlx");
+    let input = fixture("flatten/bindings.mtlx");
+    let out = mtlx(&["flatten", "--library", lib, input.to_str().unwrap(), "-o", out_path.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    assert!(stdout(&out).is_empty(), "the document goes to the file");
+    let text = std::fs::read_to_string(&out_path).unwrap();
+    assert!(!text.contains("<tint "), "every instance is flattened:\n{text}");
+    assert!(text.contains("geomNode_UV0") && !text.contains("output=\"\"") && !text.contains("interfacename=\"\""));
+    // One instance only: the others stay.
+    let out = mtlx(&["flatten", "--library", lib, input.to_str().unwrap(), "--node", "t_conn"]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let text = stdout(&out);
+    assert!(text.contains("name=\"t_value\"") && !text.contains("name=\"t_conn\""), "{text}");
+    // Dissolving nodegraphs leaves none that is compound.
+    let out = mtlx(&["flatten", "--library", lib, fixture("flatten/dissolve.mtlx").to_str().unwrap(), "--all-nodegraphs"]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    assert!(!stdout(&out).contains("<nodegraph"), "{}", stdout(&out));
+    let out = mtlx(&["flatten", "--library", lib, fixture("flatten/dissolve.mtlx").to_str().unwrap(), "--nodegraph", "inner"]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    assert!(!stdout(&out).contains("name=\"inner\"") && stdout(&out).contains("name=\"g\""));
+    // Refusals: exit 1 with the reason.
+    for args in [vec!["--node", "missing"], vec!["--node", "red"], vec!["--nodegraph", "NG_tint"]] {
+        let mut all = vec!["flatten", "--library", lib, input.to_str().unwrap()];
+        all.extend(args.iter().copied());
+        let out = mtlx(&all);
+        assert_eq!(out.status.code(), Some(1), "{args:?}: {}", stderr(&out));
+        assert!(!stderr(&out).is_empty());
+    }
+    let out = mtlx(&["flatten", "--library", lib, fixture("flatten/recursive.mtlx").to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(1), "{}", stderr(&out));
+    assert!(stderr(&out).contains("instantiates it again"), "{}", stderr(&out));
+    // Unreadable input: exit 2.
+    let out = mtlx(&["flatten", "--library", lib, dir.path().join("none.mtlx").to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+}

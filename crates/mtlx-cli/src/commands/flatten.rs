@@ -21,6 +21,7 @@ pub fn run(args: FlattenArgs) -> CliResult {
     let graphs = args.nodegraphs.iter().map(|p| find(&doc, p, "nodegraph")).collect::<CliResult<Vec<_>>>()?;
     let refused = |e: mtlx::edit::FlattenError| CliError::Refused(e.to_string());
     let mut flattener = Flattener::new();
+    let started = std::time::Instant::now();
     let no_selector = nodes.is_empty() && graphs.is_empty() && !args.all_nodegraphs;
     if no_selector {
         flattener.flatten_all_nodes(&mut doc).map_err(refused)?;
@@ -34,10 +35,13 @@ pub fn run(args: FlattenArgs) -> CliResult {
     if args.all_nodegraphs {
         flattener.flatten_all_nodegraphs(&mut doc).map_err(refused)?;
     }
+    let elapsed = started.elapsed();
     let summary = flattener.summary();
     eprintln!(
-        "mtlx: flattened {} node(s), dissolved {} nodegraph(s)",
-        summary.nodes_flattened, summary.nodegraphs_dissolved
+        "mtlx: flattened {} node(s), dissolved {} nodegraph(s) in {:.3} ms",
+        summary.nodes_flattened,
+        summary.nodegraphs_dissolved,
+        elapsed.as_secs_f64() * 1000.0
     );
     let text = mtlx::write_string(&doc, &mtlx::WriteOptions { inline_includes: true });
     emit(args.output.as_deref(), &text)?;

@@ -207,6 +207,8 @@ pub struct Flattener {
     templates: FxHashMap<DefRef, Rc<Template>>,
     defaults: FxHashMap<DefRef, Rc<FxHashMap<String, Binding>>>,
     geom_nodes: FxHashMap<(ElementId, String, String), ElementId>,
+    /// Node categories (qualified) with at least one graph-implemented nodedef.
+    graph_categories: FxHashMap<String, bool>,
     /// For nodes made by flattening: the expansion they came from, to stop
     /// a definition that instantiates itself.
     chain_of: FxHashMap<ElementId, usize>,
@@ -335,6 +337,9 @@ impl Flattener {
         node: ElementId,
         keep: Keep,
     ) -> Result<Option<Vec<ElementId>>, FlattenError> {
+        if !self.may_be_graph_implemented(doc, node) {
+            return Ok(None);
+        }
         let defs = Definitions::of(doc);
         let Some(nodedef) = defs.nodedef(node) else {
             return Ok(None);
@@ -450,6 +455,31 @@ impl Flattener {
         Ok(Some(made))
     }
 
+    /// Whether any definition the node could resolve to is implemented by a
+    /// nodegraph: decided once per category, so the many nodes of a large
+    /// document whose category has none (`add`, `multiply`...) cost one
+    /// look-up instead of a full nodedef match each. A node naming its
+    /// nodedef is always looked at.
+    fn may_be_graph_implemented(&mut self, doc: &Document, node: ElementId) -> bool {
+        if doc.attribute(node, "nodedef").is_some_and(|n| !n.is_empty()) {
+            return true;
+        }
+        let category = doc.category(node);
+        let qualified = Definitions::qualified_name(doc, node, category);
+        if let Some(&known) = self.graph_categories.get(&qualified) {
+            return known;
+        }
+        let defs = Definitions::of(doc);
+        let is_graph =
+            |nd: DefRef| defs.implementation(nd, "").is_some_and(|i| i.doc(doc).kind(i.id) == ElementKind::NodeGraph);
+        let mut any = defs.nodedefs_for(&qualified).any(is_graph);
+        if !any && qualified != category {
+            any = defs.nodedefs_for(category).any(is_graph);
+        }
+        self.graph_categories.insert(qualified, any);
+        any
+    }
+
     fn chain_contains(&self, mut chain: Option<usize>, graph: DefRef) -> bool {
         while let Some(c) = chain {
             let (g, parent) = self.chains[c];
@@ -530,16 +560,13 @@ impl Flattener {
         }
         if let Some(geomprop) = &binding.geomprop {
             let ty = doc.attribute(port, "type").unwrap_or("").to_owned();
-            match self.geom_node(doc, scope, geomprop, &ty, before)? {
-                Some(node) => {
-                    let name = doc.name(node).to_owned();
-                    doc.set_attribute(port, "nodename", &name)?;
-                }
-                // No such geompropdef: nothing to compute it with. A node
-                // input may not carry `defaultgeomprop` (MaterialX:
-                // "Invalid defaultgeomprop on non-definition input"), so
-                // the port is left with an empty value below.
-                None => {}
+            // With no such geompropdef there is nothing to compute it with,
+            // and a node input may not carry `defaultgeomprop` (MaterialX:
+            // "Invalid defaultgeomprop on non-definition input"): the port
+            // is left to get a zero value below.
+            if let Some(node) = self.geom_node(doc, scope, geomprop, &ty, before)? {
+                let name = doc.name(node).to_owned();
+                doc.set_attribute(port, "nodename", &name)?;
             }
         }
         // A node input must bind something ("Node input binds no value or
