@@ -2,6 +2,7 @@
 
 mod support;
 
+mod flatten;
 mod hostile;
 mod read;
 mod traverse;

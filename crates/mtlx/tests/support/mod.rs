@@ -3,6 +3,8 @@
 
 #![allow(dead_code)]
 
+pub mod signature;
+
 use mtlx::{Document, ReadOptions};
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, OnceLock};
