@@ -412,3 +412,24 @@ fn one_nodegraph_dissolves_into_its_parent_graph() {
     assert!(doc.find_path("g/inner_out").is_none());
     assert_eq!(signatures(&reread(&doc), false), before);
 }
+
+#[test]
+fn a_graph_output_fed_by_nothing_leaves_its_consumer_a_zero() {
+    // Found by the flattening fuzz target: the consumer of an unconnected
+    // graph output was left binding nothing, which no document may hold.
+    if standard_library().is_none() {
+        return;
+    }
+    let mut doc = fixture("unconnected_graph_output.mtlx");
+    Flattener::new().flatten_all_nodegraphs(&mut doc).unwrap();
+    assert_eq!(attr(&doc, "m/in1", "value"), Some("0"));
+    assert_eq!(attr(&doc, "m/in1", "nodegraph"), None);
+    assert_eq!(attr(&doc, "m/in1", "output"), None);
+    let doc = reread(&doc);
+    let errors: Vec<String> = mtlx::validate::validate(&doc)
+        .into_iter()
+        .filter(|d| d.severity == mtlx::Severity::Error)
+        .map(|d| d.to_string())
+        .collect();
+    assert!(errors.is_empty(), "{errors:#?}");
+}

@@ -753,6 +753,13 @@ fn connect_to_feed(
             for (k, v) in &binding.attrs {
                 doc.set_attribute(port, k, v)?;
             }
+            // A graph output fed by nothing delivers its type's zero (as
+            // shader generation reads it); a node input must still bind
+            // something, so it gets that zero.
+            if doc.kind(port) == ElementKind::Input && !BINDING_ATTRIBUTES.iter().any(|k| doc.has_attribute(port, k)) {
+                let zero = zero_value(doc.attribute(port, "type").unwrap_or(""));
+                doc.set_attribute(port, "value", zero)?;
+            }
         }
     }
     Ok(())
