@@ -34,6 +34,7 @@ pub mod connections;
 pub mod definitions;
 pub mod document;
 pub mod library;
+pub mod shadergraph;
 pub mod source;
 pub mod types;
 pub mod xml;

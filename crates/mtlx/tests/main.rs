@@ -3,5 +3,6 @@
 mod support;
 
 mod read;
+mod shadergraph;
 mod types;
 mod upgrade;

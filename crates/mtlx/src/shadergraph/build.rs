@@ -1,0 +1,628 @@
+//! Building the graph: a depth-first walk upstream from the root that
+//! creates each node after everything it reads, so creation order is a
+//! topological order.
+//!
+//! A node implemented by a nodegraph becomes an *expansion*: a context in
+//! which the graph's nodes are created, each `interfacename` of theirs
+//! reading the instance's binding for that input. Contexts nest as deep as
+//! functional graphs do; context [`TOP`] is the document itself, where
+//! compound nodegraphs are simply crossed.
+
+use super::publish::{is_closure, is_editable};
+use super::{
+    GraphOutput, MAX_DEPTH, PublicInput, PublicKind, ShaderGraph, ShaderGraphError, ShaderInput, ShaderNode,
+    ShaderOutput, TARGET, Upstream,
+};
+use crate::connections::{self, Connection, Source};
+use crate::definitions::{DefRef, Definitions};
+use crate::document::{Document, ElementId, ElementKind};
+use rustc_hash::{FxHashMap, FxHashSet};
+
+type Ctx = usize;
+
+/// The document's own level.
+const TOP: Ctx = 0;
+
+/// A node implemented by a nodegraph, being expanded.
+struct Expansion {
+    /// The context the instance lives in.
+    parent: Ctx,
+    /// The node instance.
+    instance: DefRef,
+    /// Its nodedef.
+    nodedef: DefRef,
+    /// The nodegraph implementing it.
+    graph: DefRef,
+    /// The instance's name in the graph: the prefix of its nodes' names.
+    prefix: String,
+}
+
+/// What an input reads.
+#[derive(Clone, Debug)]
+enum Feed {
+    /// An output of a node of the graph.
+    Out { node: usize, output: String },
+    /// A public port.
+    Public(usize),
+    /// A value, and the element path it comes from.
+    Value { value: Option<String>, path: String },
+}
+
+/// What a port's connection leads to.
+enum Bound {
+    /// A feed.
+    Feed(Feed),
+    /// An interface input with nothing behind it (a compound nodegraph's
+    /// own input, not the root's): the input keeps the interface's value.
+    Unbound(DefRef),
+    /// No connection.
+    None,
+}
+
+/// What a node element became.
+#[derive(Clone, Debug)]
+enum Made {
+    Node(usize),
+    Expanded(Ctx),
+    /// Elided: what its output carries.
+    Elided(Feed),
+}
+
+enum State {
+    InProgress,
+    Done(Made),
+}
+
+pub(super) struct Builder<'a> {
+    doc: &'a Document,
+    defs: Definitions<'a>,
+    nodes: Vec<ShaderNode>,
+    public: Vec<PublicInput>,
+    /// Index `c` holds context `c`; [`TOP`] has none.
+    expansions: Vec<Option<Expansion>>,
+    states: FxHashMap<(Ctx, DefRef), State>,
+    instance_ports: FxHashMap<(Ctx, String), Feed>,
+    geom_nodes: FxHashMap<(Ctx, String), usize>,
+    sockets: FxHashMap<String, usize>,
+    names: FxHashSet<String>,
+    root_node: Option<DefRef>,
+    root_graph: Option<DefRef>,
+    depth: usize,
+}
+
+type Result<T> = std::result::Result<T, ShaderGraphError>;
+
+impl<'a> Builder<'a> {
+    pub(super) fn new(doc: &'a Document) -> Builder<'a> {
+        Builder {
+            doc,
+            defs: Definitions::of(doc),
+            nodes: Vec::new(),
+            public: Vec::new(),
+            expansions: vec![None],
+            states: FxHashMap::default(),
+            instance_ports: FxHashMap::default(),
+            geom_nodes: FxHashMap::default(),
+            sockets: FxHashMap::default(),
+            names: FxHashSet::default(),
+            root_node: None,
+            root_graph: None,
+            depth: 0,
+        }
+    }
+
+    pub(super) fn build(mut self, element: ElementId) -> Result<ShaderGraph> {
+        let doc = self.doc;
+        let root = DefRef::local(element);
+        let mut outputs = Vec::new();
+        match doc.kind(element) {
+            ElementKind::Node => {
+                self.root_node = Some(root);
+                let nodedef = self.nodedef(root)?;
+                for out in self.defs.active_outputs(nodedef) {
+                    let o = out.element(doc);
+                    let feed = self.node_output(TOP, root, Some(o.name()))?;
+                    outputs.push(self.graph_output(o.name(), o.type_name().unwrap_or(""), doc.path(element), feed));
+                }
+            }
+            ElementKind::Output => {
+                if let Some(parent) = doc.parent(element).filter(|&p| doc.kind(p) == ElementKind::NodeGraph) {
+                    self.root_graph = Some(DefRef::local(parent));
+                }
+                let feed = self.port_feed(TOP, root)?;
+                let o = doc.element(element);
+                outputs.push(self.graph_output(o.name(), o.type_name().unwrap_or(""), doc.path(element), feed));
+            }
+            _ => return Err(ShaderGraphError::NotRenderable(doc.path(element))),
+        }
+        let mut graph = ShaderGraph { element: doc.path(element), nodes: self.nodes, public_inputs: self.public, outputs };
+        prune(&mut graph);
+        Ok(graph)
+    }
+
+    fn graph_output(&self, name: &str, type_name: &str, path: String, feed: Feed) -> GraphOutput {
+        let (connection, value) = match feed {
+            Feed::Out { node, output } => (Some(self.upstream(node, output)), None),
+            Feed::Public(p) => (None, self.public[p].value.clone()),
+            Feed::Value { value, .. } => (None, value),
+        };
+        GraphOutput { name: name.to_owned(), type_name: type_name.to_owned(), path, connection, value }
+    }
+
+    fn upstream(&self, node: usize, output: String) -> Upstream {
+        Upstream { node, node_name: self.nodes[node].name.clone(), output }
+    }
+
+    fn path(&self, r: DefRef) -> String {
+        r.doc(self.doc).path(r.id)
+    }
+
+    fn nodedef(&self, node: DefRef) -> Result<DefRef> {
+        self.defs
+            .nodedef_match(node, "", false)
+            .map(|m| m.nodedef)
+            .ok_or_else(|| ShaderGraphError::NoNodeDef(self.path(node)))
+    }
+
+    fn unique_name(&mut self, wanted: String) -> String {
+        if self.names.insert(wanted.clone()) {
+            return wanted;
+        }
+        let mut n = 2;
+        loop {
+            let candidate = format!("{wanted}_{n}");
+            if self.names.insert(candidate.clone()) {
+                return candidate;
+            }
+            n += 1;
+        }
+    }
+
+    fn node_name(&mut self, ctx: Ctx, node: DefRef) -> String {
+        let wanted = match &self.expansions[ctx] {
+            None => self.path(node),
+            Some(e) => format!("{}/{}", e.prefix, node.doc(self.doc).name(node.id)),
+        };
+        self.unique_name(wanted)
+    }
+
+    /// Creates (once per context) what node element `node` becomes.
+    fn make(&mut self, ctx: Ctx, node: DefRef) -> Result<Made> {
+        match self.states.get(&(ctx, node)) {
+            Some(State::Done(made)) => return Ok(made.clone()),
+            Some(State::InProgress) => return Err(ShaderGraphError::Cycle(self.path(node))),
+            None => {}
+        }
+        if self.depth >= MAX_DEPTH {
+            return Err(ShaderGraphError::TooDeep(self.path(node)));
+        }
+        self.depth += 1;
+        self.states.insert((ctx, node), State::InProgress);
+        let made = self.create(ctx, node);
+        self.depth -= 1;
+        let made = made?;
+        self.states.insert((ctx, node), State::Done(made.clone()));
+        Ok(made)
+    }
+
+    fn create(&mut self, ctx: Ctx, node: DefRef) -> Result<Made> {
+        let doc = self.doc;
+        let defs = self.defs;
+        let nodedef = self.nodedef(node)?;
+        let nd = nodedef.element(doc);
+        let category = nd.attribute("node").unwrap_or_else(|| node.doc(doc).category(node.id));
+        if let Some(graph) = defs
+            .implementation(nodedef, TARGET)
+            .filter(|i| i.doc(doc).kind(i.id) == ElementKind::NodeGraph)
+        {
+            let prefix = self.node_name(ctx, node);
+            let c = self.expansions.len();
+            self.expansions.push(Some(Expansion { parent: ctx, instance: node, nodedef, graph, prefix }));
+            // MaterialX builds every input of the instance, used inside or not.
+            for decl in defs.active_inputs(nodedef) {
+                self.instance_port(c, decl)?;
+            }
+            return Ok(Made::Expanded(c));
+        }
+        let elided_input = match category {
+            "constant" => Some("value"),
+            "dot" if defs.active_input(nodedef, "in").and_then(|d| d.element(doc).type_name()) == Some("filename") => {
+                Some("in")
+            }
+            _ => None,
+        };
+        if let Some(decl) = elided_input.and_then(|name| defs.active_input(nodedef, name)) {
+            return Ok(Made::Elided(self.input_feed(ctx, node, decl)?));
+        }
+
+        let decls = defs.active_inputs(nodedef);
+        let mut feeds = Vec::with_capacity(decls.len());
+        for &decl in &decls {
+            feeds.push(self.input_feed(ctx, node, decl)?);
+        }
+        let index = self.nodes.len();
+        let name = self.node_name(ctx, node);
+        let is_root = ctx == TOP && self.root_node == Some(node);
+        let mut inputs = Vec::with_capacity(decls.len());
+        for (i, (decl, feed)) in decls.into_iter().zip(feeds).enumerate() {
+            let d = decl.element(doc);
+            let (input_name, type_name) = (d.name(), d.type_name().unwrap_or(""));
+            let mut input = ShaderInput {
+                name: input_name.to_owned(),
+                type_name: type_name.to_owned(),
+                value: None,
+                connection: None,
+                public: false,
+                path: None,
+            };
+            match feed {
+                Feed::Out { node: up, output } => input.connection = Some(self.upstream(up, output)),
+                Feed::Public(p) => self.read_public(&mut input, p, (index, i)),
+                Feed::Value { value, path } => {
+                    let publish = if is_root { true } else { ctx == TOP && is_editable(category, input_name, type_name) };
+                    if publish {
+                        let path = if is_root { self.root_input_path(node, decl, path) } else { path };
+                        let kind = if is_root { PublicKind::RootInput } else { PublicKind::NodeInput };
+                        let uniform = format!("{}_{}", node.doc(doc).name(node.id), input_name);
+                        let p = self.add_public(path, uniform, type_name, value, kind);
+                        self.read_public(&mut input, p, (index, i));
+                    } else {
+                        input.value = value;
+                        input.path = Some(path);
+                    }
+                }
+            }
+            inputs.push(input);
+        }
+        let outputs = defs
+            .active_outputs(nodedef)
+            .into_iter()
+            .map(|o| {
+                let o = o.element(doc);
+                ShaderOutput { name: o.name().to_owned(), type_name: o.type_name().unwrap_or("").to_owned() }
+            })
+            .collect();
+        self.nodes.push(ShaderNode {
+            name,
+            category: node.doc(doc).category(node.id).to_owned(),
+            nodedef: Some(nd.name().to_owned()),
+            source: Some(self.path(node)),
+            inputs,
+            outputs,
+        });
+        Ok(Made::Node(index))
+    }
+
+    fn add_public(
+        &mut self,
+        path: String,
+        name: String,
+        type_name: &str,
+        value: Option<String>,
+        kind: PublicKind,
+    ) -> usize {
+        self.public.push(PublicInput { path, name, type_name: type_name.to_owned(), value, kind, readers: Vec::new() });
+        self.public.len() - 1
+    }
+
+    fn read_public(&mut self, input: &mut ShaderInput, port: usize, reader: (usize, usize)) {
+        let p = &mut self.public[port];
+        p.readers.push(reader);
+        input.public = true;
+        input.value = p.value.clone();
+        input.path = Some(p.path.clone());
+    }
+
+    /// The path MaterialX gives an unconnected input of the root node: the
+    /// input's own when authored; otherwise a shader node's
+    /// `node/input`, any other node's nodedef input path.
+    fn root_input_path(&self, node: DefRef, decl: DefRef, fed: String) -> String {
+        let d = node.doc(self.doc);
+        let name = decl.element(self.doc).name();
+        if d.child_of_kind(node.id, name, ElementKind::Input).is_some()
+            || d.attribute(node.id, "type") == Some("surfaceshader")
+        {
+            fed
+        } else {
+            self.path(decl)
+        }
+    }
+
+    /// What input `decl` (of `node`'s definition) of node `node` reads in
+    /// context `ctx`.
+    fn input_feed(&mut self, ctx: Ctx, node: DefRef, decl: DefRef) -> Result<Feed> {
+        let doc = self.doc;
+        let d = node.doc(doc);
+        let de = decl.element(doc);
+        let name = de.name();
+        let geomprop = de.nonempty("defaultgeomprop");
+        let Some(input) = d.child_of_kind(node.id, name, ElementKind::Input) else {
+            if let Some(gp) = geomprop {
+                return self.geom_feed(ctx, gp, de.type_name().unwrap_or(""), node, name);
+            }
+            return Ok(Feed::Value {
+                value: de.attribute("value").map(str::to_owned),
+                path: format!("{}/{}", d.path(node.id), name),
+            });
+        };
+        let port = DefRef { in_library: node.in_library, id: input };
+        match self.bound(ctx, port)? {
+            Bound::Feed(feed) => Ok(feed),
+            // MaterialX gives an input not connected by `nodename` its
+            // definition's geometric default even when it has a value.
+            _ if geomprop.is_some() => {
+                self.geom_feed(ctx, geomprop.unwrap_or_default(), de.type_name().unwrap_or(""), node, name)
+            }
+            Bound::Unbound(iface) => Ok(Feed::Value {
+                value: iface.element(doc).attribute("value").map(str::to_owned),
+                path: self.path(iface),
+            }),
+            Bound::None => Ok(Feed::Value {
+                value: d.attribute(input, "value").or_else(|| de.attribute("value")).map(str::to_owned),
+                path: d.path(input),
+            }),
+        }
+    }
+
+    /// What the connection of `port` (an input or output) leads to.
+    fn bound(&mut self, ctx: Ctx, port: DefRef) -> Result<Bound> {
+        let d = port.doc(self.doc);
+        let connection = connections::connection(d, port.id)
+            .map_err(|problem| ShaderGraphError::Broken { port: d.path(port.id), problem })?;
+        match connection {
+            Some(c) => self.source_feed(ctx, port.in_library, &c),
+            None => Ok(Bound::None),
+        }
+    }
+
+    fn source_feed(&mut self, ctx: Ctx, in_library: bool, c: &Connection<'_>) -> Result<Bound> {
+        // Connections are resolved within the port's own document.
+        let frame = |id: ElementId| DefRef { in_library, id };
+        let output_name = c.output_name.map(str::to_owned);
+        Ok(match c.source {
+            Source::Interface { graph, input } => {
+                let input = if in_library { DefRef::library(input.id) } else { input };
+                match self.interface_feed(ctx, frame(graph), input)? {
+                    Some(feed) => Bound::Feed(feed),
+                    None => Bound::Unbound(input),
+                }
+            }
+            Source::Node { node, .. } => Bound::Feed(self.node_output(ctx, frame(node), output_name.as_deref())?),
+            Source::GraphOutput { output, .. } | Source::DocumentOutput { output } => {
+                Bound::Feed(self.port_feed(ctx, frame(output))?)
+            }
+        })
+    }
+
+    /// What interface input `iface` of `graph` carries in context `ctx`:
+    /// the instance's binding inside an expansion; what the interface input
+    /// is connected to; the root's interface socket. `None`: nothing.
+    fn interface_feed(&mut self, ctx: Ctx, graph: DefRef, iface: DefRef) -> Result<Option<Feed>> {
+        if self.expansions[ctx].as_ref().is_some_and(|e| e.graph == graph) {
+            return self.instance_port(ctx, iface).map(Some);
+        }
+        let d = iface.doc(self.doc);
+        let own = d.parent(iface.id).is_some_and(|p| d.kind(p) == ElementKind::NodeGraph);
+        if own {
+            if let Bound::Feed(feed) = self.bound(ctx, iface)? {
+                return Ok(Some(feed));
+            }
+        }
+        if ctx == TOP && self.root_graph == Some(graph) {
+            let e = iface.element(self.doc);
+            let p = match self.sockets.get(e.name()) {
+                Some(&p) => p,
+                None => {
+                    let value = e.attribute("value").map(str::to_owned);
+                    let p = self.add_public(
+                        self.path(iface),
+                        e.name().to_owned(),
+                        e.type_name().unwrap_or(""),
+                        value,
+                        PublicKind::Interface,
+                    );
+                    self.sockets.insert(e.name().to_owned(), p);
+                    p
+                }
+            };
+            return Ok(Some(Feed::Public(p)));
+        }
+        Ok(None)
+    }
+
+    /// What the instance expanded in context `c` binds to its input named
+    /// like `decl`: resolved in the instance's own context, and public when
+    /// that is the top level and nothing is connected.
+    fn instance_port(&mut self, c: Ctx, decl: DefRef) -> Result<Feed> {
+        let doc = self.doc;
+        let name = decl.element(doc).name();
+        if let Some(feed) = self.instance_ports.get(&(c, name.to_owned())) {
+            return Ok(feed.clone());
+        }
+        let Some(e) = self.expansions[c].as_ref() else { unreachable_top() };
+        let (parent, instance, nodedef) = (e.parent, e.instance, e.nodedef);
+        let decl = self.defs.active_input(nodedef, name).unwrap_or(decl);
+        let mut feed = self.input_feed(parent, instance, decl)?;
+        let type_name = decl.element(doc).type_name().unwrap_or("");
+        if let Feed::Value { value, path } = &feed {
+            if parent == TOP && !is_closure(type_name) {
+                let is_root = self.root_node == Some(instance);
+                let path = if is_root { self.root_input_path(instance, decl, path.clone()) } else { path.clone() };
+                let kind = if is_root { PublicKind::RootInput } else { PublicKind::GraphNodeInput };
+                let uniform = format!("{}_{}", instance.doc(doc).name(instance.id), name);
+                feed = Feed::Public(self.add_public(path, uniform, type_name, value.clone(), kind));
+            }
+        }
+        self.instance_ports.insert((c, name.to_owned()), feed.clone());
+        Ok(feed)
+    }
+
+    /// What output `output_name` (default: the first) of node `node` carries.
+    fn node_output(&mut self, ctx: Ctx, node: DefRef, output_name: Option<&str>) -> Result<Feed> {
+        match self.make(ctx, node)? {
+            Made::Node(i) => {
+                let output = match output_name {
+                    Some(o) => o.to_owned(),
+                    None => self.nodes[i].outputs.first().map_or_else(|| "out".to_owned(), |o| o.name.clone()),
+                };
+                Ok(Feed::Out { node: i, output })
+            }
+            Made::Expanded(c) => {
+                let Some(e) = self.expansions[c].as_ref() else { unreachable_top() };
+                let graph = e.graph;
+                let gd = graph.doc(self.doc);
+                let output = match output_name {
+                    Some(o) => gd.child_of_kind(graph.id, o, ElementKind::Output),
+                    None => gd.children_of_kind(graph.id, ElementKind::Output).next(),
+                }
+                .ok_or_else(|| ShaderGraphError::NoGraphOutput {
+                    graph: gd.path(graph.id),
+                    output: output_name.unwrap_or("").to_owned(),
+                })?;
+                self.port_feed(c, DefRef { in_library: graph.in_library, id: output })
+            }
+            Made::Elided(feed) => Ok(feed),
+        }
+    }
+
+    /// What an output element carries.
+    fn port_feed(&mut self, ctx: Ctx, port: DefRef) -> Result<Feed> {
+        match self.bound(ctx, port)? {
+            Bound::Feed(feed) => Ok(feed),
+            Bound::Unbound(iface) => Ok(Feed::Value {
+                value: iface.element(self.doc).attribute("value").map(str::to_owned),
+                path: self.path(iface),
+            }),
+            Bound::None => Ok(Feed::Value {
+                value: port.element(self.doc).attribute("value").map(str::to_owned),
+                path: self.path(port),
+            }),
+        }
+    }
+
+    /// The geometric node `geomprop_<NAME>` of context `ctx` (one per
+    /// context, as MaterialX makes one per shader graph).
+    fn geom_feed(&mut self, ctx: Ctx, geomprop: &str, type_name: &str, node: DefRef, input: &str) -> Result<Feed> {
+        if let Some(&i) = self.geom_nodes.get(&(ctx, geomprop.to_owned())) {
+            return Ok(Feed::Out { node: i, output: self.first_output(i) });
+        }
+        let doc = self.doc;
+        let problem = |problem: String| ShaderGraphError::GeomProp {
+            name: geomprop.to_owned(),
+            port: format!("{}/{}", node.doc(doc).path(node.id), input),
+            problem,
+        };
+        let def = self.defs.geompropdef(geomprop).ok_or_else(|| problem("no such geompropdef".to_owned()))?;
+        let gpd = def.element(doc);
+        let category = gpd.nonempty("geomprop").unwrap_or("");
+        let nd_name = format!("ND_{category}_{type_name}");
+        let nodedef = self
+            .defs
+            .nodedef_named(DefRef::local(ElementId::ROOT), &nd_name)
+            .ok_or_else(|| problem(format!("no nodedef '{nd_name}'")))?;
+        let gpd_path = gpd.path();
+        let index = self.nodes.len();
+        let mut inputs = Vec::new();
+        for (i, decl) in self.defs.active_inputs(nodedef).into_iter().enumerate() {
+            let de = decl.element(doc);
+            let (name, ty) = (de.name(), de.type_name().unwrap_or(""));
+            let set = match name {
+                "space" | "index" => gpd.nonempty(name),
+                _ => None,
+            };
+            let mut shader_input = ShaderInput {
+                name: name.to_owned(),
+                type_name: ty.to_owned(),
+                value: set.or_else(|| de.attribute("value")).map(str::to_owned),
+                connection: None,
+                public: false,
+                path: set.map(|_| gpd_path.clone()),
+            };
+            if set.is_some() && ctx == TOP && is_editable(category, name, ty) {
+                let uniform = format!("geomprop_{geomprop}_{name}");
+                let p = self.add_public(gpd_path.clone(), uniform, ty, shader_input.value.clone(), PublicKind::GeomProp);
+                self.read_public(&mut shader_input, p, (index, i));
+            }
+            inputs.push(shader_input);
+        }
+        let outputs = self
+            .defs
+            .active_outputs(nodedef)
+            .into_iter()
+            .map(|o| {
+                let o = o.element(doc);
+                ShaderOutput { name: o.name().to_owned(), type_name: o.type_name().unwrap_or("").to_owned() }
+            })
+            .collect();
+        let wanted = match &self.expansions[ctx] {
+            None => format!("geomprop_{geomprop}"),
+            Some(e) => format!("{}/geomprop_{geomprop}", e.prefix),
+        };
+        let name = self.unique_name(wanted);
+        self.nodes.push(ShaderNode {
+            name,
+            category: category.to_owned(),
+            nodedef: Some(nd_name),
+            source: None,
+            inputs,
+            outputs,
+        });
+        self.geom_nodes.insert((ctx, geomprop.to_owned()), index);
+        Ok(Feed::Out { node: index, output: self.first_output(index) })
+    }
+
+    fn first_output(&self, node: usize) -> String {
+        self.nodes[node].outputs.first().map_or_else(|| "out".to_owned(), |o| o.name.clone())
+    }
+}
+
+/// Context [`TOP`] is never an expansion; every other one is.
+fn unreachable_top() -> ! {
+    unreachable!("an expansion context always holds its expansion")
+}
+
+/// Drops the nodes that feed no root (those that only fed an input of a
+/// graph-implemented node that its graph does not use), renumbering
+/// connections and readers. Public inputs stay: MaterialX publishes them.
+fn prune(graph: &mut ShaderGraph) {
+    let mut used = vec![false; graph.nodes.len()];
+    let mut stack: Vec<usize> = graph.outputs.iter().filter_map(|o| o.connection.as_ref().map(|c| c.node)).collect();
+    while let Some(n) = stack.pop() {
+        if std::mem::replace(&mut used[n], true) {
+            continue;
+        }
+        stack.extend(graph.nodes[n].inputs.iter().filter_map(|i| i.connection.as_ref().map(|c| c.node)));
+    }
+    if used.iter().all(|&u| u) {
+        return;
+    }
+    let mut renumber = vec![usize::MAX; used.len()];
+    let mut kept = 0;
+    for (i, &u) in used.iter().enumerate() {
+        if u {
+            renumber[i] = kept;
+            kept += 1;
+        }
+    }
+    let nodes = std::mem::take(&mut graph.nodes);
+    graph.nodes = nodes.into_iter().enumerate().filter(|(i, _)| used[*i]).map(|(_, n)| n).collect();
+    let fix = |c: &mut Option<Upstream>| {
+        if let Some(u) = c {
+            u.node = renumber[u.node];
+        }
+    };
+    for node in &mut graph.nodes {
+        for input in &mut node.inputs {
+            fix(&mut input.connection);
+        }
+    }
+    for output in &mut graph.outputs {
+        fix(&mut output.connection);
+    }
+    for port in &mut graph.public_inputs {
+        port.readers.retain(|&(n, _)| used[n]);
+        for reader in &mut port.readers {
+            reader.0 = renumber[reader.0];
+        }
+    }
+}
