@@ -44,6 +44,22 @@ pub enum Command {
     Fmt(FmtArgs),
     /// Summarise a document: version, counts, materials, nodegraphs, definitions.
     Info(InfoArgs),
+    /// The shader-generation graph of a material, shader node or output.
+    Shadergraph(ShadergraphArgs),
+}
+
+#[derive(Args, Debug)]
+pub struct ShadergraphArgs {
+    /// The document.
+    pub file: PathBuf,
+    /// The path of the material node, shader node or output.
+    #[arg(long, value_name = "PATH")]
+    pub element: String,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t)]
+    pub format: TextOrJson,
+    #[command(flatten)]
+    pub read: ReadArgs,
 }
 
 #[derive(Args, Debug)]

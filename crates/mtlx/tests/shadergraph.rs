@@ -2,23 +2,36 @@
 //! public uniforms, structure checks on every document, and fixtures.
 
 use crate::support::{corpus_documents, golden, read_with_library, short};
-use mtlx::shadergraph::{PublicKind, ShaderGraph, shader_graph};
+use mtlx::shadergraph::{ShaderGraph, shader_graph};
 use std::collections::BTreeSet;
 
-/// Our public paths as MaterialX prints them: it leaves the path of an
-/// output root's interface sockets empty.
 fn materialx_view(graph: &ShaderGraph) -> BTreeSet<String> {
-    graph
-        .public_inputs
-        .iter()
-        .map(|p| if p.kind == PublicKind::Interface { String::new() } else { p.path.clone() })
-        .collect()
+    graph.public_paths().map(str::to_owned).collect()
 }
+
+/// Where mtlx and MaterialX 1.39.5 part ways on purpose (docs/shadergraph.md).
+const EXCEPTIONS: &[(&str, &str, &str)] = &[
+    (
+        "Materials/TestSuite/pbrlib/surfaceshader/mapped_surfaceshader.mtlx",
+        "MappedShaderMaterial",
+        "MaterialX keys shader nodes by name (#2768): GreenRamp/ramp4 is taken for RedRamp/ramp4 and its inputs are lost",
+    ),
+    (
+        "Materials/TestSuite/pbrlib/surfaceshader/mapped_surfaceshader.mtlx",
+        "UnitMappedShaderMaterial",
+        "MaterialX keys shader nodes by name (#2768): BlueRamp/ramp4 is taken for another ramp4",
+    ),
+    (
+        "Materials/TestSuite/stdlib/nodegraphs/top_level_input.mtlx",
+        "surfacematerial",
+        "interfacename at document scope: a document has no interface, so the binding is broken and mtlx refuses",
+    ),
+];
 
 #[test]
 fn public_inputs_match_materialx() {
     let docs = corpus_documents();
-    let (mut total, mut equal) = (0, 0);
+    let (mut total, mut equal, mut exceptions) = (0, 0, 0);
     let mut failures = Vec::new();
     for path in &docs {
         let g = golden(path);
@@ -27,6 +40,11 @@ fn public_inputs_match_materialx() {
         for (element, want) in ports {
             let Some(want) = want.as_array() else { continue };
             total += 1;
+            if let Some((_, _, why)) = EXCEPTIONS.iter().find(|(d, e, _)| short(path) == *d && element == e) {
+                eprintln!("{}: {element}: exception: {why}", short(path));
+                exceptions += 1;
+                continue;
+            }
             let mut want: BTreeSet<String> = want.iter().filter_map(|v| v.as_str().map(str::to_owned)).collect();
             let Some(id) = doc.find_path(element) else {
                 failures.push(format!("{}: {element}: not found", short(path)));
@@ -55,8 +73,12 @@ fn public_inputs_match_materialx() {
     for f in &failures {
         eprintln!("{f}");
     }
-    eprintln!("shadergraph public inputs: {equal}/{total} equal to MaterialX");
+    eprintln!("shadergraph public inputs: {equal}/{total} equal to MaterialX, {exceptions} known exceptions");
     assert!(failures.is_empty(), "{} of {total} differ", failures.len());
+    if !docs.is_empty() {
+        assert_eq!(equal + exceptions, total);
+        assert_eq!(total, 851, "the corpus has 851 renderable elements MaterialX generates");
+    }
 }
 
 fn top_level(node: &mtlx::shadergraph::ShaderNode) -> bool {

@@ -2,6 +2,7 @@
 
 mod fmt;
 mod info;
+mod shadergraph;
 mod validate;
 
 use crate::args::{Cli, Command};
@@ -11,6 +12,7 @@ pub fn run(cli: Cli) -> CliResult {
     match cli.command {
         Command::Fmt(a) => fmt::run(a),
         Command::Info(a) => info::run(a),
+        Command::Shadergraph(a) => shadergraph::run(a),
         Command::Validate(a) => validate::run(a),
     }
 }

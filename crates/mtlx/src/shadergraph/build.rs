@@ -8,7 +8,7 @@
 //! functional graphs do; context [`TOP`] is the document itself, where
 //! compound nodegraphs are simply crossed.
 
-use super::publish::{is_closure, is_editable};
+use super::publish::{is_editable, is_value_type};
 use super::{
     GraphOutput, MAX_DEPTH, PublicInput, PublicKind, ShaderGraph, ShaderGraphError, ShaderInput, ShaderNode,
     ShaderOutput, TARGET, Upstream,
@@ -259,10 +259,21 @@ impl<'a> Builder<'a> {
                 Feed::Out { node: up, output } => input.connection = Some(self.upstream(up, output)),
                 Feed::Public(p) => self.read_public(&mut input, p, (index, i)),
                 Feed::Value { value, path } => {
-                    let publish = if is_root { true } else { ctx == TOP && is_editable(category, input_name, type_name) };
+                    let publish = if is_root {
+                        true
+                    } else if ctx == TOP {
+                        is_editable(nd.name(), category, input_name, type_name)
+                    } else {
+                        // Inside an expansion, only file textures' files.
+                        type_name == "filename"
+                    };
                     if publish {
                         let path = if is_root { self.root_input_path(node, decl, path) } else { path };
-                        let kind = if is_root { PublicKind::RootInput } else { PublicKind::NodeInput };
+                        let kind = match (is_root, ctx == TOP) {
+                            (true, _) => PublicKind::RootInput,
+                            (false, true) => PublicKind::NodeInput,
+                            (false, false) => PublicKind::FileInput,
+                        };
                         let uniform = format!("{}_{}", node.doc(doc).name(node.id), input_name);
                         let p = self.add_public(path, uniform, type_name, value, kind);
                         self.read_public(&mut input, p, (index, i));
@@ -353,10 +364,13 @@ impl<'a> Builder<'a> {
             _ if geomprop.is_some() => {
                 self.geom_feed(ctx, geomprop.unwrap_or_default(), de.type_name().unwrap_or(""), node, name)
             }
-            Bound::Unbound(iface) => Ok(Feed::Value {
-                value: iface.element(doc).attribute("value").map(str::to_owned),
-                path: self.path(iface),
-            }),
+            Bound::Unbound(iface) => {
+                let ie = iface.element(doc);
+                if let Some(gp) = ie.nonempty("defaultgeomprop") {
+                    return self.geom_feed(ctx, gp, ie.type_name().unwrap_or(""), node, name);
+                }
+                Ok(Feed::Value { value: ie.attribute("value").map(str::to_owned), path: self.path(iface) })
+            }
             Bound::None => Ok(Feed::Value {
                 value: d.attribute(input, "value").or_else(|| de.attribute("value")).map(str::to_owned),
                 path: d.path(input),
@@ -445,10 +459,19 @@ impl<'a> Builder<'a> {
         let mut feed = self.input_feed(parent, instance, decl)?;
         let type_name = decl.element(doc).type_name().unwrap_or("");
         if let Feed::Value { value, path } = &feed {
-            if parent == TOP && !is_closure(type_name) {
-                let is_root = self.root_node == Some(instance);
+            let is_root = self.root_node == Some(instance);
+            let publish = match (is_root, parent == TOP) {
+                (true, _) => true,
+                (false, true) => is_value_type(type_name),
+                (false, false) => type_name == "filename",
+            };
+            if publish {
                 let path = if is_root { self.root_input_path(instance, decl, path.clone()) } else { path.clone() };
-                let kind = if is_root { PublicKind::RootInput } else { PublicKind::GraphNodeInput };
+                let kind = match (is_root, parent == TOP) {
+                    (true, _) => PublicKind::RootInput,
+                    (false, true) => PublicKind::GraphNodeInput,
+                    (false, false) => PublicKind::FileInput,
+                };
                 let uniform = format!("{}_{}", instance.doc(doc).name(instance.id), name);
                 feed = Feed::Public(self.add_public(path, uniform, type_name, value.clone(), kind));
             }
@@ -538,7 +561,7 @@ impl<'a> Builder<'a> {
                 public: false,
                 path: set.map(|_| gpd_path.clone()),
             };
-            if set.is_some() && ctx == TOP && is_editable(category, name, ty) {
+            if set.is_some() && ctx == TOP && is_editable(&nd_name, category, name, ty) {
                 let uniform = format!("geomprop_{geomprop}_{name}");
                 let p = self.add_public(gpd_path.clone(), uniform, ty, shader_input.value.clone(), PublicKind::GeomProp);
                 self.read_public(&mut shader_input, p, (index, i));

@@ -168,6 +168,9 @@ pub enum PublicKind {
     Interface,
     /// An input of a geometric node set from its geompropdef.
     GeomProp,
+    /// An unconnected `filename` input inside an expansion: MaterialX's
+    /// GLSL generator binds every file texture's file, at any depth.
+    FileInput,
 }
 
 /// A public input: one uniform of the generated shader.

@@ -14,23 +14,27 @@ const STREAM_SELECTING_NODES: &[&str] = &["position", "normal", "tangent", "bita
 const STREAM_SELECTORS: &[&str] = &["index", "space", "attrname"];
 
 /// Whether MaterialX 1.39.5's GLSL generator can publish input `input` of
-/// type `type_name` of a node of category `category` as a uniform: closures
-/// never; the stream selectors of the geometric nodes (`space`, `index`,
-/// `attrname`) and every input of `geompropvalue` never (`texcoord`'s
-/// `index` and `geompropvalueuniform`'s inputs are editable in 1.39.5).
-pub fn is_editable(category: &str, input: &str, type_name: &str) -> bool {
-    if is_closure(type_name) {
+/// type `type_name` of a node of category `category` (definition
+/// `nodedef`) as a uniform: closures, shaders and materials never; the
+/// stream selectors of the geometric nodes (`space`, `index`, `attrname`)
+/// and every input of `geompropvalue` never, except its boolean variant,
+/// which GLSL reads from a uniform (`texcoord`'s `index` and
+/// `geompropvalueuniform`'s inputs are editable in 1.39.5).
+pub fn is_editable(nodedef: &str, category: &str, input: &str, type_name: &str) -> bool {
+    if !is_value_type(type_name) {
         return false;
     }
-    if category == "geompropvalue" {
+    if category == "geompropvalue" && nodedef != "ND_geompropvalue_boolean" {
         return false;
     }
     !(STREAM_SELECTING_NODES.contains(&category) && STREAM_SELECTORS.contains(&input))
 }
 
-/// Whether `type_name` is a closure type (`BSDF`, `EDF`, `VDF`).
-pub(super) fn is_closure(type_name: &str) -> bool {
-    StandardType::from_name(type_name).is_some_and(StandardType::is_closure)
+/// Whether a node input of type `type_name` can hold a uniform: not a
+/// closure (`BSDF`, `EDF`, `VDF`), shader or material type. Custom types
+/// count as values.
+pub(super) fn is_value_type(type_name: &str) -> bool {
+    StandardType::from_name(type_name).is_none_or(|t| !(t.is_closure() || t.is_shader() || t.is_material()))
 }
 
 pub(super) fn serialize_connection<S: Serializer>(c: &Option<Upstream>, s: S) -> Result<S::Ok, S::Error> {
