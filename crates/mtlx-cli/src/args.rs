@@ -1,6 +1,6 @@
 //! Command-line arguments, as clap parses them.
 
-use clap::{Args, Parser, Subcommand, ValueEnum};
+use clap::{ArgGroup, Args, Parser, Subcommand, ValueEnum};
 use std::path::PathBuf;
 
 /// Read, check, walk, edit and draw MaterialX documents.
@@ -44,6 +44,7 @@ pub enum Command {
     Fmt(FmtArgs),
     /// Summarise a document: version, counts, materials, nodegraphs, definitions.
     Info(InfoArgs),
+<<<<<<< HEAD
     /// The shader-generation graph of a material, shader node or output.
     Shadergraph(ShadergraphArgs),
 }
@@ -60,6 +61,10 @@ pub struct ShadergraphArgs {
     pub format: TextOrJson,
     #[command(flatten)]
     pub read: ReadArgs,
+=======
+    /// Walk a graph upstream (what feeds an element) or downstream (what it feeds).
+    Traverse(TraverseArgs),
+>>>>>>> main
 }
 
 #[derive(Args, Debug)]
@@ -79,14 +84,18 @@ pub struct ValidateArgs {
 
 #[derive(Args, Debug)]
 pub struct FmtArgs {
-    /// The document.
-    pub file: PathBuf,
+    /// The document (with `--check`, any number of documents).
+    #[arg(required = true, value_name = "FILE")]
+    pub files: Vec<PathBuf>,
     /// Write to this file (atomically) instead of standard output.
     #[arg(short = 'o', long = "output", value_name = "OUT")]
     pub output: Option<PathBuf>,
     /// Write the content of each xi:include in its place.
     #[arg(long)]
     pub inline_includes: bool,
+    /// Write nothing; list the files whose text would change (exit 1 if any).
+    #[arg(long)]
+    pub check: bool,
     #[command(flatten)]
     pub read: ReadArgs,
 }
@@ -95,6 +104,35 @@ pub struct FmtArgs {
 pub struct InfoArgs {
     /// The document.
     pub file: PathBuf,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t)]
+    pub format: TextOrJson,
+    #[command(flatten)]
+    pub read: ReadArgs,
+}
+
+#[derive(Args, Debug)]
+#[command(group(ArgGroup::new("start").required(true).args(["upstream", "downstream", "all_roots", "all_nodes"])))]
+pub struct TraverseArgs {
+    /// The document.
+    pub file: PathBuf,
+    /// The output or node to walk upstream from: MaterialX's traverseGraph edges.
+    #[arg(long, value_name = "PATH")]
+    pub upstream: Option<String>,
+    /// The node or nodegraph to walk downstream from: the ports it feeds, and
+    /// the edges from there on.
+    #[arg(long, value_name = "PATH")]
+    pub downstream: Option<String>,
+    /// Walk upstream from every root (document outputs, compound nodegraph
+    /// outputs, materials); JSON: an array of upstream results.
+    #[arg(long)]
+    pub all_roots: bool,
+    /// Walk downstream from every node; JSON: an array of downstream results.
+    #[arg(long)]
+    pub all_nodes: bool,
+    /// Upstream, descend into the functional nodegraphs that implement nodes.
+    #[arg(long)]
+    pub into_definitions: bool,
     /// Output format.
     #[arg(long, value_enum, default_value_t)]
     pub format: TextOrJson,

@@ -36,6 +36,8 @@ pub mod document;
 pub mod library;
 pub mod shadergraph;
 pub mod source;
+pub mod synthetic;
+pub mod traverse;
 pub mod types;
 pub mod xml;
 

@@ -2,7 +2,12 @@
 
 mod support;
 
+mod hostile;
 mod read;
+<<<<<<< HEAD
 mod shadergraph;
+=======
+mod traverse;
+>>>>>>> main
 mod types;
 mod upgrade;

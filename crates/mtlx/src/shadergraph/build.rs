@@ -16,6 +16,7 @@ use super::{
 use crate::connections::{self, Connection, Source};
 use crate::definitions::{DefRef, Definitions};
 use crate::document::{Document, ElementId, ElementKind};
+use crate::types::StandardType;
 use rustc_hash::{FxHashMap, FxHashSet};
 
 type Ctx = usize;
@@ -92,6 +93,14 @@ pub(super) struct Builder<'a> {
 
 type Result<T> = std::result::Result<T, ShaderGraphError>;
 
+/// A value as MaterialX prints it (`0.0, 0.0` reads back as `0, 0`); text
+/// of a type without a standard reading is kept as written.
+fn normalized(type_name: &str, value: Option<&str>) -> Option<String> {
+    let text = value?;
+    let printed = StandardType::from_name(type_name).and_then(|t| t.parse_value(text).ok()).map(|v| v.to_string());
+    Some(printed.unwrap_or_else(|| text.to_owned()))
+}
+
 impl<'a> Builder<'a> {
     pub(super) fn new(doc: &'a Document) -> Builder<'a> {
         Builder {
@@ -135,7 +144,8 @@ impl<'a> Builder<'a> {
             }
             _ => return Err(ShaderGraphError::NotRenderable(doc.path(element))),
         }
-        let mut graph = ShaderGraph { element: doc.path(element), nodes: self.nodes, public_inputs: self.public, outputs };
+        let mut graph =
+            ShaderGraph { element: doc.path(element), nodes: self.nodes, public_inputs: self.public, outputs };
         prune(&mut graph);
         Ok(graph)
     }
@@ -211,9 +221,8 @@ impl<'a> Builder<'a> {
         let nodedef = self.nodedef(node)?;
         let nd = nodedef.element(doc);
         let category = nd.attribute("node").unwrap_or_else(|| node.doc(doc).category(node.id));
-        if let Some(graph) = defs
-            .implementation(nodedef, TARGET)
-            .filter(|i| i.doc(doc).kind(i.id) == ElementKind::NodeGraph)
+        if let Some(graph) =
+            defs.implementation(nodedef, TARGET).filter(|i| i.doc(doc).kind(i.id) == ElementKind::NodeGraph)
         {
             let prefix = self.node_name(ctx, node);
             let c = self.expansions.len();
@@ -278,7 +287,7 @@ impl<'a> Builder<'a> {
                         let p = self.add_public(path, uniform, type_name, value, kind);
                         self.read_public(&mut input, p, (index, i));
                     } else {
-                        input.value = value;
+                        input.value = normalized(type_name, value.as_deref());
                         input.path = Some(path);
                     }
                 }
@@ -312,6 +321,7 @@ impl<'a> Builder<'a> {
         value: Option<String>,
         kind: PublicKind,
     ) -> usize {
+        let value = normalized(type_name, value.as_deref());
         self.public.push(PublicInput { path, name, type_name: type_name.to_owned(), value, kind, readers: Vec::new() });
         self.public.len() - 1
     }
@@ -396,10 +406,7 @@ impl<'a> Builder<'a> {
         Ok(match c.source {
             Source::Interface { graph, input } => {
                 let input = if in_library { DefRef::library(input.id) } else { input };
-                match self.interface_feed(ctx, frame(graph), input)? {
-                    Some(feed) => Bound::Feed(feed),
-                    None => Bound::Unbound(input),
-                }
+                self.interface_feed(ctx, frame(graph), input)?
             }
             Source::Node { node, .. } => Bound::Feed(self.node_output(ctx, frame(node), output_name.as_deref())?),
             Source::GraphOutput { output, .. } | Source::DocumentOutput { output } => {
@@ -410,16 +417,19 @@ impl<'a> Builder<'a> {
 
     /// What interface input `iface` of `graph` carries in context `ctx`:
     /// the instance's binding inside an expansion; what the interface input
-    /// is connected to; the root's interface socket. `None`: nothing.
-    fn interface_feed(&mut self, ctx: Ctx, graph: DefRef, iface: DefRef) -> Result<Option<Feed>> {
+    /// is connected to (through the interfaces of nested compound graphs);
+    /// the root's interface socket; else the interface input itself,
+    /// unbound.
+    fn interface_feed(&mut self, ctx: Ctx, graph: DefRef, iface: DefRef) -> Result<Bound> {
         if self.expansions[ctx].as_ref().is_some_and(|e| e.graph == graph) {
-            return self.instance_port(ctx, iface).map(Some);
+            return self.instance_port(ctx, iface).map(Bound::Feed);
         }
         let d = iface.doc(self.doc);
         let own = d.parent(iface.id).is_some_and(|p| d.kind(p) == ElementKind::NodeGraph);
         if own {
-            if let Bound::Feed(feed) = self.bound(ctx, iface)? {
-                return Ok(Some(feed));
+            match self.bound(ctx, iface)? {
+                Bound::None => {}
+                found => return Ok(found),
             }
         }
         if ctx == TOP && self.root_graph == Some(graph) {
@@ -439,9 +449,9 @@ impl<'a> Builder<'a> {
                     p
                 }
             };
-            return Ok(Some(Feed::Public(p)));
+            return Ok(Bound::Feed(Feed::Public(p)));
         }
-        Ok(None)
+        Ok(Bound::Unbound(iface))
     }
 
     /// What the instance expanded in context `c` binds to its input named
@@ -556,14 +566,15 @@ impl<'a> Builder<'a> {
             let mut shader_input = ShaderInput {
                 name: name.to_owned(),
                 type_name: ty.to_owned(),
-                value: set.or_else(|| de.attribute("value")).map(str::to_owned),
+                value: normalized(ty, set.or_else(|| de.attribute("value"))),
                 connection: None,
                 public: false,
                 path: set.map(|_| gpd_path.clone()),
             };
             if set.is_some() && ctx == TOP && is_editable(&nd_name, category, name, ty) {
                 let uniform = format!("geomprop_{geomprop}_{name}");
-                let p = self.add_public(gpd_path.clone(), uniform, ty, shader_input.value.clone(), PublicKind::GeomProp);
+                let p =
+                    self.add_public(gpd_path.clone(), uniform, ty, shader_input.value.clone(), PublicKind::GeomProp);
                 self.read_public(&mut shader_input, p, (index, i));
             }
             inputs.push(shader_input);

@@ -49,6 +49,7 @@ mod build;
 mod publish;
 
 use crate::document::{Document, ElementId, ElementKind};
+use crate::types::StandardType;
 use serde::Serialize;
 
 pub use publish::is_editable;
@@ -263,24 +264,35 @@ pub fn shader_graph(doc: &Document, element: ElementId) -> Result<ShaderGraph, S
 }
 
 /// The elements MaterialX's `findRenderableElements` offers: the material
-/// nodes at document scope; when there are none, the document-scope outputs
-/// and the outputs of compound nodegraphs.
+/// nodes at document scope with a shader connected; when there are none, the document-scope outputs
+/// and the outputs of the document's nodegraphs (functional ones too),
+/// light shaders and closures left out.
 pub fn renderable_elements(doc: &Document) -> Vec<ElementId> {
     let root = doc.root();
+    let defs = crate::Definitions::of(doc);
     let materials: Vec<ElementId> = doc
         .children_of_kind(root, ElementKind::Node)
         .filter(|&n| doc.attribute(n, "type") == Some("material"))
+        // A material with no shader connected renders nothing, unless a
+        // nodegraph implements it (its shaders are inside).
+        .filter(|&n| {
+            doc.children_of_kind(n, ElementKind::Input)
+                .any(|i| matches!(crate::connections::connection(doc, i), Ok(Some(_))))
+                || defs.node_graph_implementation(crate::DefRef::local(n)).is_some()
+        })
         .collect();
     if !materials.is_empty() {
         return materials;
     }
-    let defs = crate::Definitions::of(doc);
-    let mut out: Vec<ElementId> = doc.children_of_kind(root, ElementKind::Output).collect();
+    // Light shaders and closures are not renderable on their own.
+    let renderable = |o: &ElementId| {
+        doc.attribute(*o, "type")
+            .and_then(StandardType::from_name)
+            .is_none_or(|t| !(t.is_closure() || t == StandardType::LightShader))
+    };
+    let mut out: Vec<ElementId> = doc.children_of_kind(root, ElementKind::Output).filter(renderable).collect();
     for graph in doc.children_of_kind(root, ElementKind::NodeGraph) {
-        if !defs.is_functional(crate::DefRef::local(graph)) {
-            out.extend(doc.children_of_kind(graph, ElementKind::Output));
-        }
+        out.extend(doc.children_of_kind(graph, ElementKind::Output).filter(renderable));
     }
     out
 }
-
