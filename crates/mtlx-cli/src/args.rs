@@ -44,9 +44,10 @@ pub enum Command {
     Fmt(FmtArgs),
     /// Summarise a document: version, counts, materials, nodegraphs, definitions.
     Info(InfoArgs),
-<<<<<<< HEAD
     /// The shader-generation graph of a material, shader node or output.
     Shadergraph(ShadergraphArgs),
+    /// Walk a graph upstream (what feeds an element) or downstream (what it feeds).
+    Traverse(TraverseArgs),
 }
 
 #[derive(Args, Debug)]
@@ -61,10 +62,6 @@ pub struct ShadergraphArgs {
     pub format: TextOrJson,
     #[command(flatten)]
     pub read: ReadArgs,
-=======
-    /// Walk a graph upstream (what feeds an element) or downstream (what it feeds).
-    Traverse(TraverseArgs),
->>>>>>> main
 }
 
 #[derive(Args, Debug)]

@@ -4,10 +4,7 @@ mod support;
 
 mod hostile;
 mod read;
-<<<<<<< HEAD
 mod shadergraph;
-=======
 mod traverse;
->>>>>>> main
 mod types;
 mod upgrade;

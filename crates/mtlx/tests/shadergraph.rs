@@ -181,7 +181,10 @@ fn compound_graphs_are_crossed() {
     // Rooted at the upstream graph, its interface input is the root's socket.
     let up = graph_of(&doc, "upstream/out");
     assert_eq!(public(&up), set(&["upstream/gain", "upstream/mul/in1"]));
-    assert_eq!(up.public_inputs.iter().find(|p| p.path == "upstream/gain").map(|p| p.kind), Some(PublicKind::Interface));
+    assert_eq!(
+        up.public_inputs.iter().find(|p| p.path == "upstream/gain").map(|p| p.kind),
+        Some(PublicKind::Interface)
+    );
 }
 
 #[test]
@@ -240,7 +243,10 @@ fn defaultgeomprop_adds_a_geometric_node() {
     ];
     assert_eq!(public(&graph), set(&want));
     let geom = &graph.nodes[0];
-    assert_eq!((geom.name.as_str(), geom.category.as_str(), geom.nodedef.as_deref()), ("geomprop_UV0", "texcoord", Some("ND_texcoord_vector2")));
+    assert_eq!(
+        (geom.name.as_str(), geom.category.as_str(), geom.nodedef.as_deref()),
+        ("geomprop_UV0", "texcoord", Some("ND_texcoord_vector2"))
+    );
     let index = geom.input("index").expect("index");
     assert_eq!((index.value.as_deref(), index.path.as_deref(), index.public), (Some("0"), Some("UV0"), true));
     let texcoord = graph.nodes[1].input("texcoord").expect("texcoord");
@@ -277,7 +283,9 @@ fn public_and_private_ports() {
     let Some(doc) = fixture("public_private.mtlx") else { return };
     let graph = graph_of(&doc, "M");
     let mine = public(&graph);
-    assert!(mine.contains("dp/in2") && mine.contains("SR/coat") && mine.contains("ND_surfacematerial/backsurfaceshader"));
+    assert!(
+        mine.contains("dp/in2") && mine.contains("SR/coat") && mine.contains("ND_surfacematerial/backsurfaceshader")
+    );
     assert!(!mine.contains("SR/base"), "connected");
     assert!(!mine.contains("n/space"), "selects a geometric stream");
     assert_eq!(mine.len(), 41, "{mine:?}");

@@ -2,11 +2,8 @@
 
 mod fmt;
 mod info;
-<<<<<<< HEAD
 mod shadergraph;
-=======
 mod traverse;
->>>>>>> main
 mod validate;
 
 use crate::args::{Cli, Command};
@@ -16,11 +13,8 @@ pub fn run(cli: Cli) -> CliResult {
     match cli.command {
         Command::Fmt(a) => fmt::run(a),
         Command::Info(a) => info::run(a),
-<<<<<<< HEAD
         Command::Shadergraph(a) => shadergraph::run(a),
-=======
         Command::Traverse(a) => traverse::run(a),
->>>>>>> main
         Command::Validate(a) => validate::run(a),
     }
 }

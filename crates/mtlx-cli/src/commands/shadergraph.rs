@@ -25,7 +25,8 @@ fn render_text(graph: &ShaderGraph) -> String {
     let mut out = String::new();
     let _ = writeln!(out, "shader graph of {}: {} nodes", graph.element, graph.nodes.len());
     for node in &graph.nodes {
-        let _ = writeln!(out, "\n{} ({}, {})", node.name, node.category, node.nodedef.as_deref().unwrap_or("no nodedef"));
+        let _ =
+            writeln!(out, "\n{} ({}, {})", node.name, node.category, node.nodedef.as_deref().unwrap_or("no nodedef"));
         for input in &node.inputs {
             let binding = match (&input.connection, &input.value) {
                 (Some(c), _) => format!("<- {}.{}", c.node_name, c.output),
