@@ -55,8 +55,12 @@ pub struct ShadergraphArgs {
     /// The document.
     pub file: PathBuf,
     /// The path of the material node, shader node or output.
-    #[arg(long, value_name = "PATH")]
-    pub element: String,
+    #[arg(long, value_name = "PATH", required_unless_present = "all")]
+    pub element: Option<String>,
+    /// Every renderable element instead (as MaterialX's
+    /// findRenderableElements finds them); JSON is then a list.
+    #[arg(long, conflicts_with = "element")]
+    pub all: bool,
     /// Output format.
     #[arg(long, value_enum, default_value_t)]
     pub format: TextOrJson,

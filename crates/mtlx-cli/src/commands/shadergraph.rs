@@ -3,18 +3,25 @@
 use crate::args::{ShadergraphArgs, TextOrJson};
 use crate::common::{CliError, CliResult, Outcome};
 use crate::output::{print, print_json};
-use mtlx::shadergraph::{ShaderGraph, shader_graph};
+use mtlx::shadergraph::{ShaderGraph, renderable_elements, shader_graph};
 use std::fmt::Write;
 
 pub fn run(args: ShadergraphArgs) -> CliResult {
     let doc = args.read.read_with_library(&args.file)?;
-    let element = doc
-        .find_path(&args.element)
-        .ok_or_else(|| CliError::Input(format!("no element '{}' in the document", args.element)))?;
-    let graph = shader_graph(&doc, element).map_err(|e| CliError::Refused(e.to_string()))?;
-    match args.format {
-        TextOrJson::Json => print_json(&serde_json::to_value(&graph).map_err(std::io::Error::other)?)?,
-        TextOrJson::Text => print(&render_text(&graph))?,
+    let elements = match &args.element {
+        Some(path) => {
+            vec![doc.find_path(path).ok_or_else(|| CliError::Input(format!("no element '{path}' in the document")))?]
+        }
+        None => renderable_elements(&doc),
+    };
+    let mut graphs = Vec::with_capacity(elements.len());
+    for element in elements {
+        graphs.push(shader_graph(&doc, element).map_err(|e| CliError::Refused(e.to_string()))?);
+    }
+    match (args.format, args.element.is_some()) {
+        (TextOrJson::Json, true) => print_json(&serde_json::to_value(&graphs[0]).map_err(std::io::Error::other)?)?,
+        (TextOrJson::Json, false) => print_json(&serde_json::to_value(&graphs).map_err(std::io::Error::other)?)?,
+        (TextOrJson::Text, _) => print(&graphs.iter().map(render_text).collect::<Vec<_>>().join("\n"))?,
     }
     Ok(Outcome::Done)
 }
