@@ -25,7 +25,8 @@
 //! (the inputs of its expansion bound to it read that one public port), the
 //! root's unconnected inputs and, for an output of a nodegraph, the
 //! interface inputs its nodes use. Inputs inside an expanded functional
-//! graph are private unless bound to such a port. See docs/shadergraph.md.
+//! graph are private unless bound to such a port (or unconnected filenames,
+//! which the GLSL generator binds at any depth). See docs/shadergraph.md.
 //!
 //! Every connection is resolved through [`crate::connections`], every
 //! definition and implementation through [`crate::definitions`].
