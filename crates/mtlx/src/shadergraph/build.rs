@@ -89,6 +89,9 @@ pub(super) struct Builder<'a> {
     root_node: Option<DefRef>,
     root_graph: Option<DefRef>,
     depth: usize,
+    /// The nodegraph implementing each nodedef met, if any (the look-up
+    /// resolves the target's inheritance each time).
+    graph_implementations: FxHashMap<DefRef, Option<DefRef>>,
 }
 
 type Result<T> = std::result::Result<T, ShaderGraphError>;
@@ -117,6 +120,7 @@ impl<'a> Builder<'a> {
             root_node: None,
             root_graph: None,
             depth: 0,
+            graph_implementations: FxHashMap::default(),
         }
     }
 
@@ -221,9 +225,10 @@ impl<'a> Builder<'a> {
         let nodedef = self.nodedef(node)?;
         let nd = nodedef.element(doc);
         let category = nd.attribute("node").unwrap_or_else(|| node.doc(doc).category(node.id));
-        if let Some(graph) =
+        let graph = *self.graph_implementations.entry(nodedef).or_insert_with(|| {
             defs.implementation(nodedef, TARGET).filter(|i| i.doc(doc).kind(i.id) == ElementKind::NodeGraph)
-        {
+        });
+        if let Some(graph) = graph {
             let prefix = self.node_name(ctx, node);
             let c = self.expansions.len();
             self.expansions.push(Some(Expansion { parent: ctx, instance: node, nodedef, graph, prefix }));
