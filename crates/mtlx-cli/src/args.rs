@@ -44,10 +44,30 @@ pub enum Command {
     Fmt(FmtArgs),
     /// Summarise a document: version, counts, materials, nodegraphs, definitions.
     Info(InfoArgs),
+    /// The shader-generation graph of a material, shader node or output.
+    Shadergraph(ShadergraphArgs),
     /// Walk a graph upstream (what feeds an element) or downstream (what it feeds).
     Traverse(TraverseArgs),
     /// Flatten node instances into their nodegraphs, or nodegraphs into their parent scope.
     Flatten(FlattenArgs),
+}
+
+#[derive(Args, Debug)]
+pub struct ShadergraphArgs {
+    /// The document.
+    pub file: PathBuf,
+    /// The path of the material node, shader node or output.
+    #[arg(long, value_name = "PATH", required_unless_present = "all")]
+    pub element: Option<String>,
+    /// Every renderable element instead (as MaterialX's
+    /// findRenderableElements finds them); JSON is then a list.
+    #[arg(long, conflicts_with = "element")]
+    pub all: bool,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t)]
+    pub format: TextOrJson,
+    #[command(flatten)]
+    pub read: ReadArgs,
 }
 
 #[derive(Args, Debug)]

@@ -5,6 +5,7 @@ mod support;
 mod flatten;
 mod hostile;
 mod read;
+mod shadergraph;
 mod traverse;
 mod types;
 mod upgrade;

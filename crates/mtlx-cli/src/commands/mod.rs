@@ -3,6 +3,7 @@
 mod flatten;
 mod fmt;
 mod info;
+mod shadergraph;
 mod traverse;
 mod validate;
 
@@ -14,6 +15,7 @@ pub fn run(cli: Cli) -> CliResult {
         Command::Flatten(a) => flatten::run(a),
         Command::Fmt(a) => fmt::run(a),
         Command::Info(a) => info::run(a),
+        Command::Shadergraph(a) => shadergraph::run(a),
         Command::Traverse(a) => traverse::run(a),
         Command::Validate(a) => validate::run(a),
     }
