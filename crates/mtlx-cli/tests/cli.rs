@@ -364,6 +364,9 @@ fn no_subcommand_panics_on_a_regression_case() {
             vec!["traverse", file, "--upstream", some_path],
             vec!["traverse", file, "--downstream", some_path, "--format", "json"],
             vec!["traverse", file, "--upstream", some_path, "--into-definitions"],
+            vec!["flatten", file],
+            vec!["flatten", "--all-nodegraphs", file],
+            vec!["shadergraph", file, "--element", some_path, "--format", "json"],
         ];
         for mut args in runs {
             if let Some(lib) = &library {
@@ -428,4 +431,54 @@ fn flatten_writes_a_flattened_document_and_refuses_bad_selectors() {
     // Unreadable input: exit 2.
     let out = mtlx(&["flatten", "--library", lib, dir.path().join("none.mtlx").to_str().unwrap()]);
     assert_eq!(out.status.code(), Some(2));
+}
+
+#[test]
+fn shadergraph_json_is_the_contract() {
+    let Some(corpus) = corpus() else { return };
+    let library = corpus.join("materialx-1.39.5/libraries");
+    let example = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/tiled_brass.mtlx");
+    let out = mtlx(&[
+        "shadergraph",
+        example.to_str().unwrap(),
+        "--element",
+        "brass",
+        "--format",
+        "json",
+        "--library",
+        library.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let graph: Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(graph["element"], "brass");
+    let nodes = graph["nodes"].as_array().unwrap();
+    let names: Vec<&str> = nodes.iter().map(|n| n["name"].as_str().unwrap()).collect();
+    // Upstream first: the texture coordinates before what reads them, the
+    // material last; the nodegraph itself is gone.
+    let at = |n: &str| names.iter().position(|x| *x == n).unwrap_or_else(|| panic!("{n} in {names:?}"));
+    assert!(at("brass_pattern/uv") < at("brass_pattern/scaled_uv"));
+    assert_eq!(names.last(), Some(&"brass"));
+    assert!(!names.contains(&"brass_pattern"));
+    for node in nodes {
+        for input in node["inputs"].as_array().unwrap() {
+            for key in ["name", "type", "value", "connection", "public", "path"] {
+                assert!(input.get(key).is_some(), "{key} missing in {input}");
+            }
+        }
+    }
+    // The interface input the multiply reads is public under its own path.
+    let public: Vec<&str> = graph["public_inputs"].as_array().unwrap().iter().map(|p| p.as_str().unwrap()).collect();
+    assert!(public.contains(&"brass_pattern/tiling"), "{public:?}");
+    assert!(public.contains(&"brass_surface/metalness"), "{public:?}");
+    // An element that is not renderable is refused with a reason.
+    let out = mtlx(&[
+        "shadergraph",
+        example.to_str().unwrap(),
+        "--element",
+        "nowhere",
+        "--library",
+        library.to_str().unwrap(),
+    ]);
+    assert!(matches!(out.status.code(), Some(1 | 2)), "{}", stderr(&out));
+    assert!(!stderr(&out).is_empty());
 }
