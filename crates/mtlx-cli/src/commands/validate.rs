@@ -1,14 +1,15 @@
 //! `mtlx validate [--format text|json] [--strict] FILE...`: check documents.
 //!
 //! Every file is read against the same data libraries (loaded once) and
-//! validated; files are checked in parallel and reported in the order
-//! given. Text output renders each diagnostic like a compiler does, with
+//! validated; files are checked in parallel (with a progress bar on a
+//! terminal) and reported in the order given. Text output renders each diagnostic like a compiler does, with
 //! the source line and a caret, on standard error; JSON goes to standard
 //! output as the contract lays out. A file that cannot be read or is not
 //! well-formed gets one `MTLX-E000` diagnostic and makes the exit status 2;
 //! otherwise the status is 1 when any file is not ok, else 0.
 
 use crate::args::{TextOrJson, ValidateArgs};
+use crate::batch;
 use crate::common::{CliError, CliResult, Outcome};
 use crate::output::print_json;
 use codespan_reporting::diagnostic as cs;
@@ -16,7 +17,6 @@ use codespan_reporting::files::SimpleFiles;
 use codespan_reporting::term::{self, termcolor};
 use mtlx::diagnostic::{Code, Diagnostic, Location, Severity};
 use mtlx::{Document, ReadError};
-use rayon::prelude::*;
 use serde_json::{Value, json};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -45,21 +45,15 @@ impl Checked {
 pub fn run(args: ValidateArgs) -> CliResult {
     let library = args.read.load_library()?;
     let options = args.read.options();
-    let results: Vec<(PathBuf, Checked)> = args
-        .files
-        .par_iter()
-        .map(|path| {
-            let checked = match mtlx::read_file(path, &options) {
-                Ok(mut doc) => {
-                    doc.set_library(library.clone());
-                    let diagnostics = mtlx::validate(&doc);
-                    Checked::Read { doc: Box::new(doc), diagnostics }
-                }
-                Err(e) => Checked::Unreadable(e),
-            };
-            (path.clone(), checked)
-        })
-        .collect();
+    let checked = batch::run(&args.files, "validate", |path| match mtlx::read_file(path, &options) {
+        Ok(mut doc) => {
+            doc.set_library(library.clone());
+            let diagnostics = mtlx::validate(&doc);
+            Checked::Read { doc: Box::new(doc), diagnostics }
+        }
+        Err(e) => Checked::Unreadable(e),
+    });
+    let results: Vec<(PathBuf, Checked)> = args.files.iter().cloned().zip(checked).collect();
 
     match args.format {
         TextOrJson::Json => {
