@@ -44,10 +44,32 @@ pub enum Command {
     Fmt(FmtArgs),
     /// Summarise a document: version, counts, materials, nodegraphs, definitions.
     Info(InfoArgs),
+    /// The shader-generation graph of a material, shader node or output.
+    Shadergraph(ShadergraphArgs),
     /// Walk a graph upstream (what feeds an element) or downstream (what it feeds).
     Traverse(TraverseArgs),
     /// Draw the graph upstream of a root, or of every root: Mermaid, DOT, SVG, HTML or JSON.
     Graph(GraphArgs),
+    /// Flatten node instances into their nodegraphs, or nodegraphs into their parent scope.
+    Flatten(FlattenArgs),
+}
+
+#[derive(Args, Debug)]
+pub struct ShadergraphArgs {
+    /// The document.
+    pub file: PathBuf,
+    /// The path of the material node, shader node or output.
+    #[arg(long, value_name = "PATH", required_unless_present = "all")]
+    pub element: Option<String>,
+    /// Every renderable element instead (as MaterialX's
+    /// findRenderableElements finds them); JSON is then a list.
+    #[arg(long, conflicts_with = "element")]
+    pub all: bool,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t)]
+    pub format: TextOrJson,
+    #[command(flatten)]
+    pub read: ReadArgs,
 }
 
 #[derive(Args, Debug)]
@@ -67,14 +89,18 @@ pub struct ValidateArgs {
 
 #[derive(Args, Debug)]
 pub struct FmtArgs {
-    /// The document.
-    pub file: PathBuf,
+    /// The document (with `--check`, any number of documents).
+    #[arg(required = true, value_name = "FILE")]
+    pub files: Vec<PathBuf>,
     /// Write to this file (atomically) instead of standard output.
     #[arg(short = 'o', long = "output", value_name = "OUT")]
     pub output: Option<PathBuf>,
     /// Write the content of each xi:include in its place.
     #[arg(long)]
     pub inline_includes: bool,
+    /// Write nothing; list the files whose text would change (exit 1 if any).
+    #[arg(long)]
+    pub check: bool,
     #[command(flatten)]
     pub read: ReadArgs,
 }
@@ -115,6 +141,26 @@ pub struct TraverseArgs {
     /// Output format.
     #[arg(long, value_enum, default_value_t)]
     pub format: TextOrJson,
+    #[command(flatten)]
+    pub read: ReadArgs,
+}
+
+#[derive(Args, Debug)]
+pub struct FlattenArgs {
+    /// The document.
+    pub file: PathBuf,
+    /// Flatten only this node instance (a path; repeatable).
+    #[arg(long = "node", value_name = "PATH")]
+    pub nodes: Vec<String>,
+    /// Dissolve this compound nodegraph into its parent scope (a name or path; repeatable).
+    #[arg(long = "nodegraph", value_name = "NAME")]
+    pub nodegraphs: Vec<String>,
+    /// Dissolve every compound nodegraph.
+    #[arg(long)]
+    pub all_nodegraphs: bool,
+    /// Write to this file (atomically) instead of standard output.
+    #[arg(short = 'o', long = "output", value_name = "OUT")]
+    pub output: Option<PathBuf>,
     #[command(flatten)]
     pub read: ReadArgs,
 }

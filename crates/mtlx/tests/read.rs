@@ -75,7 +75,12 @@ fn corpus_writes_back_as_materialx_writes() {
         let golden = support::golden(path);
         let written = write_string(&doc, &WriteOptions::default());
         let want = golden["read"]["xml"].as_str().expect("golden xml");
-        assert!(written == want, "{}: written text differs from MaterialX's\n{}", support::short(path), first_difference(&written, want));
+        assert!(
+            written == want,
+            "{}: written text differs from MaterialX's\n{}",
+            support::short(path),
+            first_difference(&written, want)
+        );
         same += 1;
         // Writing is a fixed point: what we write reads back to the same text.
         let again = read_str(&written, path, &ReadOptions::default()).expect("written text reads");
@@ -181,7 +186,14 @@ fn writing_follows_materialx_layout() {
     let kinds: Vec<ElementKind> = doc.children(ElementId::ROOT).map(|c| doc.kind(c)).collect();
     assert_eq!(
         kinds,
-        [ElementKind::Comment, ElementKind::Newline, ElementKind::Node, ElementKind::Newline, ElementKind::Newline, ElementKind::NodeGraph]
+        [
+            ElementKind::Comment,
+            ElementKind::Newline,
+            ElementKind::Node,
+            ElementKind::Newline,
+            ElementKind::Newline,
+            ElementKind::NodeGraph
+        ]
     );
 }
 
@@ -202,6 +214,7 @@ fn includes_relative_and_nested() {
     let doc = read_fixture("include/main.mtlx");
     let nodedef = doc.find_path("ND_tint_color3").expect("from lib/definitions.mtlx");
     let outer = doc.find_path("from_outer").expect("from nested/outer.mtlx");
+    assert!(doc.included_by(outer).is_some());
     let inner = doc.find_path("from_inner").expect("from nested/inner.mtlx, relative to outer.mtlx");
     assert!(doc.included_by(nodedef).is_some());
     assert!(doc.included_by(inner).is_some());
@@ -269,16 +282,23 @@ fn includes_are_found_along_the_search_path() {
 #[test]
 fn malformed_input_is_an_error_at_line_and_column() {
     let cases: [(&str, &[u8], (u32, u32)); 6] = [
-        ("unclosed tag", b"<?xml version=\"1.0\"?>\n<materialx version=\"1.39\">\n  <nodegraph name=\"g\">\n</materialx>\n", (4, 1)),
-        ("bad entity", b"<materialx version=\"1.39\">\n  <constant name=\"c&bogus;\" type=\"float\" />\n</materialx>\n", (2, 20)),
+        (
+            "unclosed tag",
+            b"<?xml version=\"1.0\"?>\n<materialx version=\"1.39\">\n  <nodegraph name=\"g\">\n</materialx>\n",
+            (4, 1),
+        ),
+        (
+            "bad entity",
+            b"<materialx version=\"1.39\">\n  <constant name=\"c&bogus;\" type=\"float\" />\n</materialx>\n",
+            (2, 20),
+        ),
         ("truncated", b"<?xml version=\"1.0\"?>\n<materialx version=\"1.39\">\n  <constant name=\"c\" ty", (3, 3)),
         ("empty", b"", (1, 1)),
         ("binary", b"\x00\x9f\x92\x96<materialx>", (1, 2)),
         ("not MaterialX", b"<?xml version=\"1.0\"?>\n<other />\n", (2, 1)),
     ];
     for (what, bytes, at) in cases {
-        let err = mtlx::read_bytes(bytes.to_vec(), Path::new("bad.mtlx"), &ReadOptions::default())
-            .expect_err(what);
+        let err = mtlx::read_bytes(bytes.to_vec(), Path::new("bad.mtlx"), &ReadOptions::default()).expect_err(what);
         assert_eq!(err.line_col(), Some(at), "{what}: {err}");
         assert!(err.to_string().starts_with(&format!("bad.mtlx:{}:{}:", at.0, at.1)), "{what}: {err}");
     }

@@ -3,9 +3,7 @@
 
 use crate::support;
 use mtlx::connections::{self, RefKind, Source};
-use mtlx::traverse::{
-    self, Downstream, TraverseError, Upstream, UpstreamOptions, downstream_ports,
-};
+use mtlx::traverse::{self, Downstream, TraverseError, Upstream, UpstreamOptions, downstream_ports};
 use mtlx::{Document, ElementId, ElementKind};
 use serde_json::Value;
 use std::collections::{BTreeMap, BTreeSet};
@@ -14,28 +12,20 @@ use std::path::PathBuf;
 type PathEdge = (String, Option<String>, String);
 
 fn fixture(name: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("tests/fixtures/traverse")
-        .join(name)
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/traverse").join(name)
 }
 
 fn read_fixture(name: &str) -> Document {
-    let mut doc =
-        mtlx::read_file(fixture(name), &mtlx::ReadOptions::default()).expect("fixture reads");
+    let mut doc = mtlx::read_file(fixture(name), &mtlx::ReadOptions::default()).expect("fixture reads");
     doc.set_library(support::standard_library());
     doc
 }
 
 fn id(doc: &Document, path: &str) -> ElementId {
-    doc.find_path(path)
-        .unwrap_or_else(|| panic!("no element {path}"))
+    doc.find_path(path).unwrap_or_else(|| panic!("no element {path}"))
 }
 
-fn up_with(
-    doc: &Document,
-    root: &str,
-    options: UpstreamOptions,
-) -> (Vec<PathEdge>, Option<TraverseError>) {
+fn up_with(doc: &Document, root: &str, options: UpstreamOptions) -> (Vec<PathEdge>, Option<TraverseError>) {
     let mut edges = Vec::new();
     for step in Upstream::new(doc, id(doc, root), options) {
         match step {
@@ -89,10 +79,7 @@ fn chain_yields_depth_first_edges_once() {
         ]
     );
     // A node root: its own inputs first; unconnected inputs make no edge.
-    assert_eq!(
-        up(&doc, "a"),
-        vec![e("c", Some("a/in1"), "a"), e("c", Some("a/in2"), "a")]
-    );
+    assert_eq!(up(&doc, "a"), vec![e("c", Some("a/in1"), "a"), e("c", Some("a/in2"), "a")]);
     assert_eq!(up(&doc, "c"), vec![]);
 }
 
@@ -133,13 +120,7 @@ fn nodegraph_output_is_entered_and_skipped() {
             e("NG/img", Some("NG/mul/in1"), "NG/mul"),
         ]
     );
-    assert_eq!(
-        up(&doc, "NG/out"),
-        vec![
-            e("NG/mul", None, "NG/out"),
-            e("NG/img", Some("NG/mul/in1"), "NG/mul")
-        ]
-    );
+    assert_eq!(up(&doc, "NG/out"), vec![e("NG/mul", None, "NG/out"), e("NG/img", Some("NG/mul/in1"), "NG/mul")]);
     let (ports, edges, _) = down(&doc, "NG/mul");
     assert_eq!(ports, vec!["NG/out", "SR/base_color"]);
     assert_eq!(
@@ -151,10 +132,7 @@ fn nodegraph_output_is_entered_and_skipped() {
         ]
     );
     // From the graph: the ports bound to its outputs.
-    assert_eq!(
-        downstream_ports(&doc, id(&doc, "NG")),
-        vec![id(&doc, "SR/base_color")]
-    );
+    assert_eq!(downstream_ports(&doc, id(&doc, "NG")), vec![id(&doc, "SR/base_color")]);
 }
 
 #[test]
@@ -174,13 +152,7 @@ fn interface_inputs_lead_out_of_the_graph() {
     // input bound to it (the link MaterialX does not index).
     let (ports, edges, _) = down(&doc, "src");
     assert_eq!(ports, vec!["NG/in", "NG/add/in1"]);
-    assert_eq!(
-        edges,
-        vec![
-            e("src", Some("NG/add/in1"), "NG/add"),
-            e("NG/add", None, "NG/out")
-        ]
-    );
+    assert_eq!(edges, vec![e("src", Some("NG/add/in1"), "NG/add"), e("NG/add", None, "NG/out")]);
 }
 
 #[test]
@@ -246,13 +218,8 @@ fn cycles_are_reported_with_their_path() {
     // MaterialX misses this one (c's first input is a value, which drops c
     // from its cycle path); we report it.
     let (edges, err) = up_with(&doc, "out2", UpstreamOptions::default());
-    assert_eq!(
-        edges,
-        vec![e("c", None, "out2"), e("d", Some("c/in2"), "c")]
-    );
-    assert!(
-        matches!(err, Some(TraverseError::Cycle { names, .. }) if names == ["out2", "c", "d", "c"])
-    );
+    assert_eq!(edges, vec![e("c", None, "out2"), e("d", Some("c/in2"), "c")]);
+    assert!(matches!(err, Some(TraverseError::Cycle { names, .. }) if names == ["out2", "c", "d", "c"]));
     // Downstream too.
     let (_, edges, err) = down(&doc, "a");
     assert_eq!(edges, vec![e("a", Some("b/in1"), "b")]);
@@ -265,17 +232,8 @@ fn functional_graphs_are_leaves_unless_asked() {
         return;
     };
     let doc = read_fixture("functional.mtlx");
-    assert_eq!(
-        up(&doc, "out"),
-        vec![e("ctr", None, "out"), e("c", Some("ctr/in"), "ctr")]
-    );
-    let (edges, err) = up_with(
-        &doc,
-        "out",
-        UpstreamOptions {
-            into_definitions: true,
-        },
-    );
+    assert_eq!(up(&doc, "out"), vec![e("ctr", None, "out"), e("c", Some("ctr/in"), "ctr")]);
+    let (edges, err) = up_with(&doc, "out", UpstreamOptions { into_definitions: true });
     assert!(err.is_none());
     assert_eq!(
         edges,
@@ -283,11 +241,7 @@ fn functional_graphs_are_leaves_unless_asked() {
             e("ctr", None, "out"),
             e("c", Some("ctr/in"), "ctr"),
             e("NG_contrast_float/out", None, "ctr"),
-            e(
-                "NG_contrast_float/N_add_float",
-                None,
-                "NG_contrast_float/out"
-            ),
+            e("NG_contrast_float/N_add_float", None, "NG_contrast_float/out"),
             e(
                 "NG_contrast_float/N_mul_float",
                 Some("NG_contrast_float/N_add_float/in1"),
@@ -301,13 +255,7 @@ fn functional_graphs_are_leaves_unless_asked() {
         ]
     );
     // The definition's elements are the library's.
-    let walk = Upstream::new(
-        &doc,
-        id(&doc, "out"),
-        UpstreamOptions {
-            into_definitions: true,
-        },
-    );
+    let walk = Upstream::new(&doc, id(&doc, "out"), UpstreamOptions { into_definitions: true });
     let last = walk.last().expect("edges").expect("no cycle");
     assert!(last.upstream.in_library);
 }
@@ -329,46 +277,13 @@ fn downstream_follows_edits() {
 
 // ----- corpus conformance ---------------------------------------------------
 
-/// Documents older than 1.39 that MaterialX upgrades on reading (renamed
-/// nodes, `<material>` to material nodes, `channels` to nodes) and reading
-/// here does not upgrade yet: their graphs differ until it does.
-const AWAITING_UPGRADE: [&str; 4] = [
-    "Materials/TestSuite/stdlib/upgrade/syntax_1_22.mtlx",
-    "Materials/TestSuite/stdlib/upgrade/syntax_1_25.mtlx",
-    "Materials/TestSuite/stdlib/upgrade/syntax_1_37.mtlx",
-    "Materials/TestSuite/stdlib/upgrade/syntax_1_38.mtlx",
-];
-
-/// Splits the failures of one document: those of a document awaiting the
-/// upgrade are reported but expected.
-fn settle(document: &str, found: Vec<String>, failures: &mut Vec<String>) {
-    if AWAITING_UPGRADE.contains(&document) {
-        if found.is_empty() {
-            eprintln!("{document} now matches: take it off AWAITING_UPGRADE");
-        } else {
-            eprintln!(
-                "{document}: {} differences, expected until pre-1.39 documents are upgraded",
-                found.len()
-            );
-        }
-    } else {
-        failures.extend(found);
-    }
-}
-
 fn golden_edges(value: &Value) -> Vec<PathEdge> {
     let s = |v: &Value| v.as_str().map(str::to_owned);
     value
         .as_array()
         .expect("edge list")
         .iter()
-        .map(|edge| {
-            (
-                s(&edge[0]).unwrap_or_default(),
-                s(&edge[1]),
-                s(&edge[2]).unwrap_or_default(),
-            )
-        })
+        .map(|edge| (s(&edge[0]).unwrap_or_default(), s(&edge[1]), s(&edge[2]).unwrap_or_default()))
         .collect()
 }
 
@@ -389,10 +304,7 @@ fn upstream_matches_materialx_on_the_corpus() {
         let ours: BTreeSet<String> = traverse::roots(&doc).iter().map(|&r| doc.path(r)).collect();
         let theirs: BTreeSet<String> = upstream.keys().cloned().collect();
         if ours != theirs {
-            found.push(format!(
-                "{}: roots {ours:?} != {theirs:?}",
-                support::short(path)
-            ));
+            found.push(format!("{}: roots {ours:?} != {theirs:?}", support::short(path)));
         }
         for (root, expected) in upstream {
             roots += 1;
@@ -410,24 +322,13 @@ fn upstream_matches_materialx_on_the_corpus() {
                 }
             }
             if got != expected {
-                found.push(format!(
-                    "{} {root}:\n  ours   {got:?}\n  golden {expected:?}",
-                    support::short(path)
-                ));
+                found.push(format!("{} {root}:\n  ours   {got:?}\n  golden {expected:?}", support::short(path)));
             }
         }
-        settle(&support::short(path), found, &mut failures);
+        failures.extend(found);
     }
-    eprintln!(
-        "upstream: {roots} roots, {edges} edges compared over {} documents",
-        documents.len()
-    );
-    assert!(
-        failures.is_empty(),
-        "{} mismatches:\n{}",
-        failures.len(),
-        failures.join("\n")
-    );
+    eprintln!("upstream: {roots} roots, {edges} edges compared over {} documents", documents.len());
+    assert!(failures.is_empty(), "{} mismatches:\n{}", failures.len(), failures.join("\n"));
 }
 
 /// Why a port we report downstream of a node is missing from MaterialX's
@@ -436,15 +337,15 @@ fn upstream_matches_materialx_on_the_corpus() {
 fn missed_link(doc: &Document, port: ElementId) -> Option<&'static str> {
     let connection = connections::connection(doc, port).ok().flatten()?;
     match (connection.via, connection.source) {
-        (RefKind::Interface, Source::Interface { .. }) => Some(
-            "interfacename: bound to an interface input the node feeds; MaterialX does not index interface links",
-        ),
+        (RefKind::Interface, Source::Interface { .. }) => {
+            Some("interfacename: bound to an interface input the node feeds; MaterialX does not index interface links")
+        }
         (RefKind::Graph, Source::GraphOutput { .. }) => Some(
             "nodegraph + output: names a nodegraph output the node feeds; MaterialX indexes the port under the graph's name",
         ),
-        (RefKind::DocumentOutput, Source::DocumentOutput { .. }) => Some(
-            "bare output: names a document output the node feeds; MaterialX indexes it under no node",
-        ),
+        (RefKind::DocumentOutput, Source::DocumentOutput { .. }) => {
+            Some("bare output: names a document output the node feeds; MaterialX indexes it under no node")
+        }
         _ => None,
     }
 }
@@ -480,23 +381,14 @@ fn downstream_covers_materialx_on_the_corpus() {
                 ));
                 continue;
             }
-            let ours: BTreeMap<String, ElementId> = downstream_ports(&doc, node_id)
-                .into_iter()
-                .map(|p| (doc.path(p), p))
-                .collect();
-            let theirs: BTreeSet<String> = expected
-                .as_array()
-                .expect("ports")
-                .iter()
-                .filter_map(|p| p.as_str().map(str::to_owned))
-                .collect();
+            let ours: BTreeMap<String, ElementId> =
+                downstream_ports(&doc, node_id).into_iter().map(|p| (doc.path(p), p)).collect();
+            let theirs: BTreeSet<String> =
+                expected.as_array().expect("ports").iter().filter_map(|p| p.as_str().map(str::to_owned)).collect();
             theirs_total += theirs.len();
             ours_total += ours.len();
             for missing in theirs.iter().filter(|p| !ours.contains_key(*p)) {
-                found.push(format!(
-                    "{} {node}: MaterialX has {missing}, we do not",
-                    support::short(path)
-                ));
+                found.push(format!("{} {node}: MaterialX has {missing}, we do not", support::short(path)));
             }
             for (extra, &port) in ours.iter().filter(|(p, _)| !theirs.contains(*p)) {
                 let line = format!("{} {node} -> {extra}", support::short(path));
@@ -506,12 +398,10 @@ fn downstream_covers_materialx_on_the_corpus() {
                 }
             }
         }
-        if !AWAITING_UPGRADE.contains(&support::short(path).as_str()) {
-            for (reason, line) in extras_here {
-                extras.entry(reason).or_default().push(line);
-            }
+        for (reason, line) in extras_here {
+            extras.entry(reason).or_default().push(line);
         }
-        settle(&support::short(path), found, &mut failures);
+        failures.extend(found);
     }
     eprintln!("downstream: {nodes} nodes; MaterialX {theirs_total} ports, ours {ours_total}");
     for (reason, ports) in &extras {
@@ -520,10 +410,5 @@ fn downstream_covers_materialx_on_the_corpus() {
             eprintln!("  {port}");
         }
     }
-    assert!(
-        failures.is_empty(),
-        "{} failures:\n{}",
-        failures.len(),
-        failures.join("\n")
-    );
+    assert!(failures.is_empty(), "{} failures:\n{}", failures.len(), failures.join("\n"));
 }

@@ -1,8 +1,10 @@
 //! One module per subcommand.
 
+mod flatten;
 mod fmt;
 mod graph;
 mod info;
+mod shadergraph;
 mod traverse;
 mod validate;
 
@@ -11,9 +13,11 @@ use crate::common::CliResult;
 
 pub fn run(cli: Cli) -> CliResult {
     match cli.command {
+        Command::Flatten(a) => flatten::run(a),
         Command::Fmt(a) => fmt::run(a),
         Command::Graph(a) => graph::run(a),
         Command::Info(a) => info::run(a),
+        Command::Shadergraph(a) => shadergraph::run(a),
         Command::Traverse(a) => traverse::run(a),
         Command::Validate(a) => validate::run(a),
     }

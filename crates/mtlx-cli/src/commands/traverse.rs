@@ -24,24 +24,12 @@ struct Walk {
 
 pub fn run(args: TraverseArgs) -> CliResult {
     let doc = args.read.read_with_library(&args.file)?;
-    let options = UpstreamOptions {
-        into_definitions: args.into_definitions,
-    };
+    let options = UpstreamOptions { into_definitions: args.into_definitions };
     let walks: Vec<Walk> = if let Some(path) = &args.upstream {
-        let root = find(
-            &doc,
-            path,
-            &[ElementKind::Output, ElementKind::Node],
-            "an output or a node",
-        )?;
+        let root = find(&doc, path, &[ElementKind::Output, ElementKind::Node], "an output or a node")?;
         vec![upstream(&mut Upstream::new(&doc, root, options), root)]
     } else if let Some(path) = &args.downstream {
-        let root = find(
-            &doc,
-            path,
-            &[ElementKind::Node, ElementKind::NodeGraph],
-            "a node or a nodegraph",
-        )?;
+        let root = find(&doc, path, &[ElementKind::Node, ElementKind::NodeGraph], "a node or a nodegraph")?;
         vec![downstream(&mut Downstream::new(&doc, root), root)]
     } else if args.all_roots {
         let roots = traverse::roots(&doc);
@@ -57,10 +45,7 @@ pub fn run(args: TraverseArgs) -> CliResult {
             })
             .collect()
     } else {
-        let nodes: Vec<ElementId> = doc
-            .all_elements()
-            .filter(|&e| doc.kind(e) == ElementKind::Node)
-            .collect();
+        let nodes: Vec<ElementId> = doc.all_elements().filter(|&e| doc.kind(e) == ElementKind::Node).collect();
         let Some(&first) = nodes.first() else {
             return finish(&doc, &args, &[], true);
         };
@@ -83,17 +68,12 @@ fn find(doc: &Document, path: &str, kinds: &[ElementKind], what: &str) -> CliRes
         .filter(|&id| id != ElementId::ROOT)
         .ok_or_else(|| CliError::Input(format!("no element '{path}' in the document")))?;
     if !kinds.contains(&doc.kind(id)) {
-        return Err(CliError::Input(format!(
-            "'{path}' is a {}, not {what}",
-            doc.category(id)
-        )));
+        return Err(CliError::Input(format!("'{path}' is a {}, not {what}", doc.category(id))));
     }
     Ok(id)
 }
 
-fn collect(
-    steps: &mut dyn Iterator<Item = Result<Edge, TraverseError>>,
-) -> (Vec<Edge>, Option<TraverseError>) {
+fn collect(steps: &mut dyn Iterator<Item = Result<Edge, TraverseError>>) -> (Vec<Edge>, Option<TraverseError>) {
     let mut edges = Vec::new();
     for step in steps {
         match step {
@@ -106,23 +86,13 @@ fn collect(
 
 fn upstream(walk: &mut Upstream<'_>, root: ElementId) -> Walk {
     let (edges, error) = collect(walk);
-    Walk {
-        root,
-        ports: None,
-        edges,
-        error,
-    }
+    Walk { root, ports: None, edges, error }
 }
 
 fn downstream(walk: &mut Downstream<'_>, root: ElementId) -> Walk {
     let ports = walk.ports().to_vec();
     let (edges, error) = collect(walk);
-    Walk {
-        root,
-        ports: Some(ports),
-        edges,
-        error,
-    }
+    Walk { root, ports: Some(ports), edges, error }
 }
 
 fn finish(doc: &Document, args: &TraverseArgs, walks: &[Walk], many: bool) -> CliResult {
@@ -158,11 +128,7 @@ fn finish(doc: &Document, args: &TraverseArgs, walks: &[Walk], many: bool) -> Cl
             refused = true;
         }
     }
-    Ok(if refused {
-        Outcome::Refused
-    } else {
-        Outcome::Done
-    })
+    Ok(if refused { Outcome::Refused } else { Outcome::Done })
 }
 
 fn json_string(out: &mut String, s: &str) {
@@ -207,14 +173,7 @@ fn write_json(doc: &Document, walk: &Walk, out: &mut String) {
     out.push_str(if walk.edges.is_empty() { "]" } else { "\n]" });
     if let Some(TraverseError::Cycle { names, .. }) = &walk.error {
         out.push_str(", \"error\": {\"kind\": \"cycle\", \"message\": ");
-        json_string(
-            out,
-            &walk
-                .error
-                .as_ref()
-                .map(ToString::to_string)
-                .unwrap_or_default(),
-        );
+        json_string(out, &walk.error.as_ref().map(ToString::to_string).unwrap_or_default());
         out.push_str(", \"path\": [");
         for (i, name) in names.iter().enumerate() {
             if i > 0 {
@@ -229,11 +188,7 @@ fn write_json(doc: &Document, walk: &Walk, out: &mut String) {
 
 fn write_text(doc: &Document, walk: &Walk, out: &mut String) {
     let root = doc.path(walk.root);
-    let direction = if walk.ports.is_some() {
-        "downstream"
-    } else {
-        "upstream"
-    };
+    let direction = if walk.ports.is_some() { "downstream" } else { "upstream" };
     let _ = writeln!(out, "{direction} of {root}:");
     if let Some(ports) = &walk.ports {
         let _ = writeln!(out, "  ports ({}):", ports.len());

@@ -33,6 +33,35 @@ fn nonempty<'a>(doc: &'a Document, id: ElementId, key: &str) -> Option<&'a str> 
     doc.attribute(id, key).filter(|v| !v.is_empty())
 }
 
+/// The binding attributes of a port (non-empty ones only), read in one
+/// pass over its attributes: traversal asks for several of them per input.
+#[derive(Default)]
+struct Binding<'a> {
+    nodename: Option<&'a str>,
+    nodegraph: Option<&'a str>,
+    interfacename: Option<&'a str>,
+    output: Option<&'a str>,
+}
+
+impl<'a> Binding<'a> {
+    fn of(doc: &'a Document, port: ElementId) -> Binding<'a> {
+        let mut b = Binding::default();
+        for (key, value) in doc.attributes(port) {
+            if value.is_empty() {
+                continue;
+            }
+            match key {
+                "nodename" => b.nodename = Some(value),
+                "nodegraph" => b.nodegraph = Some(value),
+                "interfacename" => b.interfacename = Some(value),
+                "output" => b.output = Some(value),
+                _ => {}
+            }
+        }
+        b
+    }
+}
+
 fn node_in(doc: &Document, scope: ElementId, name: &str) -> Option<ElementId> {
     doc.child_of_kind(scope, name, ElementKind::Node)
 }
@@ -58,58 +87,51 @@ fn output_node(doc: &Document, output: ElementId) -> Option<ElementId> {
 fn input_node(doc: &Document, input: ElementId) -> Option<ElementId> {
     let scope = port_scope(doc, input)?;
     let owner = doc.parent(input)?;
+    let binding = Binding::of(doc, input);
 
     // Out of a compound nodegraph through a connected interface input. Each
     // step climbs one scope, so this ends.
-    if let Some(name) = nonempty(doc, input, "interfacename") {
+    if let Some(name) = binding.interfacename {
         if doc.kind(scope) == ElementKind::NodeGraph {
             if let Some(interface) = doc.child_of_kind(scope, name, ElementKind::Input) {
-                if nonempty(doc, interface, "nodename").is_some()
-                    || nonempty(doc, interface, "nodegraph").is_some()
-                {
+                let outer = Binding::of(doc, interface);
+                if outer.nodename.is_some() || outer.nodegraph.is_some() {
                     return input_node(doc, interface);
                 }
             }
         }
     }
 
-    let nodename = nonempty(doc, input, "nodename");
     // An interface input fed from the graph's parent scope.
     if doc.kind(owner) == ElementKind::NodeGraph {
-        if let Some(node) = nodename.and_then(|n| node_in(doc, scope, n)) {
+        if let Some(node) = binding.nodename.and_then(|n| node_in(doc, scope, n)) {
             return Some(node);
         }
     }
 
     // Through an output, into a nodegraph.
-    if let Some(output) = connected_output(doc, input, scope, nodename) {
+    if let Some(output) = connected_output(doc, &binding, scope) {
         if let Some(node) = output_node(doc, output) {
             return Some(node);
         }
     }
 
-    node_in(doc, scope, nodename?)
+    node_in(doc, scope, binding.nodename?)
 }
 
 /// The output an input is connected to, as MaterialX's
 /// `PortElement::getConnectedOutput`: a nodegraph's (named or first), else
 /// an output child of the node named by `nodename` (named or first), else
 /// the document-scope output named by `output`.
-fn connected_output(
-    doc: &Document,
-    input: ElementId,
-    scope: ElementId,
-    nodename: Option<&str>,
-) -> Option<ElementId> {
-    let output_name = nonempty(doc, input, "output");
+fn connected_output(doc: &Document, binding: &Binding<'_>, scope: ElementId) -> Option<ElementId> {
+    let output_name = binding.output;
     let pick = |owner: ElementId| match output_name {
         Some(name) => doc.child_of_kind(owner, name, ElementKind::Output),
         None => doc.children_of_kind(owner, ElementKind::Output).next(),
     };
-    let found = if let Some(graph) = nonempty(doc, input, "nodegraph") {
-        doc.child_of_kind(scope, graph, ElementKind::NodeGraph)
-            .and_then(pick)
-    } else if let Some(node) = nodename {
+    let found = if let Some(graph) = binding.nodegraph {
+        doc.child_of_kind(scope, graph, ElementKind::NodeGraph).and_then(pick)
+    } else if let Some(node) = binding.nodename {
         node_in(doc, scope, node).and_then(pick)
     } else {
         None
@@ -137,12 +159,7 @@ impl<'a> Downstream<'a> {
         let scope = doc.parent(node).unwrap_or(ElementId::ROOT);
         let mut found: Vec<ElementId> = Vec::new();
         let fed = |p: ElementId| connected_node(doc, p) == Some(node);
-        found.extend(
-            self.referring(scope, RefKind::Node, doc.name(node))
-                .iter()
-                .copied()
-                .filter(|&p| fed(p)),
-        );
+        found.extend(self.referring(scope, RefKind::Node, doc.name(node)).iter().copied().filter(|&p| fed(p)));
         self.pass_through(&mut found, fed);
         found.sort_unstable();
         found.dedup();
@@ -160,13 +177,10 @@ impl<'a> Downstream<'a> {
         let mut found: Vec<ElementId> = self.ports_on_graph(graph).collect();
         // What an interface input fed by the graph passes on is fed by the
         // same inner node.
-        let inner: Vec<(ElementId, Option<ElementId>)> =
-            found.iter().map(|&p| (p, connected_node(doc, p))).collect();
+        let inner: Vec<(ElementId, Option<ElementId>)> = found.iter().map(|&p| (p, connected_node(doc, p))).collect();
         for (port, node) in inner {
             let mut more = vec![port];
-            self.pass_through(&mut more, |p| {
-                node.is_some() && connected_node(doc, p) == node
-            });
+            self.pass_through(&mut more, |p| node.is_some() && connected_node(doc, p) == node);
             found.extend(more.into_iter().skip(1));
         }
         found.sort_unstable();
@@ -179,7 +193,8 @@ impl<'a> Downstream<'a> {
     /// keeping those `keep` accepts.
     fn pass_through(self, found: &mut Vec<ElementId>, keep: impl Fn(ElementId) -> bool) {
         let doc = self.doc;
-        let mut seen: rustc_hash::FxHashSet<ElementId> = found.iter().copied().collect();
+        // Built on the first candidate: most nodes feed no pass-through port.
+        let mut seen: Option<rustc_hash::FxHashSet<ElementId>> = None;
         let mut next = 0;
         while next < found.len() {
             let port = found[next];
@@ -201,6 +216,7 @@ impl<'a> Downstream<'a> {
                 _ => &[],
             };
             for &candidate in candidates {
+                let seen = seen.get_or_insert_with(|| found.iter().copied().collect());
                 if keep(candidate) && seen.insert(candidate) {
                     found.push(candidate);
                 }
@@ -291,11 +307,7 @@ mod tests {
         let index = Downstream::of(&doc);
         let paths = |node: &str| -> Vec<String> {
             let id = doc.find_path(node).unwrap();
-            index
-                .ports_fed_by_node(id)
-                .into_iter()
-                .map(|p| doc.path(p))
-                .collect()
+            index.ports_fed_by_node(id).into_iter().map(|p| doc.path(p)).collect()
         };
         assert_eq!(paths("src"), ["NG/fed", "NG/add/in1"]);
         assert_eq!(paths("NG/add"), ["NG/out", "d1/in"]);
@@ -305,19 +317,11 @@ mod tests {
         // Every port of the document is fed by the node it lists as fed.
         for port in doc.all_elements().filter(|&e| doc.kind(e).is_port()) {
             if let Some(node) = connected_node(&doc, port) {
-                assert!(
-                    index.ports_fed_by_node(node).contains(&port),
-                    "{}",
-                    doc.path(port)
-                );
+                assert!(index.ports_fed_by_node(node).contains(&port), "{}", doc.path(port));
             }
         }
         let graph = doc.find_path("NG").unwrap();
-        let by_graph: Vec<String> = index
-            .ports_fed_by_graph(graph)
-            .into_iter()
-            .map(|p| doc.path(p))
-            .collect();
+        let by_graph: Vec<String> = index.ports_fed_by_graph(graph).into_iter().map(|p| doc.path(p)).collect();
         // NG/via_graph names a graph NG inside NG: there is none.
         assert_eq!(by_graph, ["d1/in", "d2/in"]);
     }

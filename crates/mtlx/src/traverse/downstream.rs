@@ -58,12 +58,7 @@ impl<'a> Downstream<'a> {
     /// The walk from `root`, a node or a nodegraph (any other element has no
     /// downstream edges).
     pub fn new(doc: &'a Document, root: ElementId) -> Downstream<'a> {
-        let mut walk = Downstream {
-            doc,
-            stack: Vec::new(),
-            marks: Marks::default(),
-            root_ports: Vec::new(),
-        };
+        let mut walk = Downstream { doc, stack: Vec::new(), marks: Marks::default(), root_ports: Vec::new() };
         walk.restart(root);
         walk
     }
@@ -74,11 +69,7 @@ impl<'a> Downstream<'a> {
         self.marks.reset();
         self.root_ports = downstream_ports(self.doc, root);
         self.marks.set(DefRef::local(root), Mark::OnPath);
-        self.stack.push(Frame {
-            element: root,
-            ports: self.root_ports.clone(),
-            next: 0,
-        });
+        self.stack.push(Frame { element: root, ports: self.root_ports.clone(), next: 0 });
     }
 
     /// The ports the root feeds directly (see [`downstream_ports`]).
@@ -117,36 +108,21 @@ impl Iterator for Downstream<'_> {
             let up = DefRef::local(upstream);
             match (doc.kind(port), doc.kind(owner)) {
                 (ElementKind::Output, _) => {
-                    return Some(Ok(Edge {
-                        upstream: up,
-                        connecting: None,
-                        downstream: DefRef::local(port),
-                    }));
+                    return Some(Ok(Edge { upstream: up, connecting: None, downstream: DefRef::local(port) }));
                 }
                 (ElementKind::Input, ElementKind::Node) => {
-                    let edge = Edge {
-                        upstream: up,
-                        connecting: Some(DefRef::local(port)),
-                        downstream: DefRef::local(owner),
-                    };
+                    let edge =
+                        Edge { upstream: up, connecting: Some(DefRef::local(port)), downstream: DefRef::local(owner) };
                     match self.marks.get(DefRef::local(owner)) {
                         Mark::Done => return Some(Ok(edge)),
                         Mark::Unseen => {
                             self.marks.set(DefRef::local(owner), Mark::OnPath);
                             let ports = connections::Downstream::of(doc).ports_fed_by_node(owner);
-                            self.stack.push(Frame {
-                                element: owner,
-                                ports,
-                                next: 0,
-                            });
+                            self.stack.push(Frame { element: owner, ports, next: 0 });
                             return Some(Ok(edge));
                         }
                         Mark::OnPath => {
-                            let mut path: Vec<DefRef> = self
-                                .stack
-                                .iter()
-                                .map(|f| DefRef::local(f.element))
-                                .collect();
+                            let mut path: Vec<DefRef> = self.stack.iter().map(|f| DefRef::local(f.element)).collect();
                             path.push(DefRef::local(owner));
                             self.stack.clear();
                             return Some(Err(TraverseError::cycle(doc, path)));

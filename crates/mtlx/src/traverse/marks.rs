@@ -37,19 +37,11 @@ impl Marks {
     }
 
     fn table(&mut self, element: DefRef) -> &mut Vec<(u32, Mark)> {
-        if element.in_library {
-            &mut self.library
-        } else {
-            &mut self.local
-        }
+        if element.in_library { &mut self.library } else { &mut self.local }
     }
 
     pub(crate) fn get(&self, element: DefRef) -> Mark {
-        let table = if element.in_library {
-            &self.library
-        } else {
-            &self.local
-        };
+        let table = if element.in_library { &self.library } else { &self.local };
         match table.get(element.id.index()) {
             Some(&(generation, mark)) if generation == self.generation => mark,
             _ => Mark::Unseen,

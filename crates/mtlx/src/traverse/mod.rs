@@ -71,11 +71,7 @@ impl Edge {
     /// The edge as name paths (upstream, connecting, downstream), each path
     /// taken in the element's own document.
     pub fn paths(&self, doc: &Document) -> (String, Option<String>, String) {
-        (
-            path_of(doc, self.upstream),
-            self.connecting.map(|c| path_of(doc, c)),
-            path_of(doc, self.downstream),
-        )
+        (path_of(doc, self.upstream), self.connecting.map(|c| path_of(doc, c)), path_of(doc, self.downstream))
     }
 }
 
@@ -107,11 +103,7 @@ impl TraverseError {
     fn cycle(doc: &Document, path: Vec<DefRef>) -> TraverseError {
         let names = path.iter().map(|&e| path_of(doc, e)).collect();
         let element = path.last().map(|&e| describe(doc, e)).unwrap_or_default();
-        TraverseError::Cycle {
-            path,
-            names,
-            element,
-        }
+        TraverseError::Cycle { path, names, element }
     }
 }
 
@@ -138,18 +130,16 @@ pub fn describe(doc: &Document, element: DefRef) -> String {
 pub fn roots(doc: &Document) -> Vec<ElementId> {
     let defs = Definitions::of(doc);
     let top: Vec<ElementId> = doc.child_elements(ElementId::ROOT).collect();
-    let mut out: Vec<ElementId> = top
-        .iter()
-        .copied()
-        .filter(|&e| doc.kind(e) == ElementKind::Output)
-        .collect();
+    let mut out: Vec<ElementId> = top.iter().copied().filter(|&e| doc.kind(e) == ElementKind::Output).collect();
     for &g in &top {
         if doc.kind(g) == ElementKind::NodeGraph && !defs.is_functional(DefRef::local(g)) {
             out.extend(doc.children_of_kind(g, ElementKind::Output));
         }
     }
-    out.extend(top.iter().copied().filter(|&e| {
-        doc.kind(e) == ElementKind::Node && doc.attribute(e, "type") == Some("material")
-    }));
+    out.extend(
+        top.iter()
+            .copied()
+            .filter(|&e| doc.kind(e) == ElementKind::Node && doc.attribute(e, "type") == Some("material")),
+    );
     out
 }

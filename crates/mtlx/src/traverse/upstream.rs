@@ -41,10 +41,7 @@ enum Cursor {
     Inputs(Option<ElementId>),
     /// The outputs of the functional graph implementing a node, from this
     /// child on (the child is in the graph's document).
-    Definition {
-        graph: DefRef,
-        next: Option<ElementId>,
-    },
+    Definition { graph: DefRef, next: Option<ElementId> },
     /// No edge left.
     Done,
 }
@@ -71,16 +68,8 @@ impl<'a> Upstream<'a> {
     /// The walk from `root` (an output or a node; any other element has no
     /// upstream edges).
     pub fn new(doc: &'a Document, root: ElementId, options: UpstreamOptions) -> Upstream<'a> {
-        let defs = options
-            .into_definitions
-            .then(|| (Definitions::of(doc), doc.library().map(Definitions::of)));
-        let mut walk = Upstream {
-            doc,
-            options,
-            defs,
-            stack: Vec::new(),
-            marks: Marks::default(),
-        };
+        let defs = options.into_definitions.then(|| (Definitions::of(doc), doc.library().map(Definitions::of)));
+        let mut walk = Upstream { doc, options, defs, stack: Vec::new(), marks: Marks::default() };
         walk.restart(root);
         walk
     }
@@ -143,10 +132,7 @@ impl<'a> Upstream<'a> {
         let frame = *self.stack.last()?;
         let element = frame.element;
         let d = element.doc(self.doc);
-        let wrap = |id: ElementId| DefRef {
-            in_library: element.in_library,
-            id,
-        };
+        let wrap = |id: ElementId| DefRef { in_library: element.in_library, id };
         let mut cursor = frame.cursor;
         let found = loop {
             match cursor {
@@ -159,10 +145,7 @@ impl<'a> Upstream<'a> {
                 }
                 Cursor::Inputs(None) => {
                     cursor = match self.definition(element) {
-                        Some(graph) => Cursor::Definition {
-                            graph,
-                            next: graph.doc(self.doc).first_child(graph.id),
-                        },
+                        Some(graph) => Cursor::Definition { graph, next: graph.doc(self.doc).first_child(graph.id) },
                         None => Cursor::Done,
                     };
                 }
@@ -175,23 +158,11 @@ impl<'a> Upstream<'a> {
                     }
                 }
                 Cursor::Definition { next: None, .. } => cursor = Cursor::Done,
-                Cursor::Definition {
-                    graph,
-                    next: Some(child),
-                } => {
+                Cursor::Definition { graph, next: Some(child) } => {
                     let gd = graph.doc(self.doc);
-                    cursor = Cursor::Definition {
-                        graph,
-                        next: gd.next_sibling(child),
-                    };
+                    cursor = Cursor::Definition { graph, next: gd.next_sibling(child) };
                     if gd.kind(child) == ElementKind::Output {
-                        break Some((
-                            None,
-                            DefRef {
-                                in_library: graph.in_library,
-                                id: child,
-                            },
-                        ));
+                        break Some((None, DefRef { in_library: graph.in_library, id: child }));
                     }
                 }
             }
@@ -214,11 +185,7 @@ impl Iterator for Upstream<'_> {
                 self.stack.pop();
                 continue;
             };
-            let edge = Edge {
-                upstream,
-                connecting,
-                downstream,
-            };
+            let edge = Edge { upstream, connecting, downstream };
             match self.marks.get(upstream) {
                 Mark::Done => return Some(Ok(edge)),
                 Mark::Unseen => {
@@ -242,10 +209,6 @@ impl Iterator for Upstream<'_> {
 impl std::iter::FusedIterator for Upstream<'_> {}
 
 /// Every upstream edge from `root`, or the cycle that stopped the walk.
-pub fn upstream_edges(
-    doc: &Document,
-    root: ElementId,
-    options: UpstreamOptions,
-) -> Result<Vec<Edge>, TraverseError> {
+pub fn upstream_edges(doc: &Document, root: ElementId, options: UpstreamOptions) -> Result<Vec<Edge>, TraverseError> {
     Upstream::new(doc, root, options).collect()
 }
