@@ -433,3 +433,29 @@ fn a_graph_output_fed_by_nothing_leaves_its_consumer_a_zero() {
         .collect();
     assert!(errors.is_empty(), "{errors:#?}");
 }
+
+#[test]
+fn a_document_output_left_with_nothing_hands_its_readers_a_zero() {
+    // Found by the flattening fuzz target: an input reading a document
+    // output that, once the instance behind it was flattened, connected to
+    // no node.
+    if standard_library().is_none() {
+        return;
+    }
+    let mut doc = fixture("unconnected_definition_output.mtlx");
+    Flattener::new().flatten_all_nodes(&mut doc).unwrap();
+    // The surface is flattened too: no input anywhere reads the output now.
+    let readers: Vec<String> = doc
+        .all_elements()
+        .filter(|&e| doc.attribute(e, "output") == Some("split_alpha"))
+        .map(|e| doc.path(e))
+        .collect();
+    assert!(readers.is_empty(), "{readers:?}");
+    let doc = reread(&doc);
+    let errors: Vec<String> = mtlx::validate::validate(&doc)
+        .into_iter()
+        .filter(|d| d.severity == mtlx::Severity::Error)
+        .map(|d| d.to_string())
+        .collect();
+    assert!(errors.is_empty(), "{errors:#?}");
+}

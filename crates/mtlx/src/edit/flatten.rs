@@ -756,9 +756,27 @@ fn connect_to_feed(
             // A graph output fed by nothing delivers its type's zero (as
             // shader generation reads it); a node input must still bind
             // something, so it gets that zero.
-            if doc.kind(port) == ElementKind::Input && !BINDING_ATTRIBUTES.iter().any(|k| doc.has_attribute(port, k)) {
-                let zero = zero_value(doc.attribute(port, "type").unwrap_or(""));
-                doc.set_attribute(port, "value", zero)?;
+            if !BINDING_ATTRIBUTES.iter().any(|k| doc.has_attribute(port, k)) {
+                match doc.kind(port) {
+                    ElementKind::Input => {
+                        let zero = zero_value(doc.attribute(port, "type").unwrap_or(""));
+                        doc.set_attribute(port, "value", zero)?;
+                    }
+                    // A document output left with nothing to deliver: whoever
+                    // reads it gets the zero it now stands for (an input may
+                    // not read an output that connects to no node).
+                    ElementKind::Output if doc.parent(port) == Some(ElementId::ROOT) => {
+                        let readers: Vec<ElementId> = Downstream::of(doc).ports_on_document_output(port).collect();
+                        for reader in readers {
+                            doc.remove_attribute(reader, "output")?;
+                            if doc.kind(reader) == ElementKind::Input {
+                                let zero = zero_value(doc.attribute(reader, "type").unwrap_or(""));
+                                doc.set_attribute(reader, "value", zero)?;
+                            }
+                        }
+                    }
+                    _ => {}
+                }
             }
         }
     }
