@@ -120,3 +120,29 @@ fn arbitrary_bytes_never_panic() {
         }
     }
 }
+
+#[test]
+fn regression_cases_write_a_fixed_point() {
+    // Each case is a hostile or broken document of our own, many of them
+    // minimised fuzz findings; whatever of them reads must write text that
+    // reads back to the same elements and writes the same text again.
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/regressions");
+    let mut read = 0;
+    for entry in std::fs::read_dir(&dir).expect("regression cases").flatten() {
+        let path = entry.path();
+        let Ok(doc) = mtlx::read_file(&path, &ReadOptions::default()) else { continue };
+        read += 1;
+        let text = write_string(&doc, &WriteOptions::default());
+        let again = read_bytes(text.clone().into_bytes(), &path, &ReadOptions::default())
+            .unwrap_or_else(|e| panic!("{}: written text does not read back: {e}", path.display()));
+        let names = |d: &mtlx::Document| d.all_elements().map(|e| d.path(e)).collect::<Vec<_>>();
+        assert_eq!(names(&doc), names(&again), "{}", path.display());
+        assert!(
+            names(&doc).iter().all(|p| !p.ends_with('/') && !p.contains("//")),
+            "{}: a nameless element",
+            path.display()
+        );
+        assert_eq!(write_string(&again, &WriteOptions::default()), text, "{}", path.display());
+    }
+    assert!(read >= 4, "only {read} cases read");
+}

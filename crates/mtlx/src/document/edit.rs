@@ -293,10 +293,10 @@ impl Document {
     /// Adds a new element `<category name=...>` under `parent` at `pos`.
     ///
     /// The kind follows MaterialX's registry ([`ElementKind::classify`]). The
-    /// name must be free in the scope (an empty name is allowed only for
-    /// elements that MaterialX leaves unnamed, which is none here: pass a
-    /// name). Valid-name rules are the validator's business, except that a
-    /// name with a `/` is refused, since it would break paths.
+    /// name must be free in the scope; an empty name gets one made from the
+    /// category (`input1`, `input2`...), as MaterialX's `addChild` does.
+    /// Valid-name rules are the validator's business, except that a name
+    /// with a `/` is refused, since it would break paths.
     pub fn add_element(
         &mut self,
         parent: ElementId,
@@ -309,6 +309,16 @@ impl Document {
         if name.contains('/') {
             return Err(EditError::InvalidName(name.to_owned()));
         }
+        // No element is nameless: as MaterialX's addChild, an empty name
+        // becomes the category and a number, unique in the scope (the
+        // reader names unnamed elements the same way).
+        let generated;
+        let name = if name.is_empty() {
+            generated = self.unique_child_name(parent, &format!("{category}1"));
+            generated.as_str()
+        } else {
+            name
+        };
         if self.child(parent, name).is_some() {
             return Err(EditError::NameTaken { name: name.to_owned(), scope: self.path_or_document(parent) });
         }
@@ -842,5 +852,16 @@ mod tests {
         doc.add_element(g, "add", "add2", Position::Last).unwrap();
         assert_eq!(doc.unique_child_name(g, "add1"), "add3");
         assert_eq!(doc.unique_child_name(g, "a b"), "a_b");
+    }
+
+    #[test]
+    fn an_empty_name_becomes_category_and_number() {
+        // Found by the round-trip fuzz target: an upgrade made inputs with
+        // no name, which read back under other names.
+        let (mut doc, g) = doc_with_graph();
+        let n = doc.add_element(g, "multiply", "m", Position::Last).unwrap();
+        let first = doc.add_element(n, "input", "", Position::Last).unwrap();
+        let second = doc.add_element(n, "input", "", Position::Last).unwrap();
+        assert_eq!((doc.name(first), doc.name(second)), ("input1", "input2"));
     }
 }
