@@ -46,6 +46,8 @@ pub enum Command {
     Info(InfoArgs),
     /// Walk a graph upstream (what feeds an element) or downstream (what it feeds).
     Traverse(TraverseArgs),
+    /// Flatten node instances into their nodegraphs, or nodegraphs into their parent scope.
+    Flatten(FlattenArgs),
 }
 
 #[derive(Args, Debug)]
@@ -117,6 +119,26 @@ pub struct TraverseArgs {
     /// Output format.
     #[arg(long, value_enum, default_value_t)]
     pub format: TextOrJson,
+    #[command(flatten)]
+    pub read: ReadArgs,
+}
+
+#[derive(Args, Debug)]
+pub struct FlattenArgs {
+    /// The document.
+    pub file: PathBuf,
+    /// Flatten only this node instance (a path; repeatable).
+    #[arg(long = "node", value_name = "PATH")]
+    pub nodes: Vec<String>,
+    /// Dissolve this compound nodegraph into its parent scope (a name or path; repeatable).
+    #[arg(long = "nodegraph", value_name = "NAME")]
+    pub nodegraphs: Vec<String>,
+    /// Dissolve every compound nodegraph.
+    #[arg(long)]
+    pub all_nodegraphs: bool,
+    /// Write to this file (atomically) instead of standard output.
+    #[arg(short = 'o', long = "output", value_name = "OUT")]
+    pub output: Option<PathBuf>,
     #[command(flatten)]
     pub read: ReadArgs,
 }

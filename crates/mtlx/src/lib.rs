@@ -34,6 +34,7 @@ pub mod connections;
 pub mod definitions;
 pub mod diagnostic;
 pub mod document;
+pub mod edit;
 pub mod library;
 pub mod source;
 pub mod synthetic;
