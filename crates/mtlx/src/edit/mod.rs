@@ -10,6 +10,11 @@
 //!
 //! - [`flatten`]: node instances into their functional nodegraphs'
 //!   contents; compound nodegraphs into their parent scope.
+//! - [`group`]: sibling nodes into a new compound nodegraph.
+//! - [`interface`]: publishing, unpublishing and renaming interface ports.
+//! - [`publish`]: a compound nodegraph into a nodedef and its functional graph.
+//! - [`complete`]: every input of each node's definition, or (minimising) none
+//!   that only repeats its default.
 //! - [`Namer`]: fresh names for elements that move into a scope.
 //!
 //! [`Document::add_element`]: crate::Document::add_element
@@ -17,10 +22,18 @@
 //! [`Document::move_element`]: crate::Document::move_element
 //! [`Document::copy_from`]: crate::Document::copy_from
 
+pub mod complete;
 pub mod flatten;
+pub mod group;
+pub mod interface;
 mod namer;
+pub mod publish;
 
 pub use flatten::{
     FlattenError, FlattenSummary, Flattener, flatten_all_nodegraphs, flatten_all_nodes, flatten_node, flatten_nodegraph,
 };
+pub use complete::{CompleteSummary, complete, minimize};
+pub use group::{GroupError, Grouped, group};
+pub use interface::{InterfaceError, publish_input, rename_port, unpublish_input};
 pub use namer::Namer;
+pub use publish::{PublishError, PublishOptions, Published, publish};

@@ -1,0 +1,161 @@
+//! Completing and minimising node instances.
+//!
+//! **Completing** gives every node (at document scope, in compound
+//! nodegraphs and in the document's functional nodegraphs) every input its
+//! definition declares and the node leaves out, with the definition's type
+//! and default value (and its `colorspace`, `unit` and `unittype`, which
+//! travel with a value). Two kinds of input are left out, because no value
+//! written on the instance would mean what the definition means:
+//! - an input whose default is a `defaultgeomprop` (`UV0`, `Nworld`...): the
+//!   default is a geometric property computed per point, and only the
+//!   definition may say so (`defaultgeomprop` on an instance is invalid).
+//!   MaterialX's `addInputsFromNodeDef` gives these inputs an empty value,
+//!   which turns a texture lookup at the surface's coordinates into one at
+//!   (0, 0);
+//! - an input whose declaration has no value at all: an instance input must
+//!   bind something, and any value would be a new meaning.
+//!
+//! Nodegraphs gain nothing: a compound nodegraph has no definition, and a
+//! functional one takes its interface from its nodedef (its own inputs would
+//! be a second, competing declaration, which validation rejects). Outputs
+//! are not added either: a node instance's outputs are its definition's, and
+//! MaterialX 1.39 documents declare them only on definitions.
+//!
+//! **Minimising** is the reverse: every unconnected input of a node whose
+//! value is its definition's default, compared as values of its type (`1`
+//! and `1.0` are the same float; `0.5,0.5` and `0.5, 0.5` the same vector),
+//! with the same `colorspace`, `unit` and `unittype`, is removed. So
+//! `minimize(complete(doc))` is `minimize(doc)`.
+
+use crate::connections::Bindings;
+use crate::definitions::{DefRef, Definitions};
+use crate::document::{Document, EditError, ElementId, ElementKind, Position};
+use crate::types::TypeRegistry;
+
+/// Attributes that travel with a value.
+const QUALIFIERS: [&str; 3] = ["colorspace", "unit", "unittype"];
+
+/// What completing or minimising did.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct CompleteSummary {
+    /// Nodes that gained or lost inputs.
+    pub nodes_changed: usize,
+    /// Inputs added (completing).
+    pub inputs_added: usize,
+    /// Inputs removed (minimising).
+    pub inputs_removed: usize,
+    /// Inputs left out because their default is a geometric property.
+    pub geomprop_defaults_left_out: usize,
+}
+
+/// Every node of the document, its own inputs and outputs aside, with its
+/// nodedef.
+fn nodes_with_definitions(doc: &Document) -> Vec<(ElementId, DefRef)> {
+    let defs = Definitions::of(doc);
+    doc.all_elements().filter(|&e| doc.kind(e) == ElementKind::Node).filter_map(|n| Some((n, defs.nodedef(n)?))).collect()
+}
+
+/// One input to add: its name, type, value and qualifiers.
+struct NewInput {
+    name: String,
+    attrs: Vec<(&'static str, String)>,
+}
+
+/// Adds to every node each input of its definition it leaves out, with the
+/// default value; see the [module docs](self).
+pub fn complete(doc: &mut Document) -> Result<CompleteSummary, EditError> {
+    let mut summary = CompleteSummary::default();
+    let mut plan: Vec<(ElementId, Vec<NewInput>)> = Vec::new();
+    {
+        let defs = Definitions::of(doc);
+        for (node, nodedef) in nodes_with_definitions(doc) {
+            let mut missing = Vec::new();
+            for decl in defs.active_inputs(nodedef) {
+                let d = decl.element(doc);
+                if doc.child(node, d.name()).is_some() {
+                    continue;
+                }
+                if d.nonempty("defaultgeomprop").is_some() {
+                    summary.geomprop_defaults_left_out += 1;
+                    continue;
+                }
+                let Some(value) = d.attribute("value") else { continue };
+                let mut attrs = vec![("type", d.type_name().unwrap_or("").to_owned()), ("value", value.to_owned())];
+                for q in QUALIFIERS {
+                    if let Some(v) = d.nonempty(q) {
+                        attrs.push((q, v.to_owned()));
+                    }
+                }
+                missing.push(NewInput { name: d.name().to_owned(), attrs });
+            }
+            if !missing.is_empty() {
+                plan.push((node, missing));
+            }
+        }
+    }
+    for (node, missing) in plan {
+        summary.nodes_changed += 1;
+        for input in missing {
+            let id = doc.add_element(node, "input", &input.name, Position::Last)?;
+            for (k, v) in &input.attrs {
+                doc.set_attribute(id, k, v)?;
+            }
+            summary.inputs_added += 1;
+        }
+    }
+    Ok(summary)
+}
+
+/// Removes every unconnected node input whose value is its definition's
+/// default; see the [module docs](self).
+pub fn minimize(doc: &mut Document) -> Result<CompleteSummary, EditError> {
+    let mut summary = CompleteSummary::default();
+    let mut plan: Vec<ElementId> = Vec::new();
+    {
+        let defs = Definitions::of(doc);
+        let types = TypeRegistry::new(doc);
+        for (node, nodedef) in nodes_with_definitions(doc) {
+            let before = plan.len();
+            for input in doc.children_of_kind(node, ElementKind::Input) {
+                if is_default(doc, defs, &types, nodedef, input) {
+                    plan.push(input);
+                }
+            }
+            if plan.len() > before {
+                summary.nodes_changed += 1;
+            }
+        }
+    }
+    for input in plan {
+        doc.remove(input)?;
+        summary.inputs_removed += 1;
+    }
+    Ok(summary)
+}
+
+/// Whether node input `input` only repeats its declaration's default: no
+/// connection, the declaration's type, the same value as a value of that
+/// type, the same qualifiers, and a declaration whose default is a value
+/// (not a geometric property).
+fn is_default(doc: &Document, defs: Definitions<'_>, types: &TypeRegistry, nodedef: DefRef, input: ElementId) -> bool {
+    if Bindings::of(doc, input).is_connected() || doc.has_attribute(input, "defaultgeomprop") {
+        return false;
+    }
+    let Some(value) = doc.attribute(input, "value") else { return false };
+    let Some(decl) = defs.active_input(nodedef, doc.name(input)) else { return false };
+    let d = decl.element(doc);
+    if d.nonempty("defaultgeomprop").is_some() {
+        return false;
+    }
+    let Some(default) = d.attribute("value") else { return false };
+    let ty = d.type_name().unwrap_or("");
+    if doc.attribute(input, "type").is_some_and(|t| t != ty) {
+        return false;
+    }
+    QUALIFIERS.iter().all(|q| nonempty(doc.attribute(input, q)) == nonempty(d.attribute(q)))
+        && types.same_value(ty, value, default)
+}
+
+fn nonempty(v: Option<&str>) -> Option<&str> {
+    v.filter(|v| !v.is_empty())
+}

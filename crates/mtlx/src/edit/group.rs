@@ -1,0 +1,299 @@
+//! Grouping: sibling nodes into a new compound nodegraph, the reverse of
+//! dissolving one ([`super::flatten_nodegraph`]).
+//!
+//! The nodes move, names kept, into a nodegraph made in their scope just
+//! before the first of them. Every connection that crosses the new boundary
+//! goes through its interface:
+//! - **coming in**: an input of a grouped node connected to something left
+//!   outside (a sibling node or nodegraph output, or an interface input of
+//!   the enclosing nodegraph) is bound by `interfacename` to a new interface
+//!   input, which takes the connection. Inputs fed by the same source share
+//!   one interface input; an `interfacename="x"` binding to the enclosing
+//!   graph's interface becomes an interface input bound to `x` in turn.
+//! - **going out**: every port outside that is connected to a grouped node
+//!   (a sibling's input, a document or enclosing-graph output, another
+//!   nodegraph's interface input) is reconnected by `nodegraph` + `output`
+//!   to a new output of the graph, one per node output, shared by all of
+//!   its consumers.
+//!
+//! Values stay on the inner inputs, so what each node computes is exactly
+//! what it computed before, and so is every root downstream. New port names
+//! come from the [`Namer`]: an interface input is named after the first
+//! input it feeds (or the enclosing interface input it passes on), an
+//! output `out` when the group has one, else after its node (`mix1_out`,
+//! `split_outr`).
+
+use super::namer::Namer;
+use crate::connections::{self, Downstream, Source};
+use crate::definitions::Definitions;
+use crate::document::{Document, EditError, ElementId, ElementKind, Position};
+use rustc_hash::{FxHashMap, FxHashSet};
+
+/// Why a grouping was refused.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[non_exhaustive]
+pub enum GroupError {
+    /// No node was given.
+    #[error("no nodes to group")]
+    Empty,
+    /// An element to group is not a node.
+    #[error("'{0}' is not a node")]
+    NotANode(String),
+    /// Two elements to group are not in the same scope.
+    #[error("'{first}' and '{other}' are not siblings")]
+    NotSiblings {
+        /// The first node's path.
+        first: String,
+        /// The path of the node in another scope.
+        other: String,
+    },
+    /// The new graph's name is already used in the scope.
+    #[error("the name '{name}' is already taken in '{scope}'")]
+    NameTaken {
+        /// The name.
+        name: String,
+        /// The scope's path ("" for the document).
+        scope: String,
+    },
+    /// The new graph's name is not a valid MaterialX name.
+    #[error("'{0}' is not a valid name")]
+    InvalidName(String),
+    /// An edit failed.
+    #[error(transparent)]
+    Edit(#[from] EditError),
+}
+
+/// What a grouping made.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Grouped {
+    /// The new nodegraph.
+    pub graph: ElementId,
+    /// Its interface inputs, one per source outside.
+    pub inputs: Vec<ElementId>,
+    /// Its outputs, one per node output used outside.
+    pub outputs: Vec<ElementId>,
+}
+
+/// Where a connection coming into the group comes from.
+#[derive(Debug, Clone, PartialEq, Eq, Hash)]
+enum Upstream {
+    /// An output of a node left outside.
+    Node(ElementId, Option<String>),
+    /// An output of a nodegraph in the scope.
+    GraphOutput(ElementId, ElementId),
+    /// An interface input of the enclosing nodegraph, by name.
+    Interface(String),
+}
+
+/// One interface input to make: where it connects, its type, and the inner
+/// inputs it feeds.
+struct Incoming {
+    upstream: Upstream,
+    ty: String,
+    ports: Vec<ElementId>,
+}
+
+/// One output to make: the grouped node (and its output) it delivers, its
+/// type, and the ports outside that consume it.
+struct Outgoing {
+    node: ElementId,
+    output: Option<String>,
+    ty: String,
+    ports: Vec<ElementId>,
+}
+
+/// Whether `name` is a valid MaterialX element name (`[A-Za-z_][A-Za-z0-9_:]*`;
+/// `:` for namespaced names).
+pub(crate) fn is_valid_name(name: &str) -> bool {
+    let mut chars = name.chars();
+    chars.next().is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
+        && chars.all(|c| c.is_ascii_alphanumeric() || c == '_' || c == ':')
+}
+
+/// Moves sibling `nodes` into a new compound nodegraph `name` in their
+/// scope; see the [module docs](self).
+pub fn group(doc: &mut Document, nodes: &[ElementId], name: &str) -> Result<Grouped, GroupError> {
+    group_with(doc, nodes, name, &mut Namer::new())
+}
+
+/// As [`group`], issuing fresh names from `namer`.
+pub fn group_with(doc: &mut Document, nodes: &[ElementId], name: &str, namer: &mut Namer) -> Result<Grouped, GroupError> {
+    let (scope, members) = check(doc, nodes, name)?;
+    let set: FxHashSet<ElementId> = members.iter().copied().collect();
+    let incoming = plan_incoming(doc, &members, &set);
+    let outgoing = plan_outgoing(doc, &members, &set);
+
+    let first = members[0];
+    let graph = doc.add_element(scope, "nodegraph", name, Position::Before(first))?;
+    for &m in &members {
+        doc.move_element(m, graph, Position::Last)?;
+    }
+
+    let mut inputs = Vec::with_capacity(incoming.len());
+    for inc in &incoming {
+        let base = match &inc.upstream {
+            Upstream::Interface(x) => x.clone(),
+            _ => doc.name(inc.ports[0]).to_owned(),
+        };
+        let iname = namer.fresh(doc, graph, &base);
+        let input = doc.add_element(graph, "input", &iname, Position::Before(first))?;
+        doc.set_attribute(input, "type", &inc.ty)?;
+        match &inc.upstream {
+            Upstream::Node(node, output) => {
+                let n = doc.name(*node).to_owned();
+                doc.set_attribute(input, "nodename", &n)?;
+                if let Some(o) = output {
+                    doc.set_attribute(input, "output", o)?;
+                }
+            }
+            Upstream::GraphOutput(g, o) => {
+                let (g, o) = (doc.name(*g).to_owned(), doc.name(*o).to_owned());
+                doc.set_attribute(input, "nodegraph", &g)?;
+                doc.set_attribute(input, "output", &o)?;
+            }
+            Upstream::Interface(x) => doc.set_attribute(input, "interfacename", x)?,
+        }
+        for &port in &inc.ports {
+            clear_connection(doc, port)?;
+            doc.set_attribute(port, "interfacename", &iname)?;
+        }
+        inputs.push(input);
+    }
+
+    let mut outputs = Vec::with_capacity(outgoing.len());
+    let single = outgoing.len() == 1;
+    for out in &outgoing {
+        let base = if single {
+            "out".to_owned()
+        } else {
+            format!("{}_{}", doc.name(out.node), out.output.as_deref().unwrap_or("out"))
+        };
+        let oname = namer.fresh(doc, graph, &base);
+        let output = doc.add_element(graph, "output", &oname, Position::Last)?;
+        doc.set_attribute(output, "type", &out.ty)?;
+        let n = doc.name(out.node).to_owned();
+        doc.set_attribute(output, "nodename", &n)?;
+        if let Some(o) = &out.output {
+            doc.set_attribute(output, "output", o)?;
+        }
+        for &port in &out.ports {
+            clear_connection(doc, port)?;
+            doc.set_attribute(port, "nodegraph", name)?;
+            doc.set_attribute(port, "output", &oname)?;
+        }
+        outputs.push(output);
+    }
+    Ok(Grouped { graph, inputs, outputs })
+}
+
+/// The scope and the nodes in document order, or why they cannot be grouped.
+fn check(doc: &Document, nodes: &[ElementId], name: &str) -> Result<(ElementId, Vec<ElementId>), GroupError> {
+    let &first = nodes.first().ok_or(GroupError::Empty)?;
+    for &n in nodes {
+        if !doc.is_live(n) || doc.kind(n) != ElementKind::Node {
+            let path = if doc.is_live(n) { doc.path(n) } else { format!("{n:?}") };
+            return Err(GroupError::NotANode(path));
+        }
+    }
+    let scope = doc.parent(first).unwrap_or(ElementId::ROOT);
+    if let Some(&other) = nodes.iter().find(|&&n| doc.parent(n) != Some(scope)) {
+        return Err(GroupError::NotSiblings { first: doc.path(first), other: doc.path(other) });
+    }
+    if !is_valid_name(name) {
+        return Err(GroupError::InvalidName(name.to_owned()));
+    }
+    if doc.child(scope, name).is_some() {
+        let scope_path = if scope == ElementId::ROOT { String::new() } else { doc.path(scope) };
+        return Err(GroupError::NameTaken { name: name.to_owned(), scope: scope_path });
+    }
+    let set: FxHashSet<ElementId> = nodes.iter().copied().collect();
+    let members = doc.child_elements(scope).filter(|c| set.contains(c)).collect();
+    Ok((scope, members))
+}
+
+/// The connections coming into the group, one entry per source, in the
+/// order the inner inputs meet them.
+fn plan_incoming(doc: &Document, members: &[ElementId], set: &FxHashSet<ElementId>) -> Vec<Incoming> {
+    let mut incoming: Vec<Incoming> = Vec::new();
+    let mut by_source: FxHashMap<(Upstream, String), usize> = FxHashMap::default();
+    for &m in members {
+        for input in doc.children_of_kind(m, ElementKind::Input) {
+            let Ok(Some(c)) = connections::connection(doc, input) else { continue };
+            let upstream = match c.source {
+                Source::Node { node, .. } if set.contains(&node) => continue,
+                Source::Node { node, .. } => Upstream::Node(node, c.output_name.map(str::to_owned)),
+                Source::GraphOutput { graph, output } => Upstream::GraphOutput(graph, output),
+                Source::Interface { .. } => {
+                    Upstream::Interface(doc.attribute(input, "interfacename").unwrap_or("").to_owned())
+                }
+                // A bare `output` names a document-scope output from any depth.
+                Source::DocumentOutput { .. } => continue,
+            };
+            let ty = doc.attribute(input, "type").unwrap_or("").to_owned();
+            let key = (upstream.clone(), ty.clone());
+            match by_source.get(&key) {
+                Some(&k) => incoming[k].ports.push(input),
+                None => {
+                    by_source.insert(key, incoming.len());
+                    incoming.push(Incoming { upstream, ty, ports: vec![input] });
+                }
+            }
+        }
+    }
+    incoming
+}
+
+/// The connections going out of the group, one entry per node output.
+fn plan_outgoing(doc: &Document, members: &[ElementId], set: &FxHashSet<ElementId>) -> Vec<Outgoing> {
+    let ds = Downstream::of(doc);
+    let mut outgoing: Vec<Outgoing> = Vec::new();
+    let mut by_output: FxHashMap<(ElementId, Option<String>), usize> = FxHashMap::default();
+    for &m in members {
+        for port in ds.ports_on_node(m) {
+            if doc.parent(port).is_some_and(|owner| set.contains(&owner)) {
+                continue;
+            }
+            let output = doc.attribute(port, "output").filter(|o| !o.is_empty()).map(str::to_owned);
+            let key = (m, output.clone());
+            match by_output.get(&key) {
+                Some(&k) => outgoing[k].ports.push(port),
+                None => {
+                    let ty = output_type(doc, m, output.as_deref(), port);
+                    by_output.insert(key, outgoing.len());
+                    outgoing.push(Outgoing { node: m, output, ty, ports: vec![port] });
+                }
+            }
+        }
+    }
+    outgoing
+}
+
+/// The type node `node` delivers on `output`: its own type for a
+/// single-output node, else the type of that output (the instance's
+/// `<output>`, or its definition's), else the consumer's type.
+fn output_type(doc: &Document, node: ElementId, output: Option<&str>, consumer: ElementId) -> String {
+    let own = doc.attribute(node, "type").unwrap_or("");
+    if own != "multioutput" && !own.is_empty() {
+        return own.to_owned();
+    }
+    if let Some(o) = output {
+        if let Some(t) = doc.child_of_kind(node, o, ElementKind::Output).and_then(|e| doc.attribute(e, "type")) {
+            return t.to_owned();
+        }
+        let defs = Definitions::of(doc);
+        if let Some(decl) = defs.nodedef(node).and_then(|nd| defs.active_output(nd, o)) {
+            if let Some(t) = decl.element(doc).type_name() {
+                return t.to_owned();
+            }
+        }
+    }
+    doc.attribute(consumer, "type").unwrap_or("").to_owned()
+}
+
+/// Removes every connection attribute of `port` (its value stays).
+pub(crate) fn clear_connection(doc: &mut Document, port: ElementId) -> Result<(), EditError> {
+    for k in ["nodename", "nodegraph", "output", "interfacename"] {
+        doc.remove_attribute(port, k)?;
+    }
+    Ok(())
+}
