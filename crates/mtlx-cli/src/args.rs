@@ -48,6 +48,14 @@ pub enum Command {
     Traverse(TraverseArgs),
     /// Flatten node instances into their nodegraphs, or nodegraphs into their parent scope.
     Flatten(FlattenArgs),
+    /// Move sibling nodes into a new compound nodegraph.
+    Group(GroupArgs),
+    /// Publish a compound nodegraph as a new definition (nodedef + functional nodegraph).
+    Publish(PublishArgs),
+    /// Give every node every input of its definition, or (--minimize) drop the defaults.
+    Complete(CompleteArgs),
+    /// Publish, unpublish or rename a compound nodegraph's interface ports.
+    Interface(InterfaceArgs),
 }
 
 #[derive(Args, Debug)]
@@ -136,6 +144,96 @@ pub struct FlattenArgs {
     /// Dissolve every compound nodegraph.
     #[arg(long)]
     pub all_nodegraphs: bool,
+    /// Write to this file (atomically) instead of standard output.
+    #[arg(short = 'o', long = "output", value_name = "OUT")]
+    pub output: Option<PathBuf>,
+    #[command(flatten)]
+    pub read: ReadArgs,
+}
+
+#[derive(Args, Debug)]
+pub struct GroupArgs {
+    /// The document.
+    pub file: PathBuf,
+    /// The nodes to group: paths of siblings, comma-separated.
+    #[arg(long, value_name = "PATH,PATH,...", value_delimiter = ',', required = true)]
+    pub nodes: Vec<String>,
+    /// The new nodegraph's name.
+    #[arg(long, value_name = "NAME")]
+    pub name: String,
+    /// Write to this file (atomically) instead of standard output.
+    #[arg(short = 'o', long = "output", value_name = "OUT")]
+    pub output: Option<PathBuf>,
+    #[command(flatten)]
+    pub read: ReadArgs,
+}
+
+#[derive(Args, Debug)]
+pub struct PublishArgs {
+    /// The document.
+    pub file: PathBuf,
+    /// The compound nodegraph to publish (a name or path).
+    #[arg(long, value_name = "NAME")]
+    pub nodegraph: String,
+    /// The node category the definition declares.
+    #[arg(long = "node", value_name = "CATEGORY")]
+    pub category: String,
+    /// The nodedef's name (default ND_<CATEGORY>).
+    #[arg(long, value_name = "ND")]
+    pub nodedef: Option<String>,
+    /// The nodedef's nodegroup.
+    #[arg(long, value_name = "G")]
+    pub nodegroup: Option<String>,
+    /// The nodedef's version.
+    #[arg(long, value_name = "V")]
+    pub version: Option<String>,
+    /// The nodedef's doc string.
+    #[arg(long = "doc", value_name = "TEXT")]
+    pub doc: Option<String>,
+    /// Replace the nodegraph by an instance of the new node.
+    #[arg(long)]
+    pub replace: bool,
+    /// Write to this file (atomically) instead of standard output.
+    #[arg(short = 'o', long = "output", value_name = "OUT")]
+    pub output: Option<PathBuf>,
+    #[command(flatten)]
+    pub read: ReadArgs,
+}
+
+#[derive(Args, Debug)]
+pub struct CompleteArgs {
+    /// The document.
+    pub file: PathBuf,
+    /// Drop each unconnected input whose value is its definition's default instead.
+    #[arg(long, visible_alias = "minimise")]
+    pub minimize: bool,
+    /// Write to this file (atomically) instead of standard output.
+    #[arg(short = 'o', long = "output", value_name = "OUT")]
+    pub output: Option<PathBuf>,
+    #[command(flatten)]
+    pub read: ReadArgs,
+}
+
+#[derive(Args, Debug)]
+#[command(group(ArgGroup::new("edit").required(true).args(["publish", "unpublish", "rename"])))]
+pub struct InterfaceArgs {
+    /// The document.
+    pub file: PathBuf,
+    /// Publish this inner input (GRAPH/NODE/INPUT) on its nodegraph's interface.
+    #[arg(long, value_name = "INPUT_PATH")]
+    pub publish: Option<String>,
+    /// With --publish: the interface input's name (default: the input's).
+    #[arg(long = "as", value_name = "NAME", requires = "publish")]
+    pub as_name: Option<String>,
+    /// Remove this interface input (GRAPH/INPUT), giving its value back to the inputs bound to it.
+    #[arg(long, value_name = "GRAPH/INPUT")]
+    pub unpublish: Option<String>,
+    /// Rename this interface port (GRAPH/PORT) and every reference to it.
+    #[arg(long, value_name = "GRAPH/PORT", requires = "to")]
+    pub rename: Option<String>,
+    /// With --rename: the new name.
+    #[arg(long, value_name = "NEW", requires = "rename")]
+    pub to: Option<String>,
     /// Write to this file (atomically) instead of standard output.
     #[arg(short = 'o', long = "output", value_name = "OUT")]
     pub output: Option<PathBuf>,

@@ -2,6 +2,7 @@
 
 mod support;
 
+mod edit_group;
 mod flatten;
 mod hostile;
 mod read;

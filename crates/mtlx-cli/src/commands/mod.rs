@@ -1,8 +1,12 @@
 //! One module per subcommand.
 
+mod complete;
 mod flatten;
 mod fmt;
+mod group;
 mod info;
+mod interface;
+mod publish;
 mod traverse;
 mod validate;
 
@@ -11,9 +15,13 @@ use crate::common::CliResult;
 
 pub fn run(cli: Cli) -> CliResult {
     match cli.command {
+        Command::Complete(a) => complete::run(a),
         Command::Flatten(a) => flatten::run(a),
         Command::Fmt(a) => fmt::run(a),
+        Command::Group(a) => group::run(a),
         Command::Info(a) => info::run(a),
+        Command::Interface(a) => interface::run(a),
+        Command::Publish(a) => publish::run(a),
         Command::Traverse(a) => traverse::run(a),
         Command::Validate(a) => validate::run(a),
     }

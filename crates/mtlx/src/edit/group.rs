@@ -14,7 +14,10 @@
 //!   (a sibling's input, a document or enclosing-graph output, another
 //!   nodegraph's interface input) is reconnected by `nodegraph` + `output`
 //!   to a new output of the graph, one per node output, shared by all of
-//!   its consumers.
+//!   its consumers. An `<output>` of the scope may only connect to a node
+//!   (MaterialX's validation rejects `nodegraph=` on an output), so outputs
+//!   go through a `dot` node (the identity) made beside the graph, one per
+//!   graph output.
 //!
 //! Values stay on the inner inputs, so what each node computes is exactly
 //! what it computed before, and so is every root downstream. New port names
@@ -58,6 +61,18 @@ pub enum GroupError {
     /// The new graph's name is not a valid MaterialX name.
     #[error("'{0}' is not a valid name")]
     InvalidName(String),
+    /// A grouped node feeds an `<output>` of the scope with a type that no
+    /// `dot` node passes on (a `material`): the output could only connect to
+    /// the new graph by `nodegraph=`, which MaterialX rejects on outputs.
+    #[error("'{node}' feeds the output '{output}' of type {ty}, which must connect to a node of its scope, and no dot node passes a {ty} on")]
+    OutputNeedsNode {
+        /// The grouped node's path.
+        node: String,
+        /// The output's path.
+        output: String,
+        /// The type.
+        ty: String,
+    },
     /// An edit failed.
     #[error(transparent)]
     Edit(#[from] EditError),
@@ -72,6 +87,9 @@ pub struct Grouped {
     pub inputs: Vec<ElementId>,
     /// Its outputs, one per node output used outside.
     pub outputs: Vec<ElementId>,
+    /// The `dot` nodes made beside it, through which `<output>`s of the
+    /// scope reach its outputs.
+    pub dots: Vec<ElementId>,
 }
 
 /// Where a connection coming into the group comes from.
@@ -122,6 +140,7 @@ pub fn group_with(doc: &mut Document, nodes: &[ElementId], name: &str, namer: &m
     let set: FxHashSet<ElementId> = members.iter().copied().collect();
     let incoming = plan_incoming(doc, &members, &set);
     let outgoing = plan_outgoing(doc, &members, &set);
+    check_dots(doc, &outgoing)?;
 
     let first = members[0];
     let graph = doc.add_element(scope, "nodegraph", name, Position::Before(first))?;
@@ -161,6 +180,7 @@ pub fn group_with(doc: &mut Document, nodes: &[ElementId], name: &str, namer: &m
     }
 
     let mut outputs = Vec::with_capacity(outgoing.len());
+    let mut dots = Vec::new();
     let single = outgoing.len() == 1;
     for out in &outgoing {
         let base = if single {
@@ -176,14 +196,37 @@ pub fn group_with(doc: &mut Document, nodes: &[ElementId], name: &str, namer: &m
         if let Some(o) = &out.output {
             doc.set_attribute(output, "output", o)?;
         }
+        // An `<output>` connects to a node of its scope only (`nodegraph=`
+        // on an output is invalid for MaterialX too): outputs reach the
+        // graph through one `dot`, the identity node, beside it.
+        let mut dot: Option<String> = None;
         for &port in &out.ports {
             clear_connection(doc, port)?;
-            doc.set_attribute(port, "nodegraph", name)?;
-            doc.set_attribute(port, "output", &oname)?;
+            if doc.kind(port) == ElementKind::Output {
+                let dot_name = match &dot {
+                    Some(d) => d.clone(),
+                    None => {
+                        let d = namer.fresh(doc, scope, &format!("{name}_{oname}"));
+                        let node = doc.add_element(scope, "dot", &d, Position::After(graph))?;
+                        doc.set_attribute(node, "type", &out.ty)?;
+                        let input = doc.add_element(node, "input", "in", Position::Last)?;
+                        doc.set_attribute(input, "type", &out.ty)?;
+                        doc.set_attribute(input, "nodegraph", name)?;
+                        doc.set_attribute(input, "output", &oname)?;
+                        dots.push(node);
+                        dot = Some(d.clone());
+                        d
+                    }
+                };
+                doc.set_attribute(port, "nodename", &dot_name)?;
+            } else {
+                doc.set_attribute(port, "nodegraph", name)?;
+                doc.set_attribute(port, "output", &oname)?;
+            }
         }
         outputs.push(output);
     }
-    Ok(Grouped { graph, inputs, outputs })
+    Ok(Grouped { graph, inputs, outputs, dots })
 }
 
 /// The scope and the nodes in document order, or why they cannot be grouped.
@@ -266,6 +309,22 @@ fn plan_outgoing(doc: &Document, members: &[ElementId], set: &FxHashSet<ElementI
         }
     }
     outgoing
+}
+
+/// Every `<output>` consumer can reach the graph through a `dot` of its type.
+fn check_dots(doc: &Document, outgoing: &[Outgoing]) -> Result<(), GroupError> {
+    let defs = Definitions::of(doc);
+    for out in outgoing {
+        let Some(&port) = out.ports.iter().find(|&&p| doc.kind(p) == ElementKind::Output) else { continue };
+        if !defs.nodedefs_for("dot").any(|nd| defs.nodedef_type(nd) == out.ty) {
+            return Err(GroupError::OutputNeedsNode {
+                node: doc.path(out.node),
+                output: doc.path(port),
+                ty: out.ty.clone(),
+            });
+        }
+    }
+    Ok(())
 }
 
 /// The type node `node` delivers on `output`: its own type for a
