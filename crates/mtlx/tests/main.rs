@@ -2,6 +2,7 @@
 
 mod support;
 
+mod edit_complete;
 mod edit_group;
 mod flatten;
 mod hostile;

@@ -1,0 +1,125 @@
+//! Completing and minimising node instances: a fixture for each rule, and
+//! conformance over the corpus (every root keeps its signature, valid stays
+//! valid, `minimize(complete(doc)) == minimize(doc)`).
+
+use crate::edit_group::{attr, errors, fixture, reread};
+use crate::support::signature::signatures;
+use crate::support::{corpus_documents, read_with_library, short, standard_library};
+use mtlx::edit::{complete, minimize};
+use mtlx::{Document, WriteOptions};
+
+fn text(doc: &Document) -> String {
+    mtlx::write_string(doc, &WriteOptions { inline_includes: true })
+}
+
+#[test]
+fn completing_every_corpus_document_keeps_every_root_and_minimising_undoes_it() {
+    let docs = corpus_documents();
+    let mut failures = Vec::new();
+    let (mut added, mut geomprops, mut roots_checked, mut valid_kept) = (0, 0, 0, 0);
+    for path in &docs {
+        let original = read_with_library(path);
+        let before = signatures(&original, false);
+        let valid_before = errors(&original).is_empty();
+        let mut completed = original.clone();
+        let summary = complete(&mut completed).unwrap();
+        added += summary.inputs_added;
+        geomprops += summary.geomprop_defaults_left_out;
+        let completed = reread(&completed);
+        let after = signatures(&completed, false);
+        roots_checked += before.len();
+        for (k, v) in &before {
+            if after.get(k) != Some(v) {
+                failures.push(format!("{}: {k}: want {v}, got {:?}", short(path), after.get(k)));
+            }
+        }
+        if valid_before {
+            let errs = errors(&completed);
+            if errs.is_empty() {
+                valid_kept += 1;
+            } else {
+                failures.push(format!("{}: invalid once completed: {}", short(path), errs.join("; ")));
+            }
+        }
+        // Completing again adds nothing.
+        let mut twice = completed.clone();
+        let again = complete(&mut twice).unwrap();
+        if again.inputs_added != 0 {
+            failures.push(format!("{}: a second completion added {}", short(path), again.inputs_added));
+        }
+        let mut a = completed;
+        minimize(&mut a).unwrap();
+        let mut b = original.clone();
+        minimize(&mut b).unwrap();
+        if text(&a) != text(&b) {
+            failures.push(format!("{}: minimize(complete(doc)) != minimize(doc)", short(path)));
+        }
+        // Minimising keeps meaning too, up to the spelling of values.
+        if valid_before && !errors(&reread(&b)).is_empty() {
+            failures.push(format!("{}: invalid once minimised: {:?}", short(path), errors(&reread(&b))));
+        }
+    }
+    eprintln!(
+        "completed {} documents: {added} inputs added, {geomprops} geometric-property defaults left to their \
+         definitions, {roots_checked} roots checked, {valid_kept} valid documents stayed valid",
+        docs.len()
+    );
+    assert!(failures.is_empty(), "{} failures:\n{}", failures.len(), failures.join("\n"));
+}
+
+#[test]
+fn completing_adds_every_default_but_geometric_properties() {
+    if standard_library().is_none() {
+        return;
+    }
+    let mut doc = fixture("complete.mtlx");
+    let before = signatures(&doc, false);
+    let summary = complete(&mut doc).unwrap();
+    // image: 10 inputs, 2 authored, texcoord (UV0) left out: 7 added;
+    // multiply: none; mix: none.
+    assert_eq!(summary.inputs_added, 7, "{summary:?}");
+    assert_eq!(summary.geomprop_defaults_left_out, 1);
+    assert_eq!(attr(&doc, "picture/uaddressmode", "value"), Some("periodic"));
+    assert_eq!(attr(&doc, "picture/uaddressmode", "type"), Some("string"));
+    assert_eq!(attr(&doc, "picture/default", "value"), Some("0.0, 0.0, 0.0"));
+    assert_eq!(attr(&doc, "picture/layer", "value"), Some(""));
+    assert!(doc.find_path("picture/texcoord").is_none(), "UV0 stays the definition's");
+    // Authored inputs are untouched.
+    assert_eq!(attr(&doc, "picture/file", "value"), Some("grid.png"));
+    let doc = reread(&doc);
+    assert!(errors(&doc).is_empty(), "{:?}", errors(&doc));
+    assert_eq!(signatures(&doc, false), before);
+}
+
+#[test]
+fn minimising_drops_only_unconnected_defaults_compared_as_values() {
+    if standard_library().is_none() {
+        return;
+    }
+    let mut doc = fixture("complete.mtlx");
+    let summary = minimize(&mut doc).unwrap();
+    // filtertype="linear" and in2="1,1,1" (= 1.0, 1.0, 1.0) are defaults;
+    // mix="0.50" is not (default 0.0); bg has a colorspace of its own.
+    assert_eq!(summary.inputs_removed, 2, "{summary:?}");
+    assert!(doc.find_path("picture/filtertype").is_none());
+    assert!(doc.find_path("scaled/in2").is_none());
+    assert_eq!(attr(&doc, "scaled/in1", "nodename"), Some("picture"), "connected inputs stay");
+    assert_eq!(attr(&doc, "blend/bg", "colorspace"), Some("srgb_texture"));
+    assert_eq!(attr(&doc, "blend/mix", "value"), Some("0.50"));
+    assert_eq!(attr(&doc, "picture/file", "value"), Some("grid.png"));
+    assert!(errors(&reread(&doc)).is_empty());
+}
+
+#[test]
+fn minimise_of_complete_is_minimise() {
+    if standard_library().is_none() {
+        return;
+    }
+    let original = fixture("complete.mtlx");
+    let mut a = original.clone();
+    complete(&mut a).unwrap();
+    minimize(&mut a).unwrap();
+    let mut b = original;
+    minimize(&mut b).unwrap();
+    assert_eq!(text(&a), text(&b));
+}
