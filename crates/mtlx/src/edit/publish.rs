@@ -23,7 +23,7 @@
 
 use super::group::{clear_connection, is_valid_name};
 use super::namer::Namer;
-use crate::connections::Downstream;
+use crate::connections::{Downstream, RefKind};
 use crate::definitions::{DefRef, Definitions};
 use crate::document::{Document, EditError, ElementId, ElementKind, Position};
 
@@ -185,6 +185,14 @@ fn replace(
     for &o in outputs {
         consumers.extend(ds.ports_on_graph_output(o).map(|p| (p, doc.name(o).to_owned())));
     }
+    // A `nodename` naming the graph connects nothing (MaterialX finds no
+    // node by that name); once an instance takes the name it would connect
+    // to it, so it goes, with its `output`, as when a graph is dissolved.
+    let scope = doc.parent(graph).unwrap_or(ElementId::ROOT);
+    let mut dangling: Vec<ElementId> = Vec::new();
+    if doc.child_of_kind(scope, doc.name(graph), ElementKind::Node).is_none() {
+        dangling.extend_from_slice(ds.referring(scope, RefKind::Node, doc.name(graph)));
+    }
     // The interface inputs that are connected: the instance's inputs.
     let mut inputs: Vec<(String, Vec<(String, String)>)> = Vec::new();
     for i in doc.children_of_kind(graph, ElementKind::Input) {
@@ -206,10 +214,13 @@ fn replace(
         [one] => doc.attribute(*one, "type").unwrap_or("").to_owned(),
         _ => "multioutput".to_owned(),
     };
-    let scope = doc.parent(graph).unwrap_or(ElementId::ROOT);
     let name = doc.name(graph).to_owned();
     let pos = doc.next_sibling(graph).map_or(Position::Last, Position::Before);
     doc.remove(graph)?;
+    for port in dangling {
+        doc.remove_attribute(port, "nodename")?;
+        doc.remove_attribute(port, "output")?;
+    }
     let node = doc.add_element(scope, category, &name, pos)?;
     doc.set_attribute(node, "type", &node_type)?;
     for (input, attrs) in &inputs {
