@@ -4,6 +4,7 @@ mod support;
 
 mod edit_complete;
 mod edit_group;
+mod edit_interface;
 mod edit_publish;
 mod flatten;
 mod hostile;
