@@ -1,6 +1,7 @@
 //! The `mtlx` binary, driven as users and acceptance checks drive it
 //! (shared contract: exit codes, JSON shapes, atomic output).
 
+mod edit_cli;
 mod traverse;
 
 use serde_json::Value;
