@@ -36,6 +36,7 @@ pub mod diagnostic;
 pub mod document;
 pub mod edit;
 pub mod library;
+pub mod shadergraph;
 pub mod source;
 pub mod synthetic;
 pub mod traverse;

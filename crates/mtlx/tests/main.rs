@@ -9,6 +9,7 @@ mod edit_publish;
 mod flatten;
 mod hostile;
 mod read;
+mod shadergraph;
 mod traverse;
 mod types;
 mod upgrade;

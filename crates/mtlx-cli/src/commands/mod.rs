@@ -7,6 +7,7 @@ mod group;
 mod info;
 mod interface;
 mod publish;
+mod shadergraph;
 mod traverse;
 mod validate;
 
@@ -22,6 +23,7 @@ pub fn run(cli: Cli) -> CliResult {
         Command::Info(a) => info::run(a),
         Command::Interface(a) => interface::run(a),
         Command::Publish(a) => publish::run(a),
+        Command::Shadergraph(a) => shadergraph::run(a),
         Command::Traverse(a) => traverse::run(a),
         Command::Validate(a) => validate::run(a),
     }
