@@ -75,12 +75,27 @@ fn publish_makes_a_definition_and_replace_an_instance() {
         return;
     }
     let scene = fixture("scene.mtlx");
-    let out = mtlx(&["publish", &scene, "--nodegraph", "graph", "--node", "dimmer", "--nodegroup", "texture2d", "--version", "2.0"]);
+    let out = mtlx(&[
+        "publish",
+        &scene,
+        "--nodegraph",
+        "graph",
+        "--node",
+        "dimmer",
+        "--nodegroup",
+        "texture2d",
+        "--version",
+        "2.0",
+    ]);
     assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
     let text = stdout(&out);
-    assert!(text.contains("<nodedef name=\"ND_dimmer\" node=\"dimmer\" nodegroup=\"texture2d\" version=\"2.0\">"), "{text}");
+    assert!(
+        text.contains("<nodedef name=\"ND_dimmer\" node=\"dimmer\" nodegroup=\"texture2d\" version=\"2.0\">"),
+        "{text}"
+    );
     assert!(text.contains("<nodegraph name=\"NG_dimmer\" nodedef=\"ND_dimmer\">"), "{text}");
-    let replaced = mtlx(&["publish", &scene, "--nodegraph", "graph", "--node", "dimmer", "--nodedef", "ND_dim", "--replace"]);
+    let replaced =
+        mtlx(&["publish", &scene, "--nodegraph", "graph", "--node", "dimmer", "--nodedef", "ND_dim", "--replace"]);
     assert_eq!(replaced.status.code(), Some(0), "{}", stderr(&replaced));
     assert!(stdout(&replaced).contains("<dimmer name=\"graph\" type=\"multioutput\""), "{}", stdout(&replaced));
     let taken = mtlx(&["publish", &scene, "--nodegraph", "graph", "--node", "x", "--nodedef", "ND_image_color3"]);
@@ -117,7 +132,11 @@ fn interface_publishes_unpublishes_and_renames() {
     let scene = fixture("scene.mtlx");
     let out = mtlx(&["interface", &scene, "--publish", "graph/picture/file", "--as", "texture"]);
     assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
-    assert!(stdout(&out).contains("<input name=\"texture\" type=\"filename\" value=\"grid.png\" />"), "{}", stdout(&out));
+    assert!(
+        stdout(&out).contains("<input name=\"texture\" type=\"filename\" value=\"grid.png\" />"),
+        "{}",
+        stdout(&out)
+    );
     let out = mtlx(&["interface", &scene, "--unpublish", "graph/gain"]);
     assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
     assert!(!stdout(&out).contains("interfacename=\"gain\""));

@@ -86,9 +86,9 @@ pub fn bypass_dots(doc: &mut Document, dots: &[ElementId]) {
 
 /// Whether an input of one of `nodes` has a binding that resolves to nothing.
 fn has_broken_binding(doc: &Document, nodes: &[ElementId]) -> bool {
-    nodes.iter().any(|&n| {
-        doc.children_of_kind(n, ElementKind::Input).any(|i| mtlx::connections::connection(doc, i).is_err())
-    })
+    nodes
+        .iter()
+        .any(|&n| doc.children_of_kind(n, ElementKind::Input).any(|i| mtlx::connections::connection(doc, i).is_err()))
 }
 
 fn is_material(doc: &Document, n: ElementId) -> bool {
@@ -105,7 +105,8 @@ fn document_scope_sets(doc: &Document) -> Vec<(&'static str, Vec<ElementId>)> {
     let shaders: Vec<ElementId> =
         nodes.iter().copied().filter(|&n| doc.attribute(n, "type").is_some_and(|t| t.ends_with("shader"))).collect();
     let half = nodes.len().div_ceil(2);
-    let mut sets = vec![("shaders", shaders), ("first half", nodes[..half].to_vec()), ("second half", nodes[half..].to_vec())];
+    let mut sets =
+        vec![("shaders", shaders), ("first half", nodes[..half].to_vec()), ("second half", nodes[half..].to_vec())];
     sets.retain(|(_, s)| !s.is_empty());
     sets
 }
@@ -216,7 +217,12 @@ fn grouping_inside_a_nodegraph_then_dissolving_gives_back_every_document_root() 
             if !errors(&original).is_empty() || errors(&reread(&doc)).is_empty() {
                 // valid in, valid out
             } else {
-                failures.push(format!("{} ({}): invalid after grouping: {:?}", short(path), original.path(g), errors(&reread(&doc))));
+                failures.push(format!(
+                    "{} ({}): invalid after grouping: {:?}",
+                    short(path),
+                    original.path(g),
+                    errors(&reread(&doc))
+                ));
             }
             flatten_all_nodegraphs(&mut doc).unwrap();
             bypass_dots(&mut doc, &grouped.dots);

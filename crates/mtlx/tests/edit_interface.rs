@@ -66,16 +66,15 @@ fn interface_edits_over_the_corpus_keep_every_root() {
             }
             for port in original.child_elements(g) {
                 let kind = original.kind(port);
-                if kind == ElementKind::Input && !Bindings::of(&original, port).is_connected() {
-                    if original.has_attribute(port, "value") {
-                        let mut doc = original.clone();
-                        match unpublish_input(&mut doc, port) {
-                            Ok(_) => {
-                                unpublished += 1;
-                                failures.extend(check(&doc, format!("unpublish {}", original.path(port)), &before));
-                            }
-                            Err(e) => failures.push(format!("{} ({}): refused: {e}", short(path), original.path(port))),
+                let unconnected = !Bindings::of(&original, port).is_connected();
+                if kind == ElementKind::Input && unconnected && original.has_attribute(port, "value") {
+                    let mut doc = original.clone();
+                    match unpublish_input(&mut doc, port) {
+                        Ok(_) => {
+                            unpublished += 1;
+                            failures.extend(check(&doc, format!("unpublish {}", original.path(port)), &before));
                         }
+                        Err(e) => failures.push(format!("{} ({}): refused: {e}", short(path), original.path(port))),
                     }
                 }
                 if matches!(kind, ElementKind::Input | ElementKind::Output) {
@@ -93,7 +92,11 @@ fn interface_edits_over_the_corpus_keep_every_root() {
                         failures.push(format!("{} (rename {old_path}): signatures differ", short(path)));
                     }
                     if valid_before && !errors(&reread(&doc)).is_empty() {
-                        failures.push(format!("{} (rename {old_path}): invalid: {:?}", short(path), errors(&reread(&doc))));
+                        failures.push(format!(
+                            "{} (rename {old_path}): invalid: {:?}",
+                            short(path),
+                            errors(&reread(&doc))
+                        ));
                     }
                 }
             }
@@ -123,7 +126,8 @@ fn publishing_moves_the_value_onto_the_interface() {
     assert_eq!(attr(&doc, "graph/picture/file", "interfacename"), Some("texture"));
     assert_eq!(attr(&doc, "graph/picture/file", "value"), None);
     // After the graph's other interface inputs.
-    let names: Vec<&str> = doc.children_of_kind(doc.find_path("graph").unwrap(), ElementKind::Input).map(|i| doc.name(i)).collect();
+    let names: Vec<&str> =
+        doc.children_of_kind(doc.find_path("graph").unwrap(), ElementKind::Input).map(|i| doc.name(i)).collect();
     assert_eq!(names, ["gain", "tone", "texture"]);
     // An input the node leaves to its definition: published with the default.
     publish_input(&mut doc, picture, "uaddressmode", None).unwrap();

@@ -18,8 +18,11 @@ use std::process::{Command, Stdio};
 /// MaterialX's nodedefs for every document-scope compound graph of each
 /// document, or `None` (after a loud note) without its Python bindings.
 fn materialx_answers(docs: &[PathBuf]) -> Option<Vec<Value>> {
-    let available =
-        Command::new("python3").args(["-c", "import MaterialX"]).stderr(Stdio::null()).status().is_ok_and(|s| s.success());
+    let available = Command::new("python3")
+        .args(["-c", "import MaterialX"])
+        .stderr(Stdio::null())
+        .status()
+        .is_ok_and(|s| s.success());
     if !available {
         eprintln!("SKIPPED: MaterialX's Python bindings are not installed; nodedefs are not compared with MaterialX");
         return None;
@@ -176,7 +179,9 @@ fn an_instance_of_every_published_corpus_nodegraph_flattens_back_to_its_meaning(
             let several = outputs.len() > 1;
             let watched: Vec<(String, String)> = outputs
                 .iter()
-                .map(|(o, ty)| (format!("{name}/{o}"), watch(&mut doc, instance, o, several, ty, &format!("{name}_{o}"))))
+                .map(|(o, ty)| {
+                    (format!("{name}/{o}"), watch(&mut doc, instance, o, several, ty, &format!("{name}_{o}")))
+                })
                 .collect();
             let summary = match flatten_all_nodes(&mut doc) {
                 Ok(s) => s,

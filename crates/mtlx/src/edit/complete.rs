@@ -52,7 +52,10 @@ pub struct CompleteSummary {
 /// nodedef.
 fn nodes_with_definitions(doc: &Document) -> Vec<(ElementId, DefRef)> {
     let defs = Definitions::of(doc);
-    doc.all_elements().filter(|&e| doc.kind(e) == ElementKind::Node).filter_map(|n| Some((n, defs.nodedef(n)?))).collect()
+    doc.all_elements()
+        .filter(|&e| doc.kind(e) == ElementKind::Node)
+        .filter_map(|n| Some((n, defs.nodedef(n)?)))
+        .collect()
 }
 
 /// One input to add: its name, type, value and qualifiers.

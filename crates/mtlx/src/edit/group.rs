@@ -64,7 +64,9 @@ pub enum GroupError {
     /// A grouped node feeds an `<output>` of the scope with a type that no
     /// `dot` node passes on (a `material`): the output could only connect to
     /// the new graph by `nodegraph=`, which MaterialX rejects on outputs.
-    #[error("'{node}' feeds the output '{output}' of type {ty}, which must connect to a node of its scope, and no dot node passes a {ty} on")]
+    #[error(
+        "'{node}' feeds the output '{output}' of type {ty}, which must connect to a node of its scope, and no dot node passes a {ty} on"
+    )]
     OutputNeedsNode {
         /// The grouped node's path.
         node: String,
@@ -135,7 +137,12 @@ pub fn group(doc: &mut Document, nodes: &[ElementId], name: &str) -> Result<Grou
 }
 
 /// As [`group`], issuing fresh names from `namer`.
-pub fn group_with(doc: &mut Document, nodes: &[ElementId], name: &str, namer: &mut Namer) -> Result<Grouped, GroupError> {
+pub fn group_with(
+    doc: &mut Document,
+    nodes: &[ElementId],
+    name: &str,
+    namer: &mut Namer,
+) -> Result<Grouped, GroupError> {
     let (scope, members) = check(doc, nodes, name)?;
     let set: FxHashSet<ElementId> = members.iter().copied().collect();
     let incoming = plan_incoming(doc, &members, &set);

@@ -122,9 +122,10 @@ pub fn publish_input(
         }
         None => {
             let defs = Definitions::of(doc);
-            let decl = defs.nodedef(node).and_then(|nd| defs.active_input(nd, input)).ok_or_else(|| {
-                InterfaceError::NoSuchInput { node: doc.path(node), input: input.to_owned() }
-            })?;
+            let decl = defs
+                .nodedef(node)
+                .and_then(|nd| defs.active_input(nd, input))
+                .ok_or_else(|| InterfaceError::NoSuchInput { node: doc.path(node), input: input.to_owned() })?;
             let d = decl.element(doc);
             if d.nonempty("defaultgeomprop").is_some() {
                 return Err(InterfaceError::GeomPropDefault(format!("{}/{input}", doc.path(node))));
@@ -211,7 +212,8 @@ pub fn rename_port(doc: &mut Document, port: ElementId, new_name: &str) -> Resul
         (ds.ports_on_interface_input(port).collect(), "interfacename")
     } else {
         // A port naming no output takes the graph's first: it stays as it is.
-        let named = ds.ports_on_graph_output(port).filter(|&p| doc.attribute(p, "output").is_some_and(|o| !o.is_empty()));
+        let named =
+            ds.ports_on_graph_output(port).filter(|&p| doc.attribute(p, "output").is_some_and(|o| !o.is_empty()));
         (named.collect(), "output")
     };
     doc.rename(port, new_name)?;

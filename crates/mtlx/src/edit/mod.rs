@@ -29,10 +29,10 @@ pub mod interface;
 mod namer;
 pub mod publish;
 
+pub use complete::{CompleteSummary, complete, minimize};
 pub use flatten::{
     FlattenError, FlattenSummary, Flattener, flatten_all_nodegraphs, flatten_all_nodes, flatten_node, flatten_nodegraph,
 };
-pub use complete::{CompleteSummary, complete, minimize};
 pub use group::{GroupError, Grouped, group};
 pub use interface::{InterfaceError, publish_input, rename_port, unpublish_input};
 pub use namer::Namer;

@@ -125,10 +125,8 @@ pub fn publish(doc: &mut Document, graph: ElementId, options: &PublishOptions) -
         }
     }
     // Inputs first, then outputs, as MaterialX lays a nodedef out.
-    let ports: Vec<ElementId> = doc
-        .children(graph)
-        .filter(|&c| matches!(doc.kind(c), ElementKind::Input | ElementKind::Output))
-        .collect();
+    let ports: Vec<ElementId> =
+        doc.children(graph).filter(|&c| matches!(doc.kind(c), ElementKind::Input | ElementKind::Output)).collect();
     let (port_inputs, port_outputs): (Vec<ElementId>, Vec<ElementId>) =
         ports.iter().partition(|&&p| doc.kind(p) == ElementKind::Input);
     for p in port_inputs.into_iter().chain(port_outputs) {
