@@ -1,6 +1,7 @@
 //! The `mtlx` binary, driven as users and acceptance checks drive it
 //! (shared contract: exit codes, JSON shapes, atomic output).
 
+mod edit_cli;
 mod graph;
 mod traverse;
 
@@ -356,6 +357,7 @@ fn no_subcommand_panics_on_a_regression_case() {
             .into_iter()
             .find(|p| doc.contains(&format!("name=\"{p}\"")))
             .unwrap_or("out");
+        let port = format!("{some_path}/out");
         let runs: Vec<Vec<&str>> = vec![
             vec!["validate", file],
             vec!["validate", "--format", "json", "--strict", file],
@@ -368,6 +370,11 @@ fn no_subcommand_panics_on_a_regression_case() {
             vec!["flatten", file],
             vec!["flatten", "--all-nodegraphs", file],
             vec!["shadergraph", file, "--element", some_path, "--format", "json"],
+            vec!["group", file, "--nodes", some_path, "--name", "grouped"],
+            vec!["publish", file, "--nodegraph", some_path, "--node", "published", "--replace"],
+            vec!["complete", file],
+            vec!["complete", "--minimize", file],
+            vec!["interface", file, "--rename", &port, "--to", "renamed"],
         ];
         for mut args in runs {
             if let Some(lib) = &library {

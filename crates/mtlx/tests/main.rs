@@ -2,6 +2,10 @@
 
 mod support;
 
+mod edit_complete;
+mod edit_group;
+mod edit_interface;
+mod edit_publish;
 mod export;
 mod flatten;
 mod hostile;
