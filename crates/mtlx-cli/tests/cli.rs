@@ -1,6 +1,8 @@
 //! The `mtlx` binary, driven as users and acceptance checks drive it
 //! (shared contract: exit codes, JSON shapes, atomic output).
 
+mod edit_cli;
+mod graph;
 mod traverse;
 
 use serde_json::Value;
@@ -328,4 +330,163 @@ fn validate_agrees_with_materialx_over_the_corpus() {
     // the library's validation tests).
     assert_eq!(differ, ["cascade_nodegraphs.mtlx", "top_level_input.mtlx"]);
     assert_eq!(out.status.code(), Some(1));
+}
+
+// ----- robustness ----------------------------------------------------------
+
+/// Every subcommand on every regression case (hostile or broken documents
+/// of our own, and minimised fuzz findings): a result or a clear error, the
+/// exit status of the contract, never a panic.
+#[test]
+fn no_subcommand_panics_on_a_regression_case() {
+    let dir = fixture("regressions");
+    let mut cases: Vec<PathBuf> = std::fs::read_dir(&dir)
+        .expect("regression cases")
+        .flatten()
+        .map(|e| e.path())
+        .filter(|p| p.extension().is_some_and(|e| e == "mtlx"))
+        .collect();
+    cases.sort();
+    assert!(cases.len() >= 7);
+    let library = corpus().map(|c| c.join("materialx-1.39.5/libraries"));
+    for case in &cases {
+        let file = case.to_str().unwrap();
+        let doc = std::fs::read_to_string(case).unwrap_or_default();
+        // Some path in the document to aim element-taking subcommands at.
+        let some_path = ["mat", "out", "result", "loop", "g", "c", "m"]
+            .into_iter()
+            .find(|p| doc.contains(&format!("name=\"{p}\"")))
+            .unwrap_or("out");
+        let port = format!("{some_path}/out");
+        let runs: Vec<Vec<&str>> = vec![
+            vec!["validate", file],
+            vec!["validate", "--format", "json", "--strict", file],
+            vec!["info", "--format", "json", file],
+            vec!["fmt", file],
+            vec!["fmt", "--check", file],
+            vec!["traverse", file, "--upstream", some_path],
+            vec!["traverse", file, "--downstream", some_path, "--format", "json"],
+            vec!["traverse", file, "--upstream", some_path, "--into-definitions"],
+            vec!["flatten", file],
+            vec!["flatten", "--all-nodegraphs", file],
+            vec!["shadergraph", file, "--element", some_path, "--format", "json"],
+            vec!["group", file, "--nodes", some_path, "--name", "grouped"],
+            vec!["publish", file, "--nodegraph", some_path, "--node", "published", "--replace"],
+            vec!["complete", file],
+            vec!["complete", "--minimize", file],
+            vec!["interface", file, "--rename", &port, "--to", "renamed"],
+        ];
+        for mut args in runs {
+            if let Some(lib) = &library {
+                args.extend(["--library", lib.to_str().unwrap()]);
+            }
+            let out = mtlx(&args);
+            let code = out.status.code();
+            assert!(matches!(code, Some(0..=2)), "{args:?}: exit {code:?}\n{}", stderr(&out));
+            assert!(!stderr(&out).contains("panicked"), "{args:?}:\n{}", stderr(&out));
+            if code == Some(2) {
+                assert!(!stderr(&out).trim().is_empty(), "{args:?}: exit 2 says why");
+            }
+        }
+    }
+}
+
+#[test]
+fn flatten_writes_a_flattened_document_and_refuses_bad_selectors() {
+    let Some(corpus) = corpus() else { return };
+    let library = corpus.join("materialx-1.39.5/libraries");
+    let lib = library.to_str().unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let out_path = dir.path().join("flat.mtlx");
+    let input = fixture("flatten/bindings.mtlx");
+    let out = mtlx(&["flatten", "--library", lib, input.to_str().unwrap(), "-o", out_path.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    assert!(stdout(&out).is_empty(), "the document goes to the file");
+    let text = std::fs::read_to_string(&out_path).unwrap();
+    assert!(!text.contains("<tint "), "every instance is flattened:\n{text}");
+    assert!(text.contains("geomNode_UV0") && !text.contains("output=\"\"") && !text.contains("interfacename=\"\""));
+    // One instance only: the others stay.
+    let out = mtlx(&["flatten", "--library", lib, input.to_str().unwrap(), "--node", "t_conn"]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let text = stdout(&out);
+    assert!(text.contains("name=\"t_value\"") && !text.contains("name=\"t_conn\""), "{text}");
+    // Dissolving nodegraphs leaves none that is compound.
+    let out =
+        mtlx(&["flatten", "--library", lib, fixture("flatten/dissolve.mtlx").to_str().unwrap(), "--all-nodegraphs"]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    assert!(!stdout(&out).contains("<nodegraph"), "{}", stdout(&out));
+    let out = mtlx(&[
+        "flatten",
+        "--library",
+        lib,
+        fixture("flatten/dissolve.mtlx").to_str().unwrap(),
+        "--nodegraph",
+        "inner",
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    assert!(!stdout(&out).contains("name=\"inner\"") && stdout(&out).contains("name=\"g\""));
+    // Refusals: exit 1 with the reason.
+    for args in [vec!["--node", "missing"], vec!["--node", "red"], vec!["--nodegraph", "NG_tint"]] {
+        let mut all = vec!["flatten", "--library", lib, input.to_str().unwrap()];
+        all.extend(args.iter().copied());
+        let out = mtlx(&all);
+        assert_eq!(out.status.code(), Some(1), "{args:?}: {}", stderr(&out));
+        assert!(!stderr(&out).is_empty());
+    }
+    let out = mtlx(&["flatten", "--library", lib, fixture("flatten/recursive.mtlx").to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(1), "{}", stderr(&out));
+    assert!(stderr(&out).contains("instantiates it again"), "{}", stderr(&out));
+    // Unreadable input: exit 2.
+    let out = mtlx(&["flatten", "--library", lib, dir.path().join("none.mtlx").to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+}
+
+#[test]
+fn shadergraph_json_is_the_contract() {
+    let Some(corpus) = corpus() else { return };
+    let library = corpus.join("materialx-1.39.5/libraries");
+    let example = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/tiled_brass.mtlx");
+    let out = mtlx(&[
+        "shadergraph",
+        example.to_str().unwrap(),
+        "--element",
+        "brass",
+        "--format",
+        "json",
+        "--library",
+        library.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let graph: Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(graph["element"], "brass");
+    let nodes = graph["nodes"].as_array().unwrap();
+    let names: Vec<&str> = nodes.iter().map(|n| n["name"].as_str().unwrap()).collect();
+    // Upstream first: the texture coordinates before what reads them, the
+    // material last; the nodegraph itself is gone.
+    let at = |n: &str| names.iter().position(|x| *x == n).unwrap_or_else(|| panic!("{n} in {names:?}"));
+    assert!(at("brass_pattern/uv") < at("brass_pattern/scaled_uv"));
+    assert_eq!(names.last(), Some(&"brass"));
+    assert!(!names.contains(&"brass_pattern"));
+    for node in nodes {
+        for input in node["inputs"].as_array().unwrap() {
+            for key in ["name", "type", "value", "connection", "public", "path"] {
+                assert!(input.get(key).is_some(), "{key} missing in {input}");
+            }
+        }
+    }
+    // The interface input the multiply reads is public under its own path.
+    let public: Vec<&str> = graph["public_inputs"].as_array().unwrap().iter().map(|p| p.as_str().unwrap()).collect();
+    assert!(public.contains(&"brass_pattern/tiling"), "{public:?}");
+    assert!(public.contains(&"brass_surface/metalness"), "{public:?}");
+    // An element that is not renderable is refused with a reason.
+    let out = mtlx(&[
+        "shadergraph",
+        example.to_str().unwrap(),
+        "--element",
+        "nowhere",
+        "--library",
+        library.to_str().unwrap(),
+    ]);
+    assert!(matches!(out.status.code(), Some(1 | 2)), "{}", stderr(&out));
+    assert!(!stderr(&out).is_empty());
 }

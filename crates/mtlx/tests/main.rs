@@ -2,8 +2,15 @@
 
 mod support;
 
+mod edit_complete;
+mod edit_group;
+mod edit_interface;
+mod edit_publish;
+mod export;
+mod flatten;
 mod hostile;
 mod read;
+mod shadergraph;
 mod traverse;
 mod types;
 mod upgrade;
