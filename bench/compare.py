@@ -65,8 +65,10 @@ class Tools:
     def __init__(self, target, build):
         self.release = os.path.join(target, "release")
         if build:
-            subprocess.run(["cargo", "build", "--release", "-q", "-p", "mtlx", "--examples", "-p", "mtlx-cli"],
-                           cwd=ROOT, check=True, env={**os.environ, "CARGO_TARGET_DIR": target})
+            env = {**os.environ, "CARGO_TARGET_DIR": target}
+            # Two builds: `--examples` would build no binary of mtlx-cli.
+            for what in (["-p", "mtlx", "--examples"], ["-p", "mtlx-cli"]):
+                subprocess.run(["cargo", "build", "--release", "-q", *what], cwd=ROOT, check=True, env=env)
 
     def example(self, name):
         exe = os.path.join(self.release, "examples", name)
