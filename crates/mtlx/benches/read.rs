@@ -2,37 +2,18 @@
 //! memory, against quick-xml's raw tokenizer on the same bytes (the floor a
 //! reader built on it can approach).
 
+mod common;
+
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use mtlx::{ReadOptions, WriteOptions, read_bytes, write_string};
-use std::path::{Path, PathBuf};
-
-fn corpus() -> Option<PathBuf> {
-    let dir = std::env::var_os("MTLX_CORPUS")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/corpus"));
-    dir.join("materialx-1.39.5").is_dir().then_some(dir)
-}
-
-fn mtlx_files(dir: &Path, out: &mut Vec<PathBuf>) {
-    let Ok(entries) = std::fs::read_dir(dir) else { return };
-    for entry in entries.flatten() {
-        let path = entry.path();
-        if path.is_dir() {
-            mtlx_files(&path, out);
-        } else if path.extension().is_some_and(|e| e == "mtlx") {
-            out.push(path);
-        }
-    }
-}
+use std::path::PathBuf;
 
 fn bench_read(c: &mut Criterion) {
-    let Some(corpus) = corpus() else {
+    let Some(corpus) = common::corpus() else {
         eprintln!("SKIPPED: corpus not found (set MTLX_CORPUS)");
         return;
     };
-    let mut paths = Vec::new();
-    mtlx_files(&corpus.join("materialx-1.39.5"), &mut paths);
-    paths.sort();
+    let paths = common::mtlx_files(&corpus.join("materialx-1.39.5"));
     let files: Vec<(PathBuf, Vec<u8>)> =
         paths.into_iter().filter_map(|p| std::fs::read(&p).ok().map(|b| (p, b))).collect();
     let bytes: u64 = files.iter().map(|(_, b)| b.len() as u64).sum();

@@ -2,43 +2,21 @@
 //! (`$MTLX_CORPUS`, else `../shared/corpus` beside the repository), the
 //! documents read and their libraries attached beforehand.
 
+mod common;
+
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use mtlx::shadergraph::{renderable_elements, shader_graph};
 use mtlx::{Document, ElementId, ReadOptions};
 use std::hint::black_box;
-use std::path::{Path, PathBuf};
-
-fn corpus() -> Option<PathBuf> {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
-    let dir = std::env::var_os("MTLX_CORPUS").map(PathBuf::from).unwrap_or_else(|| root.join("../shared/corpus"));
-    dir.join("materialx-1.39.5").is_dir().then_some(dir)
-}
-
-fn documents(corpus: &Path) -> Vec<PathBuf> {
-    let mut out = Vec::new();
-    let mut pending = vec![corpus.join("materialx-1.39.5/resources")];
-    while let Some(dir) = pending.pop() {
-        for entry in std::fs::read_dir(&dir).into_iter().flatten().flatten() {
-            let path = entry.path();
-            if path.is_dir() {
-                pending.push(path);
-            } else if path.extension().is_some_and(|e| e == "mtlx") {
-                out.push(path);
-            }
-        }
-    }
-    out.sort();
-    out
-}
 
 fn bench(c: &mut Criterion) {
-    let Some(corpus) = corpus() else {
+    let Some(corpus) = common::corpus() else {
         eprintln!("SKIPPED: no corpus (set MTLX_CORPUS)");
         return;
     };
     let library = mtlx::library::load_shared(&[corpus.join("materialx-1.39.5/libraries")]).expect("libraries");
     let mut docs: Vec<(Document, Vec<ElementId>)> = Vec::new();
-    for path in documents(&corpus) {
+    for path in common::mtlx_files(&corpus.join("materialx-1.39.5/resources")) {
         let Ok(mut doc) = mtlx::read_file(&path, &ReadOptions::default()) else { continue };
         doc.set_library(Some(library.clone()));
         let elements = renderable_elements(&doc);

@@ -3,44 +3,25 @@
 //! (`SyntheticSpec::validation`, valid throughout), whose times should grow
 //! linearly.
 
+mod common;
+
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use mtlx::synthetic::{SyntheticSpec, generate};
 use mtlx::{Document, ReadOptions, read_file, read_str, validate};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::sync::Arc;
-
-fn corpus() -> Option<PathBuf> {
-    let dir = std::env::var_os("MTLX_CORPUS")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/corpus"));
-    dir.join("materialx-1.39.5").is_dir().then_some(dir)
-}
-
-fn mtlx_files(dir: &Path, out: &mut Vec<PathBuf>) {
-    let Ok(entries) = std::fs::read_dir(dir) else { return };
-    for entry in entries.flatten() {
-        let path = entry.path();
-        if path.is_dir() {
-            mtlx_files(&path, out);
-        } else if path.extension().is_some_and(|e| e == "mtlx") {
-            out.push(path);
-        }
-    }
-}
 
 fn library(corpus: &Path) -> Arc<Document> {
     mtlx::library::load_shared(&[corpus.join("materialx-1.39.5/libraries")]).expect("the standard libraries read")
 }
 
 fn bench_validate(c: &mut Criterion) {
-    let Some(corpus) = corpus() else {
+    let Some(corpus) = common::corpus() else {
         eprintln!("SKIPPED: corpus not found (set MTLX_CORPUS)");
         return;
     };
     let library = library(&corpus);
-    let mut paths = Vec::new();
-    mtlx_files(&corpus.join("materialx-1.39.5/resources"), &mut paths);
-    paths.sort();
+    let paths = common::mtlx_files(&corpus.join("materialx-1.39.5/resources"));
     let docs: Vec<Document> = paths
         .iter()
         .filter_map(|p| read_file(p, &ReadOptions::default()).ok())
