@@ -26,6 +26,10 @@ pub enum EditError {
     /// The name is not a valid MaterialX name.
     #[error("'{0}' is not a valid element name")]
     InvalidName(String),
+    /// The category is not an XML name, so the element could not be
+    /// written as a tag (`standard'surface`).
+    #[error("'{0}' is not a valid element category (an XML name)")]
+    InvalidCategory(String),
     /// The element cannot be moved or removed (the document itself, or into
     /// its own subtree).
     #[error("{0}")]
@@ -337,6 +341,9 @@ impl Document {
         self.check_position(parent, pos)?;
         if name.contains('/') {
             return Err(EditError::InvalidName(name.to_owned()));
+        }
+        if !is_xml_name(category) {
+            return Err(EditError::InvalidCategory(category.to_owned()));
         }
         // No element is nameless: as MaterialX's addChild, an empty name
         // becomes the category and a number, unique in the scope (the
@@ -663,6 +670,9 @@ impl Document {
                 "only MaterialX elements below the document have a category to change".into(),
             ));
         }
+        if !is_xml_name(category) {
+            return Err(EditError::InvalidCategory(category.to_owned()));
+        }
         let sym = self.symbols.intern(category);
         self.data_mut(id).category = sym;
         // Definitions are found by category (a nodedef's `node`, a node's
@@ -737,6 +747,16 @@ pub fn increment_name(name: &str) -> String {
         Ok(n) => format!("{stem}{}", n + 1),
         Err(_) => format!("{name}2"),
     }
+}
+
+/// Whether `s` can be written as an XML tag name: a letter, `_` or `:`
+/// first, then letters, digits, `.`, `-`, `_` or `:` (any non-ASCII
+/// character counts as a letter, as XML allows most of them).
+pub(crate) fn is_xml_name(s: &str) -> bool {
+    let mut chars = s.chars();
+    let Some(first) = chars.next() else { return false };
+    let letter = |c: char| c.is_alphabetic() || c == '_' || c == ':' || !c.is_ascii();
+    letter(first) && chars.all(|c| letter(c) || c.is_ascii_digit() || matches!(c, '.' | '-'))
 }
 
 #[cfg(test)]
@@ -881,6 +901,22 @@ mod tests {
         doc.add_element(g, "add", "add2", Position::Last).unwrap();
         assert_eq!(doc.unique_child_name(g, "add1"), "add3");
         assert_eq!(doc.unique_child_name(g, "a b"), "a_b");
+    }
+
+    #[test]
+    fn categories_must_be_xml_names() {
+        // Found by the flattening fuzz target: an upgrade made a node whose
+        // category came from an attribute (`node="standard'surface"`), and
+        // the written tag did not read back.
+        let (mut doc, g) = doc_with_graph();
+        assert!(matches!(
+            doc.add_element(g, "standard'surface", "s", Position::Last),
+            Err(EditError::InvalidCategory(_))
+        ));
+        let n = doc.add_element(g, "standard_surface", "s", Position::Last).unwrap();
+        assert!(doc.set_category(n, "").is_err());
+        assert!(doc.set_category(n, "1node").is_err());
+        assert!(doc.set_category(n, "ns:my-node.v2").is_ok());
     }
 
     #[test]

@@ -61,6 +61,19 @@ fn color2_to_vector2(doc: &mut Document, scope: Scope) {
 /// the material's name and attributes.
 fn materials_to_nodes(doc: &mut Document, scope: Scope) {
     for mat in scope.children_of_category(doc, ElementId::ROOT, "material") {
+        // A shader whose category cannot be a tag (`node="standard'surface"`)
+        // cannot become a node: the material stays as written rather than
+        // losing its shaders.
+        let writable = scope.children_of_category(doc, mat, "shaderref").into_iter().all(|shaderref| {
+            let category = match shader_nodedef(doc, scope, shaderref) {
+                Some(nd) => attr(doc, nd, "node"),
+                None => attr(doc, shaderref, "node"),
+            };
+            crate::document::is_xml_name(category)
+        });
+        if !writable {
+            continue;
+        }
         let mut material_node: Option<ElementId> = None;
         for shaderref in scope.children_of_category(doc, mat, "shaderref") {
             let nodedef = shader_nodedef(doc, scope, shaderref);
