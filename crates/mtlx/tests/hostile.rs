@@ -146,3 +146,13 @@ fn regression_cases_write_a_fixed_point() {
     }
     assert!(read >= 4, "only {read} cases read");
 }
+
+#[test]
+fn text_keeps_the_blank_lines_before_it() {
+    // Found by the round-trip fuzz target: a blank line written before stray
+    // text read back as part of the text, so the second write lost it.
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/regressions/text_after_blank_line.mtlx");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let doc = mtlx::read_file(&path, &ReadOptions::default()).unwrap();
+    assert_eq!(write_string(&doc, &WriteOptions::default()), text);
+}

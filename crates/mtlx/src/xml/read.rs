@@ -471,13 +471,18 @@ struct PendingText {
 impl PendingText {
     fn push_raw(&mut self, raw: &str, at: usize) {
         self.start.get_or_insert(at);
+        let mut raw = raw;
         if !self.has_content {
-            if raw.bytes().all(|b| b.is_ascii_whitespace()) {
-                self.blank_breaks += memchr::memchr_iter(b'\n', raw.as_bytes()).count();
+            // Leading whitespace is trimmed from text anyway: count its line
+            // breaks (blank lines) and keep the rest.
+            let content = raw.trim_start_matches(|c: char| c.is_ascii_whitespace());
+            let lead = &raw[..raw.len() - content.len()];
+            self.blank_breaks += memchr::memchr_iter(b'\n', lead.as_bytes()).count();
+            if content.is_empty() {
                 return;
             }
-            // Leading whitespace is trimmed from text anyway.
             self.has_content = true;
+            raw = content;
         }
         self.raw.push_str(raw);
     }
@@ -539,7 +544,7 @@ fn flush_text(
     let top_level = stack.len() <= 1;
     if !has_content || (text.trim().is_empty() && !has_cdata) {
         // MaterialX keeps one blank-line element per empty line.
-        let breaks = if has_content { text.bytes().filter(|&b| b == b'\n').count() } else { blank_breaks };
+        let breaks = blank_breaks + text.bytes().filter(|&b| b == b'\n').count();
         for _ in 1..breaks {
             let id = doc.push_raw(scope, ElementKind::Newline, "newline", "", Some((file, Span::new(start, start))));
             if top_level && include.is_some() {
@@ -547,6 +552,14 @@ fn flush_text(
             }
         }
     } else {
+        // Blank lines before the text are blank-line elements, as they would
+        // be before an element, so that what is written reads back the same.
+        for _ in 1..blank_breaks {
+            let id = doc.push_raw(scope, ElementKind::Newline, "newline", "", Some((file, Span::new(start, start))));
+            if top_level && include.is_some() {
+                doc.set_include_origin(id, include.unwrap_or(ElementId::ROOT));
+            }
+        }
         let id = doc.push_raw(scope, ElementKind::Text, "text", text.trim(), Some((file, Span::new(start, start))));
         if top_level && include.is_some() {
             doc.set_include_origin(id, include.unwrap_or(ElementId::ROOT));
