@@ -461,12 +461,32 @@ impl Flattener {
     /// look-up instead of a full nodedef match each. A node naming its
     /// nodedef is always looked at.
     fn may_be_graph_implemented(&mut self, doc: &Document, node: ElementId) -> bool {
-        if doc.attribute(node, "nodedef").is_some_and(|n| !n.is_empty()) {
-            return true;
+        // One pass over the node's own attributes, and no allocation when the
+        // answer is known: this runs for every node of the document.
+        let mut namespace = None;
+        for (k, v) in doc.attributes(node) {
+            match k {
+                "nodedef" if !v.is_empty() => return true,
+                "namespace" if !v.is_empty() && namespace.is_none() => namespace = Some(v),
+                _ => {}
+            }
         }
+        let namespace = namespace.or_else(|| {
+            let mut cur = doc.parent(node);
+            while let Some(c) = cur {
+                if let Some(ns) = doc.attribute(c, "namespace").filter(|n| !n.is_empty()) {
+                    return Some(ns);
+                }
+                cur = doc.parent(c);
+            }
+            None
+        });
         let category = doc.category(node);
-        let qualified = Definitions::qualified_name(doc, node, category);
-        if let Some(&known) = self.graph_categories.get(&qualified) {
+        let qualified = match namespace {
+            Some(ns) => std::borrow::Cow::Owned(format!("{ns}:{category}")),
+            None => std::borrow::Cow::Borrowed(category),
+        };
+        if let Some(&known) = self.graph_categories.get(qualified.as_ref()) {
             return known;
         }
         let defs = Definitions::of(doc);
@@ -476,7 +496,7 @@ impl Flattener {
         if !any && qualified != category {
             any = defs.nodedefs_for(category).any(is_graph);
         }
-        self.graph_categories.insert(qualified, any);
+        self.graph_categories.insert(qualified.into_owned(), any);
         any
     }
 
