@@ -9,6 +9,7 @@
 
 use crate::document::{Document, ElementId, increment_name};
 use rustc_hash::FxHashMap;
+use std::borrow::Cow;
 
 /// Issues names that are free in a scope. See the [module docs](self).
 #[derive(Debug, Default, Clone)]
@@ -39,9 +40,9 @@ impl Namer {
         let base = sanitise(base);
         let free = |n: &str| doc.child(scope, n).is_none() && also_free(n);
         if free(&base) {
-            return base;
+            return base.into_owned();
         }
-        let key = (scope, base);
+        let key = (scope, base.into_owned());
         let mut candidate = match self.last.get(&key) {
             Some(last) => increment_name(last),
             None => increment_name(&key.1),
@@ -55,11 +56,16 @@ impl Namer {
 }
 
 /// A valid MaterialX name made from `base`: characters other than letters,
-/// digits, `_` and `:` become `_`; an empty name becomes `_`.
-fn sanitise(base: &str) -> String {
+/// digits, `_` and `:` become `_`; an empty name becomes `_`. A name that
+/// is valid already (the usual case) is borrowed, not copied.
+fn sanitise(base: &str) -> Cow<'_, str> {
+    let valid = |c: char| c.is_ascii_alphanumeric() || c == '_' || c == ':';
+    if !base.is_empty() && base.chars().all(valid) {
+        return Cow::Borrowed(base);
+    }
     let name: String =
         base.chars().map(|c| if c.is_ascii_alphanumeric() || c == '_' || c == ':' { c } else { '_' }).collect();
-    if name.is_empty() { "_".to_owned() } else { name }
+    if name.is_empty() { Cow::Borrowed("_") } else { Cow::Owned(name) }
 }
 
 #[cfg(test)]
