@@ -1,6 +1,7 @@
 //! The per-document index of definitions, built in one pass.
 
 use super::Definitions;
+use super::candidates::CandidateCache;
 use crate::document::{Document, ElementId, ElementKind};
 use rustc_hash::FxHashMap;
 
@@ -13,6 +14,8 @@ pub struct DefinitionIndex {
     implementations_by_nodedef: FxHashMap<String, Vec<ElementId>>,
     /// `<implementation nodegraph="X">`: the first implementation naming graph X.
     implementation_by_graph: FxHashMap<String, ElementId>,
+    /// Nodedefs passing the node-independent checks, per node signature.
+    pub(super) candidates: CandidateCache,
 }
 
 impl DefinitionIndex {

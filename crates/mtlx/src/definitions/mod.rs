@@ -20,9 +20,12 @@
 //! Definitions can live in the document or in its data library; a
 //! [`DefRef`] says which.
 
+mod candidates;
 mod index;
 
 pub use index::DefinitionIndex;
+
+use candidates::CandidateKey;
 
 use crate::document::{Document, Element, ElementId, ElementKind};
 
@@ -95,14 +98,10 @@ impl<'a> Definitions<'a> {
     /// `name` qualified by the nearest `namespace` of `context` or its
     /// ancestors (`ns:name`), as MaterialX's `getQualifiedName`.
     pub fn qualified_name(doc: &Document, context: ElementId, name: &str) -> String {
-        let mut cur = Some(context);
-        while let Some(c) = cur {
-            if let Some(ns) = doc.attribute(c, "namespace").filter(|n| !n.is_empty()) {
-                return format!("{ns}:{name}");
-            }
-            cur = doc.parent(c);
+        match Self::namespace_of(doc, context) {
+            Some(ns) => format!("{ns}:{name}"),
+            None => name.to_owned(),
         }
-        name.to_owned()
     }
 
     /// A top-level element of kind `kind` called `name`, as MaterialX's
@@ -154,24 +153,17 @@ impl<'a> Definitions<'a> {
             return self.nodedef_named(node, name).map(|nodedef| NodeDefMatch { nodedef, exact: true });
         }
         let category = ndoc.category(node.id);
-        let qualified = Self::qualified_name(ndoc, node.id, category);
-        let node_type = ndoc.attribute(node.id, "type").unwrap_or("");
-        let node_version = ndoc.attribute(node.id, "version").unwrap_or("");
+        let namespace = Self::namespace_of(ndoc, node.id);
+        let key = CandidateKey {
+            namespace,
+            category,
+            node_type: ndoc.attribute(node.id, "type").unwrap_or(""),
+            version: ndoc.attribute(node.id, "version").unwrap_or(""),
+            target,
+        };
+        let survivors = self.own.candidates.get_or_compute(self.doc, &key, || self.node_independent_candidates(&key));
         let mut rough = None;
-        let candidates = self
-            .nodedefs_for(&qualified)
-            .chain((qualified != category).then(|| self.nodedefs_for(category)).into_iter().flatten());
-        for nd in candidates {
-            let nd_doc = nd.doc(self.doc);
-            if !target_strings_match(nd_doc.attribute(nd.id, "target").unwrap_or(""), target) {
-                continue;
-            }
-            if !self.version_compatible(nd, node_version) {
-                continue;
-            }
-            if self.nodedef_type(nd) != node_type {
-                continue;
-            }
+        for &nd in survivors.iter() {
             if !self.inputs_match_exactly(node, nd) {
                 if allow_rough && rough.is_none() {
                     rough = Some(NodeDefMatch { nodedef: nd, exact: false });
@@ -181,6 +173,38 @@ impl<'a> Definitions<'a> {
             return Some(NodeDefMatch { nodedef: nd, exact: true });
         }
         rough
+    }
+
+    /// The nearest non-empty `namespace` of `context` or its ancestors.
+    fn namespace_of(doc: &Document, context: ElementId) -> Option<&str> {
+        let mut cur = Some(context);
+        while let Some(c) = cur {
+            if let Some(ns) = doc.attribute(c, "namespace").filter(|n| !n.is_empty()) {
+                return Some(ns);
+            }
+            cur = doc.parent(c);
+        }
+        None
+    }
+
+    /// The candidate nodedefs for `key`, in resolution order (qualified
+    /// category, then plain; library first), that pass every check but the
+    /// exact input match: target, version and output type.
+    fn node_independent_candidates(self, key: &CandidateKey<'_>) -> Vec<DefRef> {
+        let qualified = key.namespace.map(|ns| format!("{ns}:{}", key.category));
+        let plain = self.nodedefs_for(key.category);
+        let candidates: Box<dyn Iterator<Item = DefRef>> = match &qualified {
+            Some(q) => Box::new(self.nodedefs_for(q).chain(plain)),
+            None => Box::new(plain),
+        };
+        candidates
+            .filter(|&nd| {
+                let nd_doc = nd.doc(self.doc);
+                target_strings_match(nd_doc.attribute(nd.id, "target").unwrap_or(""), key.target)
+                    && self.version_compatible(nd, key.version)
+                    && self.nodedef_type(nd) == key.node_type
+            })
+            .collect()
     }
 
     /// `NodeDef::isVersionCompatible`: the same version, or no version asked

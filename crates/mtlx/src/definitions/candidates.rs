@@ -1,0 +1,136 @@
+//! A cache of the nodedefs that pass every node-independent check.
+//!
+//! Of the checks `nodedef_match` makes on a candidate nodedef, all but the
+//! exact input match depend only on the node's category, namespace, type,
+//! version and the requested target, never on the node itself. Large
+//! documents repeat the same few combinations thousands of times, so the
+//! candidates surviving those checks are computed once per combination and
+//! kept, in order, in the document's definition index.
+//!
+//! The survivors depend on attributes and children that the index's own
+//! invalidation does not watch (a nodedef's `version`, its outputs' types)
+//! and on the data library, so the cache is stamped with the revisions of
+//! the document and of its library and emptied when either differs.
+
+use super::DefRef;
+use crate::document::Document;
+use rustc_hash::FxHashMap;
+use std::hash::{BuildHasher, Hash, Hasher};
+use std::sync::{Arc, RwLock};
+
+/// What the node-independent checks depend on: everything but the inputs.
+#[derive(Copy, Clone, PartialEq, Eq, Hash, Debug)]
+pub(super) struct CandidateKey<'k> {
+    /// The nearest `namespace` of the node or its ancestors, if any.
+    pub namespace: Option<&'k str>,
+    pub category: &'k str,
+    pub node_type: &'k str,
+    pub version: &'k str,
+    pub target: &'k str,
+}
+
+impl CandidateKey<'_> {
+    fn hash_value(&self) -> u64 {
+        let mut hasher = rustc_hash::FxBuildHasher.build_hasher();
+        self.hash(&mut hasher);
+        hasher.finish()
+    }
+}
+
+/// One cached combination, with its key owned to tell hash collisions apart.
+#[derive(Debug)]
+struct Entry {
+    namespace: Option<Box<str>>,
+    category: Box<str>,
+    node_type: Box<str>,
+    version: Box<str>,
+    target: Box<str>,
+    survivors: Arc<[DefRef]>,
+}
+
+impl Entry {
+    fn matches(&self, key: &CandidateKey<'_>) -> bool {
+        self.namespace.as_deref() == key.namespace
+            && &*self.category == key.category
+            && &*self.node_type == key.node_type
+            && &*self.version == key.version
+            && &*self.target == key.target
+    }
+}
+
+/// The revisions a cache's contents were computed at.
+#[derive(Copy, Clone, PartialEq, Eq, Debug, Default)]
+struct Stamp {
+    revision: u64,
+    /// The library's address (kept alive by the document while attached)
+    /// and revision; `set_library` also bumps the document's revision.
+    library: Option<(usize, u64)>,
+}
+
+impl Stamp {
+    fn of(doc: &Document) -> Stamp {
+        Stamp {
+            revision: doc.revision(),
+            library: doc.library().map(|l| (std::ptr::from_ref(l) as usize, l.revision())),
+        }
+    }
+}
+
+#[derive(Debug, Default)]
+struct Contents {
+    stamp: Stamp,
+    entries: FxHashMap<u64, Vec<Entry>>,
+}
+
+/// Surviving candidates per [`CandidateKey`], for one document.
+#[derive(Debug, Default)]
+pub(super) struct CandidateCache {
+    contents: RwLock<Contents>,
+}
+
+impl Clone for CandidateCache {
+    /// A clone starts empty: it is rebuilt on first use.
+    fn clone(&self) -> Self {
+        CandidateCache::default()
+    }
+}
+
+impl CandidateCache {
+    /// The survivors for `key` in `doc`, computed by `compute` when not cached.
+    pub(super) fn get_or_compute(
+        &self,
+        doc: &Document,
+        key: &CandidateKey<'_>,
+        compute: impl FnOnce() -> Vec<DefRef>,
+    ) -> Arc<[DefRef]> {
+        let stamp = Stamp::of(doc);
+        let hash = key.hash_value();
+        if let Ok(contents) = self.contents.read() {
+            if contents.stamp == stamp {
+                if let Some(entry) = contents.entries.get(&hash).and_then(|v| v.iter().find(|e| e.matches(key))) {
+                    return entry.survivors.clone();
+                }
+            }
+        }
+        let survivors: Arc<[DefRef]> = compute().into();
+        // A poisoned lock only loses the caching, never the answer.
+        if let Ok(mut contents) = self.contents.write() {
+            if contents.stamp != stamp {
+                contents.entries.clear();
+                contents.stamp = stamp;
+            }
+            let bucket = contents.entries.entry(hash).or_default();
+            if !bucket.iter().any(|e| e.matches(key)) {
+                bucket.push(Entry {
+                    namespace: key.namespace.map(Into::into),
+                    category: key.category.into(),
+                    node_type: key.node_type.into(),
+                    version: key.version.into(),
+                    target: key.target.into(),
+                    survivors: survivors.clone(),
+                });
+            }
+        }
+        survivors
+    }
+}
