@@ -15,7 +15,7 @@
 use super::DefRef;
 use crate::document::Document;
 use rustc_hash::FxHashMap;
-use std::hash::{BuildHasher, Hash, Hasher};
+use std::hash::BuildHasher;
 use std::sync::{Arc, RwLock};
 
 /// What the node-independent checks depend on: everything but the inputs.
@@ -31,9 +31,7 @@ pub(super) struct CandidateKey<'k> {
 
 impl CandidateKey<'_> {
     fn hash_value(&self) -> u64 {
-        let mut hasher = rustc_hash::FxBuildHasher.build_hasher();
-        self.hash(&mut hasher);
-        hasher.finish()
+        rustc_hash::FxBuildHasher.hash_one(self)
     }
 }
 

@@ -150,3 +150,54 @@ fn target_strings() {
     assert!(target_strings_match("genglsl, genosl", "genosl"));
     assert!(!target_strings_match("genglsl", "genosl"));
 }
+
+#[test]
+fn cached_candidates_follow_edits_the_index_does_not_watch() {
+    let mut doc = doc(r#"<materialx version="1.39">
+      <nodedef name="ND_local" node="local" version="1.0" isdefaultversion="true">
+        <output name="out" type="float" />
+      </nodedef>
+      <local name="n" type="float" />
+      <local name="v" type="float" version="2.0" />
+    </materialx>"#);
+    assert_eq!(nodedef_name(&doc, "n").as_deref(), Some("ND_local"));
+    assert_eq!(nodedef_name(&doc, "v"), None);
+
+    // A version edit leaves the definition index alone, not the answers.
+    let nd = doc.find_path("ND_local").unwrap();
+    doc.set_attribute(nd, "version", "2.0").unwrap();
+    assert_eq!(nodedef_name(&doc, "v").as_deref(), Some("ND_local"));
+    // "n" asks for no version: ND_local is still the default version.
+    assert_eq!(nodedef_name(&doc, "n").as_deref(), Some("ND_local"));
+
+    // Nor does an edit of the nodedef's output type.
+    let out = doc.find_path("ND_local/out").unwrap();
+    doc.set_attribute(out, "type", "color3").unwrap();
+    assert_eq!(nodedef_name(&doc, "v"), None);
+
+    // A library swapped for one without the blend nodedefs.
+    let blend = r#"<materialx version="1.39"><blend name="b" type="float" /></materialx>"#;
+    let mut doc = super::tests::doc(blend);
+    assert_eq!(nodedef_name(&doc, "b").as_deref(), Some("ND_blend_float"));
+    let empty = read_str(r#"<materialx version="1.39" />"#, "empty.mtlx", &ReadOptions::default()).unwrap();
+    doc.set_library(Some(Arc::new(empty)));
+    assert_eq!(nodedef_name(&doc, "b"), None);
+}
+
+#[test]
+fn namespaced_nodes_try_the_qualified_category_first() {
+    let doc = doc(r#"<materialx version="1.39">
+      <nodedef name="ND_ns_blend" node="blend" namespace="ns">
+        <input name="fg" type="float" value="0" />
+        <output name="out" type="float" />
+      </nodedef>
+      <nodegraph name="g" namespace="ns">
+        <blend name="q" type="float" />
+        <blend name="plain" type="color3" />
+      </nodegraph>
+      <blend name="top" type="float" />
+    </materialx>"#);
+    assert_eq!(nodedef_name(&doc, "g/q").as_deref(), Some("ND_ns_blend"));
+    assert_eq!(nodedef_name(&doc, "g/plain").as_deref(), Some("ND_blend_color3"));
+    assert_eq!(nodedef_name(&doc, "top").as_deref(), Some("ND_blend_float"));
+}
