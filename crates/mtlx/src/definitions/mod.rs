@@ -50,7 +50,7 @@ impl DefRef {
     }
 
     /// The document the element lives in: `doc` or its library.
-    pub fn doc<'a>(self, doc: &'a Document) -> &'a Document {
+    pub fn doc(self, doc: &Document) -> &Document {
         if self.in_library { doc.library().unwrap_or(doc) } else { doc }
     }
 
