@@ -148,9 +148,9 @@ fn regression_cases_write_a_fixed_point() {
 }
 
 #[test]
-fn text_keeps_the_blank_lines_before_it() {
-    // Found by the round-trip fuzz target: a blank line written before stray
-    // text read back as part of the text, so the second write lost it.
+fn text_keeps_the_blank_lines_around_it() {
+    // Found by the round-trip fuzz target: blank lines written around stray
+    // text read back as part of the text, so the second write lost them.
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/regressions/text_after_blank_line.mtlx");
     let text = std::fs::read_to_string(&path).unwrap();
     let doc = mtlx::read_file(&path, &ReadOptions::default()).unwrap();

@@ -564,6 +564,14 @@ fn flush_text(
         if top_level && include.is_some() {
             doc.set_include_origin(id, include.unwrap_or(ElementId::ROOT));
         }
+        // And so are the blank lines after it.
+        let trailing = text[text.trim_end().len()..].bytes().filter(|&b| b == b'\n').count();
+        for _ in 1..trailing {
+            let id = doc.push_raw(scope, ElementKind::Newline, "newline", "", Some((file, Span::new(start, start))));
+            if top_level && include.is_some() {
+                doc.set_include_origin(id, include.unwrap_or(ElementId::ROOT));
+            }
+        }
     }
     Ok(())
 }
