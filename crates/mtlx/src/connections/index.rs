@@ -151,7 +151,10 @@ impl ConnectionIndex {
     }
 }
 
+/// The attributes by which a port refers to what feeds it.
+pub const BINDING_ATTRIBUTES: [&str; 4] = ["nodename", "nodegraph", "output", "interfacename"];
+
 /// Whether changing attribute `name` can change what a port refers to.
 pub(crate) fn is_binding_attribute(name: &str) -> bool {
-    matches!(name, "nodename" | "nodegraph" | "interfacename" | "output")
+    BINDING_ATTRIBUTES.contains(&name)
 }

@@ -32,7 +32,7 @@ mod index;
 
 pub use feed::connected_node;
 pub(crate) use index::is_binding_attribute;
-pub use index::{ConnectionIndex, RefKind};
+pub use index::{BINDING_ATTRIBUTES, ConnectionIndex, RefKind};
 
 use crate::definitions::{DefRef, Definitions};
 use crate::document::{Document, ElementId, ElementKind};

@@ -273,8 +273,8 @@ fn plan_incoming(doc: &Document, members: &[ElementId], set: &FxHashSet<ElementI
                 Source::Node { node, .. } if set.contains(&node) => continue,
                 Source::Node { node, .. } => Upstream::Node(node, c.output_name.map(str::to_owned)),
                 Source::GraphOutput { graph, output } => Upstream::GraphOutput(graph, output),
-                Source::Interface { .. } => {
-                    Upstream::Interface(doc.attribute(input, "interfacename").unwrap_or("").to_owned())
+                Source::Interface { input: interface, .. } => {
+                    Upstream::Interface(interface.element(doc).name().to_owned())
                 }
                 // A bare `output` names a document-scope output from any depth.
                 Source::DocumentOutput { .. } => continue,
@@ -358,7 +358,7 @@ fn output_type(doc: &Document, node: ElementId, output: Option<&str>, consumer: 
 
 /// Removes every connection attribute of `port` (its value stays).
 pub(crate) fn clear_connection(doc: &mut Document, port: ElementId) -> Result<(), EditError> {
-    for k in ["nodename", "nodegraph", "output", "interfacename"] {
+    for k in connections::BINDING_ATTRIBUTES {
         doc.remove_attribute(port, k)?;
     }
     Ok(())

@@ -31,7 +31,7 @@ use crate::document::{Document, EditError, ElementId, ElementKind, Position};
 /// part of a definition.
 const NOT_DEFINITION: [&str; 7] = ["nodename", "nodegraph", "output", "interfacename", "channels", "xpos", "ypos"];
 /// Attributes that connect a port.
-const CONNECTION: [&str; 4] = ["nodename", "nodegraph", "output", "interfacename"];
+const CONNECTION: [&str; 4] = crate::connections::BINDING_ATTRIBUTES;
 
 /// What to publish a graph as.
 #[derive(Debug, Clone, Default, PartialEq, Eq)]
