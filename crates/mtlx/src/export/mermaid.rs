@@ -113,7 +113,7 @@ pub fn render(diagram: &Diagram, direction: Direction) -> String {
     let mut stack: Vec<(usize, bool)> = children[diagram.clusters.len()].iter().rev().map(|&c| (c, false)).collect();
     let top = diagram.clusters.len();
     while let Some((c, closing)) = stack.pop() {
-        let depth = depth_of(diagram, c);
+        let depth = diagram.cluster_depth(c);
         let indent = "  ".repeat(depth + 2);
         if closing {
             for &n in &members[c] {
@@ -146,15 +146,6 @@ pub fn render(diagram: &Diagram, direction: Direction) -> String {
         let _ = writeln!(out, "  style {} {}", ids.nodes[i], style);
     }
     out
-}
-
-fn depth_of(diagram: &Diagram, mut c: usize) -> usize {
-    let mut depth = 0;
-    while let Some(p) = diagram.clusters[c].parent {
-        depth += 1;
-        c = p;
-    }
-    depth
 }
 
 /// The arrow of an edge: `--.input-->`, `==.input==>`, `-->`, `-.->`, or the

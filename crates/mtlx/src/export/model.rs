@@ -131,6 +131,16 @@ pub struct Diagram {
 }
 
 impl Diagram {
+    /// How many clusters enclose cluster `c` (0 for a top-level one).
+    pub fn cluster_depth(&self, mut c: usize) -> usize {
+        let mut depth = 0;
+        while let Some(p) = self.clusters[c].parent {
+            depth += 1;
+            c = p;
+        }
+        depth
+    }
+
     /// The diagram upstream of every root of `doc` ([`traverse::roots`]).
     pub fn of_document(doc: &Document, options: DiagramOptions) -> Diagram {
         Diagram::upstream(doc, &traverse::roots(doc), options)

@@ -112,7 +112,7 @@ pub fn render(diagram: &Diagram, direction: Direction) -> String {
         if r.w <= 0.0 {
             continue;
         }
-        let depth = depth_of(diagram, c);
+        let depth = diagram.cluster_depth(c);
         let fill = if depth % 2 == 0 { "#eef2f8" } else { "#dde5f0" };
         let dash = if cluster.functional { r#" stroke-dasharray="6 3""# } else { "" };
         let _ = writeln!(
@@ -148,21 +148,11 @@ pub fn render(diagram: &Diagram, direction: Direction) -> String {
     }
     out.push_str("</g>\n<g class=\"nodes\">\n");
     let ports = port_positions(diagram, &lay);
-    for (i, node) in diagram.nodes.iter().enumerate() {
+    for i in 0..diagram.nodes.len() {
         draw_node(&mut out, diagram, i, lay.nodes[i], &ports[i], direction);
-        let _ = node;
     }
     out.push_str("</g>\n</svg>\n");
     out
-}
-
-fn depth_of(diagram: &Diagram, mut c: usize) -> usize {
-    let mut depth = 0;
-    while let Some(p) = diagram.clusters[c].parent {
-        depth += 1;
-        c = p;
-    }
-    depth
 }
 
 fn edge_kind(kind: EdgeKind) -> &'static str {
