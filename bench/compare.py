@@ -151,18 +151,10 @@ def area_read(ctx):
     files = ctx.resources + ctx.library_files
     repeats = 3
 
+    reader = sibling_script("read_vs_materialx")
+
     def theirs():
-        best = float("inf")
-        for _ in range(repeats):
-            start = time.perf_counter()
-            for f in files:
-                doc = mx.createDocument()
-                try:
-                    mx.readFromXmlFile(doc, f)
-                except mx.Exception:
-                    pass
-            best = min(best, time.perf_counter() - start)
-        return best
+        return reader.time_materialx(files, repeats)
 
     exe = ctx.tools.example("read_timing")
 
