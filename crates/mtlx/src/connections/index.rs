@@ -8,12 +8,24 @@
 //! those to the index, which therefore stays right across edits without
 //! being rebuilt. Queries then resolve each candidate port, which filters
 //! out a name that now resolves elsewhere (or nowhere).
+//!
+//! The table stores no names. An entry holds the (scope, kind) of its key,
+//! the key's hash and its ports; the name is the one its first port's
+//! binding attribute holds, read from the document when a look-up compares
+//! keys. That is exact because a registered port's binding never changes
+//! while it is registered (the edits unregister it first, and register it
+//! again after), and an entry whose last port leaves is removed. So building
+//! the index allocates nothing per key, and most entries (one port each)
+//! nothing at all.
+//!
+//! Each entry's ports are kept in element-id order (document order for a
+//! document as read), whether the index was built in one pass or kept up
+//! through edits: the two agree.
 
 use super::port_scope;
 use crate::document::{Document, ElementId, ElementKind};
-use hashbrown::{Equivalent, HashMap};
-use rustc_hash::FxBuildHasher;
-use std::hash::{Hash, Hasher};
+use hashbrown::HashTable;
+use std::hash::{BuildHasher, Hash, Hasher};
 
 /// Which binding attribute a reference comes from.
 #[derive(Copy, Clone, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -28,55 +40,125 @@ pub enum RefKind {
     DocumentOutput,
 }
 
-#[derive(Clone, Debug, PartialEq, Eq)]
-struct Key {
+impl RefKind {
+    /// The attribute that holds the name.
+    fn attribute(self) -> &'static str {
+        match self {
+            RefKind::Node => "nodename",
+            RefKind::Graph => "nodegraph",
+            RefKind::Interface => "interfacename",
+            RefKind::DocumentOutput => "output",
+        }
+    }
+}
+
+/// The ports of one key: one inline (the usual case), or several.
+#[derive(Clone, Debug)]
+enum Ports {
+    One(ElementId),
+    /// Never empty, in element-id order.
+    Many(Vec<ElementId>),
+}
+
+impl Ports {
+    fn as_slice(&self) -> &[ElementId] {
+        match self {
+            Ports::One(p) => std::slice::from_ref(p),
+            Ports::Many(v) => v,
+        }
+    }
+
+    fn first(&self) -> ElementId {
+        match self {
+            Ports::One(p) => *p,
+            Ports::Many(v) => v[0],
+        }
+    }
+
+    /// Adds `port` in id order (no-op if it is there already).
+    fn insert(&mut self, port: ElementId) {
+        match self {
+            Ports::One(p) if *p == port => {}
+            Ports::One(p) => {
+                let p = *p;
+                *self = Ports::Many(if p < port { vec![p, port] } else { vec![port, p] });
+            }
+            Ports::Many(v) => {
+                // Ports registered in id order (a build, a copy) go last.
+                if v.last().is_some_and(|&l| l < port) {
+                    v.push(port);
+                } else if let Err(at) = v.binary_search(&port) {
+                    v.insert(at, port);
+                }
+            }
+        }
+    }
+
+    /// Removes `port`; returns whether none is left.
+    fn remove(&mut self, port: ElementId) -> bool {
+        match self {
+            Ports::One(p) => *p == port,
+            Ports::Many(v) => {
+                if let Ok(at) = v.binary_search(&port) {
+                    v.remove(at);
+                }
+                v.is_empty()
+            }
+        }
+    }
+}
+
+#[derive(Clone, Debug)]
+struct Entry {
+    hash: u64,
     scope: ElementId,
     kind: RefKind,
-    name: Box<str>,
-}
-
-impl Hash for Key {
-    fn hash<H: Hasher>(&self, state: &mut H) {
-        self.scope.hash(state);
-        self.kind.hash(state);
-        (*self.name).hash(state);
-    }
-}
-
-/// A borrowed key, so look-ups need no allocation.
-struct KeyRef<'a> {
-    scope: ElementId,
-    kind: RefKind,
-    name: &'a str,
-}
-
-impl Hash for KeyRef<'_> {
-    fn hash<H: Hasher>(&self, state: &mut H) {
-        self.scope.hash(state);
-        self.kind.hash(state);
-        self.name.hash(state);
-    }
-}
-
-impl Equivalent<Key> for KeyRef<'_> {
-    fn equivalent(&self, key: &Key) -> bool {
-        self.scope == key.scope && self.kind == key.kind && self.name == &*key.name
-    }
+    ports: Ports,
 }
 
 /// Ports by the (scope, kind, name) their bindings refer to. See the module docs.
 #[derive(Clone, Debug, Default)]
 pub struct ConnectionIndex {
-    ports: HashMap<Key, Vec<ElementId>, FxBuildHasher>,
+    entries: HashTable<Entry>,
 }
 
-/// The references a port makes: (kind, name) pairs.
+fn key_hash(scope: ElementId, kind: RefKind, name: &str) -> u64 {
+    let mut h = rustc_hash::FxBuildHasher.build_hasher();
+    scope.hash(&mut h);
+    kind.hash(&mut h);
+    name.hash(&mut h);
+    h.finish()
+}
+
+/// Whether `entry` is the key (scope, kind, name) of `doc`, whose hash is
+/// `hash`. The hashes, scope and kind are compared first, so the document is
+/// read (for the name) only when the key almost surely matches.
+fn is_key(doc: &Document, entry: &Entry, hash: u64, scope: ElementId, kind: RefKind, name: &str) -> bool {
+    entry.hash == hash
+        && entry.scope == scope
+        && entry.kind == kind
+        && doc.attribute(entry.ports.first(), kind.attribute()) == Some(name)
+}
+
+/// The references a port makes: (kind, name) pairs, from one pass over its
+/// attributes.
 fn references(doc: &Document, port: ElementId) -> impl Iterator<Item = (RefKind, &str)> {
-    let attr = |k: &str| doc.attribute(port, k).filter(|v| !v.is_empty());
-    let nodename = attr("nodename");
-    let nodegraph = attr("nodegraph");
-    let interfacename = attr("interfacename");
-    let bare_output = if nodename.is_none() && nodegraph.is_none() { attr("output") } else { None };
+    let (mut nodename, mut nodegraph, mut interfacename, mut output) = (None, None, None, None);
+    for (k, v) in doc.attributes(port) {
+        if v.is_empty() {
+            continue;
+        }
+        let slot = match k {
+            "nodename" => &mut nodename,
+            "nodegraph" => &mut nodegraph,
+            "interfacename" => &mut interfacename,
+            "output" => &mut output,
+            _ => continue,
+        };
+        // The first of a repeated attribute wins, as `Document::attribute` finds it.
+        slot.get_or_insert(v);
+    }
+    let bare_output = if nodename.is_none() && nodegraph.is_none() { output } else { None };
     [
         nodename.map(|n| (RefKind::Node, n)),
         nodegraph.map(|n| (RefKind::Graph, n)),
@@ -90,16 +172,42 @@ fn references(doc: &Document, port: ElementId) -> impl Iterator<Item = (RefKind,
 impl ConnectionIndex {
     /// Indexes every port of `doc`.
     pub fn build(doc: &Document) -> ConnectionIndex {
+        // In arena order, which is id order: each entry's ports come out
+        // sorted, and the walk reads the arena front to back. Collected
+        // first so the table is sized once.
+        let mut refs: Vec<(u64, ElementId, RefKind, &str, ElementId)> = Vec::new();
+        for index in 1..doc.arena_len() {
+            let port = ElementId::from_index(index);
+            if !doc.kind(port).is_port() || !doc.is_live(port) {
+                continue;
+            }
+            let Some(scope) = port_scope(doc, port) else { continue };
+            for (kind, name) in references(doc, port) {
+                refs.push((key_hash(scope, kind, name), scope, kind, name, port));
+            }
+        }
         let mut index = ConnectionIndex::default();
-        for id in doc.all_elements() {
-            index.add_port(doc, id);
+        index.entries.reserve(refs.len(), |e| e.hash);
+        for (hash, scope, kind, name, port) in refs {
+            index.insert(doc, hash, scope, kind, name, port);
         }
         index
     }
 
-    /// The ports registered under (scope, kind, name).
-    pub fn ports(&self, scope: ElementId, kind: RefKind, name: &str) -> &[ElementId] {
-        self.ports.get(&KeyRef { scope, kind, name }).map_or(&[], Vec::as_slice)
+    /// The ports registered under (scope, kind, name) in `doc` (the
+    /// document the index belongs to), in element-id order.
+    pub fn ports(&self, doc: &Document, scope: ElementId, kind: RefKind, name: &str) -> &[ElementId] {
+        let hash = key_hash(scope, kind, name);
+        self.entries.find(hash, |e| is_key(doc, e, hash, scope, kind, name)).map_or(&[], |e| e.ports.as_slice())
+    }
+
+    fn insert(&mut self, doc: &Document, hash: u64, scope: ElementId, kind: RefKind, name: &str, port: ElementId) {
+        match self.entries.entry(hash, |e| is_key(doc, e, hash, scope, kind, name), |e| e.hash) {
+            hashbrown::hash_table::Entry::Occupied(mut o) => o.get_mut().ports.insert(port),
+            hashbrown::hash_table::Entry::Vacant(v) => {
+                v.insert(Entry { hash, scope, kind, ports: Ports::One(port) });
+            }
+        }
     }
 
     /// Registers the references of `port` (a no-op for other elements).
@@ -109,13 +217,7 @@ impl ConnectionIndex {
         }
         let Some(scope) = port_scope(doc, port) else { return };
         for (kind, name) in references(doc, port) {
-            let key = KeyRef { scope, kind, name };
-            match self.ports.get_mut(&key) {
-                Some(list) => list.push(port),
-                None => {
-                    self.ports.insert(Key { scope, kind, name: name.into() }, vec![port]);
-                }
-            }
+            self.insert(doc, key_hash(scope, kind, name), scope, kind, name, port);
         }
     }
 
@@ -127,9 +229,11 @@ impl ConnectionIndex {
         }
         let Some(scope) = port_scope(doc, port) else { return };
         for (kind, name) in references(doc, port) {
-            let key = KeyRef { scope, kind, name };
-            if let Some(list) = self.ports.get_mut(&key) {
-                list.retain(|&p| p != port);
+            let hash = key_hash(scope, kind, name);
+            if let Ok(mut o) = self.entries.find_entry(hash, |e| is_key(doc, e, hash, scope, kind, name)) {
+                if o.get_mut().ports.remove(port) {
+                    o.remove();
+                }
             }
         }
     }

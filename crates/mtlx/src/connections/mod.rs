@@ -274,9 +274,9 @@ impl<'a> Downstream<'a> {
     }
 
     /// The ports whose binding of kind `kind` names `name` in `scope`, in
-    /// document order of registration.
+    /// element-id order.
     pub fn referring(self, scope: ElementId, kind: RefKind, name: &str) -> &'a [ElementId] {
-        self.index.ports(scope, kind, name)
+        self.index.ports(self.doc, scope, kind, name)
     }
 
     /// The ports connected to node `node` by `nodename` (any output of it).

@@ -133,7 +133,7 @@ fn the_index_stays_right_across_edits() {
         for kind in [RefKind::Node, RefKind::Graph, RefKind::Interface, RefKind::DocumentOutput] {
             let name = doc.name(p);
             let scope = doc.parent(p).unwrap_or(ElementId::ROOT);
-            assert_eq!(doc.connection_index().ports(scope, kind, name), fresh.ports(scope, kind, name));
+            assert_eq!(doc.connection_index().ports(&doc, scope, kind, name), fresh.ports(&doc, scope, kind, name));
         }
     }
 }
