@@ -66,21 +66,37 @@ impl Document {
     pub(crate) fn touched(&mut self, id: ElementId, attr: Option<&str>) {
         self.revision += 1;
         self.derived.library_types = Default::default();
-        let definition_kind = matches!(
-            self.kind(id),
+        let definition_kind = match self.kind(id) {
             ElementKind::NodeDef
-                | ElementKind::Implementation
-                | ElementKind::NodeGraph
-                | ElementKind::TargetDef
-                | ElementKind::TypeDef
-                | ElementKind::Document
-        );
+            | ElementKind::Implementation
+            | ElementKind::TargetDef
+            | ElementKind::TypeDef
+            | ElementKind::Document => true,
+            // A nodegraph added, copied, moved or removed changes the
+            // definitions only when it is one or holds one: flattening
+            // copies compound graphs by the thousand, and rebuilding the
+            // index after each would be quadratic.
+            ElementKind::NodeGraph if attr.is_none() => self.holds_definitions(id),
+            ElementKind::NodeGraph => true,
+            _ => false,
+        };
         let definition_attr = attr.is_none_or(|a| {
             matches!(a, "node" | "nodedef" | "nodegraph" | "namespace" | "name" | "inherit" | "target")
         });
         if definition_kind && definition_attr {
             self.derived.definitions = Default::default();
         }
+    }
+
+    /// Whether the subtree of `top` holds an element the definition index
+    /// records: a nodedef, an implementation (a nodegraph naming a nodedef
+    /// included), a targetdef or a typedef.
+    fn holds_definitions(&self, top: ElementId) -> bool {
+        self.descendants(top).any(|e| match self.kind(e) {
+            ElementKind::NodeDef | ElementKind::Implementation | ElementKind::TargetDef | ElementKind::TypeDef => true,
+            ElementKind::NodeGraph => self.attribute(e, "nodedef").is_some_and(|n| !n.is_empty()),
+            _ => false,
+        })
     }
 
     /// Runs `f` on the connection index, if it has been built.

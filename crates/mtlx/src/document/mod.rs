@@ -433,7 +433,7 @@ impl Document {
     /// The element and its descendants in document order (pre-order), trivia
     /// excluded: MaterialX's `traverseTree`.
     pub fn descendants(&self, id: ElementId) -> Descendants<'_> {
-        Descendants { doc: self, stack: vec![id] }
+        Descendants { doc: self, top: id, next: Some(id) }
     }
 
     /// Every live element of the document in document order, the document
@@ -518,25 +518,52 @@ impl Iterator for Children<'_> {
 }
 
 /// Pre-order iterator over an element and its descendants, trivia excluded.
+///
+/// It follows the tree's links (first child, next sibling, parent) and keeps
+/// no stack: each element is read about once, where a stack of pending
+/// children reads every child of a wide scope twice, far apart.
 pub struct Descendants<'a> {
     doc: &'a Document,
-    stack: Vec<ElementId>,
+    top: ElementId,
+    next: Option<ElementId>,
+}
+
+impl Descendants<'_> {
+    /// The first element of the sibling chain starting at `from` that is
+    /// not trivia.
+    fn first_element(&self, mut from: Option<ElementId>) -> Option<ElementId> {
+        while let Some(c) = from {
+            let d = self.doc.data(c);
+            if !d.kind.is_trivia() {
+                return Some(c);
+            }
+            from = d.next;
+        }
+        None
+    }
+
+    /// The element after `cur` in pre-order, within `top`'s subtree.
+    fn successor(&self, cur: ElementId) -> Option<ElementId> {
+        if let Some(child) = self.first_element(self.doc.data(cur).first_child) {
+            return Some(child);
+        }
+        let mut at = cur;
+        while at != self.top {
+            let d = self.doc.data(at);
+            if let Some(sibling) = self.first_element(d.next) {
+                return Some(sibling);
+            }
+            at = d.parent?;
+        }
+        None
+    }
 }
 
 impl Iterator for Descendants<'_> {
     type Item = ElementId;
     fn next(&mut self) -> Option<ElementId> {
-        let cur = self.stack.pop()?;
-        // Push children in reverse so the first child comes out first; the
-        // last child is found through `last_child` and `prev`, so no
-        // temporary vector is needed.
-        let mut child = self.doc.data(cur).last_child;
-        while let Some(c) = child {
-            if !self.doc.kind(c).is_trivia() {
-                self.stack.push(c);
-            }
-            child = self.doc.data(c).prev;
-        }
+        let cur = self.next?;
+        self.next = self.successor(cur);
         Some(cur)
     }
 }

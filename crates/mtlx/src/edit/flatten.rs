@@ -196,6 +196,9 @@ struct Template {
     /// Output name → feed, and the first output's name.
     feeds: FxHashMap<String, Feed>,
     first_output: Option<String>,
+    /// Whether the items hold definitions (a nodedef, an implementation, a
+    /// functional nodegraph...), which a copy adds to the document.
+    defines: bool,
 }
 
 /// Flattens nodes and nodegraphs, remembering across calls the names it
@@ -207,6 +210,12 @@ pub struct Flattener {
     templates: FxHashMap<DefRef, Rc<Template>>,
     defaults: FxHashMap<DefRef, Rc<FxHashMap<String, Binding>>>,
     geom_nodes: FxHashMap<(ElementId, String, String), ElementId>,
+    /// Nodes of the scope being flattened with their definition and
+    /// graph implementation (or none), resolved before its first edit.
+    resolved: FxHashMap<ElementId, Option<(DefRef, DefRef)>>,
+    /// Set once a copy has brought definitions into the document: from
+    /// then on every node is resolved when it is expanded.
+    resolved_stale: bool,
     /// Node categories (qualified) with at least one graph-implemented nodedef.
     graph_categories: FxHashMap<String, bool>,
     /// For nodes made by flattening: the expansion they came from, to stop
@@ -244,27 +253,56 @@ impl Flattener {
     /// included), until none is left.
     pub fn flatten_all_nodes(&mut self, doc: &mut Document) -> Result<FlattenSummary, FlattenError> {
         let before = self.summary;
+        let done = self.flatten_scopes(doc);
+        // Resolutions hold for one scan only: never carry them to a later call.
+        self.resolved.clear();
+        done?;
+        Ok(self.since(before))
+    }
+
+    fn flatten_scopes(&mut self, doc: &mut Document) -> Result<(), FlattenError> {
         let mut scopes = vec![ElementId::ROOT];
         while let Some(scope) = scopes.pop() {
             if !doc.is_live(scope) {
                 continue;
             }
-            let children: Vec<ElementId> = doc.child_elements(scope).collect();
             let defs = Definitions::of(doc);
             let mut work: Vec<ElementId> = Vec::new();
             let mut kept: Vec<ElementId> = Vec::new();
-            for &c in children.iter().rev() {
+            let mut inner: Vec<ElementId> = Vec::new();
+            // One pass over the scope, keeping only the nodes that may be
+            // graph-implemented: on a large document most are not, and
+            // each child is looked at once.
+            //
+            // Their definitions are resolved here, before any edit of the
+            // scope: the definitions' caches hold between edits only, and
+            // what an expansion changes (copies, and the bindings of the
+            // ports it reconnects) decides no other node's definition,
+            // unless a copy brings definitions of its own (`resolved_stale`).
+            self.resolved.clear();
+            for c in doc.children(scope) {
                 match doc.kind(c) {
+                    ElementKind::Node if !self.may_be_graph_implemented(doc, c) => {}
+                    ElementKind::Node
+                        if !self.resolved_stale && {
+                            let r = self.resolve(doc, c);
+                            self.resolved.insert(c, r);
+                            r.is_none()
+                        } => {}
                     // A material node at document scope is a root: replacing
                     // it would lose the root. What feeds it is flattened, and
                     // what it feeds gets a flattened copy of it.
                     ElementKind::Node if scope == ElementId::ROOT && is_material(doc, c) => kept.push(c),
                     ElementKind::Node => work.push(c),
-                    ElementKind::NodeGraph if !defs.is_functional(DefRef::local(c)) => scopes.push(c),
+                    ElementKind::NodeGraph if !defs.is_functional(DefRef::local(c)) => inner.push(c),
                     _ => {}
                 }
             }
-            for &root in kept.iter().rev() {
+            let stale_before = self.resolved_stale;
+            // Stacks: the first child is handled first.
+            work.reverse();
+            scopes.extend(inner.into_iter().rev());
+            for &root in &kept {
                 if Downstream::of(doc).ports_on_node(root).next().is_some() {
                     if let Some(made) = self.expand(doc, root, Keep::Node)? {
                         work.extend(made.iter().rev().filter(|&&m| doc.kind(m) == ElementKind::Node));
@@ -286,8 +324,14 @@ impl Flattener {
                     }
                 }
             }
+            if self.resolved_stale && !stale_before {
+                // A copy brought definitions while the scope was worked
+                // on: look at it again, nodes the scan passed over
+                // included (this happens once).
+                scopes.push(scope);
+            }
         }
-        Ok(self.since(before))
+        Ok(())
     }
 
     /// Dissolves compound nodegraph `graph` into its parent scope.
@@ -337,19 +381,13 @@ impl Flattener {
         node: ElementId,
         keep: Keep,
     ) -> Result<Option<Vec<ElementId>>, FlattenError> {
-        if !self.may_be_graph_implemented(doc, node) {
-            return Ok(None);
-        }
-        let defs = Definitions::of(doc);
-        let Some(nodedef) = defs.nodedef(node) else {
+        let resolved = match self.resolved.remove(&node) {
+            Some(pre) if !self.resolved_stale => pre,
+            _ => self.resolve(doc, node),
+        };
+        let Some((nodedef, graph)) = resolved else {
             return Ok(None);
         };
-        let Some(graph) = defs.implementation(nodedef, "") else {
-            return Ok(None);
-        };
-        if graph.doc(doc).kind(graph.id) != ElementKind::NodeGraph {
-            return Ok(None);
-        }
         let chain = self.chain_of.get(&node).copied();
         if self.chain_contains(chain, graph) {
             return Err(FlattenError::Recursive { node: doc.path(node), graph: graph.element(doc).path() });
@@ -391,6 +429,9 @@ impl Flattener {
             let copy = doc.copy_from(&template.doc, item, scope, &name, Position::Before(node))?;
             renamed.insert(old.to_owned(), name);
             made.push(copy);
+        }
+        if template.defines {
+            self.resolved_stale = true;
         }
 
         // Connections of the copies: among themselves, and to the interface.
@@ -453,6 +494,17 @@ impl Flattener {
         self.summary.nodes_flattened += 1;
         self.summary.elements_created += made.len();
         Ok(Some(made))
+    }
+
+    /// The nodedef of `node` and its implementation, when that is a nodegraph.
+    fn resolve(&mut self, doc: &Document, node: ElementId) -> Option<(DefRef, DefRef)> {
+        if !self.may_be_graph_implemented(doc, node) {
+            return None;
+        }
+        let defs = Definitions::of(doc);
+        let nodedef = defs.nodedef(node)?;
+        let graph = defs.implementation(nodedef, "")?;
+        (graph.doc(doc).kind(graph.id) == ElementKind::NodeGraph).then_some((nodedef, graph))
     }
 
     /// Whether any definition the node could resolve to is implemented by a
@@ -528,7 +580,7 @@ impl Flattener {
                 (Arc::new(scratch), id)
             }
         };
-        let items = tdoc
+        let items: Vec<ElementId> = tdoc
             .child_elements(id)
             .filter(|&c| matches!(tdoc.kind(c), ElementKind::Node | ElementKind::NodeGraph))
             .collect();
@@ -538,7 +590,16 @@ impl Flattener {
             first_output.get_or_insert_with(|| tdoc.name(o).to_owned());
             feeds.entry(tdoc.name(o).to_owned()).or_insert_with(|| Feed::of(&tdoc, o));
         }
-        let t = Rc::new(Template { doc: tdoc, graph: id, items, feeds, first_output });
+        let defines = items.iter().any(|&item| {
+            tdoc.descendants(item).any(|e| match tdoc.kind(e) {
+                ElementKind::NodeDef | ElementKind::Implementation | ElementKind::TargetDef | ElementKind::TypeDef => {
+                    true
+                }
+                ElementKind::NodeGraph => tdoc.attribute(e, "nodedef").is_some_and(|n| !n.is_empty()),
+                _ => false,
+            })
+        });
+        let t = Rc::new(Template { doc: tdoc, graph: id, items, feeds, first_output, defines });
         self.templates.insert(graph, Rc::clone(&t));
         Ok(t)
     }
