@@ -52,68 +52,66 @@ impl RefKind {
     }
 }
 
-/// The ports of one key: one inline (the usual case), or several.
+/// One key's ports, in element-id order: the first inline, and when there
+/// are several, all of them in a vector of their own. 24 bytes an entry,
+/// so the table of a large document stays small.
 #[derive(Clone, Debug)]
-enum Ports {
-    One(ElementId),
-    /// Never empty, in element-id order.
-    Many(Vec<ElementId>),
+struct Entry {
+    /// The upper half of the key's hash, to tell keys apart without
+    /// reading the document.
+    tag: u32,
+    scope: ElementId,
+    kind: RefKind,
+    /// The first port; the key's name is its binding attribute's value.
+    first: ElementId,
+    /// Every port (`first` included) when there are two or more.
+    all: Option<Box<Vec<ElementId>>>,
 }
 
-impl Ports {
-    fn as_slice(&self) -> &[ElementId] {
-        match self {
-            Ports::One(p) => std::slice::from_ref(p),
-            Ports::Many(v) => v,
-        }
-    }
-
-    fn first(&self) -> ElementId {
-        match self {
-            Ports::One(p) => *p,
-            Ports::Many(v) => v[0],
+impl Entry {
+    fn ports(&self) -> &[ElementId] {
+        match &self.all {
+            Some(all) => all,
+            None => std::slice::from_ref(&self.first),
         }
     }
 
     /// Adds `port` in id order (no-op if it is there already).
     fn insert(&mut self, port: ElementId) {
-        match self {
-            Ports::One(p) if *p == port => {}
-            Ports::One(p) => {
-                let p = *p;
-                *self = Ports::Many(if p < port { vec![p, port] } else { vec![port, p] });
+        match &mut self.all {
+            None if self.first == port => {}
+            None => {
+                let (a, b) = if self.first < port { (self.first, port) } else { (port, self.first) };
+                self.all = Some(Box::new(vec![a, b]));
             }
-            Ports::Many(v) => {
+            Some(all) => {
                 // Ports registered in id order (a build, a copy) go last.
-                if v.last().is_some_and(|&l| l < port) {
-                    v.push(port);
-                } else if let Err(at) = v.binary_search(&port) {
-                    v.insert(at, port);
+                if all.last().is_some_and(|&l| l < port) {
+                    all.push(port);
+                } else if let Err(at) = all.binary_search(&port) {
+                    all.insert(at, port);
                 }
             }
         }
+        self.first = self.ports()[0];
     }
 
     /// Removes `port`; returns whether none is left.
     fn remove(&mut self, port: ElementId) -> bool {
-        match self {
-            Ports::One(p) => *p == port,
-            Ports::Many(v) => {
-                if let Ok(at) = v.binary_search(&port) {
-                    v.remove(at);
-                }
-                v.is_empty()
-            }
+        let Some(all) = &mut self.all else { return self.first == port };
+        if let Ok(at) = all.binary_search(&port) {
+            all.remove(at);
         }
+        match all.len() {
+            0 => return true,
+            1 => {
+                self.first = all[0];
+                self.all = None;
+            }
+            _ => self.first = all[0],
+        }
+        false
     }
-}
-
-#[derive(Clone, Debug)]
-struct Entry {
-    hash: u64,
-    scope: ElementId,
-    kind: RefKind,
-    ports: Ports,
 }
 
 /// Ports by the (scope, kind, name) their bindings refer to. See the module docs.
@@ -130,14 +128,25 @@ fn key_hash(scope: ElementId, kind: RefKind, name: &str) -> u64 {
     h.finish()
 }
 
+fn tag(hash: u64) -> u32 {
+    (hash >> 32) as u32
+}
+
+/// The name of `entry`'s key: its first port's binding.
+fn name_of<'d>(doc: &'d Document, entry: &Entry) -> &'d str {
+    doc.attribute(entry.first, entry.kind.attribute()).unwrap_or("")
+}
+
+/// The hash of `entry`'s key, recomputed (when the table grows).
+fn entry_hash(doc: &Document, entry: &Entry) -> u64 {
+    key_hash(entry.scope, entry.kind, name_of(doc, entry))
+}
+
 /// Whether `entry` is the key (scope, kind, name) of `doc`, whose hash is
-/// `hash`. The hashes, scope and kind are compared first, so the document is
+/// `hash`. The tag, scope and kind are compared first, so the document is
 /// read (for the name) only when the key almost surely matches.
 fn is_key(doc: &Document, entry: &Entry, hash: u64, scope: ElementId, kind: RefKind, name: &str) -> bool {
-    entry.hash == hash
-        && entry.scope == scope
-        && entry.kind == kind
-        && doc.attribute(entry.ports.first(), kind.attribute()) == Some(name)
+    entry.tag == tag(hash) && entry.scope == scope && entry.kind == kind && name_of(doc, entry) == name
 }
 
 /// The references a port makes: (kind, name) pairs, from one pass over its
@@ -172,24 +181,18 @@ fn references(doc: &Document, port: ElementId) -> impl Iterator<Item = (RefKind,
 impl ConnectionIndex {
     /// Indexes every port of `doc`.
     pub fn build(doc: &Document) -> ConnectionIndex {
-        // In arena order, which is id order: each entry's ports come out
-        // sorted, and the walk reads the arena front to back. Collected
-        // first so the table is sized once.
-        let mut refs: Vec<(u64, ElementId, RefKind, &str, ElementId)> = Vec::new();
-        for index in 1..doc.arena_len() {
-            let port = ElementId::from_index(index);
-            if !doc.kind(port).is_port() || !doc.is_live(port) {
-                continue;
-            }
-            let Some(scope) = port_scope(doc, port) else { continue };
-            for (kind, name) in references(doc, port) {
-                refs.push((key_hash(scope, kind, name), scope, kind, name, port));
-            }
-        }
         let mut index = ConnectionIndex::default();
-        index.entries.reserve(refs.len(), |e| e.hash);
-        for (hash, scope, kind, name, port) in refs {
-            index.insert(doc, hash, scope, kind, name, port);
+        // Room for a reference per three elements (a node and its two
+        // inputs, one of them connected), so most documents are indexed
+        // without the table growing.
+        index.entries.reserve(doc.arena_len() / 3, |e| entry_hash(doc, e));
+        // In arena order, which is id order: each entry's ports come out
+        // sorted, and the walk reads the arena front to back.
+        for i in 1..doc.arena_len() {
+            let port = ElementId::from_index(i);
+            if doc.kind(port).is_port() && doc.is_live(port) {
+                index.add_port(doc, port);
+            }
         }
         index
     }
@@ -198,14 +201,15 @@ impl ConnectionIndex {
     /// document the index belongs to), in element-id order.
     pub fn ports(&self, doc: &Document, scope: ElementId, kind: RefKind, name: &str) -> &[ElementId] {
         let hash = key_hash(scope, kind, name);
-        self.entries.find(hash, |e| is_key(doc, e, hash, scope, kind, name)).map_or(&[], |e| e.ports.as_slice())
+        self.entries.find(hash, |e| is_key(doc, e, hash, scope, kind, name)).map_or(&[], Entry::ports)
     }
 
-    fn insert(&mut self, doc: &Document, hash: u64, scope: ElementId, kind: RefKind, name: &str, port: ElementId) {
-        match self.entries.entry(hash, |e| is_key(doc, e, hash, scope, kind, name), |e| e.hash) {
-            hashbrown::hash_table::Entry::Occupied(mut o) => o.get_mut().ports.insert(port),
+    fn insert(&mut self, doc: &Document, scope: ElementId, kind: RefKind, name: &str, port: ElementId) {
+        let hash = key_hash(scope, kind, name);
+        match self.entries.entry(hash, |e| is_key(doc, e, hash, scope, kind, name), |e| entry_hash(doc, e)) {
+            hashbrown::hash_table::Entry::Occupied(mut o) => o.get_mut().insert(port),
             hashbrown::hash_table::Entry::Vacant(v) => {
-                v.insert(Entry { hash, scope, kind, ports: Ports::One(port) });
+                v.insert(Entry { tag: tag(hash), scope, kind, first: port, all: None });
             }
         }
     }
@@ -217,7 +221,7 @@ impl ConnectionIndex {
         }
         let Some(scope) = port_scope(doc, port) else { return };
         for (kind, name) in references(doc, port) {
-            self.insert(doc, key_hash(scope, kind, name), scope, kind, name, port);
+            self.insert(doc, scope, kind, name, port);
         }
     }
 
@@ -231,7 +235,7 @@ impl ConnectionIndex {
         for (kind, name) in references(doc, port) {
             let hash = key_hash(scope, kind, name);
             if let Ok(mut o) = self.entries.find_entry(hash, |e| is_key(doc, e, hash, scope, kind, name)) {
-                if o.get_mut().ports.remove(port) {
+                if o.get_mut().remove(port) {
                     o.remove();
                 }
             }
