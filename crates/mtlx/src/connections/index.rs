@@ -219,9 +219,12 @@ impl ConnectionIndex {
         if !doc.kind(port).is_port() {
             return;
         }
-        let Some(scope) = port_scope(doc, port) else { return };
+        // Most ports of a large document hold a value: their scope (a walk
+        // to the parent) is looked up only when they refer to something.
+        let mut scope = None;
         for (kind, name) in references(doc, port) {
-            self.insert(doc, scope, kind, name, port);
+            let Some(s) = *scope.get_or_insert_with(|| port_scope(doc, port)) else { return };
+            self.insert(doc, s, kind, name, port);
         }
     }
 
