@@ -64,7 +64,9 @@ struct Entry {
     kind: RefKind,
     /// The first port; the key's name is its binding attribute's value.
     first: ElementId,
-    /// Every port (`first` included) when there are two or more.
+    /// Every port (`first` included) when there are two or more (boxed:
+    /// 8 bytes in every entry rather than a vector's 24).
+    #[allow(clippy::box_collection)]
     all: Option<Box<Vec<ElementId>>>,
 }
 

@@ -36,6 +36,10 @@ pub enum EditError {
     Refused(String),
 }
 
+/// For [`Document::copy_from_rewriting`]: the attributes a copy of a source
+/// element gets, or `None` for the source's own.
+pub(crate) type Rewrite<'r, 'a> = &'r mut dyn FnMut(ElementId) -> Option<Vec<(&'a str, &'a str)>>;
+
 /// Where a new child goes among its siblings.
 #[derive(Copy, Clone, Debug, PartialEq, Eq)]
 pub enum Position {
@@ -564,7 +568,23 @@ impl Document {
         name: &str,
         pos: Position,
     ) -> Result<ElementId, EditError> {
-        self.copy_with(from, src, parent, name, pos, None)
+        self.copy_with(from, src, parent, name, pos, None, None)
+    }
+
+    /// As [`Document::copy_from`], but each copied element takes the
+    /// attributes `rewrite` gives for its source element, when it gives
+    /// some (in place of the source's own): a copy that is to be rewired
+    /// is written once, in its final form.
+    pub(crate) fn copy_from_rewriting(
+        &mut self,
+        from: &Document,
+        src: ElementId,
+        parent: ElementId,
+        name: &str,
+        pos: Position,
+        rewrite: Rewrite<'_, '_>,
+    ) -> Result<ElementId, EditError> {
+        self.copy_with(from, src, parent, name, pos, None, Some(rewrite))
     }
 
     /// As [`Document::copy_from`], but the copies keep their origins: the
@@ -587,9 +607,10 @@ impl Document {
             };
             map.push(id);
         }
-        self.copy_with(from, src, parent, name, pos, Some(&map))
+        self.copy_with(from, src, parent, name, pos, Some(&map), None)
     }
 
+    #[allow(clippy::too_many_arguments)]
     fn copy_with(
         &mut self,
         from: &Document,
@@ -598,6 +619,7 @@ impl Document {
         name: &str,
         pos: Position,
         files: Option<&[FileId]>,
+        mut rewrite: Option<Rewrite<'_, '_>>,
     ) -> Result<ElementId, EditError> {
         if !from.is_live(src) {
             return Err(EditError::NoSuchElement(src));
@@ -614,13 +636,19 @@ impl Document {
         let mut work = vec![(src, top)];
         while let Some((s, d)) = work.pop() {
             self.copy_origin(from, s, d, files);
-            for (k, v) in from.attributes(s) {
-                let span = if files.is_some() {
-                    from.attribute_origin(s, k).map_or(Span::default(), |o| o.span)
-                } else {
-                    Span::default()
-                };
-                self.push_attr_raw(d, k, v, span);
+            if let Some(attrs) = rewrite.as_mut().and_then(|r| r(s)) {
+                for (k, v) in attrs {
+                    self.push_attr_raw(d, k, v, Span::default());
+                }
+            } else {
+                for (k, v) in from.attributes(s) {
+                    let span = if files.is_some() {
+                        from.attribute_origin(s, k).map_or(Span::default(), |o| o.span)
+                    } else {
+                        Span::default()
+                    };
+                    self.push_attr_raw(d, k, v, span);
+                }
             }
             for child in from.children(s) {
                 let kind = from.kind(child);

@@ -43,7 +43,7 @@ use super::namer::Namer;
 use crate::connections::{self, Downstream, RefKind, Source};
 use crate::definitions::{DefRef, Definitions};
 use crate::document::{Document, EditError, ElementId, ElementKind, Position};
-use rustc_hash::FxHashMap;
+use rustc_hash::{FxHashMap, FxHashSet};
 use std::rc::Rc;
 use std::sync::Arc;
 
@@ -420,52 +420,54 @@ impl Flattener {
             downstream.push((port, feed.clone()));
         }
 
-        // Copies, under fresh names where the scope has the name taken.
+        // Fresh names for every copy first (free in the scope and among
+        // themselves), so each copy is written once, its connections to the
+        // others and to the interface already in their final form.
         let mut renamed: FxHashMap<String, String> = FxHashMap::default();
-        let mut made = Vec::with_capacity(template.items.len());
+        let mut names: Vec<String> = Vec::with_capacity(template.items.len());
+        let mut issued: FxHashSet<String> = FxHashSet::default();
         for &item in &template.items {
             let old = template.doc.name(item);
-            let name = self.namer.fresh(doc, scope, old);
-            let copy = doc.copy_from(&template.doc, item, scope, &name, Position::Before(node))?;
-            renamed.insert(old.to_owned(), name);
+            let name = self.namer.fresh_where(doc, scope, old, |n| !issued.contains(n));
+            issued.insert(name.clone());
+            renamed.insert(old.to_owned(), name.clone());
+            names.push(name);
+        }
+        let tdoc: &Document = &template.doc;
+        let mut made = Vec::with_capacity(template.items.len());
+        // Ports bound to a geometric property: bound after the copies, as
+        // that makes a node of its own.
+        let mut later: FxHashSet<ElementId> = FxHashSet::default();
+        let mut filled = 0;
+        for (&item, name) in template.items.iter().zip(&names) {
+            let is_graph = tdoc.kind(item) == ElementKind::NodeGraph;
+            let mut rewrite = |port: ElementId| {
+                // A node's ports and a nested graph's interface inputs live
+                // in the scope; a nested graph's outputs look inside it.
+                let kind = tdoc.kind(port);
+                let wired = tdoc.parent(port) == Some(item)
+                    && (kind == ElementKind::Input || (kind == ElementKind::Output && !is_graph));
+                if !wired {
+                    return None;
+                }
+                rewired(tdoc, port, &renamed, &bindings, &defaults, &mut later, &mut filled)
+            };
+            let copy = doc.copy_from_rewriting(tdoc, item, scope, name, Position::Before(node), &mut rewrite)?;
             made.push(copy);
         }
+        self.summary.values_filled += filled;
         if template.defines {
             self.resolved_stale = true;
         }
-
-        // Connections of the copies: among themselves, and to the interface.
-        for &copy in &made {
-            // A node's ports and a nested graph's interface inputs live in
-            // the scope; a nested graph's outputs look inside it.
-            let is_graph = doc.kind(copy) == ElementKind::NodeGraph;
-            let ports: Vec<ElementId> = doc
-                .children(copy)
-                .filter(|&p| match doc.kind(p) {
-                    ElementKind::Input => true,
-                    ElementKind::Output => !is_graph,
-                    _ => false,
-                })
-                .collect();
-            for port in ports {
-                for attr in ["nodename", "nodegraph"] {
-                    let new = doc.attribute(port, attr).and_then(|n| renamed.get(n)).cloned();
-                    if let Some(new) = new {
-                        doc.set_attribute(port, attr, &new)?;
-                    }
-                }
-                let Some(name) = doc.attribute(port, "interfacename").map(str::to_owned) else {
-                    continue;
-                };
-                if doc.kind(port) != ElementKind::Input {
-                    continue;
-                }
-                match bindings.get(&name).or_else(|| defaults.get(&name)) {
-                    Some(binding) => self.bind(doc, port, binding, scope, node)?,
-                    // Bound to nothing the definition declares: keep the
-                    // port's own value, drop the dangling reference.
-                    None => {
-                        doc.remove_attribute(port, "interfacename")?;
+        if !later.is_empty() {
+            for (&item, &copy) in template.items.iter().zip(&made) {
+                let pairs: Vec<(ElementId, ElementId)> = tdoc.children(item).zip(doc.children(copy)).collect();
+                for (source, port) in pairs {
+                    if later.contains(&source) {
+                        let wanted = tdoc.attribute(source, "interfacename").unwrap_or("");
+                        if let Some(binding) = bindings.get(wanted).or_else(|| defaults.get(wanted)) {
+                            self.bind(doc, port, binding, scope, node)?;
+                        }
                     }
                 }
             }
@@ -806,6 +808,64 @@ impl Flattener {
         self.summary.nodegraphs_dissolved += 1;
         Ok(())
     }
+}
+
+/// The attributes the copy of template port `port` gets: its connections
+/// to other copies renamed, and a binding to the interface replaced by what
+/// the instance (or the definition's default) binds there, as
+/// [`Flattener::bind`] would leave it. `None` when the copy is the port as
+/// it is. A binding to a geometric property is left for `bind` (`later`).
+fn rewired<'a>(
+    tdoc: &'a Document,
+    port: ElementId,
+    renamed: &'a FxHashMap<String, String>,
+    bindings: &'a FxHashMap<String, Binding>,
+    defaults: &'a FxHashMap<String, Binding>,
+    later: &mut FxHashSet<ElementId>,
+    filled: &mut usize,
+) -> Option<Vec<(&'a str, &'a str)>> {
+    let mut changed = false;
+    let mut out: Vec<(&'a str, &'a str)> = tdoc
+        .attributes(port)
+        .map(|(k, v)| match renamed.get(v).filter(|_| k == "nodename" || k == "nodegraph") {
+            Some(new) => {
+                changed = true;
+                (k, new.as_str())
+            }
+            None => (k, v),
+        })
+        .collect();
+    let interface = if tdoc.kind(port) == ElementKind::Input { tdoc.attribute(port, "interfacename") } else { None };
+    let Some(wanted) = interface else {
+        return changed.then_some(out);
+    };
+    match bindings.get(wanted).or_else(|| defaults.get(wanted)) {
+        // Bound to nothing the definition declares: keep the port's own
+        // value, drop the dangling reference.
+        None => out.retain(|(k, _)| *k != "interfacename"),
+        Some(binding) if binding.geomprop.is_some() => {
+            later.insert(port);
+            return changed.then_some(out);
+        }
+        Some(binding) => {
+            out.retain(|(k, _)| !BINDING_ATTRIBUTES.contains(k) && *k != "defaultgeomprop");
+            for (k, v) in &binding.attrs {
+                match out.iter_mut().find(|(existing, _)| existing == k) {
+                    Some(slot) => slot.1 = v,
+                    None => out.push((k, v)),
+                }
+            }
+            if !out.iter().any(|(k, _)| BINDING_ATTRIBUTES.contains(k)) {
+                let ty = out.iter().find(|(k, _)| *k == "type").map_or("", |(_, v)| *v);
+                let zero = zero_value(ty);
+                out.push(("value", zero));
+                if !zero.is_empty() {
+                    *filled += 1;
+                }
+            }
+        }
+    }
+    Some(out)
 }
 
 /// Reconnects `port` to what `feed` delivers, names passed through `renamed`.
