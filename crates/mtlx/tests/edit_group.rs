@@ -84,13 +84,6 @@ pub fn bypass_dots(doc: &mut Document, dots: &[ElementId]) {
     }
 }
 
-/// Whether an input of one of `nodes` has a binding that resolves to nothing.
-fn has_broken_binding(doc: &Document, nodes: &[ElementId]) -> bool {
-    nodes
-        .iter()
-        .any(|&n| doc.children_of_kind(n, ElementKind::Input).any(|i| mtlx::connections::connection(doc, i).is_err()))
-}
-
 fn is_material(doc: &Document, n: ElementId) -> bool {
     doc.attribute(n, "type") == Some("material")
 }
@@ -138,13 +131,6 @@ fn grouping_at_document_scope_keeps_every_root_and_validity() {
                 }
             };
             groupings += 1;
-            if has_broken_binding(&original, &set) {
-                // A binding that refers to nothing by our rules (MaterialX
-                // reads `interfacename` at document scope as naming a
-                // document-scope <input>): no meaning to keep.
-                eprintln!("NOTE: {} ({what}): a grouped node has a broken binding; meaning not compared", short(path));
-                continue;
-            }
             let mut bypassed = doc.clone();
             bypass_dots(&mut bypassed, &grouped.dots);
             let got = signatures(&reread(&bypassed), false);

@@ -27,7 +27,7 @@
 //! `split_outr`).
 
 use super::namer::Namer;
-use crate::connections::{self, Downstream, Source};
+use crate::connections::{self, Broken, Downstream, Source};
 use crate::definitions::Definitions;
 use crate::document::{Document, EditError, ElementId, ElementKind, Position};
 use rustc_hash::{FxHashMap, FxHashSet};
@@ -103,6 +103,10 @@ enum Upstream {
     GraphOutput(ElementId, ElementId),
     /// An interface input of the enclosing nodegraph, by name.
     Interface(String),
+    /// A document-scope `<input>` named by an `interfacename` at document
+    /// scope: no connection by our rules, but MaterialX reads the document
+    /// as the graph element whose interface it names.
+    DocumentInput(ElementId),
 }
 
 /// One interface input to make: where it connects, its type, and the inner
@@ -145,7 +149,7 @@ pub fn group_with(
 ) -> Result<Grouped, GroupError> {
     let (scope, members) = check(doc, nodes, name)?;
     let set: FxHashSet<ElementId> = members.iter().copied().collect();
-    let incoming = plan_incoming(doc, &members, &set);
+    let incoming = plan_incoming(doc, scope, &members, &set);
     let outgoing = plan_outgoing(doc, &members, &set);
     check_dots(doc, &outgoing)?;
 
@@ -159,6 +163,7 @@ pub fn group_with(
     for inc in &incoming {
         let base = match &inc.upstream {
             Upstream::Interface(x) => x.clone(),
+            Upstream::DocumentInput(source) => doc.name(*source).to_owned(),
             _ => doc.name(inc.ports[0]).to_owned(),
         };
         let iname = namer.fresh(doc, graph, &base);
@@ -178,6 +183,7 @@ pub fn group_with(
                 doc.set_attribute(input, "output", &o)?;
             }
             Upstream::Interface(x) => doc.set_attribute(input, "interfacename", x)?,
+            Upstream::DocumentInput(source) => copy_document_input(doc, *source, input)?,
         }
         for &port in &inc.ports {
             clear_connection(doc, port)?;
@@ -263,12 +269,30 @@ fn check(doc: &Document, nodes: &[ElementId], name: &str) -> Result<(ElementId, 
 
 /// The connections coming into the group, one entry per source, in the
 /// order the inner inputs meet them.
-fn plan_incoming(doc: &Document, members: &[ElementId], set: &FxHashSet<ElementId>) -> Vec<Incoming> {
+fn plan_incoming(
+    doc: &Document,
+    scope: ElementId,
+    members: &[ElementId],
+    set: &FxHashSet<ElementId>,
+) -> Vec<Incoming> {
     let mut incoming: Vec<Incoming> = Vec::new();
     let mut by_source: FxHashMap<(Upstream, String), usize> = FxHashMap::default();
     for &m in members {
         for input in doc.children_of_kind(m, ElementKind::Input) {
-            let Ok(Some(c)) = connections::connection(doc, input) else { continue };
+            let c = match connections::connection(doc, input) {
+                Ok(Some(c)) => c,
+                Ok(None) => continue,
+                Err(Broken::NoSuchInterfaceInput { name, .. }) if scope == ElementId::ROOT => {
+                    // Left as it is, the binding would name an input of the
+                    // new graph: carry what MaterialX reads it as instead.
+                    if let Some(source) = doc.child_of_kind(ElementId::ROOT, &name, ElementKind::Input) {
+                        let ty = doc.attribute(input, "type").unwrap_or("").to_owned();
+                        push_incoming(&mut incoming, &mut by_source, Upstream::DocumentInput(source), ty, input);
+                    }
+                    continue;
+                }
+                Err(_) => continue,
+            };
             let upstream = match c.source {
                 Source::Node { node, .. } if set.contains(&node) => continue,
                 Source::Node { node, .. } => Upstream::Node(node, c.output_name.map(str::to_owned)),
@@ -280,17 +304,46 @@ fn plan_incoming(doc: &Document, members: &[ElementId], set: &FxHashSet<ElementI
                 Source::DocumentOutput { .. } => continue,
             };
             let ty = doc.attribute(input, "type").unwrap_or("").to_owned();
-            let key = (upstream.clone(), ty.clone());
-            match by_source.get(&key) {
-                Some(&k) => incoming[k].ports.push(input),
-                None => {
-                    by_source.insert(key, incoming.len());
-                    incoming.push(Incoming { upstream, ty, ports: vec![input] });
-                }
-            }
+            push_incoming(&mut incoming, &mut by_source, upstream, ty, input);
         }
     }
     incoming
+}
+
+/// Records that inner input `port` (of type `ty`) is fed by `upstream`:
+/// one interface input per source and type.
+fn push_incoming(
+    incoming: &mut Vec<Incoming>,
+    by_source: &mut FxHashMap<(Upstream, String), usize>,
+    upstream: Upstream,
+    ty: String,
+    port: ElementId,
+) {
+    let key = (upstream.clone(), ty.clone());
+    match by_source.get(&key) {
+        Some(&k) => incoming[k].ports.push(port),
+        None => {
+            by_source.insert(key, incoming.len());
+            incoming.push(Incoming { upstream, ty, ports: vec![port] });
+        }
+    }
+}
+
+/// Gives the new interface input `input` what the document-scope
+/// `<input>` `source` holds (its value and qualifiers, or its connection to
+/// a document-scope node): from the graph's interface, the inner bindings
+/// then read what MaterialX read through the document's. The document's
+/// `<input>` stays, for whatever else names it.
+fn copy_document_input(doc: &mut Document, source: ElementId, input: ElementId) -> Result<(), EditError> {
+    let attrs: Vec<(String, String)> = doc
+        .attributes(source)
+        .filter(|(k, _)| !matches!(*k, "name" | "type" | "interfacename" | "xpos" | "ypos"))
+        .map(|(k, v)| (k.to_owned(), v.to_owned()))
+        .collect();
+    for (k, v) in &attrs {
+        doc.set_attribute(input, k, v)?;
+    }
+    Ok(())
 }
 
 /// The connections going out of the group, one entry per node output.
