@@ -90,7 +90,7 @@ fn is_material(doc: &Document, n: ElementId) -> bool {
 
 /// Sets of document-scope nodes to group: the shader nodes, and each half
 /// of the others in document order (materials are roots and stay out).
-fn document_scope_sets(doc: &Document) -> Vec<(&'static str, Vec<ElementId>)> {
+pub(crate) fn document_scope_sets(doc: &Document) -> Vec<(&'static str, Vec<ElementId>)> {
     let nodes: Vec<ElementId> = doc
         .child_elements(ElementId::ROOT)
         .filter(|&e| doc.kind(e) == ElementKind::Node && !is_material(doc, e))

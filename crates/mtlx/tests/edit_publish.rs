@@ -48,14 +48,14 @@ fn ports(doc: &Document, nodedef: ElementId, kind: ElementKind) -> Value {
     Value::Array(list)
 }
 
-fn compound_graphs(doc: &Document) -> Vec<ElementId> {
+pub(crate) fn compound_graphs(doc: &Document) -> Vec<ElementId> {
     let defs = Definitions::of(doc);
     doc.all_elements()
         .filter(|&e| doc.kind(e) == ElementKind::NodeGraph && !defs.is_functional(DefRef::local(e)))
         .collect()
 }
 
-fn options(category: &str, replace: bool) -> PublishOptions {
+pub(crate) fn options(category: &str, replace: bool) -> PublishOptions {
     PublishOptions { category: category.to_owned(), replace, ..PublishOptions::default() }
 }
 

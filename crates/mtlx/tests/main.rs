@@ -5,6 +5,7 @@ mod support;
 mod edit_complete;
 mod edit_group;
 mod edit_interface;
+mod edit_materialx;
 mod edit_publish;
 mod export;
 mod flatten;

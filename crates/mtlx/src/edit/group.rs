@@ -269,12 +269,7 @@ fn check(doc: &Document, nodes: &[ElementId], name: &str) -> Result<(ElementId, 
 
 /// The connections coming into the group, one entry per source, in the
 /// order the inner inputs meet them.
-fn plan_incoming(
-    doc: &Document,
-    scope: ElementId,
-    members: &[ElementId],
-    set: &FxHashSet<ElementId>,
-) -> Vec<Incoming> {
+fn plan_incoming(doc: &Document, scope: ElementId, members: &[ElementId], set: &FxHashSet<ElementId>) -> Vec<Incoming> {
     let mut incoming: Vec<Incoming> = Vec::new();
     let mut by_source: FxHashMap<(Upstream, String), usize> = FxHashMap::default();
     for &m in members {
