@@ -6,7 +6,7 @@ use crate::edit_group::{attr, errors, fixture, reread};
 use crate::support::signature::signatures;
 use crate::support::{corpus_documents, read_with_library, short, standard_library};
 use mtlx::edit::{complete, minimize};
-use mtlx::{Document, WriteOptions};
+use mtlx::{Document, ElementKind, WriteOptions};
 
 fn text(doc: &Document) -> String {
     mtlx::write_string(doc, &WriteOptions { inline_includes: true })
@@ -16,7 +16,7 @@ fn text(doc: &Document) -> String {
 fn completing_every_corpus_document_keeps_every_root_and_minimising_undoes_it() {
     let docs = corpus_documents();
     let mut failures = Vec::new();
-    let (mut added, mut geomprops, mut roots_checked, mut valid_kept) = (0, 0, 0, 0);
+    let (mut added, mut outputs_added, mut geomprops, mut roots_checked, mut valid_kept) = (0, 0, 0, 0, 0);
     for path in &docs {
         let original = read_with_library(path);
         let before = signatures(&original, false);
@@ -24,6 +24,7 @@ fn completing_every_corpus_document_keeps_every_root_and_minimising_undoes_it() 
         let mut completed = original.clone();
         let summary = complete(&mut completed).unwrap();
         added += summary.inputs_added;
+        outputs_added += summary.outputs_added;
         geomprops += summary.geomprop_defaults_left_out;
         let completed = reread(&completed);
         let after = signatures(&completed, false);
@@ -44,8 +45,8 @@ fn completing_every_corpus_document_keeps_every_root_and_minimising_undoes_it() 
         // Completing again adds nothing.
         let mut twice = completed.clone();
         let again = complete(&mut twice).unwrap();
-        if again.inputs_added != 0 {
-            failures.push(format!("{}: a second completion added {}", short(path), again.inputs_added));
+        if again.inputs_added + again.outputs_added != 0 {
+            failures.push(format!("{}: a second completion added {again:?}", short(path)));
         }
         let mut a = completed;
         minimize(&mut a).unwrap();
@@ -60,11 +61,14 @@ fn completing_every_corpus_document_keeps_every_root_and_minimising_undoes_it() 
         }
     }
     eprintln!(
-        "completed {} documents: {added} inputs added, {geomprops} geometric-property defaults left to their \
+        "completed {} documents: {added} inputs and {outputs_added} outputs added, {geomprops} geometric-property defaults left to their \
          definitions, {roots_checked} roots checked, {valid_kept} valid documents stayed valid",
         docs.len()
     );
     assert!(failures.is_empty(), "{} failures:\n{}", failures.len(), failures.join("\n"));
+    if !docs.is_empty() {
+        assert!(outputs_added > 0, "no multioutput node of the corpus gained an output");
+    }
 }
 
 #[test]
@@ -122,4 +126,69 @@ fn minimise_of_complete_is_minimise() {
     let mut b = original;
     minimize(&mut b).unwrap();
     assert_eq!(text(&a), text(&b));
+}
+
+fn outputs_of(doc: &Document, node: &str) -> Vec<(String, String)> {
+    let node = doc.find_path(node).unwrap_or_else(|| panic!("{node}"));
+    doc.children_of_kind(node, ElementKind::Output)
+        .map(|o| (doc.name(o).to_owned(), doc.attribute(o, "type").unwrap_or("").to_owned()))
+        .collect()
+}
+
+fn named(list: &[(&str, &str)]) -> Vec<(String, String)> {
+    list.iter().map(|(n, t)| (n.to_string(), t.to_string())).collect()
+}
+
+#[test]
+fn completing_gives_multioutput_nodes_every_output_of_their_definition() {
+    if standard_library().is_none() {
+        return;
+    }
+    let mut doc = fixture("complete_outputs.mtlx");
+    let before = signatures(&doc, false);
+    let summary = complete(&mut doc).unwrap();
+    // split: 3; axes: outz; channels: outr, outg, outb. No input is missing.
+    assert_eq!(summary.outputs_added, 7, "{summary:?}");
+    assert_eq!(summary.inputs_added, 0, "{summary:?}");
+    assert_eq!(summary.nodes_changed, 3, "{summary:?}");
+    assert_eq!(outputs_of(&doc, "split"), named(&[("outr", "float"), ("outg", "float"), ("outb", "float")]));
+    assert_eq!(outputs_of(&doc, "axes"), named(&[("outx", "float"), ("outy", "float"), ("outz", "float")]));
+    assert_eq!(
+        outputs_of(&doc, "graph/channels"),
+        named(&[("outa", "float"), ("outr", "float"), ("outg", "float"), ("outb", "float")])
+    );
+    // Only the name and type: a value or connection would say more than the definition.
+    assert_eq!(doc.find_path("split/outr").map(|o| doc.attributes(o).count()), Some(1));
+    assert!(outputs_of(&doc, "sum").is_empty(), "a single-output node declares none");
+    assert_eq!(attr(&doc, "axes/outx", "doc"), Some("the first axis"), "authored outputs stay as they are");
+    let doc = reread(&doc);
+    assert!(errors(&doc).is_empty(), "{:?}", errors(&doc));
+    assert_eq!(signatures(&doc, false), before);
+    let mut again = doc.clone();
+    assert_eq!(complete(&mut again).unwrap().outputs_added, 0);
+}
+
+#[test]
+fn minimising_drops_outputs_that_only_repeat_their_declaration() {
+    if standard_library().is_none() {
+        return;
+    }
+    let mut doc = fixture("complete_outputs.mtlx");
+    let before = signatures(&doc, false);
+    let summary = minimize(&mut doc).unwrap();
+    // axes/outy and graph/channels/outa; axes/outx has a doc string.
+    assert_eq!(summary.outputs_removed, 2, "{summary:?}");
+    assert_eq!(summary.inputs_removed, 0, "{summary:?}");
+    assert_eq!(outputs_of(&doc, "axes"), named(&[("outx", "float")]));
+    assert!(outputs_of(&doc, "graph/channels").is_empty());
+    // What read the removed outputs reads the definition's, by name.
+    assert_eq!(attr(&doc, "sum/in2", "output"), Some("outy"));
+    let doc = reread(&doc);
+    assert!(errors(&doc).is_empty(), "{:?}", errors(&doc));
+    assert_eq!(signatures(&doc, false), before);
+    // And completing then minimising is minimising.
+    let mut a = fixture("complete_outputs.mtlx");
+    complete(&mut a).unwrap();
+    minimize(&mut a).unwrap();
+    assert_eq!(text(&a), text(&doc));
 }

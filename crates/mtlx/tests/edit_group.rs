@@ -6,6 +6,7 @@
 use crate::support::signature::signatures;
 use crate::support::{corpus_documents, parse_with_library, read_with_library, short, standard_library};
 use mtlx::connections::Downstream;
+use mtlx::diagnostic::Code;
 use mtlx::edit::{GroupError, Grouped, flatten_all_nodegraphs, group};
 use mtlx::validate::{is_valid, validate};
 use mtlx::{DefRef, Definitions, Document, ElementId, ElementKind, ReadOptions, WriteOptions};
@@ -334,4 +335,35 @@ fn groupings_that_cannot_be_made_are_refused() {
     assert!(matches!(group(&mut doc, &[], "g"), Err(GroupError::Empty)));
     // Nothing changed.
     assert_eq!(doc.parent(c[0]), Some(ElementId::ROOT));
+}
+
+#[test]
+fn a_document_scope_interfacename_is_carried_as_materialx_reads_it() {
+    if standard_library().is_none() {
+        return;
+    }
+    let mut doc = fixture("document_input.mtlx");
+    let before = signatures(&doc, false);
+    let codes = |doc: &Document| validate(doc).iter().filter(|d| d.is_error()).map(|d| d.code).collect::<Vec<_>>();
+    assert_eq!(codes(&doc), [Code::DocumentInput, Code::NoSuchInterfaceInput, Code::NoSuchInterfaceInput]);
+    let nodes = ids(&doc, &["tinted", "brightened"]);
+    let grouped = group(&mut doc, &nodes, "g").unwrap();
+    // Left as they were, both bindings would name an input of `g` that is not
+    // there (MaterialX: "Interface name not found"). One interface input
+    // takes the document input's value and qualifiers for both.
+    assert_eq!(grouped.inputs.len(), 1);
+    assert_eq!(attr(&doc, "g/tint", "value"), Some("0.2, 0.4, 0.6"));
+    assert_eq!(attr(&doc, "g/tint", "colorspace"), Some("srgb_texture"));
+    assert_eq!(attr(&doc, "g/tint", "type"), Some("color3"));
+    assert_eq!(attr(&doc, "g/tint", "interfacename"), None);
+    assert_eq!(attr(&doc, "g/tinted/in1", "interfacename"), Some("tint"));
+    assert_eq!(attr(&doc, "g/brightened/in1", "interfacename"), Some("tint"));
+    // The document's own <input> stays (whatever else names it still may).
+    assert_eq!(attr(&doc, "tint", "value"), Some("0.2, 0.4, 0.6"));
+    let mut bypassed = doc.clone();
+    bypass_dots(&mut bypassed, &grouped.dots);
+    let got = signatures(&reread(&bypassed), false);
+    let doc = reread(&doc);
+    assert_eq!(codes(&doc), [Code::DocumentInput], "only the document input itself is left to reject");
+    assert!(mismatches(&before, &got).is_empty(), "{:?}", mismatches(&before, &got));
 }

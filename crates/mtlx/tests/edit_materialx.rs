@@ -187,7 +187,7 @@ fn edited_fixtures_are_valid_for_materialx() {
     if standard_library().is_none() || !materialx_available() {
         return;
     }
-    let names = ["scene.mtlx", "complete.mtlx"];
+    let names = ["scene.mtlx", "complete.mtlx", "complete_outputs.mtlx", "document_input.mtlx"];
     let mut outputs = Outputs { dir: tempfile::tempdir().expect("a temporary folder"), edited: Vec::new() };
     for (k, name) in names.iter().enumerate() {
         let doc = fixture(name);

@@ -1,6 +1,7 @@
 //! `mtlx complete`: every node gets every input of its definition with its
-//! default value; `--minimize` drops each unconnected input that only
-//! repeats its default.
+//! default value (and a `multioutput` node every output); `--minimize` drops
+//! each unconnected input that only repeats its default, and each output
+//! that only repeats its declaration.
 
 use crate::args::CompleteArgs;
 use crate::commands::group::write;
@@ -14,12 +15,15 @@ pub fn run(args: CompleteArgs) -> CliResult {
     let failed = |e: mtlx::EditError| CliError::Refused(e.to_string());
     if args.minimize {
         let s = mtlx::edit::minimize(&mut doc).map_err(failed)?;
-        eprintln!("mtlx: removed {} input(s) from {} node(s)", s.inputs_removed, s.nodes_changed);
+        eprintln!(
+            "mtlx: removed {} input(s) and {} output(s) from {} node(s)",
+            s.inputs_removed, s.outputs_removed, s.nodes_changed
+        );
     } else {
         let s = mtlx::edit::complete(&mut doc).map_err(failed)?;
         eprintln!(
-            "mtlx: added {} input(s) to {} node(s); {} input(s) whose default is a geometric property left to the definition",
-            s.inputs_added, s.nodes_changed, s.geomprop_defaults_left_out
+            "mtlx: added {} input(s) and {} output(s) to {} node(s); {} input(s) whose default is a geometric property left to the definition",
+            s.inputs_added, s.outputs_added, s.nodes_changed, s.geomprop_defaults_left_out
         );
     }
     write(&doc, args.output.as_deref())

@@ -15,17 +15,29 @@
 //! - an input whose declaration has no value at all: an instance input must
 //!   bind something, and any value would be a new meaning.
 //!
+//! A node of type `multioutput` also gets every output its definition
+//! declares and it leaves out, as `<output name=... type=...>`: MaterialX
+//! 1.39 documents carry them on such instances (`separate3`, hair and
+//! conductor nodes of the corpus), and MaterialX looks an `output=` name up
+//! among the instance's own outputs as soon as it has one, so an instance
+//! declares all of them or none. A node with a single output gets none: no
+//! port may name it (`output=` on a node that is not `multioutput` is an
+//! error), and MaterialX would read a port naming no output as naming the
+//! instance's first one.
+//!
 //! Nodegraphs gain nothing: a compound nodegraph has no definition, and a
-//! functional one takes its interface from its nodedef (its own inputs would
-//! be a second, competing declaration, which validation rejects). Outputs
-//! are not added either: a node instance's outputs are its definition's, and
-//! MaterialX 1.39 documents declare them only on definitions.
+//! functional one takes its interface from its nodedef. Inputs of its own
+//! would be a second, competing declaration, which validation rejects, and
+//! it already has every output of its nodedef, or both validations reject
+//! it; an output added there would connect to nothing inside.
 //!
 //! **Minimising** is the reverse: every unconnected input of a node whose
 //! value is its definition's default, compared as values of its type (`1`
 //! and `1.0` are the same float; `0.5,0.5` and `0.5, 0.5` the same vector),
-//! with the same `colorspace`, `unit` and `unittype`, is removed. So
-//! `minimize(complete(doc))` is `minimize(doc)`.
+//! with the same `colorspace`, `unit` and `unittype`, is removed; so is
+//! every output of a `multioutput` node that only repeats its declaration
+//! (its name and type, nothing else). So `minimize(complete(doc))` is
+//! `minimize(doc)`.
 
 use crate::connections::Bindings;
 use crate::definitions::{DefRef, Definitions};
@@ -44,6 +56,10 @@ pub struct CompleteSummary {
     pub inputs_added: usize,
     /// Inputs removed (minimising).
     pub inputs_removed: usize,
+    /// Outputs added to `multioutput` nodes (completing).
+    pub outputs_added: usize,
+    /// Outputs removed from `multioutput` nodes (minimising).
+    pub outputs_removed: usize,
     /// Inputs left out because their default is a geometric property.
     pub geomprop_defaults_left_out: usize,
 }
@@ -58,17 +74,25 @@ fn nodes_with_definitions(doc: &Document) -> Vec<(ElementId, DefRef)> {
         .collect()
 }
 
-/// One input to add: its name, type, value and qualifiers.
-struct NewInput {
+/// One port to add: input or output, its name, type, value and qualifiers.
+struct NewPort {
+    category: &'static str,
     name: String,
     attrs: Vec<(&'static str, String)>,
 }
 
+/// Whether `node` is a `multioutput` instance of a nodedef with several
+/// outputs: the nodes whose outputs are completed and minimised.
+fn has_several_outputs(doc: &Document, defs: Definitions<'_>, node: ElementId, nodedef: DefRef) -> bool {
+    doc.attribute(node, "type") == Some("multioutput") && defs.nodedef_type(nodedef) == "multioutput"
+}
+
 /// Adds to every node each input of its definition it leaves out, with the
-/// default value; see the [module docs](self).
+/// default value, and to every `multioutput` node each output it leaves
+/// out; see the [module docs](self).
 pub fn complete(doc: &mut Document) -> Result<CompleteSummary, EditError> {
     let mut summary = CompleteSummary::default();
-    let mut plan: Vec<(ElementId, Vec<NewInput>)> = Vec::new();
+    let mut plan: Vec<(ElementId, Vec<NewPort>)> = Vec::new();
     {
         let defs = Definitions::of(doc);
         for (node, nodedef) in nodes_with_definitions(doc) {
@@ -89,7 +113,16 @@ pub fn complete(doc: &mut Document) -> Result<CompleteSummary, EditError> {
                         attrs.push((q, v.to_owned()));
                     }
                 }
-                missing.push(NewInput { name: d.name().to_owned(), attrs });
+                missing.push(NewPort { category: "input", name: d.name().to_owned(), attrs });
+            }
+            if has_several_outputs(doc, defs, node, nodedef) {
+                for decl in defs.active_outputs(nodedef) {
+                    let d = decl.element(doc);
+                    if doc.child(node, d.name()).is_none() {
+                        let attrs = vec![("type", d.type_name().unwrap_or("").to_owned())];
+                        missing.push(NewPort { category: "output", name: d.name().to_owned(), attrs });
+                    }
+                }
             }
             if !missing.is_empty() {
                 plan.push((node, missing));
@@ -98,19 +131,23 @@ pub fn complete(doc: &mut Document) -> Result<CompleteSummary, EditError> {
     }
     for (node, missing) in plan {
         summary.nodes_changed += 1;
-        for input in missing {
-            let id = doc.add_element(node, "input", &input.name, Position::Last)?;
-            for (k, v) in &input.attrs {
+        for port in missing {
+            let id = doc.add_element(node, port.category, &port.name, Position::Last)?;
+            for (k, v) in &port.attrs {
                 doc.set_attribute(id, k, v)?;
             }
-            summary.inputs_added += 1;
+            match port.category {
+                "output" => summary.outputs_added += 1,
+                _ => summary.inputs_added += 1,
+            }
         }
     }
     Ok(summary)
 }
 
 /// Removes every unconnected node input whose value is its definition's
-/// default; see the [module docs](self).
+/// default, and every output of a `multioutput` node that only repeats its
+/// declaration; see the [module docs](self).
 pub fn minimize(doc: &mut Document) -> Result<CompleteSummary, EditError> {
     let mut summary = CompleteSummary::default();
     let mut plan: Vec<ElementId> = Vec::new();
@@ -124,14 +161,23 @@ pub fn minimize(doc: &mut Document) -> Result<CompleteSummary, EditError> {
                     plan.push(input);
                 }
             }
+            if has_several_outputs(doc, defs, node, nodedef) {
+                plan.extend(
+                    doc.children_of_kind(node, ElementKind::Output)
+                        .filter(|&o| is_declared_output(doc, defs, nodedef, o)),
+                );
+            }
             if plan.len() > before {
                 summary.nodes_changed += 1;
             }
         }
     }
-    for input in plan {
-        doc.remove(input)?;
-        summary.inputs_removed += 1;
+    for port in plan {
+        match doc.kind(port) {
+            ElementKind::Output => summary.outputs_removed += 1,
+            _ => summary.inputs_removed += 1,
+        }
+        doc.remove(port)?;
     }
     Ok(summary)
 }
@@ -157,6 +203,17 @@ fn is_default(doc: &Document, defs: Definitions<'_>, types: &TypeRegistry, noded
     }
     QUALIFIERS.iter().all(|q| nonempty(doc.attribute(input, q)) == nonempty(d.attribute(q)))
         && types.same_value(ty, value, default)
+}
+
+/// Whether node output `output` only repeats its declaration: the name and
+/// type of an output of `nodedef`, and no other attribute (no value, no
+/// connection, no layout), as [`complete`] writes it.
+fn is_declared_output(doc: &Document, defs: Definitions<'_>, nodedef: DefRef, output: ElementId) -> bool {
+    let Some(decl) = defs.active_output(nodedef, doc.name(output)) else { return false };
+    let Some(ty) = doc.attribute(output, "type") else { return false };
+    decl.element(doc).type_name() == Some(ty)
+        && doc.attributes(output).all(|(k, _)| k == "type")
+        && doc.child_elements(output).next().is_none()
 }
 
 fn nonempty(v: Option<&str>) -> Option<&str> {

@@ -332,7 +332,7 @@ fn push_incoming(
 fn copy_document_input(doc: &mut Document, source: ElementId, input: ElementId) -> Result<(), EditError> {
     let attrs: Vec<(String, String)> = doc
         .attributes(source)
-        .filter(|(k, _)| !matches!(*k, "name" | "type" | "interfacename" | "xpos" | "ypos"))
+        .filter(|(k, _)| !matches!(*k, "type" | "interfacename" | "xpos" | "ypos"))
         .map(|(k, v)| (k.to_owned(), v.to_owned()))
         .collect();
     for (k, v) in &attrs {
