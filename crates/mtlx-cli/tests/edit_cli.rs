@@ -125,6 +125,24 @@ fn complete_and_minimize_round_trip() {
 }
 
 #[test]
+fn complete_declares_the_outputs_of_multioutput_nodes() {
+    if !libraries() {
+        return;
+    }
+    let out = mtlx(&["complete", &fixture("complete_outputs.mtlx")]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let text = stdout(&out);
+    assert!(text.contains("<output name=\"outg\" type=\"float\" />"), "{text}");
+    assert!(text.contains("<output name=\"outz\" type=\"float\" />"), "{text}");
+    assert!(stderr(&out).contains("added 0 input(s) and 7 output(s) to 3 node(s)"), "{}", stderr(&out));
+    let min = mtlx(&["complete", "--minimize", &fixture("complete_outputs.mtlx")]);
+    assert_eq!(min.status.code(), Some(0), "{}", stderr(&min));
+    assert!(!stdout(&min).contains("name=\"outy\""), "{}", stdout(&min));
+    assert!(stdout(&min).contains("name=\"outx\""), "{}", stdout(&min));
+    assert!(stderr(&min).contains("removed 0 input(s) and 2 output(s)"), "{}", stderr(&min));
+}
+
+#[test]
 fn interface_publishes_unpublishes_and_renames() {
     if !libraries() {
         return;
