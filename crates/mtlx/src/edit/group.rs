@@ -9,7 +9,10 @@
 //!   the enclosing nodegraph) is bound by `interfacename` to a new interface
 //!   input, which takes the connection. Inputs fed by the same source share
 //!   one interface input; an `interfacename="x"` binding to the enclosing
-//!   graph's interface becomes an interface input bound to `x` in turn.
+//!   graph's interface becomes an interface input bound to `x` in turn. At
+//!   document scope, where `interfacename` names nothing by our rules but a
+//!   document-scope `<input>` for MaterialX, the interface input takes what
+//!   that `<input>` holds, so the binding still reads it, validly.
 //! - **going out**: every port outside that is connected to a grouped node
 //!   (a sibling's input, a document or enclosing-graph output, another
 //!   nodegraph's interface input) is reconnected by `nodegraph` + `output`
