@@ -16,15 +16,11 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 
 /// MaterialX's nodedefs for every document-scope compound graph of each
-/// document, or `None` (after a loud note) without its Python bindings.
+/// document, or `None` (after a loud note) without its Python bindings
+/// (a failure under `CI`).
 fn materialx_answers(docs: &[PathBuf]) -> Option<Vec<Value>> {
-    let available = Command::new("python3")
-        .args(["-c", "import MaterialX"])
-        .stderr(Stdio::null())
-        .status()
-        .is_ok_and(|s| s.success());
-    if !available {
-        eprintln!("SKIPPED: MaterialX's Python bindings are not installed; nodedefs are not compared with MaterialX");
+    if !crate::edit_materialx::materialx_available() {
+        eprintln!("SKIPPED: nodedefs are not compared with MaterialX's");
         return None;
     }
     let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/support/materialx_publish.py");
