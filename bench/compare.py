@@ -26,8 +26,9 @@ Areas:
   write       every corpus document written to a string
   flatten     bench/flatten_vs_materialx.py's document, when that script and
               `mtlx flatten` exist
-  shadergraph bench/shadergraph_vs_materialx.py over the corpus, when that
-              script and `mtlx shadergraph` exist
+  shadergraph every renderable element of every corpus document, read and
+              built in-process (bench/shadergraph_vs_materialx.py: MaterialX
+              generates GLSL, which includes building its shader graph)
   memory      peak resident memory per element of a --memory-nodes document
               read (and, on both sides, validated and traversed), each side
               in a child process whose peak comes from getrusage
@@ -291,25 +292,21 @@ def area_flatten(ctx):
 
 def area_shadergraph(ctx):
     script = sibling_script("shadergraph_vs_materialx")
-    if script is None or not ctx.tools.cli_has("shadergraph"):
+    if script is None:
         return [Row("shadergraph", "(not available in this build)", 0, 0, None,
                     "hook: bench/shadergraph_vs_materialx.py")]
     import MaterialX.PyMaterialXGenGlsl as gl
-    library = materialx_library(ctx.library_dir)
+    # MaterialX's generator needs the GLSL sources of its own package (see
+    # the script); the definitions are the same 1.39.5 ones.
+    search = mx.getDefaultDataSearchPath()
+    library = mx.createDocument()
+    mx.loadLibraries(mx.getDefaultDataLibraryFolders(), search, library)
     gen = gl.GlslShaderGenerator.create()
-    search = mx.FileSearchPath(os.path.dirname(ctx.library_dir))
-    empty = os.path.join(tempfile.gettempdir(), f"mtlx-empty-{os.getpid()}.mtlx")
-    with open(empty, "w") as f:
-        f.write('<?xml version="1.0"?>\n<materialx version="1.39" />\n')
-    try:
-        base = min(script.mtlx_time(ctx.tools.cli(), empty, ctx.library_dir)[0] for _ in range(3))
-        theirs = sum(script.materialx_time(p, library, gen, search)[0] for p in ctx.resources)
-        ours = sum(max(script.mtlx_time(ctx.tools.cli(), p, ctx.library_dir)[0] - base, 0.0)
-                   for p in ctx.resources)
-    finally:
-        os.remove(empty)
-    return [Row("shadergraph", "corpus, every renderable element", theirs, ours, None,
-                "MaterialX also emits GLSL; mtlx less process start")]
+    exe = ctx.tools.example("shadergraph_timing")
+    a, b, median = interleaved(ctx.rounds, lambda: script.materialx_pass(ctx.resources, library, gen, search)[0],
+                               lambda: script.mtlx_pass(exe, ctx.library_dir, ctx.resources)[0])
+    return [Row("shadergraph", "corpus, every renderable element", a, b, None,
+                f"MaterialX also emits GLSL; median of rounds {median:.1f}x")]
 
 
 # ----- memory ---------------------------------------------------------------
