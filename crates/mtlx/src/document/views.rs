@@ -255,12 +255,12 @@ impl<'a> Interface<'a> {
 
     /// The input called `name`.
     pub fn input(self, name: &str) -> Option<Input<'a>> {
-        self.child(name).and_then(|c| Input::cast(c))
+        self.child(name).and_then(Input::cast)
     }
 
     /// The output called `name`.
     pub fn output(self, name: &str) -> Option<Output<'a>> {
-        self.child(name).and_then(|c| Output::cast(c))
+        self.child(name).and_then(Output::cast)
     }
 
     /// The `nodedef` attribute.

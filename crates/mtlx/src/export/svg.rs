@@ -148,8 +148,8 @@ pub fn render(diagram: &Diagram, direction: Direction) -> String {
     }
     out.push_str("</g>\n<g class=\"nodes\">\n");
     let ports = port_positions(diagram, &lay);
-    for i in 0..diagram.nodes.len() {
-        draw_node(&mut out, diagram, i, lay.nodes[i], &ports[i], direction);
+    for (i, node_ports) in ports.iter().enumerate().take(diagram.nodes.len()) {
+        draw_node(&mut out, diagram, i, lay.nodes[i], node_ports, direction);
     }
     out.push_str("</g>\n</svg>\n");
     out
