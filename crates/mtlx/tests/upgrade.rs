@@ -163,3 +163,27 @@ fn included_files_upgrade_from_their_own_version() {
     // The include directive is written back, not its upgraded content.
     assert!(write(&doc).contains("<xi:include href=\"include/old_graph.mtlx\" />"));
 }
+
+#[test]
+fn a_material_whose_shader_cannot_be_a_tag_stays_as_written() {
+    let path = fixtures().join("v1_37_shader_category_not_a_name.mtlx");
+    let doc = read(&path, true);
+    assert_eq!(doc.version(), Some("1.39"));
+    let root = doc.root();
+    // Nothing of the odd material is lost: it keeps its shaderref and binding.
+    let odd = doc.child(root, "odd").expect("the odd material is kept");
+    assert_eq!(doc.category(odd), "material");
+    let shaderref = doc.child(odd, "odd_ref").expect("its shaderref is kept");
+    assert_eq!(doc.attribute(shaderref, "node"), Some("standard'surface"));
+    let base = doc.child(shaderref, "base").expect("its binding is kept");
+    assert_eq!(doc.attribute(base, "value"), Some("0.5"));
+    // The other material is upgraded as usual.
+    let plain = doc.child(root, "plain").expect("the plain material");
+    assert_eq!(doc.category(plain), "surfacematerial");
+    let shader = doc.child(root, "plain_ref").expect("its shader node");
+    assert_eq!(doc.category(shader), "standard_surface");
+    // What is written reads back, unlike MaterialX's `<standard'surface>`.
+    let text = write(&doc);
+    let again = mtlx::read_str(&text, &path, &ReadOptions::default()).expect("the written text reads back");
+    assert_eq!(elements(&again), elements(&doc));
+}
