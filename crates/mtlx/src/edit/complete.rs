@@ -19,8 +19,9 @@
 //! declares and it leaves out, as `<output name=... type=...>`: MaterialX
 //! 1.39 documents carry them on such instances (`separate3`, hair and
 //! conductor nodes of the corpus), and MaterialX looks an `output=` name up
-//! among the instance's own outputs as soon as it has one, so an instance
-//! declares all of them or none. A node with a single output gets none: no
+//! among the instance's own outputs as soon as it has one: completed, an
+//! instance resolves every output name on itself. A node with a single
+//! output gets none: no
 //! port may name it (`output=` on a node that is not `multioutput` is an
 //! error), and MaterialX would read a port naming no output as naming the
 //! instance's first one.
