@@ -146,10 +146,38 @@ pub fn port_scope(doc: &Document, port: ElementId) -> Option<ElementId> {
 pub fn connection(doc: &Document, port: ElementId) -> Result<Option<Connection<'_>>, Broken> {
     let Some(scope) = port_scope(doc, port) else { return Ok(None) };
     let attr = |k: &str| doc.attribute(port, k).filter(|v| !v.is_empty());
-    let output_name = attr("output");
+    let binding = PortBinding {
+        interfacename: attr("interfacename"),
+        nodegraph: attr("nodegraph"),
+        nodename: attr("nodename"),
+        output: attr("output"),
+    };
+    connection_in(doc, port, scope, binding)
+}
+
+/// The non-empty binding attributes of a port, for [`connection_in`]: a
+/// caller that has read them already (validation reads every attribute of
+/// a port in one pass) does not look them up again.
+#[derive(Copy, Clone, Debug, Default)]
+pub(crate) struct PortBinding<'a> {
+    pub(crate) interfacename: Option<&'a str>,
+    pub(crate) nodegraph: Option<&'a str>,
+    pub(crate) nodename: Option<&'a str>,
+    pub(crate) output: Option<&'a str>,
+}
+
+/// [`connection`] of `port`, whose scope is `scope` (its [`port_scope`])
+/// and whose binding attributes are `binding`.
+pub(crate) fn connection_in<'a>(
+    doc: &'a Document,
+    port: ElementId,
+    scope: ElementId,
+    binding: PortBinding<'a>,
+) -> Result<Option<Connection<'a>>, Broken> {
+    let output_name = binding.output;
     let scope_path = || doc.path(scope);
 
-    if let Some(name) = attr("interfacename") {
+    if let Some(name) = binding.interfacename {
         if doc.kind(port) == ElementKind::Input {
             let input = interface_input(doc, scope, name)
                 .ok_or_else(|| Broken::NoSuchInterfaceInput { name: name.to_owned(), graph: scope_path() })?;
@@ -160,7 +188,7 @@ pub fn connection(doc: &Document, port: ElementId) -> Result<Option<Connection<'
             }));
         }
     }
-    if let Some(name) = attr("nodegraph") {
+    if let Some(name) = binding.nodegraph {
         let graph = doc
             .child_of_kind(scope, name, ElementKind::NodeGraph)
             .ok_or_else(|| Broken::NoSuchGraph { name: name.to_owned(), scope: scope_path() })?;
@@ -179,7 +207,7 @@ pub fn connection(doc: &Document, port: ElementId) -> Result<Option<Connection<'
             via: RefKind::Graph,
         }));
     }
-    if let Some(name) = attr("nodename") {
+    if let Some(name) = binding.nodename {
         let node = doc
             .child_of_kind(scope, name, ElementKind::Node)
             .ok_or_else(|| Broken::NoSuchNode { name: name.to_owned(), scope: scope_path() })?;

@@ -48,12 +48,28 @@ struct Entry {
 
 impl Entry {
     fn matches(&self, key: &CandidateKey<'_>) -> bool {
-        self.namespace.as_deref() == key.namespace
-            && &*self.category == key.category
-            && &*self.node_type == key.node_type
-            && &*self.version == key.version
-            && &*self.target == key.target
+        let namespace = match (self.namespace.as_deref(), key.namespace) {
+            (None, None) => true,
+            (Some(a), Some(b)) => same(a, b),
+            _ => false,
+        };
+        namespace
+            && same(&self.category, key.category)
+            && same(&self.node_type, key.node_type)
+            && same(&self.version, key.version)
+            && same(&self.target, key.target)
     }
+}
+
+/// `a == b`, without comparing the bytes of two empty strings: an empty
+/// `Box<str>` points nowhere, and the vector `memcmp` some C libraries use
+/// reads through that pointer under an empty mask, which the processor
+/// handles as a fault to suppress, hundreds of cycles each time (most keys
+/// have an empty version and target, so this was most of the cost of a
+/// look-up).
+#[inline]
+fn same(a: &str, b: &str) -> bool {
+    a.len() == b.len() && (a.is_empty() || a == b)
 }
 
 /// The revisions a cache's contents were computed at.

@@ -26,6 +26,7 @@ mod index;
 pub use index::DefinitionIndex;
 
 use candidates::CandidateKey;
+use std::sync::Arc;
 
 use crate::document::{Document, Element, ElementId, ElementKind};
 
@@ -67,6 +68,20 @@ pub struct Definitions<'a> {
     doc: &'a Document,
     own: &'a DefinitionIndex,
     lib: Option<&'a DefinitionIndex>,
+}
+
+/// The attributes of a node that choose its nodedef, for
+/// [`Definitions::nodedef_match_with`].
+#[derive(Copy, Clone, Debug, Default)]
+pub(crate) struct NodeFacts<'k> {
+    /// A non-empty `nodedef` attribute.
+    pub(crate) nodedef: Option<&'k str>,
+    /// The nearest non-empty `namespace` of the node or its ancestors.
+    pub(crate) namespace: Option<&'k str>,
+    /// `type`, "" when absent.
+    pub(crate) node_type: &'k str,
+    /// `version`, "" when absent.
+    pub(crate) version: &'k str,
 }
 
 /// The nodedef a node resolved to, with how well it matched.
@@ -149,21 +164,54 @@ impl<'a> Definitions<'a> {
     /// MaterialX's validation does).
     pub fn nodedef_match(self, node: DefRef, target: &str, allow_rough: bool) -> Option<NodeDefMatch> {
         let ndoc = node.doc(self.doc);
-        if let Some(name) = ndoc.attribute(node.id, "nodedef").filter(|n| !n.is_empty()) {
+        let nodedef = ndoc.attribute(node.id, "nodedef").filter(|n| !n.is_empty());
+        if let Some(name) = nodedef {
             return self.nodedef_named(node, name).map(|nodedef| NodeDefMatch { nodedef, exact: true });
         }
-        let category = ndoc.category(node.id);
-        let namespace = Self::namespace_of(ndoc, node.id);
-        let key = CandidateKey {
-            namespace,
-            category,
+        let facts = NodeFacts {
+            nodedef,
+            namespace: Self::namespace_of(ndoc, node.id),
             node_type: ndoc.attribute(node.id, "type").unwrap_or(""),
             version: ndoc.attribute(node.id, "version").unwrap_or(""),
+        };
+        self.nodedef_match_with(node, facts, target, allow_rough)
+    }
+
+    /// [`Definitions::nodedef_match`] for a node whose attributes the
+    /// caller has read already.
+    pub(crate) fn nodedef_match_with(
+        self,
+        node: DefRef,
+        facts: NodeFacts<'_>,
+        target: &str,
+        allow_rough: bool,
+    ) -> Option<NodeDefMatch> {
+        if let Some(name) = facts.nodedef {
+            return self.nodedef_named(node, name).map(|nodedef| NodeDefMatch { nodedef, exact: true });
+        }
+        let survivors = self.candidates(node, facts, target);
+        self.best_match(node, &survivors, allow_rough)
+    }
+
+    /// The nodedefs that pass every check of [`Definitions::nodedef_match`]
+    /// but the exact input match, for a node of `facts` (its `nodedef`
+    /// attribute aside), in resolution order; cached in the index.
+    pub(crate) fn candidates(self, node: DefRef, facts: NodeFacts<'_>, target: &str) -> Arc<[DefRef]> {
+        let key = CandidateKey {
+            namespace: facts.namespace,
+            category: node.doc(self.doc).category(node.id),
+            node_type: facts.node_type,
+            version: facts.version,
             target,
         };
-        let survivors = self.own.candidates.get_or_compute(self.doc, &key, || self.node_independent_candidates(&key));
+        self.own.candidates.get_or_compute(self.doc, &key, || self.node_independent_candidates(&key))
+    }
+
+    /// The first of `candidates` whose inputs `node`'s match exactly, else
+    /// (when `allow_rough`) the first one, as a rough match.
+    pub(crate) fn best_match(self, node: DefRef, candidates: &[DefRef], allow_rough: bool) -> Option<NodeDefMatch> {
         let mut rough = None;
-        for &nd in survivors.iter() {
+        for &nd in candidates {
             if !self.inputs_match_exactly(node, nd) {
                 if allow_rough && rough.is_none() {
                     rough = Some(NodeDefMatch { nodedef: nd, exact: false });
@@ -176,7 +224,7 @@ impl<'a> Definitions<'a> {
     }
 
     /// The nearest non-empty `namespace` of `context` or its ancestors.
-    fn namespace_of(doc: &Document, context: ElementId) -> Option<&str> {
+    pub(crate) fn namespace_of(doc: &Document, context: ElementId) -> Option<&str> {
         let mut cur = Some(context);
         while let Some(c) = cur {
             if let Some(ns) = doc.attribute(c, "namespace").filter(|n| !n.is_empty()) {

@@ -41,7 +41,8 @@ pub use views::*;
 
 use crate::source::{FileId, LineCol, Origin, SourceFile, Span};
 use child_index::ChildIndex;
-use interner::{Interner, Sym};
+pub(crate) use interner::Sym;
+use interner::Interner;
 use std::hash::BuildHasher;
 
 use std::path::Path;
@@ -292,6 +293,18 @@ impl Document {
         self.attr_slice(id).iter().find(|a| a.name == sym).map(|a| self.text_of(a.value))
     }
 
+    /// The symbol of attribute name `name` in this document, if any element
+    /// may carry it: with [`Document::attribute_symbols`], a caller reading
+    /// the same few attributes of many elements compares integers, not names.
+    pub(crate) fn attribute_symbol(&self, name: &str) -> Option<Sym> {
+        self.symbols.get(name)
+    }
+
+    /// The element's attributes in source order, as (name symbol, value).
+    pub(crate) fn attribute_symbols(&self, id: ElementId) -> impl Iterator<Item = (Sym, &str)> + '_ {
+        self.attr_slice(id).iter().map(move |a| (a.name, self.text_of(a.value)))
+    }
+
     /// Whether the element has attribute `name` (possibly empty).
     pub fn has_attribute(&self, id: ElementId, name: &str) -> bool {
         self.attribute(id, name).is_some()
@@ -388,6 +401,11 @@ impl Document {
     /// The first child, trivia included.
     pub fn first_child(&self, id: ElementId) -> Option<ElementId> {
         self.data(id).first_child
+    }
+
+    /// The last child, trivia included.
+    pub(crate) fn last_child(&self, id: ElementId) -> Option<ElementId> {
+        self.data(id).last_child
     }
 
     /// The next sibling, trivia included.

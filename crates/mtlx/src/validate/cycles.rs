@@ -14,17 +14,36 @@
 //! reported as a self-connection instead.
 
 use super::Checker;
-use crate::connections::{Source, connection};
+use crate::connections::Source;
 use crate::diagnostic::Code;
-use crate::document::{ElementId, ElementKind};
+use crate::document::{Document, ElementId, ElementKind};
 
 /// How many elements of a cycle the message spells out.
 const SHOWN: usize = 8;
 
 pub(super) fn check(c: &mut Checker<'_>, elements: &[ElementId]) {
-    let graph = build(c, elements);
+    for (node, port) in std::mem::take(&mut c.self_connections) {
+        report_self_connection(c, node, port);
+    }
+    let graph = build(c, elements.len());
     for component in strongly_connected(&graph) {
         report_cycle(c, &graph, elements, &component);
+    }
+}
+
+/// Records the edge (or self-connection) that `port`, of `owner`, makes
+/// by its connection to `source`.
+pub(super) fn record(c: &mut Checker<'_>, port: ElementId, owner: ElementId, owner_kind: ElementKind, source: Source) {
+    let doc = c.doc;
+    let Some(upstream) = upstream_vertex(doc, source) else { return };
+    // The vertices: nodes (for all their inputs), nodegraph interface
+    // inputs and outputs, and document-scope outputs.
+    match (doc.kind(port), owner_kind) {
+        (ElementKind::Input, ElementKind::Node) if upstream == owner => c.self_connections.push((owner, port)),
+        (ElementKind::Input, ElementKind::Node) => c.edges.push((owner, upstream)),
+        (ElementKind::Output, ElementKind::NodeGraph | ElementKind::Document)
+        | (ElementKind::Input, ElementKind::NodeGraph) => c.edges.push((port, upstream)),
+        _ => {}
     }
 }
 
@@ -44,50 +63,48 @@ impl Graph {
     }
 }
 
-fn build(c: &mut Checker<'_>, elements: &[ElementId]) -> Graph {
-    let doc = c.doc;
-    let vertex = |c: &Checker<'_>, id: ElementId| c.position(id).checked_sub(1);
-    let mut starts = Vec::with_capacity(elements.len() + 1);
-    let mut targets = Vec::new();
-    for &id in elements {
-        starts.push(targets.len() as u32);
-        let owner_kind = doc.parent(id).map(|p| doc.kind(p));
-        let ports: Vec<ElementId> = match (doc.kind(id), owner_kind) {
-            (ElementKind::Node, _) => doc.children_of_kind(id, ElementKind::Input).collect(),
-            (ElementKind::Output, Some(ElementKind::NodeGraph | ElementKind::Document))
-            | (ElementKind::Input, Some(ElementKind::NodeGraph)) => vec![id],
-            _ => continue,
-        };
-        for port in ports {
-            let Some(upstream) = upstream_element(c, port) else { continue };
-            if upstream == id && doc.kind(id) == ElementKind::Node {
-                let d = c
-                    .diagnostic(
-                        Code::SelfConnection,
-                        port,
-                        format!(
-                            "the input '{}' of node '{}' connects to the node itself",
-                            doc.name(port),
-                            doc.path(id)
-                        ),
-                    )
-                    .at_attribute(doc, "nodename");
-                c.push(d);
-                continue;
-            }
-            if let Some(v) = vertex(c, upstream) {
-                targets.push(v);
-            }
+/// The graph over `n` vertices (vertex `v` the element at document
+/// position `v + 1`) from the recorded edges, each vertex's in the order
+/// they were recorded.
+fn build(c: &mut Checker<'_>, n: usize) -> Graph {
+    let edges = std::mem::take(&mut c.edges);
+    let vertex = |id: ElementId| c.position(id).checked_sub(1);
+    let mut starts = vec![0u32; n + 1];
+    for &(from, to) in &edges {
+        if let (Some(v), Some(_)) = (vertex(from), vertex(to)) {
+            starts[v as usize + 1] += 1;
         }
     }
-    starts.push(targets.len() as u32);
+    for v in 0..n {
+        starts[v + 1] += starts[v];
+    }
+    let mut next = starts.clone();
+    let mut targets = vec![0u32; starts[n] as usize];
+    for &(from, to) in &edges {
+        if let (Some(v), Some(w)) = (vertex(from), vertex(to)) {
+            targets[next[v as usize] as usize] = w;
+            next[v as usize] += 1;
+        }
+    }
     Graph { starts, targets }
 }
 
-/// The element a port's connection comes from, as a vertex of the graph.
-fn upstream_element(c: &Checker<'_>, port: ElementId) -> Option<ElementId> {
+fn report_self_connection(c: &mut Checker<'_>, node: ElementId, port: ElementId) {
     let doc = c.doc;
-    match connection(doc, port).ok()??.source {
+    let d = c
+        .diagnostic(
+            Code::SelfConnection,
+            port,
+            format!("the input '{}' of node '{}' connects to the node itself", doc.name(port), doc.path(node)),
+        )
+        .at_attribute(doc, "nodename");
+    c.push(d);
+}
+
+/// The element a connection comes from, as a vertex of the graph (the port
+/// checks resolve every connection once and record this).
+pub(super) fn upstream_vertex(doc: &Document, source: Source) -> Option<ElementId> {
+    match source {
         Source::Node { node, .. } => Some(node),
         Source::GraphOutput { output, .. } | Source::DocumentOutput { output } => Some(output),
         // A functional graph's interface is its nodedef's, outside the graph

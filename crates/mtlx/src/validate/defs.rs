@@ -4,6 +4,7 @@
 //! names an existing geompropdef.
 
 use super::Checker;
+use super::attrs::Attrs;
 use crate::diagnostic::Code;
 use crate::document::{ElementId, ElementKind};
 
@@ -34,9 +35,9 @@ pub(super) fn check_implementation(c: &mut Checker<'_>, implementation: ElementI
     }
 }
 
-pub(super) fn check_defaultgeomprop(c: &mut Checker<'_>, input: ElementId) {
+pub(super) fn check_defaultgeomprop(c: &mut Checker<'_>, input: ElementId, attrs: &Attrs<'_>) {
     let doc = c.doc;
-    let Some(name) = doc.attribute(input, "defaultgeomprop").filter(|n| !n.is_empty()) else { return };
+    let Some(name) = attrs.defaultgeomprop() else { return };
     let owner_kind = doc.parent(input).map(|p| doc.kind(p));
     if !matches!(owner_kind, Some(ElementKind::NodeDef | ElementKind::NodeGraph)) {
         c.report_at(

@@ -7,7 +7,7 @@
 use super::{Checker, type_of};
 use crate::DefRef;
 use crate::diagnostic::Code;
-use crate::document::{ElementId, ElementKind};
+use crate::document::{Document, ElementId, ElementKind};
 
 pub(super) fn check_nodegraph(c: &mut Checker<'_>, graph: ElementId) {
     let doc = c.doc;
@@ -20,7 +20,6 @@ pub(super) fn check_nodegraph(c: &mut Checker<'_>, graph: ElementId) {
             format!("the nodegraph '{name}' has a version; versions belong on its nodedef"),
         );
     }
-    let outputs: Vec<ElementId> = doc.children_of_kind(graph, ElementKind::Output).collect();
     let nodedef_attr = doc.attribute(graph, "nodedef").filter(|n| !n.is_empty());
     let nodedef = c.defs.nodegraph_nodedef(DefRef::local(graph));
     if let (Some(nd_name), None) = (nodedef_attr, nodedef) {
@@ -32,11 +31,12 @@ pub(super) fn check_nodegraph(c: &mut Checker<'_>, graph: ElementId) {
         );
     }
     let Some(nodedef) = nodedef else {
-        if outputs.is_empty() && nodedef_attr.is_none() {
+        if nodedef_attr.is_none() && !has_output(doc, graph) {
             c.report(Code::NoOutputs, graph, format!("the nodegraph '{name}' has no outputs"));
         }
         return;
     };
+    let outputs: Vec<ElementId> = doc.children_of_kind(graph, ElementKind::Output).collect();
     let nd_name = nodedef.element(doc).name().to_owned();
     for input in doc.children_of_kind(graph, ElementKind::Input) {
         c.report(
@@ -95,4 +95,22 @@ pub(super) fn check_nodegraph(c: &mut Checker<'_>, graph: ElementId) {
             }
         }
     }
+}
+
+/// Whether `graph` has an output child. Outputs are usually declared first
+/// or last, so the children are searched from both ends at once: a large
+/// graph is not walked through for the answer.
+fn has_output(doc: &Document, graph: ElementId) -> bool {
+    let (mut front, mut back) = (doc.first_child(graph), doc.last_child(graph));
+    while let (Some(f), Some(b)) = (front, back) {
+        if doc.kind(f) == ElementKind::Output || doc.kind(b) == ElementKind::Output {
+            return true;
+        }
+        if f == b || doc.next_sibling(f) == Some(b) {
+            return false;
+        }
+        front = doc.next_sibling(f);
+        back = doc.prev_sibling(b);
+    }
+    false
 }

@@ -12,8 +12,12 @@ use crate::DefRef;
 use crate::diagnostic::Code;
 use crate::document::ElementId;
 
+/// `elements`: those with a non-empty `inherit`, in document order.
 pub(super) fn check(c: &mut Checker<'_>, elements: &[ElementId]) {
     let doc = c.doc;
+    if elements.is_empty() {
+        return;
+    }
     // The element each one inherits from, in the document, by arena index.
     let mut next: Vec<Option<ElementId>> = vec![None; doc.arena_len()];
     let mut any = false;

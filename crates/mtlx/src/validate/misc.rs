@@ -59,10 +59,9 @@ pub(super) fn check_backdrop(c: &mut Checker<'_>, backdrop: ElementId) {
     }
 }
 
-pub(super) fn check_collection_cycles(c: &mut Checker<'_>, elements: &[ElementId]) {
+/// `collections`: every collection, in document order.
+pub(super) fn check_collection_cycles(c: &mut Checker<'_>, collections: &[ElementId]) {
     let doc = c.doc;
-    let collections: Vec<ElementId> =
-        elements.iter().copied().filter(|&e| doc.kind(e) == ElementKind::Collection).collect();
     if collections.is_empty() {
         return;
     }
@@ -79,7 +78,7 @@ pub(super) fn check_collection_cycles(c: &mut Checker<'_>, elements: &[ElementId
     const ON_PATH: u8 = 1;
     const DONE: u8 = 2;
     let mut state = vec![UNSEEN; doc.arena_len()];
-    for &start in &collections {
+    for &start in collections {
         if state[start.index()] != UNSEEN {
             continue;
         }

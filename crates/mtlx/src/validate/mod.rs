@@ -24,6 +24,7 @@
 //! indexes); each node's definition is resolved once; the graph checks are
 //! single depth-first passes.
 
+mod attrs;
 mod cycles;
 mod defs;
 mod graphs;
@@ -34,10 +35,13 @@ mod nodes;
 mod ports;
 mod values;
 
-use crate::definitions::{Definitions, NodeDefMatch};
+use crate::definitions::{DefRef, Definitions, NodeDefMatch, NodeFacts};
 use crate::diagnostic::{Code, Diagnostic};
 use crate::document::{Document, ElementId, ElementKind};
 use crate::types::TypeRegistry;
+use attrs::{AttrKeys, Attrs};
+use rustc_hash::FxHashMap;
+use std::sync::Arc;
 
 /// Every problem in `doc`: errors and warnings, in document order.
 ///
@@ -64,17 +68,66 @@ pub fn is_valid(diagnostics: &[Diagnostic]) -> bool {
     !diagnostics.iter().any(Diagnostic::is_error)
 }
 
+/// The outputs of a nodedef, inherited ones included, as node checks need them.
+#[derive(Copy, Clone, Debug)]
+pub(crate) enum OutputShape<'a> {
+    /// No output.
+    None,
+    /// One output, of this type ("" when it has none).
+    One(&'a str),
+    /// This many outputs (more than one).
+    Many(usize),
+}
+
+/// What the checks ask of a nodedef, computed once per nodedef.
+struct NodeDefFacts<'a> {
+    outputs: OutputShape<'a>,
+    /// The names whose active input is uniform (usually none).
+    uniform_inputs: Box<[&'a str]>,
+}
+
+/// What chooses the nodedef candidates of a node (see
+/// `definitions/candidates.rs`), borrowed from the document.
+#[derive(Copy, Clone, PartialEq, Eq, Hash)]
+struct CandidateKey<'a> {
+    namespace: Option<&'a str>,
+    category: &'a str,
+    node_type: &'a str,
+    version: &'a str,
+}
+
 /// The state of one validation run: the document, its definitions, what
 /// has been found, and per-element facts computed once.
 pub(crate) struct Checker<'a> {
     pub(crate) doc: &'a Document,
     pub(crate) defs: Definitions<'a>,
     diagnostics: Vec<Diagnostic>,
+    /// Which attribute symbols of the document fill which [`Attrs`] slot.
+    keys: AttrKeys,
     /// Each node's definition (rough matches accepted, as MaterialX's
-    /// validation asks), by arena index; filled before any check runs.
-    nodedefs: Vec<Option<NodeDefMatch>>,
-    /// Document position of each element, by arena index, for sorting.
+    /// validation asks), by arena index: `None` until resolved, which is
+    /// when the node is reached in document order or, earlier, when a
+    /// connection needs it.
+    nodedefs: Vec<Option<Option<NodeDefMatch>>>,
+    /// Document position of each element reached so far, by arena index,
+    /// for sorting and for the graph checks.
     order: Vec<u32>,
+    /// The edges of the cycle check's graph, in document order of the ports
+    /// that make them: (downstream vertex, upstream vertex). The port checks
+    /// record them, so each connection is resolved once.
+    edges: Vec<(ElementId, ElementId)>,
+    /// Inputs connected to their own node: (node, input).
+    self_connections: Vec<(ElementId, ElementId)>,
+    /// The elements with a non-empty `inherit`, in document order.
+    inheriting: Vec<ElementId>,
+    /// The collections, in document order.
+    collections: Vec<ElementId>,
+    nodedef_facts: FxHashMap<DefRef, NodeDefFacts<'a>>,
+    /// The nodedef candidates per key, taken once per run from the
+    /// definition index's cache.
+    candidates: FxHashMap<CandidateKey<'a>, Arc<[DefRef]>>,
+    /// The nearest namespace of the last parent of a node resolved.
+    parent_namespace: Option<(ElementId, Option<&'a str>)>,
     units: Option<values::UnitTable>,
 }
 
@@ -84,59 +137,172 @@ impl<'a> Checker<'a> {
             doc,
             defs: Definitions::of(doc),
             diagnostics: Vec::new(),
+            keys: AttrKeys::of(doc),
             nodedefs: Vec::new(),
             order: Vec::new(),
+            edges: Vec::new(),
+            self_connections: Vec::new(),
+            inheriting: Vec::new(),
+            collections: Vec::new(),
+            nodedef_facts: FxHashMap::default(),
+            candidates: FxHashMap::default(),
+            parent_namespace: None,
             units: None,
         }
     }
 
+    /// One walk in document order runs every element's checks; the graph
+    /// checks (inheritance, cycles, collections) follow, over what the walk
+    /// gathered.
     fn run(&mut self) {
         let doc = self.doc;
-        let elements: Vec<ElementId> = doc.all_elements().collect();
         self.order = vec![0; doc.arena_len()];
         self.nodedefs = vec![None; doc.arena_len()];
-        for (position, &id) in elements.iter().enumerate() {
-            self.order[id.index()] = position as u32 + 1;
-            if doc.kind(id) == ElementKind::Node {
-                self.nodedefs[id.index()] = self.defs.nodedef_match(crate::DefRef::local(id), "", true);
-            }
-        }
-
         names::check_document(self);
         let registry = TypeRegistry::new(doc);
-        for &id in &elements {
-            values::check_type_and_value(self, &registry, id);
+        let mut elements = Vec::with_capacity(doc.arena_len());
+        for id in doc.all_elements() {
+            elements.push(id);
+            self.order[id.index()] = elements.len() as u32;
+            let kind = doc.kind(id);
+            let attrs = Attrs::read(doc, &self.keys, id);
+            values::check_type_and_value(self, &registry, id, &attrs);
             names::check_element(self, id);
-            match doc.kind(id) {
-                ElementKind::Node => nodes::check_node(self, id),
+            match kind {
+                ElementKind::Node => {
+                    if self.nodedefs[id.index()].is_none() {
+                        self.resolve_nodedef(id, &attrs);
+                    }
+                    nodes::check_node(self, id, &attrs);
+                }
                 ElementKind::NodeGraph => graphs::check_nodegraph(self, id),
                 ElementKind::NodeDef => defs::check_nodedef(self, id),
                 ElementKind::Implementation => defs::check_implementation(self, id),
                 ElementKind::Backdrop => misc::check_backdrop(self, id),
+                ElementKind::Collection => self.collections.push(id),
                 _ => {}
             }
-            if doc.kind(id).is_port() {
-                ports::check_port(self, id);
+            if kind.is_port() {
+                ports::check_port(self, id, &attrs);
             }
-            if doc.kind(id) == ElementKind::Input {
-                defs::check_defaultgeomprop(self, id);
+            if kind == ElementKind::Input {
+                defs::check_defaultgeomprop(self, id, &attrs);
             }
-            if doc.kind(id) == ElementKind::Token {
+            if kind == ElementKind::Token {
                 ports::check_token(self, id);
             }
-            if doc.has_attribute(id, "interfacename") {
+            if attrs.has_interfacename() {
                 ports::check_interfacename_allowed(self, id);
             }
-            if doc.has_attribute(id, "unittype") || doc.has_attribute(id, "unit") {
+            if attrs.has_unit_or_unittype() {
                 values::check_units(self, id);
             }
-            if doc.has_attribute(id, "collection") {
+            if attrs.has_collection() {
                 misc::check_collection_reference(self, id);
             }
+            if attrs.inherit().is_some() {
+                self.inheriting.push(id);
+            }
         }
-        inheritance::check(self, &elements);
+        let inheriting = std::mem::take(&mut self.inheriting);
+        inheritance::check(self, &inheriting);
         cycles::check(self, &elements);
-        misc::check_collection_cycles(self, &elements);
+        let collections = std::mem::take(&mut self.collections);
+        misc::check_collection_cycles(self, &collections);
+    }
+
+    /// The definition of node `node` (rough matches included), resolved on
+    /// first use.
+    pub(crate) fn nodedef_of(&mut self, node: ElementId) -> Option<NodeDefMatch> {
+        match self.nodedefs.get(node.index()) {
+            Some(Some(resolved)) => *resolved,
+            Some(None) if self.doc.kind(node) == ElementKind::Node => {
+                let attrs = Attrs::read(self.doc, &self.keys, node);
+                self.resolve_nodedef(node, &attrs)
+            }
+            _ => None,
+        }
+    }
+
+    /// [`Definitions::nodedef_match`] with rough matches, from the node's
+    /// attributes as read already; the candidates of each key are asked
+    /// of the definition index once per run.
+    fn resolve_nodedef(&mut self, node: ElementId, attrs: &Attrs<'a>) -> Option<NodeDefMatch> {
+        let doc = self.doc;
+        let defs = self.defs;
+        let found = if let Some(name) = attrs.nodedef() {
+            defs.nodedef_named(DefRef::local(node), name).map(|nodedef| NodeDefMatch { nodedef, exact: true })
+        } else {
+            let namespace = attrs.namespace().or_else(|| {
+                let parent = doc.parent(node)?;
+                match self.parent_namespace {
+                    Some((p, ns)) if p == parent => ns,
+                    _ => {
+                        let ns = Definitions::namespace_of(doc, parent);
+                        self.parent_namespace = Some((parent, ns));
+                        ns
+                    }
+                }
+            });
+            let key = CandidateKey {
+                namespace,
+                category: doc.category(node),
+                node_type: attrs.type_name(),
+                version: attrs.version().unwrap_or(""),
+            };
+            let survivors = self.candidates.entry(key).or_insert_with(|| {
+                let facts = NodeFacts {
+                    nodedef: None,
+                    namespace: key.namespace,
+                    node_type: key.node_type,
+                    version: key.version,
+                };
+                defs.candidates(DefRef::local(node), facts, "")
+            });
+            defs.best_match(DefRef::local(node), survivors, true)
+        };
+        if let Some(slot) = self.nodedefs.get_mut(node.index()) {
+            *slot = Some(found);
+        }
+        found
+    }
+
+    fn nodedef_facts(&mut self, nodedef: DefRef) -> &NodeDefFacts<'a> {
+        let doc = self.doc;
+        let defs = self.defs;
+        self.nodedef_facts.entry(nodedef).or_insert_with(|| {
+            let outputs = defs.active_outputs(nodedef);
+            let outputs = match outputs.as_slice() {
+                [] => OutputShape::None,
+                [only] => OutputShape::One(only.element(doc).type_name().unwrap_or("")),
+                many => OutputShape::Many(many.len()),
+            };
+            // Every uniform input along the chain whose name finds it, so
+            // the answer is `active_input`'s.
+            let uniform_inputs = defs
+                .inheritance_chain(nodedef)
+                .into_iter()
+                .flat_map(|link| {
+                    let d = link.doc(doc);
+                    d.children_of_kind(link.id, ElementKind::Input)
+                        .map(move |c| DefRef { in_library: link.in_library, id: c })
+                })
+                .filter(|input| input.element(doc).attribute("uniform") == Some("true"))
+                .filter(|&input| defs.active_input(nodedef, input.element(doc).name()) == Some(input))
+                .map(|input| input.element(doc).name())
+                .collect();
+            NodeDefFacts { outputs, uniform_inputs }
+        })
+    }
+
+    /// The outputs of `nodedef`.
+    pub(crate) fn output_shape(&mut self, nodedef: DefRef) -> OutputShape<'a> {
+        self.nodedef_facts(nodedef).outputs
+    }
+
+    /// Whether the active input `name` of `nodedef` is uniform.
+    pub(crate) fn declares_uniform(&mut self, nodedef: DefRef, name: &str) -> bool {
+        self.nodedef_facts(nodedef).uniform_inputs.contains(&name)
     }
 
     fn finish(mut self) -> Vec<Diagnostic> {
@@ -167,11 +333,6 @@ impl<'a> Checker<'a> {
     /// A new diagnostic, to be finished with labels and notes and then pushed.
     pub(crate) fn diagnostic(&self, code: Code, element: ElementId, message: impl Into<String>) -> Diagnostic {
         Diagnostic::new(self.doc, code, element, message)
-    }
-
-    /// The definition of node `node` (rough matches included).
-    pub(crate) fn nodedef_of(&self, node: ElementId) -> Option<NodeDefMatch> {
-        self.nodedefs.get(node.index()).copied().flatten()
     }
 
     /// The document position of `element` (1-based; 0 for the document).

@@ -9,20 +9,21 @@
 //! a category that has nodedefs of which none fits is an error ("Node
 //! interface doesn't support this output type").
 
-use super::{Checker, type_of};
+use super::attrs::Attrs;
+use super::{Checker, OutputShape, type_of};
 use crate::DefRef;
 use crate::definitions::Definitions;
 use crate::diagnostic::Code;
 use crate::document::{ElementId, ElementKind};
 
-pub(super) fn check_node(c: &mut Checker<'_>, node: ElementId) {
+pub(super) fn check_node(c: &mut Checker<'_>, node: ElementId, attrs: &Attrs<'_>) {
     let doc = c.doc;
     let category = doc.category(node);
-    let node_type = type_of(doc, node);
+    let node_type = attrs.type_name();
     if node_type.is_empty() {
         c.report(Code::MissingType, node, format!("the <{category}> node '{}' has no type", doc.name(node)));
     }
-    if let Some(name) = doc.attribute(node, "nodedef").filter(|n| !n.is_empty()) {
+    if let Some(name) = attrs.nodedef() {
         if c.defs.nodedef_named(DefRef::local(node), name).is_none() {
             c.report_at(
                 Code::NoSuchNodeDef,
@@ -38,8 +39,64 @@ pub(super) fn check_node(c: &mut Checker<'_>, node: ElementId) {
         return;
     };
     let nodedef = found.nodedef;
-    let nd_name = nodedef.element(doc).name().to_owned();
+    let nd_name = nodedef.element(doc).name();
 
+    // An exact match was found by checking that the definition declares
+    // every input with its type (a `nodedef` attribute is taken unchecked):
+    // only a rough or named one can leave an input undeclared or mistyped.
+    let inputs_checked = found.exact && attrs.nodedef().is_none();
+    if !inputs_checked {
+        check_inputs(c, node, nodedef, nd_name);
+    }
+
+    match c.output_shape(nodedef) {
+        OutputShape::None => {}
+        OutputShape::One(out_type) => {
+            if node_type != out_type && !node_type.is_empty() {
+                c.report_at(
+                    Code::NodeTypeMismatch,
+                    node,
+                    "type",
+                    format!(
+                        "the node '{}' is of type '{node_type}', but its definition {nd_name} outputs '{out_type}'",
+                        doc.name(node)
+                    ),
+                );
+            }
+        }
+        OutputShape::Many(count) => {
+            if node_type != "multioutput" && !node_type.is_empty() {
+                c.report_at(
+                    Code::NotMultiOutput,
+                    node,
+                    "type",
+                    format!(
+                        "the node '{}' is of type '{node_type}', but its definition {nd_name} has {count} outputs: its type must be multioutput",
+                        doc.name(node),
+                    ),
+                );
+            }
+        }
+    }
+
+    for output in doc.children_of_kind(node, ElementKind::Output) {
+        if c.defs.active_output(nodedef, doc.name(output)).is_none() {
+            c.report(
+                Code::UndeclaredOutput,
+                output,
+                format!(
+                    "the node '{}' has an output '{}', which its definition {nd_name} does not declare",
+                    doc.name(node),
+                    doc.name(output)
+                ),
+            );
+        }
+    }
+}
+
+/// Every input of `node` is declared by `nodedef` with its type.
+fn check_inputs(c: &mut Checker<'_>, node: ElementId, nodedef: DefRef, nd_name: &str) {
+    let doc = c.doc;
     for input in doc.children_of_kind(node, ElementKind::Input) {
         let name = doc.name(input);
         match c.defs.active_input(nodedef, name) {
@@ -68,53 +125,6 @@ pub(super) fn check_node(c: &mut Checker<'_>, node: ElementId) {
                     );
                 }
             }
-        }
-    }
-
-    let outputs = c.defs.active_outputs(nodedef);
-    match outputs.as_slice() {
-        [] => {}
-        [only] => {
-            let out_type = only.element(doc).type_name().unwrap_or("");
-            if node_type != out_type && !node_type.is_empty() {
-                c.report_at(
-                    Code::NodeTypeMismatch,
-                    node,
-                    "type",
-                    format!(
-                        "the node '{}' is of type '{node_type}', but its definition {nd_name} outputs '{out_type}'",
-                        doc.name(node)
-                    ),
-                );
-            }
-        }
-        _ => {
-            if node_type != "multioutput" && !node_type.is_empty() {
-                c.report_at(
-                    Code::NotMultiOutput,
-                    node,
-                    "type",
-                    format!(
-                        "the node '{}' is of type '{node_type}', but its definition {nd_name} has {} outputs: its type must be multioutput",
-                        doc.name(node),
-                        outputs.len()
-                    ),
-                );
-            }
-        }
-    }
-
-    for output in doc.children_of_kind(node, ElementKind::Output) {
-        if c.defs.active_output(nodedef, doc.name(output)).is_none() {
-            c.report(
-                Code::UndeclaredOutput,
-                output,
-                format!(
-                    "the node '{}' has an output '{}', which its definition {nd_name} does not declare",
-                    doc.name(node),
-                    doc.name(output)
-                ),
-            );
         }
     }
 }

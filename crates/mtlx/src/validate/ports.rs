@@ -17,9 +17,12 @@
 //! - `<output>`s connect by `nodename` only; `interfacename` only on inputs
 //!   and tokens.
 
-use super::{Checker, type_of};
+use super::attrs::Attrs;
+use super::{Checker, cycles, type_of};
 use crate::DefRef;
-use crate::connections::{Bindings, Broken, Connection, Source, connection, interface_input, port_scope};
+use crate::connections::{
+    Bindings, Broken, Connection, PortBinding, Source, connection, connection_in, interface_input, port_scope,
+};
 use crate::diagnostic::Code;
 use crate::document::{ElementId, ElementKind};
 
@@ -28,16 +31,31 @@ use crate::document::{ElementId, ElementKind};
 /// `image/file` from a `dot` of a filename).
 const PASS_THROUGH: [&str; 2] = ["constant", "dot"];
 
-pub(super) fn check_port(c: &mut Checker<'_>, port: ElementId) {
+pub(super) fn check_port(c: &mut Checker<'_>, port: ElementId, attrs: &Attrs<'_>) {
     let doc = c.doc;
+    // Ports of definitions declare; they do not connect.
+    let Some(scope) = port_scope(doc, port) else { return };
     let Some(owner) = doc.parent(port) else { return };
     let owner_kind = doc.kind(owner);
-    if port_scope(doc, port).is_none() {
-        // Ports of definitions declare; they do not connect.
-        return;
-    }
     let is_input = doc.kind(port) == ElementKind::Input;
-    let bindings = Bindings::of(doc, port);
+    let binding = PortBinding {
+        interfacename: attrs.interfacename(),
+        nodegraph: attrs.nodegraph(),
+        nodename: attrs.nodename(),
+        output: attrs.output(),
+    };
+    let bindings = Bindings {
+        value: attrs.value().is_some(),
+        nodename: binding.nodename.is_some(),
+        nodegraph: binding.nodegraph.is_some(),
+        interfacename: binding.interfacename.is_some(),
+        bare_output: binding.output.is_some() && binding.nodename.is_none() && binding.nodegraph.is_none(),
+    };
+    // Resolved once, for these checks and the cycle check's graph.
+    let resolved = connection_in(doc, port, scope, binding);
+    if let Ok(Some(conn)) = &resolved {
+        cycles::record(c, port, owner, owner_kind, conn.source);
+    }
 
     if is_input && matches!(owner_kind, ElementKind::Node | ElementKind::NodeGraph) {
         check_binding_count(c, port, owner_kind, bindings);
@@ -55,9 +73,9 @@ pub(super) fn check_port(c: &mut Checker<'_>, port: ElementId) {
         );
         return;
     }
-    match connection(doc, port) {
+    match resolved {
         Ok(None) => {}
-        Ok(Some(conn)) => check_connection(c, port, conn),
+        Ok(Some(conn)) => check_connection(c, port, attrs, conn),
         Err(broken) => report_broken(c, port, &broken),
     }
 }
@@ -157,14 +175,14 @@ fn report_broken(c: &mut Checker<'_>, port: ElementId, broken: &Broken) {
 }
 
 /// What arrives over a connection: the element that produces it and its type.
-struct Arrival {
+struct Arrival<'a> {
     /// The upstream output (or node, for a single-output node).
     from: ElementId,
     /// The type, if it is known.
-    type_name: Option<String>,
+    type_name: Option<&'a str>,
 }
 
-fn check_connection(c: &mut Checker<'_>, port: ElementId, conn: Connection<'_>) {
+fn check_connection(c: &mut Checker<'_>, port: ElementId, attrs: &Attrs<'_>, conn: Connection<'_>) {
     let doc = c.doc;
     let port_name = doc.name(port);
     let arrival = match conn.source {
@@ -192,12 +210,12 @@ fn check_connection(c: &mut Checker<'_>, port: ElementId, conn: Connection<'_>) 
                 ),
                 _ => {}
             }
-            Some(Arrival { from: output, type_name: doc.attribute(output, "type").map(str::to_owned) })
+            Some(Arrival { from: output, type_name: doc.attribute(output, "type") })
         }
         Source::Interface { graph, input } => {
             let idoc = input.doc(doc);
             let input_type = idoc.attribute(input.id, "type").unwrap_or("");
-            let port_type = type_of(doc, port);
+            let port_type = attrs.type_name();
             if input_type != port_type {
                 let mut d = c
                     .diagnostic(
@@ -234,12 +252,12 @@ fn check_connection(c: &mut Checker<'_>, port: ElementId, conn: Connection<'_>) 
                 c.push(d);
                 return;
             }
-            Some(Arrival { from: output, type_name: doc.attribute(output, "type").map(str::to_owned) })
+            Some(Arrival { from: output, type_name: doc.attribute(output, "type") })
         }
     };
     let Some(arrival) = arrival else { return };
-    if let Some(arriving) = &arrival.type_name {
-        let port_type = type_of(doc, port);
+    if let Some(arriving) = arrival.type_name {
+        let port_type = attrs.type_name();
         if !types_connect(port_type, arriving) {
             let attr = match conn.via {
                 crate::connections::RefKind::Node => "nodename",
@@ -260,7 +278,7 @@ fn check_connection(c: &mut Checker<'_>, port: ElementId, conn: Connection<'_>) 
             c.push(d);
         }
     }
-    if doc.kind(port) == ElementKind::Input && is_uniform(c, port) {
+    if doc.kind(port) == ElementKind::Input && is_uniform(c, port, attrs) {
         check_uniform(c, port, conn.source);
     }
 }
@@ -272,13 +290,13 @@ fn types_connect(port_type: &str, arriving: &str) -> bool {
 
 /// What arrives from node `node` (its output `output_name`, or its only
 /// output), reporting a missing, superfluous or unknown output name.
-fn node_arrival(
-    c: &mut Checker<'_>,
+fn node_arrival<'a>(
+    c: &mut Checker<'a>,
     port: ElementId,
     node: ElementId,
     instance_output: Option<ElementId>,
     output_name: Option<&str>,
-) -> Option<Arrival> {
+) -> Option<Arrival<'a>> {
     let doc = c.doc;
     let port_name = doc.name(port);
     let node_type = type_of(doc, node);
@@ -296,13 +314,13 @@ fn node_arrival(
             );
             return None;
         }
-        return Some(Arrival { from: node, type_name: doc.attribute(node, "type").map(str::to_owned) });
+        return Some(Arrival { from: node, type_name: doc.attribute(node, "type") });
     };
     // The output: the instance's own `<output>` child, else the definition's.
-    let declared = instance_output.map(|o| (o, doc.attribute(o, "type").unwrap_or("").to_owned())).or_else(|| {
+    let declared = instance_output.map(|o| (o, doc.attribute(o, "type").unwrap_or(""))).or_else(|| {
         let nd = nodedef?;
         let out = c.defs.active_output(nd, name)?;
-        Some((node, out.element(doc).type_name().unwrap_or("").to_owned()))
+        Some((node, out.element(doc).type_name().unwrap_or("")))
     });
     match declared {
         Some((from, type_name)) => {
@@ -344,9 +362,9 @@ fn node_arrival(
 
 /// Whether input `port` is uniform: by its own `uniform` attribute, or (on a
 /// node) by its definition's.
-fn is_uniform(c: &Checker<'_>, port: ElementId) -> bool {
+fn is_uniform(c: &mut Checker<'_>, port: ElementId, attrs: &Attrs<'_>) -> bool {
     let doc = c.doc;
-    if let Some(u) = doc.attribute(port, "uniform") {
+    if let Some(u) = attrs.uniform() {
         return u == "true";
     }
     let Some(owner) = doc.parent(port) else { return false };
@@ -354,9 +372,7 @@ fn is_uniform(c: &Checker<'_>, port: ElementId) -> bool {
         return false;
     }
     let Some(m) = c.nodedef_of(owner) else { return false };
-    c.defs
-        .active_input(m.nodedef, doc.name(port))
-        .is_some_and(|decl| decl.element(doc).attribute("uniform") == Some("true"))
+    c.declares_uniform(m.nodedef, doc.name(port))
 }
 
 /// A uniform input may be bound to an interface input, or to a constant or

@@ -12,6 +12,7 @@
 //!   document", "Unit definition does not exist in document").
 
 use super::Checker;
+use super::attrs::Attrs;
 use crate::diagnostic::Code;
 use crate::document::{Document, ElementId, ElementKind};
 use crate::types::{TypeRegistry, ValueProblem};
@@ -80,13 +81,13 @@ fn is_typed(kind: ElementKind) -> bool {
     kind.is_value_element() || matches!(kind, ElementKind::Node | ElementKind::GeomPropDef)
 }
 
-pub(super) fn check_type_and_value(c: &mut Checker<'_>, registry: &TypeRegistry, id: ElementId) {
+pub(super) fn check_type_and_value(c: &mut Checker<'_>, registry: &TypeRegistry, id: ElementId, attrs: &Attrs<'_>) {
     let doc = c.doc;
     let kind = doc.kind(id);
     if !is_typed(kind) {
         return;
     }
-    let Some(type_name) = doc.attribute(id, "type").filter(|t| !t.is_empty()) else { return };
+    let Some(type_name) = attrs.type_attr().filter(|t| !t.is_empty()) else { return };
     let Some(ty) = registry.resolve(type_name) else {
         c.report_at(
             Code::UnknownType,
@@ -102,7 +103,7 @@ pub(super) fn check_type_and_value(c: &mut Checker<'_>, registry: &TypeRegistry,
     if !kind.is_value_element() {
         return;
     }
-    let Some(text) = doc.attribute(id, "value") else { return };
+    let Some(text) = attrs.value() else { return };
     match ty.parse_value(text) {
         Err(e) if !e.materialx_accepts() => {
             c.report_at(
