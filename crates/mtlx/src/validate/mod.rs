@@ -82,18 +82,56 @@ pub(crate) enum OutputShape<'a> {
 /// What the checks ask of a nodedef, computed once per nodedef.
 struct NodeDefFacts<'a> {
     outputs: OutputShape<'a>,
+    /// Each name with an active input, and that input's `type`.
+    inputs: Box<[(&'a str, Option<&'a str>)]>,
     /// The names whose active input is uniform (usually none).
     uniform_inputs: Box<[&'a str]>,
 }
 
+impl NodeDefFacts<'_> {
+    /// [`Definitions::inputs_match_exactly`] through the table of inputs.
+    fn inputs_match_exactly(&self, doc: &Document, node: ElementId) -> bool {
+        doc.children_of_kind(node, ElementKind::Input).all(|input| {
+            let name = doc.name(input);
+            self.inputs
+                .iter()
+                .find(|(n, _)| same_str(n, name))
+                .is_some_and(|&(_, declared)| declared == doc.attribute(input, "type"))
+        })
+    }
+}
+
+/// `a == b`. Empty strings (most versions and targets) may have a dangling
+/// pointer, and comparing those bytes with a vector `memcmp` costs a
+/// suppressed fault each time (see `definitions/candidates.rs`).
+#[inline]
+fn same_str(a: &str, b: &str) -> bool {
+    a.len() == b.len() && (a.is_empty() || a == b)
+}
+
 /// What chooses the nodedef candidates of a node (see
 /// `definitions/candidates.rs`), borrowed from the document.
-#[derive(Copy, Clone, PartialEq, Eq, Hash)]
+#[derive(Copy, Clone, Eq, Hash)]
 struct CandidateKey<'a> {
     namespace: Option<&'a str>,
     category: &'a str,
     node_type: &'a str,
     version: &'a str,
+}
+
+impl PartialEq for CandidateKey<'_> {
+    fn eq(&self, other: &Self) -> bool {
+        let same = same_str;
+        let namespace = match (self.namespace, other.namespace) {
+            (None, None) => true,
+            (Some(a), Some(b)) => same(a, b),
+            _ => false,
+        };
+        namespace
+            && same(self.category, other.category)
+            && same(self.node_type, other.node_type)
+            && same(self.version, other.version)
+    }
 }
 
 /// The state of one validation run: the document, its definitions, what
@@ -250,16 +288,29 @@ impl<'a> Checker<'a> {
                 node_type: attrs.type_name(),
                 version: attrs.version().unwrap_or(""),
             };
-            let survivors = self.candidates.entry(key).or_insert_with(|| {
-                let facts = NodeFacts {
-                    nodedef: None,
-                    namespace: key.namespace,
-                    node_type: key.node_type,
-                    version: key.version,
-                };
-                defs.candidates(DefRef::local(node), facts, "")
-            });
-            defs.best_match(DefRef::local(node), survivors, true)
+            let survivors = self
+                .candidates
+                .entry(key)
+                .or_insert_with(|| {
+                    let facts = NodeFacts {
+                        nodedef: None,
+                        namespace: key.namespace,
+                        node_type: key.node_type,
+                        version: key.version,
+                    };
+                    defs.candidates(DefRef::local(node), facts, "")
+                })
+                .clone();
+            // `Definitions::best_match`, each candidate's inputs in a table.
+            let mut found = None;
+            for &nodedef in survivors.iter() {
+                if self.nodedef_facts(nodedef).inputs_match_exactly(doc, node) {
+                    found = Some(NodeDefMatch { nodedef, exact: true });
+                    break;
+                }
+                found = found.or(Some(NodeDefMatch { nodedef, exact: false }));
+            }
+            found
         };
         if let Some(slot) = self.nodedefs.get_mut(node.index()) {
             *slot = Some(found);
@@ -277,9 +328,9 @@ impl<'a> Checker<'a> {
                 [only] => OutputShape::One(only.element(doc).type_name().unwrap_or("")),
                 many => OutputShape::Many(many.len()),
             };
-            // Every uniform input along the chain whose name finds it, so
-            // the answer is `active_input`'s.
-            let uniform_inputs = defs
+            // Every input along the chain that its name finds, so each
+            // answer is `active_input`'s.
+            let active: Vec<DefRef> = defs
                 .inheritance_chain(nodedef)
                 .into_iter()
                 .flat_map(|link| {
@@ -287,11 +338,15 @@ impl<'a> Checker<'a> {
                     d.children_of_kind(link.id, ElementKind::Input)
                         .map(move |c| DefRef { in_library: link.in_library, id: c })
                 })
-                .filter(|input| input.element(doc).attribute("uniform") == Some("true"))
                 .filter(|&input| defs.active_input(nodedef, input.element(doc).name()) == Some(input))
-                .map(|input| input.element(doc).name())
                 .collect();
-            NodeDefFacts { outputs, uniform_inputs }
+            let inputs = active.iter().map(|i| (i.element(doc).name(), i.element(doc).type_name())).collect();
+            let uniform_inputs = active
+                .iter()
+                .filter(|i| i.element(doc).attribute("uniform") == Some("true"))
+                .map(|i| i.element(doc).name())
+                .collect();
+            NodeDefFacts { outputs, inputs, uniform_inputs }
         })
     }
 
@@ -302,7 +357,7 @@ impl<'a> Checker<'a> {
 
     /// Whether the active input `name` of `nodedef` is uniform.
     pub(crate) fn declares_uniform(&mut self, nodedef: DefRef, name: &str) -> bool {
-        self.nodedef_facts(nodedef).uniform_inputs.contains(&name)
+        self.nodedef_facts(nodedef).uniform_inputs.iter().any(|n| same_str(n, name))
     }
 
     fn finish(mut self) -> Vec<Diagnostic> {

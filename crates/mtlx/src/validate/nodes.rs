@@ -39,7 +39,8 @@ pub(super) fn check_node(c: &mut Checker<'_>, node: ElementId, attrs: &Attrs<'_>
         return;
     };
     let nodedef = found.nodedef;
-    let nd_name = nodedef.element(doc).name();
+    // For messages only.
+    let nd_name = NameOf(nodedef.element(doc));
 
     // An exact match was found by checking that the definition declares
     // every input with its type (a `nodedef` attribute is taken unchecked):
@@ -95,7 +96,7 @@ pub(super) fn check_node(c: &mut Checker<'_>, node: ElementId, attrs: &Attrs<'_>
 }
 
 /// Every input of `node` is declared by `nodedef` with its type.
-fn check_inputs(c: &mut Checker<'_>, node: ElementId, nodedef: DefRef, nd_name: &str) {
+fn check_inputs(c: &mut Checker<'_>, node: ElementId, nodedef: DefRef, nd_name: NameOf<'_>) {
     let doc = c.doc;
     for input in doc.children_of_kind(node, ElementKind::Input) {
         let name = doc.name(input);
@@ -160,5 +161,15 @@ fn report_no_definition(c: &mut Checker<'_>, node: ElementId, category: &str, no
             node,
             format!("the node '{}' is a <{category}>, a category no definition declares", doc.name(node)),
         );
+    }
+}
+
+/// Displays an element's name, looked up only when a message is written.
+#[derive(Copy, Clone)]
+struct NameOf<'a>(crate::document::Element<'a>);
+
+impl std::fmt::Display for NameOf<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.0.name())
     }
 }

@@ -104,6 +104,11 @@ pub(super) fn check_type_and_value(c: &mut Checker<'_>, registry: &TypeRegistry,
         return;
     }
     let Some(text) = attrs.value() else { return };
+    // The strict reading only refuses more than the lenient one: a value it
+    // accepts has nothing to report, and most values are such.
+    if ty.parse_value_strict(text).is_ok() {
+        return;
+    }
     match ty.parse_value(text) {
         Err(e) if !e.materialx_accepts() => {
             c.report_at(
