@@ -259,6 +259,11 @@ impl Document {
         self.symbols.resolve(self.data(id).category)
     }
 
+    /// The symbol of the element's category, for tables indexed by category.
+    pub(crate) fn category_symbol(&self, id: ElementId) -> Sym {
+        self.data(id).category
+    }
+
     /// The element's name; empty for the document and for trivia.
     pub fn name(&self, id: ElementId) -> &str {
         match self.data(id).kind {

@@ -33,15 +33,15 @@ mod misc;
 mod names;
 mod nodes;
 mod ports;
+mod resolve;
 mod values;
 
-use crate::definitions::{DefRef, Definitions, NodeDefMatch, NodeFacts};
+use crate::definitions::{DefRef, Definitions, NodeDefMatch};
 use crate::diagnostic::{Code, Diagnostic};
 use crate::document::{Document, ElementId, ElementKind};
 use crate::types::TypeRegistry;
 use attrs::{AttrKeys, Attrs};
-use rustc_hash::FxHashMap;
-use std::sync::Arc;
+pub(crate) use resolve::OutputShape;
 
 /// Every problem in `doc`: errors and warnings, in document order.
 ///
@@ -66,72 +66,6 @@ pub fn validate(doc: &Document) -> Vec<Diagnostic> {
 /// Whether `diagnostics` hold no error (warnings allowed).
 pub fn is_valid(diagnostics: &[Diagnostic]) -> bool {
     !diagnostics.iter().any(Diagnostic::is_error)
-}
-
-/// The outputs of a nodedef, inherited ones included, as node checks need them.
-#[derive(Copy, Clone, Debug)]
-pub(crate) enum OutputShape<'a> {
-    /// No output.
-    None,
-    /// One output, of this type ("" when it has none).
-    One(&'a str),
-    /// This many outputs (more than one).
-    Many(usize),
-}
-
-/// What the checks ask of a nodedef, computed once per nodedef.
-struct NodeDefFacts<'a> {
-    outputs: OutputShape<'a>,
-    /// Each name with an active input, and that input's `type`.
-    inputs: Box<[(&'a str, Option<&'a str>)]>,
-    /// The names whose active input is uniform (usually none).
-    uniform_inputs: Box<[&'a str]>,
-}
-
-impl NodeDefFacts<'_> {
-    /// [`Definitions::inputs_match_exactly`] through the table of inputs.
-    fn inputs_match_exactly(&self, doc: &Document, node: ElementId) -> bool {
-        doc.children_of_kind(node, ElementKind::Input).all(|input| {
-            let name = doc.name(input);
-            self.inputs
-                .iter()
-                .find(|(n, _)| same_str(n, name))
-                .is_some_and(|&(_, declared)| declared == doc.attribute(input, "type"))
-        })
-    }
-}
-
-/// `a == b`. Empty strings (most versions and targets) may have a dangling
-/// pointer, and comparing those bytes with a vector `memcmp` costs a
-/// suppressed fault each time (see `definitions/candidates.rs`).
-#[inline]
-fn same_str(a: &str, b: &str) -> bool {
-    a.len() == b.len() && (a.is_empty() || a == b)
-}
-
-/// What chooses the nodedef candidates of a node (see
-/// `definitions/candidates.rs`), borrowed from the document.
-#[derive(Copy, Clone, Eq, Hash)]
-struct CandidateKey<'a> {
-    namespace: Option<&'a str>,
-    category: &'a str,
-    node_type: &'a str,
-    version: &'a str,
-}
-
-impl PartialEq for CandidateKey<'_> {
-    fn eq(&self, other: &Self) -> bool {
-        let same = same_str;
-        let namespace = match (self.namespace, other.namespace) {
-            (None, None) => true,
-            (Some(a), Some(b)) => same(a, b),
-            _ => false,
-        };
-        namespace
-            && same(self.category, other.category)
-            && same(self.node_type, other.node_type)
-            && same(self.version, other.version)
-    }
 }
 
 /// The state of one validation run: the document, its definitions, what
@@ -160,12 +94,8 @@ pub(crate) struct Checker<'a> {
     inheriting: Vec<ElementId>,
     /// The collections, in document order.
     collections: Vec<ElementId>,
-    nodedef_facts: FxHashMap<DefRef, NodeDefFacts<'a>>,
-    /// The nodedef candidates per key, taken once per run from the
-    /// definition index's cache.
-    candidates: FxHashMap<CandidateKey<'a>, Arc<[DefRef]>>,
-    /// The nearest namespace of the last parent of a node resolved.
-    parent_namespace: Option<(ElementId, Option<&'a str>)>,
+    /// Nodedef resolution and what the checks ask of nodedefs, memoized.
+    resolver: resolve::Resolver<'a>,
     units: Option<values::UnitTable>,
 }
 
@@ -182,9 +112,7 @@ impl<'a> Checker<'a> {
             self_connections: Vec::new(),
             inheriting: Vec::new(),
             collections: Vec::new(),
-            nodedef_facts: FxHashMap::default(),
-            candidates: FxHashMap::default(),
-            parent_namespace: None,
+            resolver: resolve::Resolver::default(),
             units: None,
         }
     }
@@ -263,101 +191,23 @@ impl<'a> Checker<'a> {
     }
 
     /// [`Definitions::nodedef_match`] with rough matches, from the node's
-    /// attributes as read already; the candidates of each key are asked
-    /// of the definition index once per run.
+    /// attributes as read already.
     fn resolve_nodedef(&mut self, node: ElementId, attrs: &Attrs<'a>) -> Option<NodeDefMatch> {
-        let doc = self.doc;
-        let defs = self.defs;
-        let found = if let Some(name) = attrs.nodedef() {
-            defs.nodedef_named(DefRef::local(node), name).map(|nodedef| NodeDefMatch { nodedef, exact: true })
-        } else {
-            let namespace = attrs.namespace().or_else(|| {
-                let parent = doc.parent(node)?;
-                match self.parent_namespace {
-                    Some((p, ns)) if p == parent => ns,
-                    _ => {
-                        let ns = Definitions::namespace_of(doc, parent);
-                        self.parent_namespace = Some((parent, ns));
-                        ns
-                    }
-                }
-            });
-            let key = CandidateKey {
-                namespace,
-                category: doc.category(node),
-                node_type: attrs.type_name(),
-                version: attrs.version().unwrap_or(""),
-            };
-            let survivors = self
-                .candidates
-                .entry(key)
-                .or_insert_with(|| {
-                    let facts = NodeFacts {
-                        nodedef: None,
-                        namespace: key.namespace,
-                        node_type: key.node_type,
-                        version: key.version,
-                    };
-                    defs.candidates(DefRef::local(node), facts, "")
-                })
-                .clone();
-            // `Definitions::best_match`, each candidate's inputs in a table.
-            let mut found = None;
-            for &nodedef in survivors.iter() {
-                if self.nodedef_facts(nodedef).inputs_match_exactly(doc, node) {
-                    found = Some(NodeDefMatch { nodedef, exact: true });
-                    break;
-                }
-                found = found.or(Some(NodeDefMatch { nodedef, exact: false }));
-            }
-            found
-        };
+        let found = self.resolver.nodedef_match(self.doc, self.defs, node, attrs);
         if let Some(slot) = self.nodedefs.get_mut(node.index()) {
             *slot = Some(found);
         }
         found
     }
 
-    fn nodedef_facts(&mut self, nodedef: DefRef) -> &NodeDefFacts<'a> {
-        let doc = self.doc;
-        let defs = self.defs;
-        self.nodedef_facts.entry(nodedef).or_insert_with(|| {
-            let outputs = defs.active_outputs(nodedef);
-            let outputs = match outputs.as_slice() {
-                [] => OutputShape::None,
-                [only] => OutputShape::One(only.element(doc).type_name().unwrap_or("")),
-                many => OutputShape::Many(many.len()),
-            };
-            // Every input along the chain that its name finds, so each
-            // answer is `active_input`'s.
-            let active: Vec<DefRef> = defs
-                .inheritance_chain(nodedef)
-                .into_iter()
-                .flat_map(|link| {
-                    let d = link.doc(doc);
-                    d.children_of_kind(link.id, ElementKind::Input)
-                        .map(move |c| DefRef { in_library: link.in_library, id: c })
-                })
-                .filter(|&input| defs.active_input(nodedef, input.element(doc).name()) == Some(input))
-                .collect();
-            let inputs = active.iter().map(|i| (i.element(doc).name(), i.element(doc).type_name())).collect();
-            let uniform_inputs = active
-                .iter()
-                .filter(|i| i.element(doc).attribute("uniform") == Some("true"))
-                .map(|i| i.element(doc).name())
-                .collect();
-            NodeDefFacts { outputs, inputs, uniform_inputs }
-        })
-    }
-
     /// The outputs of `nodedef`.
     pub(crate) fn output_shape(&mut self, nodedef: DefRef) -> OutputShape<'a> {
-        self.nodedef_facts(nodedef).outputs
+        self.resolver.facts(self.doc, self.defs, nodedef).outputs
     }
 
     /// Whether the active input `name` of `nodedef` is uniform.
     pub(crate) fn declares_uniform(&mut self, nodedef: DefRef, name: &str) -> bool {
-        self.nodedef_facts(nodedef).uniform_inputs.iter().any(|n| same_str(n, name))
+        self.resolver.facts(self.doc, self.defs, nodedef).declares_uniform(name)
     }
 
     fn finish(mut self) -> Vec<Diagnostic> {

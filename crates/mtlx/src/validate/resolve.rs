@@ -1,0 +1,218 @@
+//! Each node's nodedef, and what the checks ask of nodedefs, computed once
+//! per run.
+//!
+//! The answer is [`Definitions::nodedef_match`]'s with rough matches (as
+//! MaterialX's validation asks), reached faster for the many nodes of a
+//! large document:
+//! - the candidates of a (namespace, category, type, version) come from the
+//!   definition index's cache once per run, and are found again by the
+//!   category's symbol (a document seldom uses one category with several
+//!   types) before any hashing;
+//! - each candidate's active inputs are a table of (name, type), so the
+//!   exact input match of a node compares strings and does not look the
+//!   inputs up in the library.
+
+use super::attrs::Attrs;
+use crate::definitions::{DefRef, Definitions, NodeDefMatch, NodeFacts};
+use crate::document::{Document, ElementId, ElementKind};
+use rustc_hash::FxHashMap;
+
+/// The outputs of a nodedef, inherited ones included, as node checks need them.
+#[derive(Copy, Clone, Debug)]
+pub(crate) enum OutputShape<'a> {
+    /// No output.
+    None,
+    /// One output, of this type ("" when it has none).
+    One(&'a str),
+    /// This many outputs (more than one).
+    Many(usize),
+}
+
+/// What the checks ask of one nodedef.
+pub(crate) struct NodeDefFacts<'a> {
+    pub(crate) outputs: OutputShape<'a>,
+    /// Each name with an active input, and that input's `type`.
+    inputs: Box<[(&'a str, Option<&'a str>)]>,
+    /// The names whose active input is uniform (usually none).
+    uniform_inputs: Box<[&'a str]>,
+}
+
+impl<'a> NodeDefFacts<'a> {
+    fn of(doc: &'a Document, defs: Definitions<'a>, nodedef: DefRef) -> NodeDefFacts<'a> {
+        let outputs = match defs.active_outputs(nodedef).as_slice() {
+            [] => OutputShape::None,
+            [only] => OutputShape::One(only.element(doc).type_name().unwrap_or("")),
+            many => OutputShape::Many(many.len()),
+        };
+        // Every input along the chain that its own name finds, so that each
+        // answer is `active_input`'s.
+        let active: Vec<DefRef> = defs
+            .inheritance_chain(nodedef)
+            .into_iter()
+            .flat_map(|link| {
+                link.doc(doc)
+                    .children_of_kind(link.id, ElementKind::Input)
+                    .map(move |c| DefRef { in_library: link.in_library, id: c })
+            })
+            .filter(|&input| defs.active_input(nodedef, input.element(doc).name()) == Some(input))
+            .collect();
+        let inputs = active.iter().map(|i| (i.element(doc).name(), i.element(doc).type_name())).collect();
+        let uniform_inputs = active
+            .iter()
+            .filter(|i| i.element(doc).attribute("uniform") == Some("true"))
+            .map(|i| i.element(doc).name())
+            .collect();
+        NodeDefFacts { outputs, inputs, uniform_inputs }
+    }
+
+    /// [`Definitions::inputs_match_exactly`]: every input of `node` is an
+    /// active input here, of the same type.
+    fn inputs_match_exactly(&self, doc: &Document, node: ElementId) -> bool {
+        doc.children_of_kind(node, ElementKind::Input).all(|input| {
+            let name = doc.name(input);
+            self.inputs
+                .iter()
+                .find(|(n, _)| same_str(n, name))
+                .is_some_and(|&(_, declared)| declared == doc.attribute(input, "type"))
+        })
+    }
+
+    /// Whether the active input `name` is uniform.
+    pub(crate) fn declares_uniform(&self, name: &str) -> bool {
+        self.uniform_inputs.iter().any(|n| same_str(n, name))
+    }
+}
+
+/// `a == b`. An empty string may have a dangling pointer, and comparing its
+/// bytes with a vector `memcmp` costs a suppressed fault each time (see
+/// `definitions/candidates.rs`); most versions are empty.
+#[inline]
+fn same_str(a: &str, b: &str) -> bool {
+    a.len() == b.len() && (a.is_empty() || a == b)
+}
+
+/// What chooses a node's candidates, borrowed from the document.
+#[derive(Copy, Clone, Eq, Hash)]
+struct CandidateKey<'a> {
+    namespace: Option<&'a str>,
+    category: &'a str,
+    node_type: &'a str,
+    version: &'a str,
+}
+
+impl PartialEq for CandidateKey<'_> {
+    fn eq(&self, other: &Self) -> bool {
+        let namespace = match (self.namespace, other.namespace) {
+            (None, None) => true,
+            (Some(a), Some(b)) => same_str(a, b),
+            _ => false,
+        };
+        namespace
+            && same_str(self.category, other.category)
+            && same_str(self.node_type, other.node_type)
+            && same_str(self.version, other.version)
+    }
+}
+
+/// The memo tables of one run.
+#[derive(Default)]
+pub(crate) struct Resolver<'a> {
+    /// Candidate lists: each nodedef with the index of its facts.
+    sets: Vec<Box<[(DefRef, u32)]>>,
+    /// The candidate list of each key.
+    by_key: FxHashMap<CandidateKey<'a>, u32>,
+    /// By category symbol: the last key of that category and its list.
+    by_category: Vec<Option<(CandidateKey<'a>, u32)>>,
+    facts: Vec<NodeDefFacts<'a>>,
+    facts_of: FxHashMap<DefRef, u32>,
+    /// The nearest namespace of the last parent of a node resolved.
+    parent_namespace: Option<(ElementId, Option<&'a str>)>,
+}
+
+impl<'a> Resolver<'a> {
+    /// The facts of `nodedef`.
+    pub(crate) fn facts(&mut self, doc: &'a Document, defs: Definitions<'a>, nodedef: DefRef) -> &NodeDefFacts<'a> {
+        let index = self.facts_index(doc, defs, nodedef);
+        &self.facts[index as usize]
+    }
+
+    fn facts_index(&mut self, doc: &'a Document, defs: Definitions<'a>, nodedef: DefRef) -> u32 {
+        if let Some(&index) = self.facts_of.get(&nodedef) {
+            return index;
+        }
+        let index = self.facts.len() as u32;
+        self.facts.push(NodeDefFacts::of(doc, defs, nodedef));
+        self.facts_of.insert(nodedef, index);
+        index
+    }
+
+    /// The nodedef of `node` (in `doc`), whose attributes are `attrs`, as
+    /// `defs.nodedef_match(node, "", true)`.
+    pub(crate) fn nodedef_match(
+        &mut self,
+        doc: &'a Document,
+        defs: Definitions<'a>,
+        node: ElementId,
+        attrs: &Attrs<'a>,
+    ) -> Option<NodeDefMatch> {
+        if let Some(name) = attrs.nodedef() {
+            return defs.nodedef_named(DefRef::local(node), name).map(|nodedef| NodeDefMatch { nodedef, exact: true });
+        }
+        let namespace = attrs.namespace().or_else(|| {
+            let parent = doc.parent(node)?;
+            match self.parent_namespace {
+                Some((p, ns)) if p == parent => ns,
+                _ => {
+                    let ns = Definitions::namespace_of(doc, parent);
+                    self.parent_namespace = Some((parent, ns));
+                    ns
+                }
+            }
+        });
+        let key = CandidateKey {
+            namespace,
+            category: doc.category(node),
+            node_type: attrs.type_name(),
+            version: attrs.version().unwrap_or(""),
+        };
+        let set = self.candidates(doc, defs, node, key) as usize;
+        let mut rough = None;
+        for k in 0..self.sets[set].len() {
+            let (nodedef, facts) = self.sets[set][k];
+            if self.facts[facts as usize].inputs_match_exactly(doc, node) {
+                return Some(NodeDefMatch { nodedef, exact: true });
+            }
+            rough = rough.or(Some(NodeDefMatch { nodedef, exact: false }));
+        }
+        rough
+    }
+
+    /// The index of the candidate list for `key` (that of `node`).
+    fn candidates(&mut self, doc: &'a Document, defs: Definitions<'a>, node: ElementId, key: CandidateKey<'a>) -> u32 {
+        let slot = doc.category_symbol(node).0 as usize;
+        if let Some(Some((last, set))) = self.by_category.get(slot) {
+            if *last == key {
+                return *set;
+            }
+        }
+        let set = match self.by_key.get(&key) {
+            Some(&set) => set,
+            None => {
+                let facts =
+                    NodeFacts { nodedef: None, namespace: key.namespace, node_type: key.node_type, version: key.version };
+                let survivors = defs.candidates(DefRef::local(node), facts, "");
+                let list: Box<[(DefRef, u32)]> =
+                    survivors.iter().map(|&nd| (nd, self.facts_index(doc, defs, nd))).collect();
+                let set = self.sets.len() as u32;
+                self.sets.push(list);
+                self.by_key.insert(key, set);
+                set
+            }
+        };
+        if self.by_category.len() <= slot {
+            self.by_category.resize(slot + 1, None);
+        }
+        self.by_category[slot] = Some((key, set));
+        set
+    }
+}
