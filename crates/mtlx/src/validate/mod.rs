@@ -36,7 +36,7 @@ mod ports;
 mod resolve;
 mod values;
 
-use crate::definitions::{DefRef, Definitions, NodeDefMatch};
+use crate::definitions::{Definitions, NodeDefMatch};
 use crate::diagnostic::{Code, Diagnostic};
 use crate::document::{Document, ElementId, ElementKind};
 use crate::types::TypeRegistry;
@@ -77,10 +77,10 @@ pub(crate) struct Checker<'a> {
     /// Which attribute symbols of the document fill which [`Attrs`] slot.
     keys: AttrKeys,
     /// Each node's definition (rough matches accepted, as MaterialX's
-    /// validation asks), by arena index: `None` until resolved, which is
-    /// when the node is reached in document order or, earlier, when a
-    /// connection needs it.
-    nodedefs: Vec<Option<Option<NodeDefMatch>>>,
+    /// validation asks), by arena index, as a [`resolve::Resolver`] code:
+    /// resolved when the node is reached in document order or, earlier,
+    /// when a connection needs it.
+    nodedefs: Vec<u32>,
     /// Document position of each element reached so far, by arena index,
     /// for sorting and for the graph checks.
     order: Vec<u32>,
@@ -123,7 +123,7 @@ impl<'a> Checker<'a> {
     fn run(&mut self) {
         let doc = self.doc;
         self.order = vec![0; doc.arena_len()];
-        self.nodedefs = vec![None; doc.arena_len()];
+        self.nodedefs = vec![resolve::UNRESOLVED; doc.arena_len()];
         names::check_document(self);
         let registry = TypeRegistry::new(doc);
         let mut elements = Vec::with_capacity(doc.arena_len());
@@ -136,7 +136,7 @@ impl<'a> Checker<'a> {
             names::check_element(self, id);
             match kind {
                 ElementKind::Node => {
-                    if self.nodedefs[id.index()].is_none() {
+                    if self.nodedefs[id.index()] == resolve::UNRESOLVED {
                         self.resolve_nodedef(id, &attrs);
                     }
                     nodes::check_node(self, id, &attrs);
@@ -177,37 +177,49 @@ impl<'a> Checker<'a> {
         misc::check_collection_cycles(self, &collections);
     }
 
-    /// The definition of node `node` (rough matches included), resolved on
-    /// first use.
+    /// The definition of node `node` (rough matches included).
     pub(crate) fn nodedef_of(&mut self, node: ElementId) -> Option<NodeDefMatch> {
+        let code = self.nodedef_code(node);
+        self.resolver.decode(code)
+    }
+
+    /// What the checks ask of the definition of node `node`.
+    fn node_facts(&mut self, node: ElementId) -> Option<&resolve::NodeDefFacts<'a>> {
+        let code = self.nodedef_code(node);
+        self.resolver.facts_of_code(code)
+    }
+
+    /// The outputs of the definition of node `node`.
+    pub(crate) fn node_output_shape(&mut self, node: ElementId) -> OutputShape<'a> {
+        self.node_facts(node).map_or(OutputShape::None, |f| f.outputs)
+    }
+
+    /// Whether the active input `name` of the definition of node `node` is uniform.
+    pub(crate) fn node_declares_uniform(&mut self, node: ElementId, name: &str) -> bool {
+        self.node_facts(node).is_some_and(|f| f.declares_uniform(name))
+    }
+
+    /// The resolver's code for the definition of `node`, resolving it on
+    /// first use.
+    fn nodedef_code(&mut self, node: ElementId) -> u32 {
         match self.nodedefs.get(node.index()) {
-            Some(Some(resolved)) => *resolved,
-            Some(None) if self.doc.kind(node) == ElementKind::Node => {
+            Some(&resolve::UNRESOLVED) if self.doc.kind(node) == ElementKind::Node => {
                 let attrs = Attrs::read(self.doc, &self.keys, node);
                 self.resolve_nodedef(node, &attrs)
             }
-            _ => None,
+            Some(&resolve::UNRESOLVED) | None => resolve::NO_NODEDEF,
+            Some(&code) => code,
         }
     }
 
     /// [`Definitions::nodedef_match`] with rough matches, from the node's
-    /// attributes as read already.
-    fn resolve_nodedef(&mut self, node: ElementId, attrs: &Attrs<'a>) -> Option<NodeDefMatch> {
-        let found = self.resolver.nodedef_match(self.doc, self.defs, node, attrs);
+    /// attributes as read already; returns and records its code.
+    fn resolve_nodedef(&mut self, node: ElementId, attrs: &Attrs<'a>) -> u32 {
+        let code = self.resolver.nodedef_match(self.doc, self.defs, node, attrs);
         if let Some(slot) = self.nodedefs.get_mut(node.index()) {
-            *slot = Some(found);
+            *slot = code;
         }
-        found
-    }
-
-    /// The outputs of `nodedef`.
-    pub(crate) fn output_shape(&mut self, nodedef: DefRef) -> OutputShape<'a> {
-        self.resolver.facts(self.doc, self.defs, nodedef).outputs
-    }
-
-    /// Whether the active input `name` of `nodedef` is uniform.
-    pub(crate) fn declares_uniform(&mut self, nodedef: DefRef, name: &str) -> bool {
-        self.resolver.facts(self.doc, self.defs, nodedef).declares_uniform(name)
+        code
     }
 
     fn finish(mut self) -> Vec<Diagnostic> {

@@ -50,7 +50,7 @@ pub(super) fn check_node(c: &mut Checker<'_>, node: ElementId, attrs: &Attrs<'_>
         check_inputs(c, node, nodedef, nd_name);
     }
 
-    match c.output_shape(nodedef) {
+    match c.node_output_shape(node) {
         OutputShape::None => {}
         OutputShape::One(out_type) => {
             if node_type != out_type && !node_type.is_empty() {

@@ -371,8 +371,7 @@ fn is_uniform(c: &mut Checker<'_>, port: ElementId, attrs: &Attrs<'_>) -> bool {
     if doc.kind(owner) != ElementKind::Node {
         return false;
     }
-    let Some(m) = c.nodedef_of(owner) else { return false };
-    c.declares_uniform(m.nodedef, doc.name(port))
+    c.node_declares_uniform(owner, doc.name(port))
 }
 
 /// A uniform input may be bound to an interface input, or to a constant or

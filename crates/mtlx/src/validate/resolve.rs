@@ -30,6 +30,7 @@ pub(crate) enum OutputShape<'a> {
 
 /// What the checks ask of one nodedef.
 pub(crate) struct NodeDefFacts<'a> {
+    nodedef: DefRef,
     pub(crate) outputs: OutputShape<'a>,
     /// Each name with an active input, and that input's `type`.
     inputs: Box<[(&'a str, Option<&'a str>)]>,
@@ -62,7 +63,7 @@ impl<'a> NodeDefFacts<'a> {
             .filter(|i| i.element(doc).attribute("uniform") == Some("true"))
             .map(|i| i.element(doc).name())
             .collect();
-        NodeDefFacts { outputs, inputs, uniform_inputs }
+        NodeDefFacts { nodedef, outputs, inputs, uniform_inputs }
     }
 
     /// [`Definitions::inputs_match_exactly`]: every input of `node` is an
@@ -129,11 +130,28 @@ pub(crate) struct Resolver<'a> {
     parent_namespace: Option<(ElementId, Option<&'a str>)>,
 }
 
+/// A node not resolved yet, in the codes of [`Resolver::nodedef_match`].
+pub(crate) const UNRESOLVED: u32 = u32::MAX;
+/// A node without a definition.
+pub(crate) const NO_NODEDEF: u32 = u32::MAX - 1;
+
 impl<'a> Resolver<'a> {
-    /// The facts of `nodedef`.
-    pub(crate) fn facts(&mut self, doc: &'a Document, defs: Definitions<'a>, nodedef: DefRef) -> &NodeDefFacts<'a> {
-        let index = self.facts_index(doc, defs, nodedef);
-        &self.facts[index as usize]
+    /// The match a code stands for.
+    pub(crate) fn decode(&self, code: u32) -> Option<NodeDefMatch> {
+        let facts = self.facts_of_code(code)?;
+        Some(NodeDefMatch { nodedef: facts.nodedef, exact: code & 1 == 1 })
+    }
+
+    /// The facts of the nodedef a code stands for.
+    pub(crate) fn facts_of_code(&self, code: u32) -> Option<&NodeDefFacts<'a>> {
+        if code >= NO_NODEDEF {
+            return None;
+        }
+        self.facts.get((code >> 1) as usize)
+    }
+
+    fn encode(facts: u32, exact: bool) -> u32 {
+        (facts << 1) | u32::from(exact)
     }
 
     fn facts_index(&mut self, doc: &'a Document, defs: Definitions<'a>, nodedef: DefRef) -> u32 {
@@ -147,16 +165,19 @@ impl<'a> Resolver<'a> {
     }
 
     /// The nodedef of `node` (in `doc`), whose attributes are `attrs`, as
-    /// `defs.nodedef_match(node, "", true)`.
+    /// `defs.nodedef_match(node, "", true)`, as a code for [`Resolver::decode`].
     pub(crate) fn nodedef_match(
         &mut self,
         doc: &'a Document,
         defs: Definitions<'a>,
         node: ElementId,
         attrs: &Attrs<'a>,
-    ) -> Option<NodeDefMatch> {
+    ) -> u32 {
         if let Some(name) = attrs.nodedef() {
-            return defs.nodedef_named(DefRef::local(node), name).map(|nodedef| NodeDefMatch { nodedef, exact: true });
+            return match defs.nodedef_named(DefRef::local(node), name) {
+                Some(nodedef) => Self::encode(self.facts_index(doc, defs, nodedef), true),
+                None => NO_NODEDEF,
+            };
         }
         let namespace = attrs.namespace().or_else(|| {
             let parent = doc.parent(node)?;
@@ -176,13 +197,14 @@ impl<'a> Resolver<'a> {
             version: attrs.version().unwrap_or(""),
         };
         let set = self.candidates(doc, defs, node, key) as usize;
-        let mut rough = None;
-        for k in 0..self.sets[set].len() {
-            let (nodedef, facts) = self.sets[set][k];
+        let mut rough = NO_NODEDEF;
+        for &(_, facts) in self.sets[set].iter() {
             if self.facts[facts as usize].inputs_match_exactly(doc, node) {
-                return Some(NodeDefMatch { nodedef, exact: true });
+                return Self::encode(facts, true);
             }
-            rough = rough.or(Some(NodeDefMatch { nodedef, exact: false }));
+            if rough == NO_NODEDEF {
+                rough = Self::encode(facts, false);
+            }
         }
         rough
     }
