@@ -41,8 +41,8 @@ pub use views::*;
 
 use crate::source::{FileId, LineCol, Origin, SourceFile, Span};
 use child_index::ChildIndex;
-pub(crate) use interner::Sym;
 use interner::Interner;
+pub(crate) use interner::Sym;
 use std::hash::BuildHasher;
 
 use std::path::Path;

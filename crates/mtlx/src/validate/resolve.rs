@@ -220,8 +220,12 @@ impl<'a> Resolver<'a> {
         let set = match self.by_key.get(&key) {
             Some(&set) => set,
             None => {
-                let facts =
-                    NodeFacts { nodedef: None, namespace: key.namespace, node_type: key.node_type, version: key.version };
+                let facts = NodeFacts {
+                    nodedef: None,
+                    namespace: key.namespace,
+                    node_type: key.node_type,
+                    version: key.version,
+                };
                 let survivors = defs.candidates(DefRef::local(node), facts, "");
                 let list: Box<[(DefRef, u32)]> =
                     survivors.iter().map(|&nd| (nd, self.facts_index(doc, defs, nd))).collect();
