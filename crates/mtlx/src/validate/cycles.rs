@@ -12,6 +12,11 @@
 //! component with more than one element is one diagnostic, showing one
 //! cycle through its first element. An input connected to its own node is
 //! reported as a self-connection instead.
+//!
+//! The port checks resolve every connection once and record its edge
+//! ([`record`]); the graph is built from those, in compressed rows indexed
+//! by document position, only when some edge points forward in the
+//! document (otherwise document order is a topological order).
 
 use super::Checker;
 use crate::connections::Source;
@@ -24,6 +29,12 @@ const SHOWN: usize = 8;
 pub(super) fn check(c: &mut Checker<'_>, elements: &[ElementId]) {
     for (node, port) in std::mem::take(&mut c.self_connections) {
         report_self_connection(c, node, port);
+    }
+    // When every edge points to an element earlier in the document (as in
+    // documents written upstream first), document order is a topological
+    // order: there is no cycle, and no graph to build.
+    if c.edges.iter().all(|&(from, to)| c.position(to) < c.position(from)) {
+        return;
     }
     let graph = build(c, elements.len());
     for component in strongly_connected(&graph) {
