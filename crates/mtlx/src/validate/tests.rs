@@ -53,3 +53,54 @@ fn diagnostics_come_in_document_order() {
         codes(text).into_iter().filter(|(c, _)| *c != Code::NoDefinition).filter_map(|(_, p)| p).collect();
     assert_eq!(paths, ["b/in1", "a/in1", "c/in1"]);
 }
+
+#[test]
+fn a_graph_output_anywhere_among_its_children_counts() {
+    let graph =
+        |children: &str| format!(r#"<materialx version="1.39"><nodegraph name="g">{children}</nodegraph></materialx>"#);
+    let node = |n: &str| {
+        format!(r#"<constant name="{n}" type="float"><input name="value" type="float" value="1" /></constant>"#)
+    };
+    let output = r#"<output name="o" type="float" nodename="a" />"#;
+    let cases = [
+        (format!("{output}{}{}{}", node("a"), node("b"), node("c")), false),
+        (format!("{}{}{}{output}", node("a"), node("b"), node("c")), false),
+        (format!("{}{}{output}{}{}", node("a"), node("b"), node("c"), node("d")), false),
+        (format!("{}{}{}", node("a"), node("b"), node("c")), true),
+        (node("a"), true),
+        (String::new(), true),
+    ];
+    for (children, no_outputs) in cases {
+        let found = codes(&graph(&children));
+        assert_eq!(found.contains(&(Code::NoOutputs, Some("g".to_owned()))), no_outputs, "{children}: {found:?}");
+    }
+}
+
+#[test]
+fn connections_forward_in_the_document_are_no_cycle() {
+    // b reads a, which is written after it: an edge forward, no loop.
+    let text = r#"<materialx version="1.39">
+  <add name="b" type="float"><input name="in1" type="float" nodename="a" /></add>
+  <add name="a" type="float"><input name="in1" type="float" value="1" /></add>
+  <output name="out" type="float" nodename="b" />
+</materialx>"#;
+    let found = codes(text);
+    assert!(found.iter().all(|(c, _)| *c != Code::Cycle), "{found:?}");
+}
+
+#[test]
+fn a_node_later_in_the_document_is_resolved_when_a_connection_needs_it() {
+    // `b/in1` names output `nope` of `s`, written after it: the answer
+    // needs `s`'s definition before the walk reaches `s`.
+    let text = r#"<materialx version="1.39">
+  <add name="b" type="float"><input name="in1" type="float" nodename="s" output="nope" /></add>
+  <separate2 name="s" type="multioutput"><input name="in" type="vector2" value="1, 2" /></separate2>
+  <nodedef name="ND_separate2_vector2" node="separate2">
+    <input name="in" type="vector2" value="0, 0" />
+    <output name="outx" type="float" />
+    <output name="outy" type="float" />
+  </nodedef>
+</materialx>"#;
+    let found = codes(text);
+    assert!(found.contains(&(Code::NoSuchOutput, Some("b/in1".to_owned()))), "{found:?}");
+}
