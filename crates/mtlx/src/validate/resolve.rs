@@ -15,7 +15,7 @@
 use super::attrs::Attrs;
 use crate::definitions::{DefRef, Definitions, NodeDefMatch, NodeFacts};
 use crate::document::{Document, ElementId, ElementKind};
-use rustc_hash::FxHashMap;
+use rustc_hash::{FxHashMap, FxHashSet};
 
 /// The outputs of a nodedef, inherited ones included, as node checks need them.
 #[derive(Copy, Clone, Debug)]
@@ -45,18 +45,22 @@ impl<'a> NodeDefFacts<'a> {
             [only] => OutputShape::One(only.element(doc).type_name().unwrap_or("")),
             many => OutputShape::Many(many.len()),
         };
-        // Every input along the chain that its own name finds, so that each
-        // answer is `active_input`'s.
-        let active: Vec<DefRef> = defs
-            .inheritance_chain(nodedef)
-            .into_iter()
-            .flat_map(|link| {
-                link.doc(doc)
-                    .children_of_kind(link.id, ElementKind::Input)
-                    .map(move |c| DefRef { in_library: link.in_library, id: c })
-            })
-            .filter(|&input| defs.active_input(nodedef, input.element(doc).name()) == Some(input))
-            .collect();
+        // The inputs `active_input` finds: along the inheritance chain, each
+        // link's inputs that its name finds there (named, and not a later
+        // sibling of the same name), unless an earlier link had the name.
+        let mut active: Vec<DefRef> = Vec::new();
+        let mut seen: FxHashSet<&str> = FxHashSet::default();
+        let chain = defs.inheritance_chain(nodedef);
+        for link in &chain {
+            let d = link.doc(doc);
+            for input in d.children_of_kind(link.id, ElementKind::Input) {
+                let name = d.name(input);
+                if d.is_duplicate(input) || name.is_empty() || (chain.len() > 1 && !seen.insert(name)) {
+                    continue;
+                }
+                active.push(DefRef { in_library: link.in_library, id: input });
+            }
+        }
         let inputs = active.iter().map(|i| (i.element(doc).name(), i.element(doc).type_name())).collect();
         let uniform_inputs = active
             .iter()
@@ -118,7 +122,9 @@ impl PartialEq for CandidateKey<'_> {
 /// The memo tables of one run.
 #[derive(Default)]
 pub(crate) struct Resolver<'a> {
-    /// Candidate lists: each nodedef with the index of its facts.
+    /// Candidate lists: each nodedef with the index of its facts, or
+    /// [`NO_FACTS`] until a node is matched against it (most nodes stop at
+    /// the first candidate).
     sets: Vec<Box<[(DefRef, u32)]>>,
     /// The candidate list of each key.
     by_key: FxHashMap<CandidateKey<'a>, u32>,
@@ -134,6 +140,8 @@ pub(crate) struct Resolver<'a> {
 pub(crate) const UNRESOLVED: u32 = u32::MAX;
 /// A node without a definition.
 pub(crate) const NO_NODEDEF: u32 = u32::MAX - 1;
+/// In a candidate list: facts not computed yet.
+const NO_FACTS: u32 = u32::MAX;
 
 impl<'a> Resolver<'a> {
     /// The match a code stands for.
@@ -198,7 +206,12 @@ impl<'a> Resolver<'a> {
         };
         let set = self.candidates(doc, defs, node, key) as usize;
         let mut rough = NO_NODEDEF;
-        for &(_, facts) in self.sets[set].iter() {
+        for k in 0..self.sets[set].len() {
+            let (nodedef, mut facts) = self.sets[set][k];
+            if facts == NO_FACTS {
+                facts = self.facts_index(doc, defs, nodedef);
+                self.sets[set][k].1 = facts;
+            }
             if self.facts[facts as usize].inputs_match_exactly(doc, node) {
                 return Self::encode(facts, true);
             }
@@ -227,8 +240,7 @@ impl<'a> Resolver<'a> {
                     version: key.version,
                 };
                 let survivors = defs.candidates(DefRef::local(node), facts, "");
-                let list: Box<[(DefRef, u32)]> =
-                    survivors.iter().map(|&nd| (nd, self.facts_index(doc, defs, nd))).collect();
+                let list: Box<[(DefRef, u32)]> = survivors.iter().map(|&nd| (nd, NO_FACTS)).collect();
                 let set = self.sets.len() as u32;
                 self.sets.push(list);
                 self.by_key.insert(key, set);
@@ -240,5 +252,47 @@ impl<'a> Resolver<'a> {
         }
         self.by_category[slot] = Some((key, set));
         set
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{ReadOptions, read_str};
+
+    #[test]
+    fn the_tables_answer_as_active_input_does() {
+        // Duplicate names, an input named like an output, inheritance that
+        // overrides, adds and reaches past a link.
+        let text = r#"<materialx version="1.39">
+  <nodedef name="ND_base" node="thing">
+    <input name="a" type="float" uniform="true" />
+    <input name="b" type="float" />
+    <output name="c" type="float" />
+    <input name="c" type="color3" />
+    <input name="b" type="vector2" uniform="true" />
+  </nodedef>
+  <nodedef name="ND_middle" node="thing" inherit="ND_base">
+    <input name="b" type="color3" />
+    <input name="c" type="vector3" uniform="true" />
+  </nodedef>
+  <nodedef name="ND_derived" node="thing" inherit="ND_middle">
+    <input name="d" type="float" />
+    <output name="out" type="float" />
+  </nodedef>
+</materialx>"#;
+        let doc = read_str(text, "t.mtlx", &ReadOptions::default()).unwrap();
+        let defs = Definitions::of(&doc);
+        for nd_name in ["ND_base", "ND_middle", "ND_derived"] {
+            let nodedef = DefRef::local(doc.child(doc.root(), nd_name).unwrap());
+            let facts = NodeDefFacts::of(&doc, defs, nodedef);
+            for name in ["a", "b", "c", "d", "out", ""] {
+                let declared = defs.active_input(nodedef, name);
+                let from_table = facts.inputs.iter().find(|(n, _)| *n == name).map(|&(_, t)| t);
+                assert_eq!(from_table, declared.map(|d| d.element(&doc).type_name()), "{nd_name} {name}");
+                let uniform = declared.is_some_and(|d| d.element(&doc).attribute("uniform") == Some("true"));
+                assert_eq!(facts.declares_uniform(name), uniform, "{nd_name} {name}");
+            }
+        }
     }
 }
