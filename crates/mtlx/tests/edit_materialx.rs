@@ -21,13 +21,10 @@ use std::process::{Command, Stdio};
 /// Edits whose output MaterialX rejects although it accepts the original:
 /// (document, edit, why). Each must still be rejected, so the list cannot go
 /// stale.
-const MATERIALX_REJECTS: &[(&str, &str, &str)] = &[(
-    "Materials/TestSuite/pbrlib/surfaceshader/shader_ops.mtlx",
-    "flatten --all-nodegraphs",
-    "dissolving graph mix_surface brings its node `material` to document scope under its own name, and with a \
-     data library set MaterialX's Document::getNode finds no document node named like a library element (the \
-     `material` typedef): \"Invalid port connection\" on the output reading it",
-)];
+// None today. (Flattening once brought a node named `material` to document
+// scope, where MaterialX resolves names through the data library first and
+// finds the typedef; fresh names now avoid the library's names there.)
+const MATERIALX_REJECTS: &[(&str, &str, &str)] = &[];
 
 /// Whether MaterialX's Python package is there; `false` after a loud note,
 /// except under `CI`, where its absence is a failure.

@@ -459,3 +459,16 @@ fn a_document_output_left_with_nothing_hands_its_readers_a_zero() {
         .collect();
     assert!(errors.is_empty(), "{errors:#?}");
 }
+
+#[test]
+fn dissolving_at_document_scope_avoids_the_libraries_names() {
+    let mut doc = fixture("library_names.mtlx");
+    let before = signatures(&doc, false);
+    flatten_all_nodegraphs(&mut doc).unwrap();
+    let root = doc.root();
+    assert!(doc.child(root, "material").is_none() && doc.child(root, "float").is_none());
+    assert_eq!(attr(&doc, "material2/in1", "nodename"), Some("float2"));
+    assert_eq!(attr(&doc, "result", "nodename"), Some("material2"));
+    let doc = reread(&doc);
+    assert_eq!(signatures(&doc, false).get("result"), before.get("result"));
+}

@@ -39,7 +39,7 @@
 //! indexes right, so each step costs what it touches and flattening a whole
 //! document is linear in its size (plus what the copies add).
 
-use super::namer::Namer;
+use super::namer::{self, Namer};
 use crate::connections::{self, Downstream, RefKind, Source};
 use crate::definitions::{DefRef, Definitions};
 use crate::document::{Document, EditError, ElementId, ElementKind, Position};
@@ -755,7 +755,7 @@ impl Flattener {
         let mut renames = Vec::new();
         for &item in &items {
             let kind = doc.kind(item);
-            if kind.is_trivia() || doc.name(item).is_empty() || doc.child(scope, doc.name(item)).is_none() {
+            if kind.is_trivia() || doc.name(item).is_empty() || !namer::is_taken(doc, scope, doc.name(item)) {
                 continue;
             }
             let refs: Vec<(ElementId, &'static str)> = match kind {

@@ -5,7 +5,8 @@
 //! namer remembers the last name it issued for each (scope, base), so
 //! flattening the same graph thousands of times into one scope starts each
 //! search where the previous one stopped instead of walking `add2`, `add3`...
-//! again: naming stays linear in the number of names issued.
+//! again: naming stays linear in the number of names issued. At document
+//! scope, the names of the data library's elements are taken too.
 
 use crate::document::{Document, ElementId, increment_name};
 use rustc_hash::FxHashMap;
@@ -38,7 +39,7 @@ impl Namer {
         also_free: impl Fn(&str) -> bool,
     ) -> String {
         let base = sanitise(base);
-        let free = |n: &str| doc.child(scope, n).is_none() && also_free(n);
+        let free = |n: &str| !is_taken(doc, scope, n) && also_free(n);
         if free(&base) {
             return base.into_owned();
         }
@@ -53,6 +54,15 @@ impl Namer {
         self.last.insert(key, candidate.clone());
         candidate
     }
+}
+
+/// Whether `name` is taken in `scope`: by a child, or, at document scope,
+/// by an element of the data library. MaterialX looks document-scope names
+/// up through the data library first, so a node named `material` or
+/// `float` (typedefs) would be found by no connection that names it.
+pub(crate) fn is_taken(doc: &Document, scope: ElementId, name: &str) -> bool {
+    doc.child(scope, name).is_some()
+        || (scope == doc.root() && doc.library().is_some_and(|l| l.child(l.root(), name).is_some()))
 }
 
 /// A valid MaterialX name made from `base`: characters other than letters,
@@ -88,5 +98,17 @@ mod tests {
         assert_eq!(namer.fresh(&doc, root, "add1"), "add4");
         assert_eq!(namer.fresh(&doc, root, "a b"), "a_b");
         assert_eq!(namer.fresh_where(&doc, root, "x", |n| n != "x"), "x2");
+    }
+
+    #[test]
+    fn library_names_are_taken_at_document_scope_only() {
+        let mut library = Document::new();
+        library.add_element(ElementId::ROOT, "typedef", "material", Position::Last).unwrap();
+        let mut doc = Document::new();
+        doc.set_library(Some(std::sync::Arc::new(library)));
+        let graph = doc.add_element(ElementId::ROOT, "nodegraph", "g", Position::Last).unwrap();
+        let mut namer = Namer::new();
+        assert_eq!(namer.fresh(&doc, ElementId::ROOT, "material"), "material2");
+        assert_eq!(namer.fresh(&doc, graph, "material"), "material");
     }
 }
