@@ -50,7 +50,8 @@ def time_mtlx(files, repeats):
         cwd=REPO,
         check=True,
     )
-    exe = REPO / "target" / "release" / "examples" / "read_timing"
+    target = pathlib.Path(os.environ.get("CARGO_TARGET_DIR", REPO / "target"))
+    exe = target / "release" / "examples" / "read_timing"
     out = subprocess.run([str(exe), str(repeats), *files], check=True, capture_output=True, text=True)
     return float(out.stdout.strip())
 

@@ -10,6 +10,7 @@ mod export;
 mod flatten;
 mod hostile;
 mod read;
+mod read_paths;
 mod shadergraph;
 mod traverse;
 mod types;

@@ -112,8 +112,21 @@ impl Document {
         name: &str,
         origin: Option<(FileId, Span)>,
     ) -> ElementId {
-        let category = self.symbols.intern(category);
         let name_ref = self.store_text(name);
+        self.push_read(parent, kind, category, name_ref, origin)
+    }
+
+    /// [`Document::push_raw`] with the name (or content) already in the
+    /// text buffer.
+    pub(crate) fn push_read(
+        &mut self,
+        parent: ElementId,
+        kind: ElementKind,
+        category: &str,
+        name_ref: TextRef,
+        origin: Option<(FileId, Span)>,
+    ) -> ElementId {
+        let category = self.symbols.intern(category);
         let (file, span) = origin.map_or((NO_FILE, Span::default()), |(f, s)| (f.0, s));
         let id = ElementId::from_index(self.elements.len());
         self.elements.push(ElementData {
@@ -140,8 +153,13 @@ impl Document {
     /// Appends an attribute during reading: no look-up for an existing one
     /// (XML forbids repeated attributes, and the reader checks that).
     pub(crate) fn push_attr_raw(&mut self, id: ElementId, name: &str, value: &str, span: Span) {
-        let sym = self.symbols.intern(name);
         let value = self.store_text(value);
+        self.push_attr_read(id, name, value, span);
+    }
+
+    /// [`Document::push_attr_raw`] with the value already in the text buffer.
+    pub(crate) fn push_attr_read(&mut self, id: ElementId, name: &str, value: TextRef, span: Span) {
+        let sym = self.symbols.intern(name);
         self.ensure_attrs_at_end(id);
         self.attrs.push(AttrData { name: sym, value, span });
         self.data_mut(id).attrs.len += 1;

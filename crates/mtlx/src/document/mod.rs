@@ -48,8 +48,13 @@ use std::path::Path;
 use std::sync::Arc;
 
 /// A range of the document's text buffer.
+///
+/// The buffer begins with the text of every source file read (copied there
+/// whole, once per file), so a name or value read as it stands in its file
+/// refers into that copy; text that had to be decoded, and text added by
+/// edits, is appended after it.
 #[derive(Copy, Clone, Debug, Default, PartialEq, Eq)]
-struct TextRef {
+pub(crate) struct TextRef {
     start: u32,
     len: u32,
 }
@@ -206,14 +211,31 @@ impl Document {
 
     /// Reserves room for a document read from `bytes` of XML, so reading
     /// grows no vector (MaterialX documents run at roughly one element per
-    /// 60 bytes and one attribute per 30).
+    /// 60 bytes and one attribute per 30). The text buffer gets the source
+    /// itself and a little for decoded values.
     pub(crate) fn reserve_for_text(&mut self, bytes: usize) {
         self.elements.reserve(bytes / 60);
         self.attrs.reserve(bytes / 30);
-        self.text.reserve(bytes / 3);
+        self.text.reserve(bytes + bytes / 64);
     }
 
-    fn store_text(&mut self, s: &str) -> TextRef {
+    /// Copies the text of a source file into the text buffer, so that the
+    /// names and values read from it can refer to it rather than be copied
+    /// one by one; returns where it starts ([`Document::source_text`]).
+    pub(crate) fn add_source_text(&mut self, text: &str) -> u32 {
+        let start = self.text.len();
+        self.text.push_str(text);
+        u32::try_from(start).unwrap_or(u32::MAX)
+    }
+
+    /// The text at `offset..offset + len` of a source text added at `base`
+    /// by [`Document::add_source_text`].
+    #[inline]
+    pub(crate) fn source_text(base: u32, offset: usize, len: usize) -> TextRef {
+        TextRef { start: base + offset as u32, len: len as u32 }
+    }
+
+    pub(crate) fn store_text(&mut self, s: &str) -> TextRef {
         if s.is_empty() {
             return TextRef::default();
         }

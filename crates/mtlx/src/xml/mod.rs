@@ -2,6 +2,7 @@
 
 pub mod escape;
 pub mod read;
+mod scan;
 pub mod upgrade;
 pub mod write;
 

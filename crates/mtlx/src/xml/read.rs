@@ -15,7 +15,8 @@
 //! relative to the including file, then along [`ReadOptions::search_path`].
 
 use super::escape::{BadReference, decode_attribute, decode_text};
-use crate::document::{Document, ElementId, ElementKind, Position};
+use super::scan::{Declined, Scanner, Token};
+use crate::document::{Document, ElementId, ElementKind, Position, TextRef};
 use crate::source::{FileId, SourceFile, Span};
 use quick_xml::events::{BytesStart, Event};
 use quick_xml::reader::Reader;
@@ -112,14 +113,86 @@ pub fn read_str(text: &str, path: impl AsRef<Path>, options: &ReadOptions) -> Re
 }
 
 /// Reads a document from raw bytes, as if they were the file `path`.
+///
+/// The document is read by the fast scanner ([`super::scan`]) when every
+/// file of it keeps to the XML that MaterialX documents use, else (and on
+/// any error) by quick-xml, which therefore gives every error message.
 pub fn read_bytes(bytes: Vec<u8>, path: &Path, options: &ReadOptions) -> Result<Document, ReadError> {
+    let bytes: Arc<[u8]> = Arc::from(bytes);
+    match read_with(Arc::clone(&bytes), path, options, Tokenizer::Fast) {
+        Ok(doc) => Ok(doc),
+        Err(_) => read_with(bytes, path, options, Tokenizer::QuickXml).map_err(Failure::into_error),
+    }
+}
+
+/// Reads a document with the fast scanner only: `None` when it declines
+/// the document or the document has an error. For tests comparing the
+/// two read paths.
+#[doc(hidden)]
+pub fn read_bytes_fast(bytes: Vec<u8>, path: &Path, options: &ReadOptions) -> Option<Document> {
+    read_with(Arc::from(bytes), path, options, Tokenizer::Fast).ok()
+}
+
+/// Reads a document with quick-xml only. For tests comparing the two read
+/// paths.
+#[doc(hidden)]
+pub fn read_bytes_quick_xml(bytes: Vec<u8>, path: &Path, options: &ReadOptions) -> Result<Document, ReadError> {
+    read_with(Arc::from(bytes), path, options, Tokenizer::QuickXml).map_err(Failure::into_error)
+}
+
+/// What tokenizes the markup of a file.
+#[derive(Copy, Clone, PartialEq, Eq, Debug)]
+enum Tokenizer {
+    /// The MaterialX-specialised scanner, which may decline.
+    Fast,
+    /// quick-xml, which reads any XML and reports every error.
+    QuickXml,
+}
+
+/// Why reading stopped.
+#[derive(Debug)]
+enum Failure {
+    /// The fast scanner met markup it does not read.
+    Declined,
+    /// The document is not readable.
+    Error(ReadError),
+}
+
+impl From<ReadError> for Failure {
+    fn from(e: ReadError) -> Failure {
+        Failure::Error(e)
+    }
+}
+
+impl From<Declined> for Failure {
+    fn from(_: Declined) -> Failure {
+        Failure::Declined
+    }
+}
+
+impl Failure {
+    fn into_error(self) -> ReadError {
+        match self {
+            Failure::Error(e) => e,
+            // Only the fast scanner declines.
+            Failure::Declined => ReadError::Syntax {
+                path: PathBuf::new(),
+                line: 1,
+                column: 1,
+                message: "the document could not be read".into(),
+            },
+        }
+    }
+}
+
+fn read_with(bytes: Arc<[u8]>, path: &Path, options: &ReadOptions, tokenizer: Tokenizer) -> Result<Document, Failure> {
     let mut doc = Document::new();
     // The chain of files being read, for include cycles. The document's own
     // path is made canonical only if it includes something.
     let mut chain = vec![path.to_path_buf()];
-    let file = doc.add_file(SourceFile::new(path.to_path_buf(), Arc::from(bytes)));
+    let file = doc.add_file(SourceFile::new(path.to_path_buf(), bytes));
     doc.reserve_for_text(doc.file(file).text().len());
-    parse_file(&mut doc, file, ElementId::ROOT, None, &mut chain, options)?;
+    parse_file(&mut doc, file, ElementId::ROOT, None, &mut chain, options, tokenizer)?;
     if options.upgrade {
         crate::xml::upgrade::upgrade_document(&mut doc);
     }
@@ -177,231 +250,345 @@ fn parse_file(
     include: Option<ElementId>,
     chain: &mut Vec<PathBuf>,
     options: &ReadOptions,
-) -> Result<(), ReadError> {
+    tokenizer: Tokenizer,
+) -> Result<(), Failure> {
     let source = doc.file(file).text_arc();
     let mut base = 0;
     if source.starts_with(&[0xEF, 0xBB, 0xBF]) {
         base = 3;
     } else if source.starts_with(&[0xFF, 0xFE]) || source.starts_with(&[0xFE, 0xFF]) {
-        return Err(syntax(doc, file, 0, "the file is UTF-16; MaterialX documents are UTF-8"));
+        return Err(syntax(doc, file, 0, "the file is UTF-16; MaterialX documents are UTF-8").into());
     }
     let body = &source[base..];
     let text = match std::str::from_utf8(body) {
         Ok(text) => text,
-        Err(e) => return Err(syntax(doc, file, base + e.valid_up_to(), "the file is not valid UTF-8")),
+        Err(e) => return Err(syntax(doc, file, base + e.valid_up_to(), "the file is not valid UTF-8").into()),
     };
     // XML forbids NUL anywhere in a document (and pugixml stops reading at
     // one), so a NUL byte is malformed input, not data to carry.
     if let Some(at) = memchr::memchr(0, body) {
-        return Err(syntax(doc, file, base + at, "the file contains a NUL character, which XML forbids"));
+        return Err(syntax(doc, file, base + at, "the file contains a NUL character, which XML forbids").into());
     }
     if body.iter().all(|b| b.is_ascii_whitespace()) {
-        return Err(syntax(doc, file, base, "the file is empty: no <materialx> element"));
+        return Err(syntax(doc, file, base, "the file is empty: no <materialx> element").into());
     }
-    let mut reader = Reader::from_reader(body);
-    // End tags are matched against our own stack (below), which needs no copy
-    // of each name as quick-xml's check makes.
-    reader.config_mut().check_end_names = false;
-
-    let mut stack: Vec<Frame<'_>> = Vec::new();
-    // Reused for every element: reading allocates per document, not per attribute.
-    let mut attrs: Vec<RawAttribute<'_>> = Vec::new();
-    let mut seen_root = false;
-    let mut pending = PendingText::default();
-    let mut root_attrs: Vec<(String, String)> = Vec::new();
-    let mut included_tops: Vec<ElementId> = Vec::new();
-
-    loop {
-        let start = base + reader.buffer_position() as usize;
-        let event = match reader.read_event() {
-            Ok(e) => e,
-            Err(e) => {
-                let at = base + reader.error_position() as usize;
-                return Err(syntax(doc, file, at, describe_xml_error(&e)));
-            }
-        };
-        let end = base + reader.buffer_position() as usize;
-        match event {
-            Event::Eof => break,
-            Event::Decl(_) | Event::PI(_) | Event::DocType(_) => {}
-            Event::Text(t) => {
-                let raw = &*t;
-                pending.push_raw(raw, start);
-            }
-            Event::GeneralRef(r) => {
-                let raw = &*r;
-                pending.push_reference(raw, start);
-            }
-            Event::CData(c) => {
-                let raw = &*c;
-                pending.push_cdata(raw, start);
-            }
-            Event::Comment(c) => {
-                let scope = current_scope(&stack);
-                flush_text(doc, file, &mut pending, scope, include, &stack)?;
-                if let Some(scope) = scope {
-                    let text = &*c;
-                    let id =
-                        doc.push_raw(scope, ElementKind::Comment, "comment", text, Some((file, Span::new(start, end))));
-                    if stack.len() <= 1 {
-                        mark_included(doc, id, include, &mut included_tops);
-                    }
-                }
-            }
-            ev @ (Event::Start(_) | Event::Empty(_)) => {
-                let is_empty = matches!(ev, Event::Empty(_));
-                let (Event::Start(e) | Event::Empty(e)) = ev else { continue };
-                let scope = current_scope(&stack);
-                flush_text(doc, file, &mut pending, scope, include, &stack)?;
-                let tag = within(text, e.name().0);
-                parse_attributes(doc, file, &e, text, base, start, &mut attrs)?;
-
-                if stack.is_empty() {
-                    // The document element.
-                    if seen_root {
-                        return Err(syntax(
-                            doc,
-                            file,
-                            start,
-                            format!("a second root element <{tag}>; a document has one <materialx> element"),
-                        ));
-                    }
-                    if tag != "materialx" {
-                        return Err(syntax(doc, file, start, format!("the root element is <{tag}>, not <materialx>")));
-                    }
-                    seen_root = true;
-                    let version = attrs.iter().find(|(k, _, _)| *k == "version").map(|(_, v, _)| v.to_string());
-                    doc.file_mut(file).set_version(version);
-                    if include.is_none() {
-                        doc.set_origin(ElementId::ROOT, file, Span::new(start, end));
-                        for (k, v, span) in &attrs {
-                            if *k != "name" {
-                                doc.push_attr_raw(ElementId::ROOT, k, v, *span);
-                            }
-                        }
-                    } else {
-                        root_attrs = attrs.iter().map(|(k, v, _)| ((*k).to_owned(), v.to_string())).collect();
-                    }
-                    if !is_empty {
-                        let element = if include.is_none() { ElementId::ROOT } else { parent };
-                        stack.push(Frame { element, tag, start });
-                    }
-                    continue;
-                }
-
-                let depth = stack.len();
-                if depth > options.max_depth {
-                    return Err(syntax(
-                        doc,
-                        file,
-                        start,
-                        format!("elements are nested more than {} deep", options.max_depth),
-                    ));
-                }
-                let scope = stack.last().map_or(parent, |f| f.element);
-                let id = if tag == "xi:include" {
-                    let id =
-                        add_element(doc, file, scope, ElementKind::Include, tag, "", &attrs, Span::new(start, end));
-                    resolve_include(doc, file, id, scope, &attrs, start, chain, options)?;
-                    id
-                } else {
-                    let parent_kind = doc.kind(scope);
-                    let kind =
-                        if tag == "materialx" { ElementKind::Generic } else { ElementKind::classify(tag, parent_kind) };
-                    let name = attrs.iter().find(|(k, _, _)| *k == "name").map(|(_, v, _)| &**v).unwrap_or("");
-                    let name: Cow<str> = if name.is_empty() {
-                        // MaterialX names an unnamed element after its category.
-                        Cow::Owned(doc.unique_child_name(scope, &format!("{tag}1")))
-                    } else {
-                        Cow::Borrowed(name)
-                    };
-                    add_element(doc, file, scope, kind, tag, &name, &attrs, Span::new(start, end))
-                };
-                if depth == 1 {
-                    mark_included(doc, id, include, &mut included_tops);
-                }
-                if !is_empty {
-                    stack.push(Frame { element: id, tag, start });
-                }
-            }
-            Event::End(e) => {
-                let scope = current_scope(&stack);
-                flush_text(doc, file, &mut pending, scope, include, &stack)?;
-                let tag = within(text, e.name().0);
-                match stack.pop() {
-                    Some(frame) if frame.tag == tag => {}
-                    Some(frame) => {
-                        return Err(syntax(doc, file, start, format!("</{tag}> closes <{}>", frame.tag)));
-                    }
-                    None => return Err(syntax(doc, file, start, format!("</{tag}> closes nothing"))),
-                }
-            }
-        }
+    let text_base = doc.add_source_text(text);
+    let mut reading = Reading {
+        doc,
+        file,
+        parent,
+        include,
+        chain,
+        options,
+        tokenizer,
+        text,
+        base,
+        text_base,
+        stack: Vec::new(),
+        attrs: Vec::new(),
+        seen_root: false,
+        pending: PendingText::default(),
+        root_attrs: Vec::new(),
+        included_tops: Vec::new(),
+    };
+    match tokenizer {
+        Tokenizer::Fast => reading.scan_fast()?,
+        Tokenizer::QuickXml => reading.scan_quick_xml()?,
     }
-    if let Some(frame) = stack.last() {
-        let lc = doc.file(file).line_col(frame.start as u32);
-        let at = source.len();
-        return Err(syntax(
-            doc,
-            file,
-            at,
-            format!("the file ends inside <{}>, opened at line {} column {}", frame.tag, lc.line, lc.column),
-        ));
-    }
-    if !seen_root {
-        return Err(syntax(doc, file, base, "no <materialx> element"));
-    }
-    if include.is_some() {
-        for top in included_tops {
-            if doc.kind(top).is_trivia() {
-                continue;
-            }
-            for (k, v) in &root_attrs {
-                if INHERITED_ROOT_ATTRIBUTES.contains(&k.as_str()) && doc.attribute(top, k).is_none() {
-                    doc.push_attr_raw(top, k, v, Span::default());
-                }
-            }
-        }
-    }
+    reading.finish(source.len())?;
     Ok(())
 }
 
-/// The element that receives trivia: none outside the root element.
-fn current_scope(stack: &[Frame]) -> Option<ElementId> {
-    stack.last().map(|f| f.element)
-}
-
-fn mark_included(doc: &mut Document, id: ElementId, include: Option<ElementId>, tops: &mut Vec<ElementId>) {
-    if let Some(marker) = include {
-        doc.set_include_origin(id, marker);
-        tops.push(id);
-    }
-}
-
-#[allow(clippy::too_many_arguments)]
-fn add_element(
-    doc: &mut Document,
+/// The state of reading one file: what the tokenizers feed, and what builds
+/// the elements, so that both read paths build documents the same way.
+struct Reading<'s, 'd> {
+    doc: &'d mut Document,
     file: FileId,
-    scope: ElementId,
-    kind: ElementKind,
-    tag: &str,
-    name: &str,
-    attrs: &[RawAttribute<'_>],
-    span: Span,
-) -> ElementId {
-    let id = doc.push_raw(scope, kind, tag, name, Some((file, span)));
-    for (k, v, vspan) in attrs {
-        if *k != "name" || kind == ElementKind::Include {
-            doc.push_attr_raw(id, k, v, *vspan);
+    parent: ElementId,
+    include: Option<ElementId>,
+    chain: &'d mut Vec<PathBuf>,
+    options: &'d ReadOptions,
+    tokenizer: Tokenizer,
+    /// The text of the file (after any byte-order mark).
+    text: &'s str,
+    /// Where `text` starts in the file.
+    base: usize,
+    /// Where `text` starts in the document's text buffer.
+    text_base: u32,
+    stack: Vec<Frame<'s>>,
+    /// The attributes of the current tag; reused for every element, so
+    /// reading allocates per document, not per attribute.
+    attrs: Vec<RawAttribute<'s>>,
+    seen_root: bool,
+    pending: PendingText,
+    root_attrs: Vec<(String, String)>,
+    included_tops: Vec<ElementId>,
+}
+
+impl<'s> Reading<'s, '_> {
+    fn scan_quick_xml(&mut self) -> Result<(), Failure> {
+        let text = self.text;
+        let base = self.base;
+        let mut reader = Reader::from_reader(text.as_bytes());
+        // End tags are matched against our own stack (below), which needs no
+        // copy of each name as quick-xml's check makes.
+        reader.config_mut().check_end_names = false;
+        loop {
+            let start = base + reader.buffer_position() as usize;
+            let event = match reader.read_event() {
+                Ok(e) => e,
+                Err(e) => {
+                    let at = base + reader.error_position() as usize;
+                    return Err(syntax(self.doc, self.file, at, describe_xml_error(&e)).into());
+                }
+            };
+            let end = base + reader.buffer_position() as usize;
+            match event {
+                Event::Eof => break,
+                Event::Decl(_) | Event::PI(_) | Event::DocType(_) => {}
+                Event::Text(t) => self.pending.push_raw(&t, start),
+                Event::GeneralRef(r) => self.pending.push_reference(&r, start),
+                Event::CData(c) => self.pending.push_cdata(&c, start),
+                Event::Comment(c) => self.comment(within(text, &c), Span::new(start, end))?,
+                ev @ (Event::Start(_) | Event::Empty(_)) => {
+                    let is_empty = matches!(ev, Event::Empty(_));
+                    let (Event::Start(e) | Event::Empty(e)) = ev else { continue };
+                    let tag = within(text, e.name().0);
+                    // Text before the tag is checked before its attributes.
+                    self.flush_text()?;
+                    parse_attributes(self.doc, self.file, &e, text, base, start, &mut self.attrs)?;
+                    self.start_tag(tag, is_empty, Span::new(start, end))?;
+                }
+                Event::End(e) => self.end_tag(within(text, e.name().0), start)?,
+            }
+        }
+        Ok(())
+    }
+
+    fn scan_fast(&mut self) -> Result<(), Failure> {
+        let mut scanner = Scanner::new(self.text, self.base)?;
+        loop {
+            match scanner.next(&mut self.attrs)? {
+                Token::Eof => break,
+                Token::Text { text, start } => self.pending.push_raw(text, start),
+                Token::Comment { content, span } => self.comment(content, span)?,
+                Token::Start { tag, empty, span, decode } => {
+                    if decode {
+                        for (_, value, _) in &mut self.attrs {
+                            if let Cow::Borrowed(raw) = *value {
+                                *value = decode_attribute(raw).map_err(|_| Declined)?;
+                            }
+                        }
+                    }
+                    check_repeated(self.doc, self.file, &self.attrs)?;
+                    self.start_tag(tag, empty, span)?;
+                }
+                Token::End { tag, start } => self.end_tag(tag, start)?,
+            }
+        }
+        Ok(())
+    }
+
+    /// `s` in the document's text buffer: where it stands in the copy of
+    /// the source if it is a slice of it, else stored anew.
+    fn text_ref(&mut self, s: &str) -> TextRef {
+        let offset = (s.as_ptr() as usize).wrapping_sub(self.text.as_ptr() as usize);
+        if s.is_empty() || offset > self.text.len() || s.len() > self.text.len() - offset {
+            return self.doc.store_text(s);
+        }
+        Document::source_text(self.text_base, offset, s.len())
+    }
+
+    /// The element that receives trivia: none outside the root element.
+    fn scope(&self) -> Option<ElementId> {
+        self.stack.last().map(|f| f.element)
+    }
+
+    fn flush_text(&mut self) -> Result<(), ReadError> {
+        let scope = self.scope();
+        flush_text(self.doc, self.file, &mut self.pending, scope, self.include, &self.stack)
+    }
+
+    fn mark_included(&mut self, id: ElementId) {
+        if let Some(marker) = self.include {
+            self.doc.set_include_origin(id, marker);
+            self.included_tops.push(id);
         }
     }
-    id
+
+    fn comment(&mut self, content: &'s str, span: Span) -> Result<(), ReadError> {
+        self.flush_text()?;
+        if let Some(scope) = self.scope() {
+            let content = self.text_ref(content);
+            let id = self.doc.push_read(scope, ElementKind::Comment, "comment", content, Some((self.file, span)));
+            if self.stack.len() <= 1 {
+                self.mark_included(id);
+            }
+        }
+        Ok(())
+    }
+
+    /// A start tag, its attributes in `self.attrs`.
+    fn start_tag(&mut self, tag: &'s str, is_empty: bool, span: Span) -> Result<(), Failure> {
+        self.flush_text()?;
+        let start = span.start as usize;
+        let file = self.file;
+        if self.stack.is_empty() {
+            // The document element.
+            if self.seen_root {
+                return Err(syntax(
+                    self.doc,
+                    file,
+                    start,
+                    format!("a second root element <{tag}>; a document has one <materialx> element"),
+                )
+                .into());
+            }
+            if tag != "materialx" {
+                return Err(
+                    syntax(self.doc, file, start, format!("the root element is <{tag}>, not <materialx>")).into()
+                );
+            }
+            self.seen_root = true;
+            let version = self.attrs.iter().find(|(k, _, _)| *k == "version").map(|(_, v, _)| v.to_string());
+            self.doc.file_mut(file).set_version(version);
+            if self.include.is_none() {
+                self.doc.set_origin(ElementId::ROOT, file, span);
+                for i in 0..self.attrs.len() {
+                    let (k, _, vspan) = &self.attrs[i];
+                    if *k != "name" {
+                        let (k, vspan) = (*k, *vspan);
+                        let v = self.value_ref(i);
+                        self.doc.push_attr_read(ElementId::ROOT, k, v, vspan);
+                    }
+                }
+            } else {
+                self.root_attrs = self.attrs.iter().map(|(k, v, _)| ((*k).to_owned(), v.to_string())).collect();
+            }
+            if !is_empty {
+                let element = if self.include.is_none() { ElementId::ROOT } else { self.parent };
+                self.stack.push(Frame { element, tag, start });
+            }
+            return Ok(());
+        }
+
+        let depth = self.stack.len();
+        if depth > self.options.max_depth {
+            return Err(syntax(
+                self.doc,
+                file,
+                start,
+                format!("elements are nested more than {} deep", self.options.max_depth),
+            )
+            .into());
+        }
+        let scope = self.stack.last().map_or(self.parent, |f| f.element);
+        let id = if tag == "xi:include" {
+            let id = self.add_element(scope, ElementKind::Include, tag, TextRef::default(), span);
+            let attrs = std::mem::take(&mut self.attrs);
+            let resolved =
+                resolve_include(self.doc, file, id, scope, &attrs, start, self.chain, self.options, self.tokenizer);
+            self.attrs = attrs;
+            resolved?;
+            id
+        } else {
+            let parent_kind = self.doc.kind(scope);
+            let kind = if tag == "materialx" { ElementKind::Generic } else { ElementKind::classify(tag, parent_kind) };
+            let name = match self.attrs.iter().position(|(k, _, _)| *k == "name") {
+                Some(i) if !self.attrs[i].1.is_empty() => self.value_ref(i),
+                // MaterialX names an unnamed element after its category.
+                _ => {
+                    let name = self.doc.unique_child_name(scope, &format!("{tag}1"));
+                    self.doc.store_text(&name)
+                }
+            };
+            self.add_element(scope, kind, tag, name, span)
+        };
+        if depth == 1 {
+            self.mark_included(id);
+        }
+        if !is_empty {
+            self.stack.push(Frame { element: id, tag, start });
+        }
+        Ok(())
+    }
+
+    /// The value of attribute `i` of the current tag in the text buffer.
+    fn value_ref(&mut self, i: usize) -> TextRef {
+        let text = self.text;
+        match &self.attrs[i].1 {
+            Cow::Borrowed(v) => {
+                let v: &str = v;
+                let offset = (v.as_ptr() as usize).wrapping_sub(text.as_ptr() as usize);
+                if offset <= text.len() && v.len() <= text.len() - offset {
+                    Document::source_text(self.text_base, offset, v.len())
+                } else {
+                    self.doc.store_text(v)
+                }
+            }
+            Cow::Owned(v) => self.doc.store_text(v),
+        }
+    }
+
+    fn add_element(&mut self, scope: ElementId, kind: ElementKind, tag: &str, name: TextRef, span: Span) -> ElementId {
+        let id = self.doc.push_read(scope, kind, tag, name, Some((self.file, span)));
+        for i in 0..self.attrs.len() {
+            let (k, _, vspan) = &self.attrs[i];
+            if *k != "name" || kind == ElementKind::Include {
+                let (k, vspan) = (*k, *vspan);
+                let v = self.value_ref(i);
+                self.doc.push_attr_read(id, k, v, vspan);
+            }
+        }
+        id
+    }
+
+    fn end_tag(&mut self, tag: &str, start: usize) -> Result<(), ReadError> {
+        self.flush_text()?;
+        match self.stack.pop() {
+            Some(frame) if frame.tag == tag => Ok(()),
+            Some(frame) => Err(syntax(self.doc, self.file, start, format!("</{tag}> closes <{}>", frame.tag))),
+            None => Err(syntax(self.doc, self.file, start, format!("</{tag}> closes nothing"))),
+        }
+    }
+
+    /// The checks at the end of the file (`len` bytes long), and the root
+    /// attributes an included file passes to its elements.
+    fn finish(self, len: usize) -> Result<(), ReadError> {
+        let doc = self.doc;
+        let file = self.file;
+        if let Some(frame) = self.stack.last() {
+            let lc = doc.file(file).line_col(frame.start as u32);
+            return Err(syntax(
+                doc,
+                file,
+                len,
+                format!("the file ends inside <{}>, opened at line {} column {}", frame.tag, lc.line, lc.column),
+            ));
+        }
+        if !self.seen_root {
+            return Err(syntax(doc, file, self.base, "no <materialx> element"));
+        }
+        if self.include.is_some() {
+            for top in self.included_tops {
+                if doc.kind(top).is_trivia() {
+                    continue;
+                }
+                for (k, v) in &self.root_attrs {
+                    if INHERITED_ROOT_ATTRIBUTES.contains(&k.as_str()) && doc.attribute(top, k).is_none() {
+                        doc.push_attr_raw(top, k, v, Span::default());
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
 }
 
 /// `part`, a slice of `whole` that the XML reader handed out, with the
 /// lifetime of `whole`. The reader reads from a borrowed buffer, so its
-/// names and values are slices of it; anything else (never seen) is copied
-/// into a leaked-free owned fallback by the caller's `Cow`.
+/// names and values are slices of it (anything else, never seen, reads as
+/// empty).
 fn within<'s>(whole: &'s str, part: &str) -> &'s str {
     let offset = (part.as_ptr() as usize).wrapping_sub(whole.as_ptr() as usize);
     whole.get(offset..offset.wrapping_add(part.len())).unwrap_or("")
@@ -440,15 +627,20 @@ fn parse_attributes<'s>(
             .map_err(|BadReference { offset, message }| syntax(doc, file, value_start + offset, message))?;
         out.push((key, value, span));
     }
-    if out.len() > 1 {
-        let duplicate = if out.len() <= 16 {
-            (1..out.len()).find(|&i| out[..i].iter().any(|a| a.0 == out[i].0))
+    check_repeated(doc, file, out)
+}
+
+/// XML forbids an attribute repeated in one tag.
+fn check_repeated(doc: &Document, file: FileId, attrs: &[RawAttribute<'_>]) -> Result<(), ReadError> {
+    if attrs.len() > 1 {
+        let duplicate = if attrs.len() <= 16 {
+            (1..attrs.len()).find(|&i| attrs[..i].iter().any(|a| a.0 == attrs[i].0))
         } else {
             let mut seen = rustc_hash::FxHashSet::default();
-            (0..out.len()).find(|&i| !seen.insert(out[i].0))
+            (0..attrs.len()).find(|&i| !seen.insert(attrs[i].0))
         };
         if let Some(i) = duplicate {
-            return Err(syntax(doc, file, out[i].2.range().start, format!("attribute '{}' is repeated", out[i].0)));
+            return Err(syntax(doc, file, attrs[i].2.range().start, format!("attribute '{}' is repeated", attrs[i].0)));
         }
     }
     Ok(())
@@ -586,12 +778,15 @@ fn resolve_include(
     at: usize,
     chain: &mut Vec<PathBuf>,
     options: &ReadOptions,
-) -> Result<(), ReadError> {
+    tokenizer: Tokenizer,
+) -> Result<(), Failure> {
     let Some((_, href, _)) = attrs.iter().find(|(k, _, _)| *k == "href") else {
-        return Err(syntax(doc, file, at, "<xi:include> without an href"));
+        return Err(syntax(doc, file, at, "<xi:include> without an href").into());
     };
     if chain.len() > options.max_include_depth {
-        return Err(syntax(doc, file, at, format!("includes are nested more than {} deep", options.max_include_depth)));
+        return Err(
+            syntax(doc, file, at, format!("includes are nested more than {} deep", options.max_include_depth)).into()
+        );
     }
     let href_path = Path::new(&**href);
     let outside = href_path.is_absolute()
@@ -604,7 +799,8 @@ fn resolve_include(
             format!(
                 "include '{href}' reaches outside the including file's folder (absolute or '..'); allow it explicitly to read it"
             ),
-        ));
+        )
+        .into());
     }
     let including = doc.file(file).path().to_path_buf();
     let beside = including.parent().map(|d| d.join(href_path)).unwrap_or_else(|| href_path.to_path_buf());
@@ -616,7 +812,8 @@ fn resolve_include(
             file,
             at,
             format!("included file '{href}' not found beside {} or on the search path", including.display()),
-        ));
+        )
+        .into());
     };
     let key = canonical(&found);
     if chain.len() == 1 {
@@ -625,13 +822,13 @@ fn resolve_include(
     if let Some(pos) = chain.iter().position(|p| *p == key) {
         let mut cycle: Vec<PathBuf> = chain[pos..].to_vec();
         cycle.push(key);
-        return Err(ReadError::IncludeCycle { chain: cycle });
+        return Err(ReadError::IncludeCycle { chain: cycle }.into());
     }
     let bytes = read_bytes_from(&found, options)?;
     // Register the included file under the path as it was reached.
     let included = doc.add_file(SourceFile::new(found, Arc::from(bytes)));
     chain.push(key);
-    let result = parse_file(doc, included, scope, Some(marker), chain, options);
+    let result = parse_file(doc, included, scope, Some(marker), chain, options, tokenizer);
     chain.pop();
     result?;
     // parse_file appended the included elements after the directive; move

@@ -1,0 +1,308 @@
+//! A fast tokenizer for the XML that MaterialX documents use.
+//!
+//! MaterialX files are a small, regular subset of XML: an optional XML
+//! declaration, elements with attributes in either quote, comments, and
+//! whitespace (rarely text) between tags. This scanner reads exactly that
+//! subset from the already validated `&str`, in one pass per tag, handing
+//! out names and values as slices of the source. Anything else (a DOCTYPE,
+//! CDATA, a processing instruction, a reference in text, a comment with
+//! `--` inside, unusual spacing, a non-ASCII name, any malformed markup) is
+//! [`Declined`]: the reader then reads the whole document again with
+//! quick-xml, which stays the authority on what a document means and on
+//! every error message.
+//!
+//! So the scanner never has to be complete, only right on what it accepts:
+//! whatever it accepts, quick-xml reads the same way (the read paths test
+//! compares the two on every corpus file and on generated documents).
+
+use crate::source::Span;
+use std::borrow::Cow;
+
+/// The scanner met something it does not read; quick-xml reads the file.
+#[derive(Debug)]
+pub(super) struct Declined;
+
+/// One attribute of a start tag: its value is the raw text between the
+/// quotes until [`decode`](super::read) replaces it where it must.
+pub(super) type Attribute<'s> = (&'s str, Cow<'s, str>, Span);
+
+/// One piece of markup or character data.
+pub(super) enum Token<'s> {
+    /// Character data (no references) at `start`.
+    Text { text: &'s str, start: usize },
+    /// A comment, its content and the span of the whole `<!--...-->`.
+    Comment { content: &'s str, span: Span },
+    /// A start tag (`empty` for `<tag/>`), spanning `span`; its attributes
+    /// are in the vector passed to [`Scanner::next`]. `decode` tells whether
+    /// some value holds a reference or a character to normalise.
+    Start { tag: &'s str, empty: bool, span: Span, decode: bool },
+    /// An end tag at `start`.
+    End { tag: &'s str, start: usize },
+    /// The end of the text.
+    Eof,
+}
+
+/// Bytes that may be part of a name: ASCII letters, digits, `_ : - .`.
+/// Non-ASCII names are left to quick-xml.
+const NAME: u8 = 1;
+/// Bytes that may start a name.
+const NAME_START: u8 = 2;
+/// XML whitespace.
+const SPACE: u8 = 4;
+/// Bytes of an attribute value that decoding changes: `&`, tab, line breaks.
+const DECODE: u8 = 8;
+
+const CLASS: [u8; 256] = {
+    let mut t = [0u8; 256];
+    let mut b = 0;
+    while b < 256 {
+        let c = b as u8;
+        if c.is_ascii_alphabetic() || c == b'_' || c == b':' {
+            t[b] = NAME | NAME_START;
+        } else if c.is_ascii_digit() || c == b'-' || c == b'.' {
+            t[b] = NAME;
+        } else if c == b' ' {
+            t[b] = SPACE;
+        } else if c == b'\t' || c == b'\n' || c == b'\r' {
+            t[b] = SPACE | DECODE;
+        } else if c == b'&' {
+            t[b] = DECODE;
+        }
+        b += 1;
+    }
+    t
+};
+
+#[inline]
+fn class(b: u8) -> u8 {
+    CLASS[b as usize]
+}
+
+/// Reads tokens from the text of one file.
+pub(super) struct Scanner<'s> {
+    text: &'s str,
+    bytes: &'s [u8],
+    pos: usize,
+    /// Offset of `text` in its file (a byte-order mark before it), added to
+    /// every position handed out.
+    base: usize,
+}
+
+impl<'s> Scanner<'s> {
+    /// A scanner of `text`, which starts at byte `base` of its file. An XML
+    /// declaration at the very start is skipped.
+    pub(super) fn new(text: &'s str, base: usize) -> Result<Scanner<'s>, Declined> {
+        let mut scanner = Scanner { text, bytes: text.as_bytes(), pos: 0, base };
+        if text.starts_with("<?xml") && scanner.bytes.get(5).is_some_and(|&b| class(b) & SPACE != 0) {
+            let end = memchr::memmem::find(&scanner.bytes[5..], b"?>").ok_or(Declined)? + 5;
+            // Kept simple: a declaration holds only its pseudo-attributes.
+            if scanner.bytes[5..end].iter().any(|&b| matches!(b, b'<' | b'>' | b'&')) {
+                return Err(Declined);
+            }
+            scanner.pos = end + 2;
+        }
+        Ok(scanner)
+    }
+
+    /// The next token; a start tag's attributes go to `attrs` (cleared first).
+    pub(super) fn next(&mut self, attrs: &mut Vec<Attribute<'s>>) -> Result<Token<'s>, Declined> {
+        let bytes = self.bytes;
+        let start = self.pos;
+        if start >= bytes.len() {
+            return Ok(Token::Eof);
+        }
+        if bytes[start] != b'<' {
+            let end = memchr::memchr(b'<', &bytes[start..]).map_or(bytes.len(), |i| start + i);
+            let text = &self.text[start..end];
+            if memchr::memchr(b'&', text.as_bytes()).is_some() {
+                return Err(Declined);
+            }
+            self.pos = end;
+            return Ok(Token::Text { text, start: self.base + start });
+        }
+        match bytes.get(start + 1) {
+            Some(b'/') => self.end_tag(start),
+            Some(b'!') => self.comment(start),
+            Some(&b) if class(b) & NAME_START != 0 => self.start_tag(start, attrs),
+            _ => Err(Declined),
+        }
+    }
+
+    /// A name starting at `at` (which must start one); returns its end.
+    #[inline]
+    fn name_end(&self, at: usize) -> Result<usize, Declined> {
+        let bytes = self.bytes;
+        if !bytes.get(at).is_some_and(|&b| class(b) & NAME_START != 0) {
+            return Err(Declined);
+        }
+        let mut i = at + 1;
+        while i < bytes.len() && class(bytes[i]) & NAME != 0 {
+            i += 1;
+        }
+        Ok(i)
+    }
+
+    fn end_tag(&mut self, start: usize) -> Result<Token<'s>, Declined> {
+        let name_end = self.name_end(start + 2)?;
+        if self.bytes.get(name_end) != Some(&b'>') {
+            return Err(Declined);
+        }
+        self.pos = name_end + 1;
+        Ok(Token::End { tag: &self.text[start + 2..name_end], start: self.base + start })
+    }
+
+    fn comment(&mut self, start: usize) -> Result<Token<'s>, Declined> {
+        if !self.bytes[start..].starts_with(b"<!--") {
+            // A DOCTYPE or CDATA section.
+            return Err(Declined);
+        }
+        let from = start + 4;
+        let end = memchr::memmem::find(&self.bytes[from..], b"-->").ok_or(Declined)? + from;
+        let content = &self.text[from..end];
+        // XML forbids `--` in a comment and a comment ending in `-`; how a
+        // reader copes with them is quick-xml's to say.
+        if content.ends_with('-') || memchr::memmem::find(content.as_bytes(), b"--").is_some() {
+            return Err(Declined);
+        }
+        self.pos = end + 3;
+        Ok(Token::Comment { content, span: Span::new(self.base + start, self.base + end + 3) })
+    }
+
+    fn start_tag(&mut self, start: usize, attrs: &mut Vec<Attribute<'s>>) -> Result<Token<'s>, Declined> {
+        attrs.clear();
+        let bytes = self.bytes;
+        let name_end = self.name_end(start + 1)?;
+        let tag = &self.text[start + 1..name_end];
+        let mut decode = false;
+        let mut i = name_end;
+        loop {
+            // After the name or a value: whitespace, then another attribute
+            // or the end of the tag.
+            let Some(&b) = bytes.get(i) else { return Err(Declined) };
+            if b == b'>' {
+                return self.finish_tag(tag, start, i + 1, false, decode);
+            }
+            if b == b'/' {
+                if bytes.get(i + 1) != Some(&b'>') {
+                    return Err(Declined);
+                }
+                return self.finish_tag(tag, start, i + 2, true, decode);
+            }
+            if class(b) & SPACE == 0 {
+                return Err(Declined);
+            }
+            while i < bytes.len() && class(bytes[i]) & SPACE != 0 {
+                i += 1;
+            }
+            match bytes.get(i) {
+                Some(b'>' | b'/') => continue,
+                Some(_) => {}
+                None => return Err(Declined),
+            }
+            let key_end = self.name_end(i)?;
+            let key = &self.text[i..key_end];
+            // `key="value"` or `key='value'`, with nothing around the `=`.
+            let quote = match (bytes.get(key_end), bytes.get(key_end + 1)) {
+                (Some(b'='), Some(&q @ (b'"' | b'\''))) => q,
+                _ => return Err(Declined),
+            };
+            let value_start = key_end + 2;
+            let mut j = value_start;
+            let mut special = 0;
+            loop {
+                let Some(&c) = bytes.get(j) else { return Err(Declined) };
+                if c == quote {
+                    break;
+                }
+                special |= class(c);
+                j += 1;
+            }
+            decode |= special & DECODE != 0;
+            attrs.push((
+                key,
+                Cow::Borrowed(&self.text[value_start..j]),
+                Span::new(self.base + value_start, self.base + j),
+            ));
+            i = j + 1;
+        }
+    }
+
+    fn finish_tag(
+        &mut self,
+        tag: &'s str,
+        start: usize,
+        end: usize,
+        empty: bool,
+        decode: bool,
+    ) -> Result<Token<'s>, Declined> {
+        self.pos = end;
+        Ok(Token::Start { tag, empty, span: Span::new(self.base + start, self.base + end), decode })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn tokens(text: &str) -> Result<Vec<String>, Declined> {
+        let mut scanner = Scanner::new(text, 0)?;
+        let mut attrs = Vec::new();
+        let mut out = Vec::new();
+        loop {
+            let token = scanner.next(&mut attrs)?;
+            out.push(match token {
+                Token::Text { text, start } => format!("text@{start}:{text:?}"),
+                Token::Comment { content, span } => format!("comment{:?}:{content}", span.range()),
+                Token::Start { tag, empty, span, decode } => {
+                    let attrs: Vec<String> = attrs.iter().map(|(k, v, s)| format!("{k}={v}@{}", s.start)).collect();
+                    format!("start{:?}:{tag} {} empty={empty} decode={decode}", span.range(), attrs.join(" "))
+                }
+                Token::End { tag, start } => format!("end@{start}:{tag}"),
+                Token::Eof => break,
+            });
+        }
+        Ok(out)
+    }
+
+    #[test]
+    fn reads_the_markup_of_materialx_documents() {
+        let text = "<?xml version=\"1.0\"?>\n<materialx version='1.39'>\n  <!-- c -->\n  <image file=\"grid.<UDIM>.png\" a=\"x&amp;y\"/>\n</materialx>";
+        let got = tokens(text).unwrap();
+        assert_eq!(
+            got,
+            [
+                "text@21:\"\\n\"",
+                "start22..49:materialx version=1.39@42 empty=false decode=false",
+                "text@49:\"\\n  \"",
+                "comment52..62: c ",
+                "text@62:\"\\n  \"",
+                "start65..109:image file=grid.<UDIM>.png@78 a=x&amp;y@99 empty=true decode=true",
+                "text@109:\"\\n\"",
+                "end@110:materialx",
+            ]
+        );
+    }
+
+    #[test]
+    fn declines_what_it_does_not_read() {
+        for text in [
+            "<!DOCTYPE x><materialx/>",
+            "<materialx><![CDATA[x]]></materialx>",
+            "<materialx><?pi x?></materialx>",
+            "<materialx>a &amp; b</materialx>",
+            "<materialx a = \"1\"/>",
+            "<materialx a=\"1\"b=\"2\"/>",
+            "<materialx a=1/>",
+            "<materialx a=\"1/>",
+            "<materialx></materialx >",
+            "<materialx><!-- a -- b --></materialx>",
+            "<materialx><!-- a ---></materialx>",
+            "<matérialx/>",
+            "<materialx/ >",
+            "<materialx",
+            "< materialx/>",
+        ] {
+            assert!(tokens(text).is_err(), "{text}");
+        }
+    }
+}

@@ -1,0 +1,257 @@
+//! The two read paths (the fast scanner and quick-xml) build the same
+//! document: on every corpus file and fixture, and on generated and mutated
+//! documents, where the fast path may only decline or agree.
+
+use crate::support;
+use mtlx::xml::read::{read_bytes_fast, read_bytes_quick_xml};
+use mtlx::{Document, ReadOptions, WriteOptions, write_string};
+use proptest::prelude::*;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+/// Everything a read document holds, as text: every element in tree order
+/// (trivia included) with its kind, category, name, content, flags, origin
+/// and attributes (in order, with values and spans), the files, and the
+/// document written back both ways.
+fn dump(doc: &Document) -> String {
+    let mut out = String::new();
+    writeln!(out, "arena {}", doc.arena_len()).unwrap();
+    for file in doc.files() {
+        writeln!(out, "file {} {:?} {}", file.path().display(), file.version(), file.text().len()).unwrap();
+    }
+    let mut stack = vec![(doc.root(), 0usize)];
+    while let Some((id, depth)) = stack.pop() {
+        writeln!(
+            out,
+            "{:depth$}{id:?} {:?} <{}> name={:?} content={:?} dup={} origin={:?} included_by={:?} parent={:?}",
+            "",
+            doc.kind(id),
+            doc.category(id),
+            doc.name(id),
+            doc.content(id),
+            doc.is_duplicate(id),
+            doc.origin(id).map(|o| (o.file.index(), o.span.range())),
+            doc.included_by(id),
+            doc.parent(id),
+        )
+        .unwrap();
+        for (k, v) in doc.attributes(id) {
+            let span = doc.attribute_origin(id, k).map(|o| (o.file.index(), o.span.range()));
+            writeln!(out, "{:depth$}  @{k}={v:?} {span:?}", "").unwrap();
+        }
+        let children: Vec<_> = doc.children(id).collect();
+        for &c in children.iter().rev() {
+            stack.push((c, depth + 1));
+        }
+    }
+    out.push_str(&write_string(doc, &WriteOptions::default()));
+    out.push_str(&write_string(doc, &WriteOptions { inline_includes: true }));
+    out
+}
+
+fn options() -> ReadOptions {
+    ReadOptions { allow_outside_includes: true, ..ReadOptions::default() }
+}
+
+/// Reads `bytes` both ways. `Some(true)` when the fast path read it (and
+/// agreed), `Some(false)` when it declined; panics when they disagree.
+fn compare(bytes: &[u8], path: &Path) -> bool {
+    let quick = read_bytes_quick_xml(bytes.to_vec(), path, &options());
+    let fast = read_bytes_fast(bytes.to_vec(), path, &options());
+    match (&quick, &fast) {
+        (Ok(q), Some(f)) => {
+            let (q, f) = (dump(q), dump(f));
+            if q != f {
+                let line = q.lines().zip(f.lines()).position(|(a, b)| a != b).unwrap_or(0);
+                panic!(
+                    "{}: the read paths differ at line {line} of the dump:\nquick-xml: {}\nfast:      {}",
+                    path.display(),
+                    q.lines().nth(line).unwrap_or(""),
+                    f.lines().nth(line).unwrap_or("")
+                );
+            }
+            true
+        }
+        (Err(e), Some(_)) => panic!("{}: quick-xml refuses ({e}) what the fast path reads", path.display()),
+        (_, None) => false,
+    }
+}
+
+fn mtlx_files_under(dir: &Path, out: &mut Vec<PathBuf>) {
+    let Ok(entries) = std::fs::read_dir(dir) else { return };
+    for entry in entries.flatten() {
+        let path = entry.path();
+        if path.is_dir() {
+            mtlx_files_under(&path, out);
+        } else if path.extension().is_some_and(|e| e == "mtlx") {
+            out.push(path);
+        }
+    }
+}
+
+#[test]
+fn both_paths_read_every_corpus_file_alike() {
+    let Some(corpus) = support::corpus() else { return };
+    let mut files = Vec::new();
+    mtlx_files_under(&corpus.join("materialx-1.39.5"), &mut files);
+    files.sort();
+    assert!(files.len() > 200, "{} corpus files", files.len());
+    let mut declined = Vec::new();
+    for file in &files {
+        let bytes = std::fs::read(file).unwrap();
+        if !compare(&bytes, file) {
+            declined.push(file.display().to_string());
+        }
+    }
+    // Every corpus file is in the subset the fast path reads; one that is
+    // not (and is readable) would be read, slowly, by quick-xml.
+    let unreadable: Vec<_> = declined
+        .iter()
+        .filter(|f| read_bytes_quick_xml(std::fs::read(f).unwrap(), Path::new(f), &options()).is_ok())
+        .collect();
+    assert!(unreadable.is_empty(), "the fast path declines readable corpus files: {unreadable:#?}");
+}
+
+#[test]
+fn both_paths_read_every_fixture_alike() {
+    let mut files = Vec::new();
+    mtlx_files_under(&support::repo_root().join("crates"), &mut files);
+    files.sort();
+    assert!(files.len() > 50, "{} fixtures", files.len());
+    let mut read = 0;
+    for file in &files {
+        let bytes = std::fs::read(file).unwrap();
+        if compare(&bytes, file) {
+            read += 1;
+        }
+    }
+    // Malformed fixtures are declined; the well-formed ones are read fast.
+    assert!(read * 2 > files.len(), "the fast path read {read} of {} fixtures", files.len());
+}
+
+#[test]
+fn the_fast_path_declines_what_it_does_not_read_and_errors_keep_their_place() {
+    let path = Path::new("fixture.mtlx");
+    let good = "<?xml version=\"1.0\"?>\n<materialx version=\"1.39\">\n  <image name=\"i\" type=\"color3\">\n    <input name=\"file\" type=\"filename\" value=\"grid.&lt;UDIM&gt;.png\" />\n  </image>\n</materialx>\n";
+    assert!(compare(good.as_bytes(), path));
+    let declined = [
+        "<!DOCTYPE materialx>\n<materialx version=\"1.39\"/>",
+        "<materialx version=\"1.39\"><![CDATA[text]]></materialx>",
+        "<materialx version=\"1.39\"><?target x?></materialx>",
+        "<materialx version=\"1.39\">a &amp; b</materialx>",
+        "<materialx version = \"1.39\"/>",
+    ];
+    for text in declined {
+        assert!(!compare(text.as_bytes(), path), "{text}");
+        assert!(mtlx::read_str(text, path, &options()).is_ok(), "{text}");
+    }
+    // Errors come from quick-xml's path, with its line and column.
+    let broken =
+        "<?xml version=\"1.0\"?>\n<materialx version=\"1.39\">\n  <image name=\"i\" type=\"color3\">\n</materialx>\n";
+    assert!(!compare(broken.as_bytes(), path));
+    let via_read = mtlx::read_str(broken, path, &options()).unwrap_err();
+    let via_quick = read_bytes_quick_xml(broken.as_bytes().to_vec(), path, &options()).unwrap_err();
+    assert_eq!(via_read.to_string(), via_quick.to_string());
+    assert_eq!(via_read.line_col(), Some((4, 1)));
+}
+
+/// Pieces of MaterialX markup, some of them off the subset or malformed.
+fn piece() -> impl Strategy<Value = String> {
+    let name = prop::sample::select(vec!["a", "in1", "x:y", "n_2", "é", "1a", "", "input", "nodegraph", "materialx"]);
+    let value = prop::sample::select(vec![
+        "",
+        "1.0",
+        "grid.<UDIM>.png",
+        "a&amp;b",
+        "&#10;",
+        "a\tb\r\nc",
+        "&bad;",
+        "&",
+        "'",
+        "\"",
+        ">",
+        "<",
+        "a--b",
+    ]);
+    prop_oneof![
+        (name.clone(), prop::collection::vec((name.clone(), value.clone(), any::<bool>()), 0..4), any::<bool>())
+            .prop_map(|(tag, attrs, empty)| {
+                let mut s = format!("<{tag}");
+                for (k, v, single) in attrs {
+                    let q = if single { '\'' } else { '"' };
+                    write!(s, " {k}={q}{v}{q}").unwrap();
+                }
+                s.push_str(if empty { "/>" } else { ">" });
+                s
+            }),
+        name.clone().prop_map(|tag| format!("</{tag}>")),
+        value.clone().prop_map(|v| format!("<!--{v}-->")),
+        prop::sample::select(vec![
+            "\n",
+            "\n\n",
+            "  ",
+            "\r\n",
+            "text",
+            " a &amp; b ",
+            "<![CDATA[x]]>",
+            "<?pi?>",
+            "<!DOCTYPE x>",
+            "<",
+            ">",
+            "&lt;",
+            "<!-->",
+            "<!--->",
+            "<!---->",
+            "</ a>",
+            "<a / >",
+            "<a b = 'c'/>",
+            "<a b=c/>",
+            "<a b='c'd='e'/>",
+        ])
+        .prop_map(str::to_owned),
+    ]
+}
+
+fn document() -> impl Strategy<Value = String> {
+    (any::<bool>(), prop::collection::vec(piece(), 0..24)).prop_map(|(decl, pieces)| {
+        let mut s = String::new();
+        if decl {
+            s.push_str("<?xml version=\"1.0\"?>\n");
+        }
+        s.push_str("<materialx version=\"1.39\">\n");
+        for p in pieces {
+            s.push_str(&p);
+        }
+        s.push_str("\n</materialx>\n");
+        s
+    })
+}
+
+/// A small well-formed document to mutate byte by byte.
+const SEED: &str = "<?xml version=\"1.0\"?>\n<materialx version=\"1.38\" colorspace=\"lin_rec709\">\n  <!-- a comment -->\n\n  <nodegraph name=\"g\">\n    <image name=\"img\" type=\"color3\">\n      <input name=\"file\" type=\"filename\" value=\"grid.<UDIM>.png\" />\n    </image>\n    <output name=\"out\" type=\"color3\" nodename=\"img\" />\n  </nodegraph>\n  <standard_surface name='s' type='surfaceshader'>\n    <input name=\"base_color\" type=\"color3\" nodegraph=\"g\" output=\"out\" />\n  </standard_surface>\n</materialx>\n";
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 512, ..ProptestConfig::default() })]
+
+    #[test]
+    fn generated_documents_are_declined_or_read_alike(doc in document()) {
+        compare(doc.as_bytes(), Path::new("generated.mtlx"));
+    }
+
+    #[test]
+    fn mutated_documents_are_declined_or_read_alike(
+        edits in prop::collection::vec((0..SEED.len(), 0u8..4, prop::sample::select(b"<>/=\"' \n\t&!-?abx;#".to_vec())), 1..4)
+    ) {
+        let mut bytes = SEED.as_bytes().to_vec();
+        for (at, op, b) in edits {
+            let at = at.min(bytes.len());
+            match op {
+                0 => bytes.insert(at, b),
+                1 if at < bytes.len() => { bytes.remove(at); }
+                2 if at < bytes.len() => bytes[at] = b,
+                _ => bytes.truncate(at),
+            }
+        }
+        compare(&bytes, Path::new("mutated.mtlx"));
+    }
+}
