@@ -52,46 +52,50 @@ const WELL_KNOWN: [&str; 33] = [
     "uiname",
 ];
 
-/// The symbol of a [`WELL_KNOWN`] string.
+/// The symbol of a [`WELL_KNOWN`] string. Length, first and last byte
+/// single out one candidate (no two well-known strings share them), so
+/// one comparison settles it.
 #[inline]
 fn well_known(s: &str) -> Option<Sym> {
-    let index = match s {
-        "materialx" => 0,
-        "type" => 1,
-        "value" => 2,
-        "nodename" => 3,
-        "nodegraph" => 4,
-        "output" => 5,
-        "interfacename" => 6,
-        "uniform" => 7,
-        "input" => 8,
-        "nodedef" => 9,
-        "version" => 10,
-        "colorspace" => 11,
-        "node" => 12,
-        "channels" => 13,
-        "defaultgeomprop" => 14,
-        "unit" => 15,
-        "unittype" => 16,
-        "xpos" => 17,
-        "ypos" => 18,
-        "doc" => 19,
-        "comment" => 20,
-        "newline" => 21,
-        "implementation" => 22,
-        "member" => 23,
-        "target" => 24,
-        "isdefaultversion" => 25,
-        "inherit" => 26,
-        "namespace" => 27,
-        "nodegroup" => 28,
-        "default" => 29,
-        "enum" => 30,
-        "enumvalues" => 31,
-        "uiname" => 32,
+    let b = s.as_bytes();
+    let (&first, &last) = (b.first()?, b.last()?);
+    let index = match (b.len(), first, last) {
+        (3, b'd', b'c') => 19,
+        (4, b'e', b'm') => 30,
+        (4, b'n', b'e') => 12,
+        (4, b't', b'e') => 1,
+        (4, b'u', b't') => 15,
+        (4, b'x', b's') => 17,
+        (4, b'y', b's') => 18,
+        (5, b'i', b't') => 8,
+        (5, b'v', b'e') => 2,
+        (6, b'm', b'r') => 23,
+        (6, b'o', b't') => 5,
+        (6, b't', b't') => 24,
+        (6, b'u', b'e') => 32,
+        (7, b'c', b't') => 20,
+        (7, b'd', b't') => 29,
+        (7, b'i', b't') => 26,
+        (7, b'n', b'e') => 21,
+        (7, b'n', b'f') => 9,
+        (7, b'u', b'm') => 7,
+        (7, b'v', b'n') => 10,
+        (8, b'c', b's') => 13,
+        (8, b'n', b'e') => 3,
+        (8, b'u', b'e') => 16,
+        (9, b'm', b'x') => 0,
+        (9, b'n', b'e') => 27,
+        (9, b'n', b'h') => 4,
+        (9, b'n', b'p') => 28,
+        (10, b'c', b'e') => 11,
+        (10, b'e', b's') => 31,
+        (13, b'i', b'e') => 6,
+        (14, b'i', b'n') => 22,
+        (15, b'd', b'p') => 14,
+        (16, b'i', b'n') => 25,
         _ => return None,
     };
-    Some(Sym(index))
+    (WELL_KNOWN[index] == s).then_some(Sym(index as u32))
 }
 
 /// A string interner. Strings are never removed. The [`WELL_KNOWN`] ones

@@ -371,6 +371,7 @@ impl<'s> Reading<'s, '_> {
             match scanner.next(&mut self.attrs)? {
                 Token::Eof => break,
                 Token::Text { text, start } => self.pending.push_raw(text, start),
+                Token::Blank { text, breaks, start } => self.pending.push_blank(text, breaks, start),
                 Token::Comment { content, span } => self.comment(content, span)?,
                 Token::Start { tag, empty, span, decode } => {
                     if decode {
@@ -677,6 +678,16 @@ impl PendingText {
             raw = content;
         }
         self.raw.push_str(raw);
+    }
+
+    /// [`PendingText::push_raw`] of whitespace holding `breaks` line feeds.
+    fn push_blank(&mut self, raw: &str, breaks: usize, at: usize) {
+        if self.has_content {
+            self.push_raw(raw, at);
+        } else {
+            self.start.get_or_insert(at);
+            self.blank_breaks += breaks;
+        }
     }
 
     fn push_reference(&mut self, name: &str, at: usize) {

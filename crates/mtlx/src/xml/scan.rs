@@ -30,6 +30,8 @@ pub(super) type Attribute<'s> = (&'s str, Cow<'s, str>, Span);
 pub(super) enum Token<'s> {
     /// Character data (no references) at `start`.
     Text { text: &'s str, start: usize },
+    /// Whitespace only, holding `breaks` line feeds.
+    Blank { text: &'s str, breaks: usize, start: usize },
     /// A comment, its content and the span of the whole `<!--...-->`.
     Comment { content: &'s str, span: Span },
     /// A start tag (`empty` for `<tag/>`), spanning `span`; its attributes
@@ -112,7 +114,18 @@ impl<'s> Scanner<'s> {
             return Ok(Token::Eof);
         }
         if bytes[start] != b'<' {
-            let end = memchr::memchr(b'<', &bytes[start..]).map_or(bytes.len(), |i| start + i);
+            // Mostly indentation: count its line breaks on the way.
+            let mut i = start;
+            let mut breaks = 0;
+            while i < bytes.len() && class(bytes[i]) & SPACE != 0 {
+                breaks += usize::from(bytes[i] == b'\n');
+                i += 1;
+            }
+            if i == bytes.len() || bytes[i] == b'<' {
+                self.pos = i;
+                return Ok(Token::Blank { text: &self.text[start..i], breaks, start: self.base + start });
+            }
+            let end = memchr::memchr(b'<', &bytes[i..]).map_or(bytes.len(), |j| i + j);
             let text = &self.text[start..end];
             if memchr::memchr(b'&', text.as_bytes()).is_some() {
                 return Err(Declined);
@@ -252,6 +265,7 @@ mod tests {
             let token = scanner.next(&mut attrs)?;
             out.push(match token {
                 Token::Text { text, start } => format!("text@{start}:{text:?}"),
+                Token::Blank { text, breaks, start } => format!("blank@{start}/{breaks}:{text:?}"),
                 Token::Comment { content, span } => format!("comment{:?}:{content}", span.range()),
                 Token::Start { tag, empty, span, decode } => {
                     let attrs: Vec<String> = attrs.iter().map(|(k, v, s)| format!("{k}={v}@{}", s.start)).collect();
@@ -271,13 +285,13 @@ mod tests {
         assert_eq!(
             got,
             [
-                "text@21:\"\\n\"",
+                "blank@21/1:\"\\n\"",
                 "start22..49:materialx version=1.39@42 empty=false decode=false",
-                "text@49:\"\\n  \"",
+                "blank@49/1:\"\\n  \"",
                 "comment52..62: c ",
-                "text@62:\"\\n  \"",
+                "blank@62/1:\"\\n  \"",
                 "start65..109:image file=grid.<UDIM>.png@78 a=x&amp;y@99 empty=true decode=true",
-                "text@109:\"\\n\"",
+                "blank@109/1:\"\\n\"",
                 "end@110:materialx",
             ]
         );
