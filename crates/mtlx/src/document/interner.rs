@@ -9,14 +9,14 @@
 //! name, and every attribute query needs the symbol of the name asked for.
 
 use rustc_hash::FxBuildHasher;
-use std::collections::HashMap;
+use std::hash::BuildHasher;
 
 /// An interned string: an index into an [`Interner`].
 #[derive(Copy, Clone, PartialEq, Eq, Hash, Debug, PartialOrd, Ord)]
 pub(crate) struct Sym(pub(crate) u32);
 
 /// The strings every interner starts with, their symbols their positions.
-const WELL_KNOWN: [&str; 33] = [
+const WELL_KNOWN: [&str; 66] = [
     "materialx",
     "type",
     "value",
@@ -50,49 +50,113 @@ const WELL_KNOWN: [&str; 33] = [
     "enum",
     "enumvalues",
     "uiname",
+    "sourcecode",
+    "defaultinput",
+    "uimin",
+    "uimax",
+    "uifolder",
+    "function",
+    "file",
+    "uisoftmin",
+    "uisoftmax",
+    "uiadvanced",
+    "implname",
+    "material",
+    "geom",
+    "uivisible",
+    "typedef",
+    "text",
+    "xi:include",
+    "href",
+    "fileprefix",
+    "geomprop",
+    "multiply",
+    "surfacematerial",
+    "image",
+    "convert",
+    "constant",
+    "mix",
+    "add",
+    "subtract",
+    "ifgreater",
+    "divide",
+    "extract",
+    "surface",
+    "standard_surface",
 ];
 
 /// The symbol of a [`WELL_KNOWN`] string. Length, first and last byte
-/// single out one candidate (no two well-known strings share them), so
-/// one comparison settles it.
+/// single out one candidate (rarely two), so one comparison settles it.
 #[inline]
 fn well_known(s: &str) -> Option<Sym> {
     let b = s.as_bytes();
     let (&first, &last) = (b.first()?, b.last()?);
     let index = match (b.len(), first, last) {
+        (3, b'a', b'd') => 59,
         (3, b'd', b'c') => 19,
+        (3, b'm', b'x') => 58,
         (4, b'e', b'm') => 30,
+        (4, b'f', b'e') => 39,
+        (4, b'g', b'm') => 45,
+        (4, b'h', b'f') => 50,
         (4, b'n', b'e') => 12,
         (4, b't', b'e') => 1,
+        (4, b't', b't') => 48,
         (4, b'u', b't') => 15,
         (4, b'x', b's') => 17,
         (4, b'y', b's') => 18,
+        (5, b'i', b'e') => 55,
         (5, b'i', b't') => 8,
+        (5, b'u', b'n') => 35,
+        (5, b'u', b'x') => 36,
         (5, b'v', b'e') => 2,
+        (6, b'd', b'e') => 62,
         (6, b'm', b'r') => 23,
         (6, b'o', b't') => 5,
         (6, b't', b't') => 24,
         (6, b'u', b'e') => 32,
-        (7, b'c', b't') => 20,
+        (7, b'c', b't') => if s == WELL_KNOWN[20] { 20 } else if s == WELL_KNOWN[56] { 56 } else { return None },
         (7, b'd', b't') => 29,
+        (7, b'e', b't') => 63,
         (7, b'i', b't') => 26,
         (7, b'n', b'e') => 21,
         (7, b'n', b'f') => 9,
+        (7, b's', b'e') => 64,
+        (7, b't', b'f') => 47,
         (7, b'u', b'm') => 7,
         (7, b'v', b'n') => 10,
         (8, b'c', b's') => 13,
+        (8, b'c', b't') => 57,
+        (8, b'f', b'n') => 38,
+        (8, b'g', b'p') => 52,
+        (8, b'i', b'e') => 43,
+        (8, b'm', b'l') => 44,
+        (8, b'm', b'y') => 53,
         (8, b'n', b'e') => 3,
+        (8, b's', b't') => 60,
         (8, b'u', b'e') => 16,
+        (8, b'u', b'r') => 37,
+        (9, b'i', b'r') => 61,
         (9, b'm', b'x') => 0,
         (9, b'n', b'e') => 27,
         (9, b'n', b'h') => 4,
         (9, b'n', b'p') => 28,
+        (9, b'u', b'e') => 46,
+        (9, b'u', b'n') => 40,
+        (9, b'u', b'x') => 41,
         (10, b'c', b'e') => 11,
         (10, b'e', b's') => 31,
+        (10, b'f', b'x') => 51,
+        (10, b's', b'e') => 33,
+        (10, b'u', b'd') => 42,
+        (10, b'x', b'e') => 49,
+        (12, b'd', b't') => 34,
         (13, b'i', b'e') => 6,
         (14, b'i', b'n') => 22,
         (15, b'd', b'p') => 14,
+        (15, b's', b'l') => 54,
         (16, b'i', b'n') => 25,
+        (16, b's', b'e') => 65,
         _ => return None,
     };
     (WELL_KNOWN[index] == s).then_some(Sym(index as u32))
@@ -100,28 +164,42 @@ fn well_known(s: &str) -> Option<Sym> {
 
 /// A string interner. Strings are never removed. The [`WELL_KNOWN`] ones
 /// are there from the start without being stored: their symbols come first.
+/// The others are stored once each; the table holds only their symbols.
 #[derive(Clone, Default)]
 pub(crate) struct Interner {
-    map: HashMap<Box<str>, Sym, FxBuildHasher>,
+    table: hashbrown::HashTable<Sym>,
     /// The strings after the well-known ones.
     strings: Vec<Box<str>>,
 }
 
+fn hash(s: &str) -> u64 {
+    FxBuildHasher.hash_one(s)
+}
+
 impl Interner {
     pub(crate) fn intern(&mut self, s: &str) -> Sym {
-        if let Some(sym) = self.get(s) {
+        if let Some(sym) = well_known(s) {
+            return sym;
+        }
+        let h = hash(s);
+        let strings = &self.strings;
+        let eq = |sym: &Sym| &*strings[sym.0 as usize - WELL_KNOWN.len()] == s;
+        if let Some(&sym) = self.table.find(h, eq) {
             return sym;
         }
         let index = WELL_KNOWN.len() + self.strings.len();
         let sym = Sym(u32::try_from(index).expect("interner overflow"));
         self.strings.push(s.into());
-        self.map.insert(s.into(), sym);
+        let strings = &self.strings;
+        self.table.insert_unique(h, sym, |sym| hash(&strings[sym.0 as usize - WELL_KNOWN.len()]));
         sym
     }
 
     #[inline]
     pub(crate) fn get(&self, s: &str) -> Option<Sym> {
-        well_known(s).or_else(|| self.map.get(s).copied())
+        well_known(s).or_else(|| {
+            self.table.find(hash(s), |sym| &*self.strings[sym.0 as usize - WELL_KNOWN.len()] == s).copied()
+        })
     }
 
     #[inline]

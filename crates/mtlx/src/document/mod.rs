@@ -158,6 +158,14 @@ impl std::fmt::Debug for Document {
     }
 }
 
+/// String equality for short strings (names), compared inline: most
+/// differ in length or in their first bytes, and a call to `memcmp` costs
+/// more than the comparison.
+#[inline]
+fn short_eq(a: &str, b: &str) -> bool {
+    a.len() == b.len() && a.bytes().zip(b.bytes()).all(|(x, y)| x == y)
+}
+
 fn name_hash(name: &str) -> u64 {
     rustc_hash::FxBuildHasher.hash_one(name)
 }
@@ -443,7 +451,7 @@ impl Document {
     fn scan_children(&self, parent: ElementId, name: &str, except: Option<ElementId>) -> Option<ElementId> {
         self.children(parent).find(|&c| {
             let d = self.data(c);
-            Some(c) != except && !d.kind.is_trivia() && d.flags & FLAG_DUPLICATE == 0 && self.text_of(d.name) == name
+            Some(c) != except && !d.kind.is_trivia() && d.flags & FLAG_DUPLICATE == 0 && short_eq(self.text_of(d.name), name)
         })
     }
 

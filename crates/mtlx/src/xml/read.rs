@@ -634,8 +634,10 @@ fn parse_attributes<'s>(
 /// XML forbids an attribute repeated in one tag.
 fn check_repeated(doc: &Document, file: FileId, attrs: &[RawAttribute<'_>]) -> Result<(), ReadError> {
     if attrs.len() > 1 {
+        // Names are short: compared inline rather than by a call to memcmp.
+        let same = |a: &str, b: &str| a.len() == b.len() && a.bytes().zip(b.bytes()).all(|(x, y)| x == y);
         let duplicate = if attrs.len() <= 16 {
-            (1..attrs.len()).find(|&i| attrs[..i].iter().any(|a| a.0 == attrs[i].0))
+            (1..attrs.len()).find(|&i| attrs[..i].iter().any(|a| same(a.0, attrs[i].0)))
         } else {
             let mut seen = rustc_hash::FxHashSet::default();
             (0..attrs.len()).find(|&i| !seen.insert(attrs[i].0))
@@ -726,6 +728,23 @@ fn flush_text(
     stack: &[Frame],
 ) -> Result<(), ReadError> {
     let Some(start) = pending.start else { return Ok(()) };
+    let top_level = stack.len() <= 1;
+    if !pending.has_content {
+        // Whitespace only (nothing else was collected): MaterialX keeps one
+        // blank-line element per empty line.
+        let breaks = std::mem::take(&mut pending.blank_breaks);
+        pending.start = None;
+        if let Some(scope) = scope {
+            for _ in 1..breaks {
+                let id =
+                    doc.push_raw(scope, ElementKind::Newline, "newline", "", Some((file, Span::new(start, start))));
+                if top_level && include.is_some() {
+                    doc.set_include_origin(id, include.unwrap_or(ElementId::ROOT));
+                }
+            }
+        }
+        return Ok(());
+    }
     if let Err(BadReference { offset, message }) = pending.flush_raw_into_decoded() {
         return Err(syntax(doc, file, start + offset, message));
     }
@@ -744,7 +763,6 @@ fn flush_text(
         }
         return Ok(());
     };
-    let top_level = stack.len() <= 1;
     if !has_content || (text.trim().is_empty() && !has_cdata) {
         // MaterialX keeps one blank-line element per empty line.
         let breaks = blank_breaks + text.bytes().filter(|&b| b == b'\n').count();

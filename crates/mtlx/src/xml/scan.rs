@@ -80,6 +80,57 @@ fn class(b: u8) -> u8 {
     CLASS[b as usize]
 }
 
+/// Eight bytes at `at`, if there are eight.
+#[inline]
+fn chunk(bytes: &[u8], at: usize) -> Option<u64> {
+    let eight: [u8; 8] = bytes.get(at..at.checked_add(8)?)?.try_into().ok()?;
+    Some(u64::from_le_bytes(eight))
+}
+
+const ONES: u64 = 0x0101_0101_0101_0101;
+const HIGHS: u64 = 0x8080_8080_8080_8080;
+const SPACES: u64 = ONES * b' ' as u64;
+
+/// The high bit of each byte of `x` below `n` (n <= 128). Bytes above a
+/// flagged one may be flagged wrongly (a borrow runs on), so only the
+/// lowest flag is exact: whether any byte is below `n`, and the first one.
+#[inline]
+fn bytes_below(x: u64, n: u8) -> u64 {
+    x.wrapping_sub(ONES * n as u64) & !x & HIGHS
+}
+
+/// Where the value starting at `at` ends (the index of the closing
+/// `quote`), and whether it holds a byte that decoding changes (`&`, or a
+/// control character such as a tab or line break: checked broadly, as
+/// decoding then looks at the value itself). Eight bytes at a time, as
+/// values are long enough (code, enum lists) for that to pay.
+#[inline]
+fn value_end(bytes: &[u8], at: usize, quote: u8) -> Option<(usize, bool)> {
+    let mut j = at;
+    let mut special = false;
+    while let Some(x) = chunk(bytes, j) {
+        let quotes = bytes_below(x ^ (ONES * quote as u64), 1);
+        let decodes = bytes_below(x ^ (ONES * b'&' as u64), 1) | bytes_below(x, 0x0E);
+        if quotes == 0 {
+            special |= decodes != 0;
+            j += 8;
+            continue;
+        }
+        let k = quotes.trailing_zeros() / 8;
+        // Flags below the first quote are exact (see bytes_below).
+        special |= decodes & ((1u64 << (k * 8)) - 1) != 0;
+        return Some((j + k as usize, special));
+    }
+    loop {
+        let c = *bytes.get(j)?;
+        if c == quote {
+            return Some((j, special));
+        }
+        special |= class(c) & DECODE != 0 || c < 0x0E;
+        j += 1;
+    }
+}
+
 /// Reads tokens from the text of one file.
 pub(super) struct Scanner<'s> {
     text: &'s str,
@@ -117,9 +168,17 @@ impl<'s> Scanner<'s> {
             // Mostly indentation: count its line breaks on the way.
             let mut i = start;
             let mut breaks = 0;
-            while i < bytes.len() && class(bytes[i]) & SPACE != 0 {
-                breaks += usize::from(bytes[i] == b'\n');
-                i += 1;
+            loop {
+                while chunk(bytes, i) == Some(SPACES) {
+                    i += 8;
+                }
+                match bytes.get(i) {
+                    Some(&b) if class(b) & SPACE != 0 => {
+                        breaks += usize::from(b == b'\n');
+                        i += 1;
+                    }
+                    _ => break,
+                }
             }
             if i == bytes.len() || bytes[i] == b'<' {
                 self.pos = i;
@@ -220,17 +279,8 @@ impl<'s> Scanner<'s> {
                 _ => return Err(Declined),
             };
             let value_start = key_end + 2;
-            let mut j = value_start;
-            let mut special = 0;
-            loop {
-                let Some(&c) = bytes.get(j) else { return Err(Declined) };
-                if c == quote {
-                    break;
-                }
-                special |= class(c);
-                j += 1;
-            }
-            decode |= special & DECODE != 0;
+            let (j, special) = value_end(bytes, value_start, quote).ok_or(Declined)?;
+            decode |= special;
             attrs.push((
                 key,
                 Cow::Borrowed(&self.text[value_start..j]),
