@@ -336,13 +336,13 @@ mod tests {
             got,
             [
                 "blank@21/1:\"\\n\"",
-                "start22..49:materialx version=1.39@42 empty=false decode=false",
-                "blank@49/1:\"\\n  \"",
-                "comment52..62: c ",
-                "blank@62/1:\"\\n  \"",
-                "start65..109:image file=grid.<UDIM>.png@78 a=x&amp;y@99 empty=true decode=true",
-                "blank@109/1:\"\\n\"",
-                "end@110:materialx",
+                "start22..48:materialx version=1.39@42 empty=false decode=false",
+                "blank@48/1:\"\\n  \"",
+                "comment51..61: c ",
+                "blank@61/1:\"\\n  \"",
+                "start64..107:image file=grid.<UDIM>.png@77 a=x&amp;y@97 empty=true decode=true",
+                "blank@107/1:\"\\n\"",
+                "end@108:materialx",
             ]
         );
     }
