@@ -96,6 +96,9 @@ impl LineIndex {
 pub struct SourceFile {
     path: PathBuf,
     text: Arc<[u8]>,
+    /// The same bytes as text, when they are UTF-8: a document's names and
+    /// values are read from here as they stand in the file.
+    utf8: Option<Arc<str>>,
     /// Built on first use: most reads never report a position.
     lines: std::sync::OnceLock<LineIndex>,
     version: Option<String>,
@@ -104,7 +107,30 @@ pub struct SourceFile {
 impl SourceFile {
     /// A source file holding `text`, read from `path`.
     pub fn new(path: PathBuf, text: Arc<[u8]>) -> SourceFile {
-        SourceFile { path, text, lines: std::sync::OnceLock::new(), version: None }
+        SourceFile { path, text, utf8: None, lines: std::sync::OnceLock::new(), version: None }
+    }
+
+    /// A source file holding `bytes`, read from `path`; UTF-8 bytes are
+    /// kept once, both as bytes and as text.
+    pub(crate) fn from_bytes(path: PathBuf, bytes: Vec<u8>) -> SourceFile {
+        match String::from_utf8(bytes) {
+            Ok(text) => {
+                let text: Arc<str> = Arc::from(text);
+                let bytes: Arc<[u8]> = Arc::from(Arc::clone(&text));
+                SourceFile { path, text: bytes, utf8: Some(text), lines: std::sync::OnceLock::new(), version: None }
+            }
+            Err(e) => SourceFile::new(path, Arc::from(e.into_bytes())),
+        }
+    }
+
+    /// The file's text, if it is UTF-8.
+    pub(crate) fn utf8(&self) -> Option<&str> {
+        self.utf8.as_deref()
+    }
+
+    /// A shared handle to the file's text, if it is UTF-8.
+    pub(crate) fn utf8_arc(&self) -> Option<Arc<str>> {
+        self.utf8.clone()
     }
 
     /// The `version` attribute of the file's `<materialx>` element, as

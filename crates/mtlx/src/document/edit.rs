@@ -184,11 +184,11 @@ impl Document {
 
     fn index_name(&mut self, id: ElementId) {
         let data = self.data(id);
-        if data.kind.is_trivia() || data.name.len == 0 {
+        if data.kind.is_trivia() || data.name.is_empty() {
             return;
         }
         let Some(parent) = data.parent else { return };
-        let name = self.text_of(data.name);
+        let name = self.name_of(data);
         let names = self.data(parent).names;
         if names & WIDE == 0 {
             if self.scan_children(parent, name, Some(id)).is_some() {
@@ -199,7 +199,7 @@ impl Document {
         }
         let hash = name_hash(name);
         let table = &self.name_tables[(names & !WIDE) as usize];
-        let existing = table.find(hash, |other| self.text_of(self.data(other).name) == name);
+        let existing = table.find(hash, |other| self.name_of(self.data(other)) == name);
         match existing {
             Some(_) => {
                 self.data_mut(id).flags |= FLAG_DUPLICATE;
@@ -226,8 +226,8 @@ impl Document {
         table.reserve(names as usize * 2);
         for c in self.children(parent) {
             let d = self.data(c);
-            if c != id && !d.kind.is_trivia() && d.name.len != 0 && d.flags & FLAG_DUPLICATE == 0 {
-                table.insert(name_hash(self.text_of(d.name)), c);
+            if c != id && !d.kind.is_trivia() && !d.name.is_empty() && d.flags & FLAG_DUPLICATE == 0 {
+                table.insert(name_hash(self.name_of(d)), c);
             }
         }
         let index = self.name_tables.len() as u32;
@@ -243,7 +243,7 @@ impl Document {
 
     fn unindex_name_with(&mut self, id: ElementId, promote: bool) {
         let data = self.data(id);
-        if data.kind.is_trivia() || data.name.len == 0 {
+        if data.kind.is_trivia() || data.name.is_empty() {
             return;
         }
         let Some(parent) = data.parent else { return };
@@ -252,7 +252,7 @@ impl Document {
             self.duplicates -= 1;
             return;
         }
-        let name = self.text_of(data.name).to_owned();
+        let name = self.name_of(data).to_owned();
         let hash = name_hash(&name);
         let names = self.data(parent).names;
         if names & WIDE != 0 {

@@ -115,7 +115,15 @@ fn well_known(s: &str) -> Option<Sym> {
         (6, b'o', b't') => 5,
         (6, b't', b't') => 24,
         (6, b'u', b'e') => 32,
-        (7, b'c', b't') => if s == WELL_KNOWN[20] { 20 } else if s == WELL_KNOWN[56] { 56 } else { return None },
+        (7, b'c', b't') => {
+            if s == WELL_KNOWN[20] {
+                20
+            } else if s == WELL_KNOWN[56] {
+                56
+            } else {
+                return None;
+            }
+        }
         (7, b'd', b't') => 29,
         (7, b'e', b't') => 63,
         (7, b'i', b't') => 26,
@@ -197,9 +205,8 @@ impl Interner {
 
     #[inline]
     pub(crate) fn get(&self, s: &str) -> Option<Sym> {
-        well_known(s).or_else(|| {
-            self.table.find(hash(s), |sym| &*self.strings[sym.0 as usize - WELL_KNOWN.len()] == s).copied()
-        })
+        well_known(s)
+            .or_else(|| self.table.find(hash(s), |sym| &*self.strings[sym.0 as usize - WELL_KNOWN.len()] == s).copied())
     }
 
     #[inline]

@@ -47,16 +47,37 @@ use std::hash::BuildHasher;
 use std::path::Path;
 use std::sync::Arc;
 
-/// A range of the document's text buffer.
-///
-/// The buffer begins with the text of every source file read (copied there
-/// whole, once per file), so a name or value read as it stands in its file
-/// refers into that copy; text that had to be decoded, and text added by
-/// edits, is appended after it.
+/// A range of text: of the document's text buffer, or (flagged
+/// [`IN_FILE`]) of the source file of the element it belongs to, for a
+/// name or value read as it stands in the file, which is then never copied.
+/// Text that had to be decoded, and text added by edits, is in the buffer.
 #[derive(Copy, Clone, Debug, Default, PartialEq, Eq)]
 pub(crate) struct TextRef {
     start: u32,
     len: u32,
+}
+
+/// In `TextRef::len`: the range is in the element's source file.
+const IN_FILE: u32 = 1 << 31;
+
+impl TextRef {
+    /// Bytes `start..start + len` of the source file of the element the
+    /// text will belong to; `None` if the range cannot be represented.
+    #[inline]
+    pub(crate) fn in_file(start: usize, len: usize) -> Option<TextRef> {
+        if len == 0 {
+            return Some(TextRef::default());
+        }
+        let start = u32::try_from(start).ok()?;
+        let len = u32::try_from(len).ok().filter(|&l| l < IN_FILE)?;
+        Some(TextRef { start, len: len | IN_FILE })
+    }
+
+    /// Whether the text is empty.
+    #[inline]
+    fn is_empty(self) -> bool {
+        self.len == 0
+    }
 }
 
 /// A range of the document's attribute records.
@@ -212,35 +233,30 @@ impl Document {
         &self.elements[id.index()]
     }
 
+    /// The text `r` of an element from source file `file`.
     #[inline]
-    fn text_of(&self, r: TextRef) -> &str {
-        &self.text[r.start as usize..(r.start + r.len) as usize]
+    fn text_in(&self, file: u32, r: TextRef) -> &str {
+        if r.len & IN_FILE == 0 {
+            return &self.text[r.start as usize..(r.start + r.len) as usize];
+        }
+        let (start, len) = (r.start as usize, (r.len & !IN_FILE) as usize);
+        self.files.get(file as usize).and_then(|f| f.utf8()).and_then(|t| t.get(start..start + len)).unwrap_or("")
+    }
+
+    /// The name (or content) of an element.
+    #[inline]
+    fn name_of(&self, d: &ElementData) -> &str {
+        self.text_in(d.file, d.name)
     }
 
     /// Reserves room for a document read from `bytes` of XML, so reading
-    /// grows no vector (MaterialX documents run at roughly one element per
-    /// 60 bytes and one attribute per 30). The text buffer gets the source
-    /// itself and a little for decoded values.
+    /// grows no vector: MaterialX documents run at roughly one element per
+    /// 60 bytes and one attribute per 30, generated ones more densely, and
+    /// room reserved but never used costs no memory (its pages are never
+    /// touched).
     pub(crate) fn reserve_for_text(&mut self, bytes: usize) {
-        self.elements.reserve(bytes / 60);
-        self.attrs.reserve(bytes / 30);
-        self.text.reserve(bytes + bytes / 64);
-    }
-
-    /// Copies the text of a source file into the text buffer, so that the
-    /// names and values read from it can refer to it rather than be copied
-    /// one by one; returns where it starts ([`Document::source_text`]).
-    pub(crate) fn add_source_text(&mut self, text: &str) -> u32 {
-        let start = self.text.len();
-        self.text.push_str(text);
-        u32::try_from(start).unwrap_or(u32::MAX)
-    }
-
-    /// The text at `offset..offset + len` of a source text added at `base`
-    /// by [`Document::add_source_text`].
-    #[inline]
-    pub(crate) fn source_text(base: u32, offset: usize, len: usize) -> TextRef {
-        TextRef { start: base + offset as u32, len: len as u32 }
+        self.elements.reserve(bytes / 40);
+        self.attrs.reserve(bytes / 20);
     }
 
     pub(crate) fn store_text(&mut self, s: &str) -> TextRef {
@@ -292,14 +308,14 @@ impl Document {
     pub fn name(&self, id: ElementId) -> &str {
         match self.data(id).kind {
             ElementKind::Comment | ElementKind::Text => "",
-            _ => self.text_of(self.data(id).name),
+            _ => self.name_of(self.data(id)),
         }
     }
 
     /// The content of a comment or text element (empty for any other element).
     pub fn content(&self, id: ElementId) -> &str {
         match self.data(id).kind {
-            ElementKind::Comment | ElementKind::Text => self.text_of(self.data(id).name),
+            ElementKind::Comment | ElementKind::Text => self.name_of(self.data(id)),
             _ => "",
         }
     }
@@ -319,7 +335,8 @@ impl Document {
     pub fn attribute(&self, id: ElementId, name: &str) -> Option<&str> {
         // The symbol of a common name comes without hashing (see interner.rs).
         let sym = self.symbols.get(name)?;
-        self.attr_slice(id).iter().find(|a| a.name == sym).map(|a| self.text_of(a.value))
+        let file = self.data(id).file;
+        self.attr_slice(id).iter().find(|a| a.name == sym).map(|a| self.text_in(file, a.value))
     }
 
     /// Whether the element has attribute `name` (possibly empty).
@@ -329,7 +346,8 @@ impl Document {
 
     /// The element's attributes in source order, `name` excluded.
     pub fn attributes(&self, id: ElementId) -> impl ExactSizeIterator<Item = (&str, &str)> + '_ {
-        self.attr_slice(id).iter().map(move |a| (self.symbols.resolve(a.name), self.text_of(a.value)))
+        let file = self.data(id).file;
+        self.attr_slice(id).iter().map(move |a| (self.symbols.resolve(a.name), self.text_in(file, a.value)))
     }
 
     fn attr_slice(&self, id: ElementId) -> &[AttrData] {
@@ -443,7 +461,7 @@ impl Document {
             return self.scan_children(parent, name, None);
         }
         let table = &self.name_tables[(data.names & !WIDE) as usize];
-        table.find(name_hash(name), |id| self.text_of(self.data(id).name) == name)
+        table.find(name_hash(name), |id| self.name_of(self.data(id)) == name)
     }
 
     /// The indexed child of `parent` called `name` (not a duplicate, not
@@ -451,7 +469,7 @@ impl Document {
     fn scan_children(&self, parent: ElementId, name: &str, except: Option<ElementId>) -> Option<ElementId> {
         self.children(parent).find(|&c| {
             let d = self.data(c);
-            Some(c) != except && !d.kind.is_trivia() && d.flags & FLAG_DUPLICATE == 0 && short_eq(self.text_of(d.name), name)
+            Some(c) != except && !d.kind.is_trivia() && d.flags & FLAG_DUPLICATE == 0 && short_eq(self.name_of(d), name)
         })
     }
 

@@ -22,7 +22,6 @@ use quick_xml::events::{BytesStart, Event};
 use quick_xml::reader::Reader;
 use std::borrow::Cow;
 use std::path::{Component, Path, PathBuf};
-use std::sync::Arc;
 
 /// How documents are read.
 #[derive(Clone, Debug)]
@@ -118,10 +117,10 @@ pub fn read_str(text: &str, path: impl AsRef<Path>, options: &ReadOptions) -> Re
 /// file of it keeps to the XML that MaterialX documents use, else (and on
 /// any error) by quick-xml, which therefore gives every error message.
 pub fn read_bytes(bytes: Vec<u8>, path: &Path, options: &ReadOptions) -> Result<Document, ReadError> {
-    let bytes: Arc<[u8]> = Arc::from(bytes);
-    match read_with(Arc::clone(&bytes), path, options, Tokenizer::Fast) {
+    let file = SourceFile::from_bytes(path.to_path_buf(), bytes);
+    match read_with(file.clone(), path, options, Tokenizer::Fast) {
         Ok(doc) => Ok(doc),
-        Err(_) => read_with(bytes, path, options, Tokenizer::QuickXml).map_err(Failure::into_error),
+        Err(_) => read_with(file, path, options, Tokenizer::QuickXml).map_err(Failure::into_error),
     }
 }
 
@@ -130,14 +129,15 @@ pub fn read_bytes(bytes: Vec<u8>, path: &Path, options: &ReadOptions) -> Result<
 /// two read paths.
 #[doc(hidden)]
 pub fn read_bytes_fast(bytes: Vec<u8>, path: &Path, options: &ReadOptions) -> Option<Document> {
-    read_with(Arc::from(bytes), path, options, Tokenizer::Fast).ok()
+    read_with(SourceFile::from_bytes(path.to_path_buf(), bytes), path, options, Tokenizer::Fast).ok()
 }
 
 /// Reads a document with quick-xml only. For tests comparing the two read
 /// paths.
 #[doc(hidden)]
 pub fn read_bytes_quick_xml(bytes: Vec<u8>, path: &Path, options: &ReadOptions) -> Result<Document, ReadError> {
-    read_with(Arc::from(bytes), path, options, Tokenizer::QuickXml).map_err(Failure::into_error)
+    read_with(SourceFile::from_bytes(path.to_path_buf(), bytes), path, options, Tokenizer::QuickXml)
+        .map_err(Failure::into_error)
 }
 
 /// What tokenizes the markup of a file.
@@ -185,12 +185,17 @@ impl Failure {
     }
 }
 
-fn read_with(bytes: Arc<[u8]>, path: &Path, options: &ReadOptions, tokenizer: Tokenizer) -> Result<Document, Failure> {
+fn read_with(
+    source: SourceFile,
+    path: &Path,
+    options: &ReadOptions,
+    tokenizer: Tokenizer,
+) -> Result<Document, Failure> {
     let mut doc = Document::new();
     // The chain of files being read, for include cycles. The document's own
     // path is made canonical only if it includes something.
     let mut chain = vec![path.to_path_buf()];
-    let file = doc.add_file(SourceFile::new(path.to_path_buf(), bytes));
+    let file = doc.add_file(source);
     doc.reserve_for_text(doc.file(file).text().len());
     parse_file(&mut doc, file, ElementId::ROOT, None, &mut chain, options, tokenizer)?;
     if options.upgrade {
@@ -260,10 +265,13 @@ fn parse_file(
         return Err(syntax(doc, file, 0, "the file is UTF-16; MaterialX documents are UTF-8").into());
     }
     let body = &source[base..];
-    let text = match std::str::from_utf8(body) {
-        Ok(text) => text,
-        Err(e) => return Err(syntax(doc, file, base + e.valid_up_to(), "the file is not valid UTF-8").into()),
+    // The text was checked once, when the file was read (`SourceFile::from_bytes`).
+    let Some(utf8) = doc.file(file).utf8_arc() else {
+        let at = std::str::from_utf8(body).err().map_or(0, |e| e.valid_up_to());
+        return Err(syntax(doc, file, base + at, "the file is not valid UTF-8").into());
     };
+    // A byte-order mark is one character: the text after it starts at `base`.
+    let text = utf8.get(base..).unwrap_or("");
     // XML forbids NUL anywhere in a document (and pugixml stops reading at
     // one), so a NUL byte is malformed input, not data to carry.
     if let Some(at) = memchr::memchr(0, body) {
@@ -272,7 +280,6 @@ fn parse_file(
     if body.iter().all(|b| b.is_ascii_whitespace()) {
         return Err(syntax(doc, file, base, "the file is empty: no <materialx> element").into());
     }
-    let text_base = doc.add_source_text(text);
     let mut reading = Reading {
         doc,
         file,
@@ -283,7 +290,6 @@ fn parse_file(
         tokenizer,
         text,
         base,
-        text_base,
         stack: Vec::new(),
         attrs: Vec::new(),
         seen_root: false,
@@ -313,8 +319,6 @@ struct Reading<'s, 'd> {
     text: &'s str,
     /// Where `text` starts in the file.
     base: usize,
-    /// Where `text` starts in the document's text buffer.
-    text_base: u32,
     stack: Vec<Frame<'s>>,
     /// The attributes of the current tag; reused for every element, so
     /// reading allocates per document, not per attribute.
@@ -390,14 +394,16 @@ impl<'s> Reading<'s, '_> {
         Ok(())
     }
 
-    /// `s` in the document's text buffer: where it stands in the copy of
-    /// the source if it is a slice of it, else stored anew.
+    /// `s` for an element of this file: where it stands in the file if it
+    /// is a slice of it, else stored in the document's text buffer.
     fn text_ref(&mut self, s: &str) -> TextRef {
         let offset = (s.as_ptr() as usize).wrapping_sub(self.text.as_ptr() as usize);
-        if s.is_empty() || offset > self.text.len() || s.len() > self.text.len() - offset {
-            return self.doc.store_text(s);
+        if offset <= self.text.len() && s.len() <= self.text.len() - offset {
+            if let Some(r) = TextRef::in_file(self.base + offset, s.len()) {
+                return r;
+            }
         }
-        Document::source_text(self.text_base, offset, s.len())
+        self.doc.store_text(s)
     }
 
     /// The element that receives trivia: none outside the root element.
@@ -516,18 +522,9 @@ impl<'s> Reading<'s, '_> {
 
     /// The value of attribute `i` of the current tag in the text buffer.
     fn value_ref(&mut self, i: usize) -> TextRef {
-        let text = self.text;
-        match &self.attrs[i].1 {
-            Cow::Borrowed(v) => {
-                let v: &str = v;
-                let offset = (v.as_ptr() as usize).wrapping_sub(text.as_ptr() as usize);
-                if offset <= text.len() && v.len() <= text.len() - offset {
-                    Document::source_text(self.text_base, offset, v.len())
-                } else {
-                    self.doc.store_text(v)
-                }
-            }
-            Cow::Owned(v) => self.doc.store_text(v),
+        match self.attrs[i].1 {
+            Cow::Borrowed(v) => self.text_ref(v),
+            Cow::Owned(ref v) => self.doc.store_text(v),
         }
     }
 
@@ -855,7 +852,7 @@ fn resolve_include(
     }
     let bytes = read_bytes_from(&found, options)?;
     // Register the included file under the path as it was reached.
-    let included = doc.add_file(SourceFile::new(found, Arc::from(bytes)));
+    let included = doc.add_file(SourceFile::from_bytes(found, bytes));
     chain.push(key);
     let result = parse_file(doc, included, scope, Some(marker), chain, options, tokenizer);
     chain.pop();

@@ -207,11 +207,8 @@ impl<'s> Scanner<'s> {
         if !bytes.get(at).is_some_and(|&b| class(b) & NAME_START != 0) {
             return Err(Declined);
         }
-        let mut i = at + 1;
-        while i < bytes.len() && class(bytes[i]) & NAME != 0 {
-            i += 1;
-        }
-        Ok(i)
+        let rest = &bytes[at + 1..];
+        Ok(at + 1 + rest.iter().position(|&b| class(b) & NAME == 0).unwrap_or(rest.len()))
     }
 
     fn end_tag(&mut self, start: usize) -> Result<Token<'s>, Declined> {
@@ -229,11 +226,21 @@ impl<'s> Scanner<'s> {
             return Err(Declined);
         }
         let from = start + 4;
-        let end = memchr::memmem::find(&self.bytes[from..], b"-->").ok_or(Declined)? + from;
+        // The first `-->` after the `<!--`: a `>` that two dashes precede.
+        let mut p = from;
+        let end = loop {
+            let gt = memchr::memchr(b'>', &self.bytes[p..]).ok_or(Declined)? + p;
+            if gt >= from + 2 && &self.bytes[gt - 2..gt] == b"--" {
+                break gt - 2;
+            }
+            p = gt + 1;
+        };
         let content = &self.text[from..end];
         // XML forbids `--` in a comment and a comment ending in `-`; how a
         // reader copes with them is quick-xml's to say.
-        if content.ends_with('-') || memchr::memmem::find(content.as_bytes(), b"--").is_some() {
+        let bytes = content.as_bytes();
+        let double_dash = memchr::memchr_iter(b'-', bytes).any(|q| bytes.get(q + 1) == Some(&b'-'));
+        if content.ends_with('-') || double_dash {
             return Err(Declined);
         }
         self.pos = end + 3;
@@ -263,9 +270,7 @@ impl<'s> Scanner<'s> {
             if class(b) & SPACE == 0 {
                 return Err(Declined);
             }
-            while i < bytes.len() && class(bytes[i]) & SPACE != 0 {
-                i += 1;
-            }
+            i += bytes[i..].iter().position(|&b| class(b) & SPACE == 0).unwrap_or(bytes.len() - i);
             match bytes.get(i) {
                 Some(b'>' | b'/') => continue,
                 Some(_) => {}
