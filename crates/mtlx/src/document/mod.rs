@@ -73,6 +73,12 @@ impl TextRef {
         Some(TextRef { start, len: len | IN_FILE })
     }
 
+    /// The length of the text, in bytes.
+    #[inline]
+    fn byte_len(self) -> usize {
+        (self.len & !IN_FILE) as usize
+    }
+
     /// Whether the text is empty.
     #[inline]
     fn is_empty(self) -> bool {
@@ -469,7 +475,11 @@ impl Document {
     fn scan_children(&self, parent: ElementId, name: &str, except: Option<ElementId>) -> Option<ElementId> {
         self.children(parent).find(|&c| {
             let d = self.data(c);
-            Some(c) != except && !d.kind.is_trivia() && d.flags & FLAG_DUPLICATE == 0 && short_eq(self.name_of(d), name)
+            Some(c) != except
+                && !d.kind.is_trivia()
+                && d.flags & FLAG_DUPLICATE == 0
+                && d.name.byte_len() == name.len()
+                && short_eq(self.name_of(d), name)
         })
     }
 

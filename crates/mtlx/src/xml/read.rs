@@ -522,9 +522,13 @@ impl<'s> Reading<'s, '_> {
 
     /// The value of attribute `i` of the current tag in the text buffer.
     fn value_ref(&mut self, i: usize) -> TextRef {
-        match self.attrs[i].1 {
-            Cow::Borrowed(v) => self.text_ref(v),
-            Cow::Owned(ref v) => self.doc.store_text(v),
+        match self.attrs[i] {
+            // A value that needed no decoding is the raw text at its span.
+            (_, Cow::Borrowed(v), span) => match TextRef::in_file(span.start as usize, v.len()) {
+                Some(r) if span.range().len() == v.len() => r,
+                _ => self.doc.store_text(v),
+            },
+            (_, Cow::Owned(ref v), _) => self.doc.store_text(v),
         }
     }
 
@@ -631,10 +635,19 @@ fn parse_attributes<'s>(
 /// XML forbids an attribute repeated in one tag.
 fn check_repeated(doc: &Document, file: FileId, attrs: &[RawAttribute<'_>]) -> Result<(), ReadError> {
     if attrs.len() > 1 {
-        // Names are short: compared inline rather than by a call to memcmp.
-        let same = |a: &str, b: &str| a.len() == b.len() && a.bytes().zip(b.bytes()).all(|(x, y)| x == y);
         let duplicate = if attrs.len() <= 16 {
-            (1..attrs.len()).find(|&i| attrs[..i].iter().any(|a| same(a.0, attrs[i].0)))
+            // Length, first and last byte tell most names apart without
+            // comparing them.
+            let mut keys = [0u32; 16];
+            for (key, (name, _, _)) in keys.iter_mut().zip(attrs) {
+                let b = name.as_bytes();
+                let ends = match (b.first(), b.last()) {
+                    (Some(&f), Some(&l)) => u32::from(f) << 8 | u32::from(l),
+                    _ => 0,
+                };
+                *key = (b.len() as u32).wrapping_shl(16) | ends;
+            }
+            (1..attrs.len()).find(|&i| (0..i).any(|j| keys[j] == keys[i] && attrs[j].0 == attrs[i].0))
         } else {
             let mut seen = rustc_hash::FxHashSet::default();
             (0..attrs.len()).find(|&i| !seen.insert(attrs[i].0))
