@@ -155,65 +155,43 @@ fn the_fast_path_declines_what_it_does_not_read_and_errors_keep_their_place() {
     assert_eq!(via_read.line_col(), Some((4, 1)));
 }
 
-/// Pieces of MaterialX markup, some of them off the subset or malformed.
+/// Pieces of MaterialX markup, mostly well-formed, some off the subset or
+/// malformed.
 fn piece() -> impl Strategy<Value = String> {
-    let name = prop::sample::select(vec!["a", "in1", "x:y", "n_2", "é", "1a", "", "input", "nodegraph", "materialx"]);
-    let value = prop::sample::select(vec![
-        "",
-        "1.0",
-        "grid.<UDIM>.png",
-        "a&amp;b",
-        "&#10;",
-        "a\tb\r\nc",
-        "&bad;",
-        "&",
-        "'",
-        "\"",
-        ">",
-        "<",
-        "a--b",
-    ]);
+    let name = prop_oneof![
+        8 => prop::sample::select(vec!["a", "in1", "x:y", "n_2", "input", "nodegraph", "materialx", "name"]),
+        1 => prop::sample::select(vec!["é", "1a", ""]),
+    ];
+    let value = prop_oneof![
+        8 => prop::sample::select(vec!["", "1.0", "grid.<UDIM>.png", "a&amp;b", "&#10;", "a\tb\r\nc", "'", ">", "<", "a--b"]),
+        1 => prop::sample::select(vec!["&bad;", "&", "\""]),
+    ];
+    let attrs = prop::collection::vec((name.clone(), value.clone(), any::<bool>()), 0..4).prop_map(|attrs| {
+        let mut s = String::new();
+        for (k, v, single) in attrs {
+            let q = if single { '\'' } else { '"' };
+            write!(s, " {k}={q}{v}{q}").unwrap();
+        }
+        s
+    });
+    let space = prop::sample::select(vec!["", "\n", "\n\n", "  ", "\r\n", "\n\n\n    "]);
     prop_oneof![
-        (name.clone(), prop::collection::vec((name.clone(), value.clone(), any::<bool>()), 0..4), any::<bool>())
-            .prop_map(|(tag, attrs, empty)| {
-                let mut s = format!("<{tag}");
-                for (k, v, single) in attrs {
-                    let q = if single { '\'' } else { '"' };
-                    write!(s, " {k}={q}{v}{q}").unwrap();
-                }
-                s.push_str(if empty { "/>" } else { ">" });
-                s
-            }),
-        name.clone().prop_map(|tag| format!("</{tag}>")),
-        value.clone().prop_map(|v| format!("<!--{v}-->")),
-        prop::sample::select(vec![
-            "\n",
-            "\n\n",
-            "  ",
-            "\r\n",
-            "text",
-            " a &amp; b ",
-            "<![CDATA[x]]>",
-            "<?pi?>",
-            "<!DOCTYPE x>",
-            "<",
-            ">",
-            "&lt;",
-            "<!-->",
-            "<!--->",
-            "<!---->",
-            "</ a>",
-            "<a / >",
-            "<a b = 'c'/>",
-            "<a b=c/>",
-            "<a b='c'd='e'/>",
+        6 => (name.clone(), attrs.clone(), space.clone()).prop_map(|(tag, attrs, sp)| format!("<{tag}{attrs}/>{sp}")),
+        3 => (name.clone(), attrs, space.clone(), space.clone())
+            .prop_map(|(tag, attrs, a, b)| format!("<{tag}{attrs}>{a}<input name=\"x\"/>{b}</{tag}>")),
+        2 => value.prop_map(|v| format!("<!--{v}-->")),
+        2 => space.prop_map(str::to_owned),
+        1 => name.prop_map(|tag| format!("</{tag}>")),
+        1 => prop::sample::select(vec![
+            "text", " a &amp; b ", "<![CDATA[x]]>", "<?pi?>", "<!DOCTYPE x>", "<", ">", "&lt;", "<!-->", "<!--->",
+            "<!---->", "</ a>", "<a / >", "<a b = 'c'/>", "<a b=c/>", "<a b='c'd='e'/>",
         ])
         .prop_map(str::to_owned),
     ]
 }
 
 fn document() -> impl Strategy<Value = String> {
-    (any::<bool>(), prop::collection::vec(piece(), 0..24)).prop_map(|(decl, pieces)| {
+    (any::<bool>(), prop::collection::vec(piece(), 0..12)).prop_map(|(decl, pieces)| {
         let mut s = String::new();
         if decl {
             s.push_str("<?xml version=\"1.0\"?>\n");
@@ -229,6 +207,24 @@ fn document() -> impl Strategy<Value = String> {
 
 /// A small well-formed document to mutate byte by byte.
 const SEED: &str = "<?xml version=\"1.0\"?>\n<materialx version=\"1.38\" colorspace=\"lin_rec709\">\n  <!-- a comment -->\n\n  <nodegraph name=\"g\">\n    <image name=\"img\" type=\"color3\">\n      <input name=\"file\" type=\"filename\" value=\"grid.<UDIM>.png\" />\n    </image>\n    <output name=\"out\" type=\"color3\" nodename=\"img\" />\n  </nodegraph>\n  <standard_surface name='s' type='surfaceshader'>\n    <input name=\"base_color\" type=\"color3\" nodegraph=\"g\" output=\"out\" />\n  </standard_surface>\n</materialx>\n";
+
+#[test]
+fn generated_documents_exercise_both_outcomes() {
+    // The property tests below mean something only if the generator makes
+    // documents the fast path reads as well as ones it declines.
+    use proptest::strategy::ValueTree;
+    let mut runner = proptest::test_runner::TestRunner::deterministic();
+    let (mut read, mut declined) = (0, 0);
+    for _ in 0..300 {
+        let doc = document().new_tree(&mut runner).unwrap().current();
+        if compare(doc.as_bytes(), Path::new("generated.mtlx")) {
+            read += 1;
+        } else {
+            declined += 1;
+        }
+    }
+    assert!(read >= 30 && declined >= 30, "read {read}, declined {declined}");
+}
 
 proptest! {
     #![proptest_config(ProptestConfig { cases: 512, ..ProptestConfig::default() })]

@@ -353,6 +353,29 @@ mod tests {
     }
 
     #[test]
+    fn values_end_at_their_quote_wherever_it_falls() {
+        // Every length across the eight-byte steps, with and without a byte
+        // that decoding changes, before and after the quote.
+        for len in 0..20 {
+            for special in [None, Some(b'&'), Some(b'\t'), Some(b'\n'), Some(b'\r')] {
+                for at in 0..len.max(1) {
+                    let mut value = vec![b'a'; len];
+                    if let (Some(b), true) = (special, at < len) {
+                        value[at] = b;
+                    }
+                    let mut text = value.clone();
+                    text.push(b'"');
+                    text.extend_from_slice(b"&\t after the quote");
+                    let expect_special = special.is_some() && at < len;
+                    assert_eq!(value_end(&text, 0, b'"'), Some((len, expect_special)), "{len} {special:?} {at}");
+                }
+            }
+        }
+        assert_eq!(value_end(b"abcdefghijklmnop", 0, b'"'), None);
+        assert_eq!(value_end(b"ab'cd\"", 0, b'"'), Some((5, false)));
+    }
+
+    #[test]
     fn declines_what_it_does_not_read() {
         for text in [
             "<!DOCTYPE x><materialx/>",
