@@ -44,15 +44,20 @@ def time_materialx(files, repeats):
     return best
 
 
-def time_mtlx(files, repeats):
+def build_mtlx():
     subprocess.run(
         ["cargo", "build", "--quiet", "--release", "-p", "mtlx", "--example", "read_timing"],
         cwd=REPO,
         check=True,
     )
     target = pathlib.Path(os.environ.get("CARGO_TARGET_DIR", REPO / "target"))
-    exe = target / "release" / "examples" / "read_timing"
-    out = subprocess.run([str(exe), str(repeats), *files], check=True, capture_output=True, text=True)
+    return target / "release" / "examples" / "read_timing"
+
+
+def time_mtlx(exe, files, repeats, path="fast"):
+    out = subprocess.run(
+        [str(exe), "--path", path, str(repeats), *files], check=True, capture_output=True, text=True
+    )
     return float(out.stdout.strip())
 
 
@@ -66,16 +71,22 @@ def main():
     if not files:
         sys.exit(f"no .mtlx files under {args.corpus}")
     size = sum(os.path.getsize(f) for f in files)
-    # Interleave the two so machine noise falls on both alike.
-    mx_times, rs_times = [], []
+    exe = build_mtlx()
+    # Interleave them so machine noise falls on all alike.
+    mx_times, rs_times, qx_times, tok_times = [], [], [], []
     for _ in range(3):
         mx_times.append(time_materialx(files, args.repeats))
-        rs_times.append(time_mtlx(files, args.repeats))
+        rs_times.append(time_mtlx(exe, files, args.repeats))
+        qx_times.append(time_mtlx(exe, files, args.repeats, "quick-xml"))
+        tok_times.append(time_mtlx(exe, files, args.repeats, "tokenize"))
     mx_best, rs_best = min(mx_times), min(rs_times)
     print(f"files: {len(files)}, {size / 1e6:.2f} MB")
     print(f"MaterialX readFromXmlFile: {mx_best * 1e3:8.2f} ms")
     print(f"mtlx read:                 {rs_best * 1e3:8.2f} ms")
     print(f"ratio (MaterialX / mtlx):  {mx_best / rs_best:8.1f}x")
+    print("for reference, in the same run:")
+    print(f"  mtlx, quick-xml path only:     {min(qx_times) * 1e3:8.2f} ms")
+    print(f"  quick-xml tokenizer + attributes, nothing built: {min(tok_times) * 1e3:8.2f} ms")
 
 
 if __name__ == "__main__":

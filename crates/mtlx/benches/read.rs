@@ -1,6 +1,7 @@
 //! Reading: the MaterialX 1.39.5 libraries and example documents, from
-//! memory, against quick-xml's raw tokenizer on the same bytes (the floor a
-//! reader built on it can approach).
+//! memory: the reader (its fast scanner), its quick-xml path alone, and
+//! quick-xml's raw tokenizer on the same bytes (the floor a reader built on
+//! quick-xml could approach).
 
 mod common;
 
@@ -28,6 +29,15 @@ fn bench_read(c: &mut Criterion) {
         b.iter(|| {
             for (path, text) in &files {
                 let doc = read_bytes(text.clone(), path, &options);
+                std::hint::black_box(doc.ok());
+            }
+        })
+    });
+    // The quick-xml path alone, which reads what the fast scanner declines.
+    group.bench_function("corpus_and_libraries_quick_xml_path", |b| {
+        b.iter(|| {
+            for (path, text) in &files {
+                let doc = mtlx::xml::read::read_bytes_quick_xml(text.clone(), path, &options);
                 std::hint::black_box(doc.ok());
             }
         })

@@ -1,22 +1,61 @@
 //! Times reading documents in-process, for bench/read_vs_materialx.py:
-//! `read_timing REPEATS FILE...` prints the best time per pass, in seconds,
-//! over REPEATS passes that each read every FILE from memory.
+//! `read_timing [--path fast|quick-xml|tokenize] REPEATS FILE...` prints the
+//! best time per pass, in seconds, over REPEATS passes that each read every
+//! FILE from memory.
+//!
+//! `fast` (the default) is the reader as it is used: the fast scanner, with
+//! quick-xml for what it declines. `quick-xml` is the quick-xml path alone,
+//! and `tokenize` quick-xml's tokenizer with its attribute iterator and
+//! nothing built: the floor of a reader on quick-xml.
 
 use mtlx::{ReadOptions, read_bytes};
 use std::path::PathBuf;
 use std::time::Instant;
 
+const USAGE: &str = "usage: read_timing [--path fast|quick-xml|tokenize] REPEATS FILE...";
+
+fn tokenize(bytes: &[u8]) {
+    let mut reader = quick_xml::Reader::from_reader(bytes);
+    loop {
+        match reader.read_event() {
+            Ok(quick_xml::events::Event::Eof) | Err(_) => break,
+            Ok(quick_xml::events::Event::Start(s) | quick_xml::events::Event::Empty(s)) => {
+                for a in s.attributes().flatten() {
+                    std::hint::black_box(a.value);
+                }
+            }
+            Ok(e) => {
+                std::hint::black_box(e);
+            }
+        }
+    }
+}
+
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let mut args = std::env::args().skip(1);
-    let repeats: usize = args.next().ok_or("usage: read_timing REPEATS FILE...")?.parse()?;
+    let mut args = std::env::args().skip(1).peekable();
+    let mut path = String::from("fast");
+    if args.peek().map(String::as_str) == Some("--path") {
+        args.next();
+        path = args.next().ok_or(USAGE)?;
+    }
+    let repeats: usize = args.next().ok_or(USAGE)?.parse()?;
     let files: Vec<(PathBuf, Vec<u8>)> =
         args.map(|p| std::fs::read(&p).map(|b| (PathBuf::from(p), b))).collect::<Result<_, _>>()?;
     let options = ReadOptions { allow_outside_includes: true, ..ReadOptions::default() };
     let mut best = f64::INFINITY;
     for _ in 0..repeats.max(1) {
         let start = Instant::now();
-        for (path, bytes) in &files {
-            std::hint::black_box(read_bytes(bytes.clone(), path, &options).ok());
+        for (file, bytes) in &files {
+            match path.as_str() {
+                "fast" => {
+                    std::hint::black_box(read_bytes(bytes.clone(), file, &options).ok());
+                }
+                "quick-xml" => {
+                    std::hint::black_box(mtlx::xml::read::read_bytes_quick_xml(bytes.clone(), file, &options).ok());
+                }
+                "tokenize" => tokenize(bytes),
+                _ => return Err(USAGE.into()),
+            }
         }
         best = best.min(start.elapsed().as_secs_f64());
     }
