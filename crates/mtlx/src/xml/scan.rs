@@ -204,7 +204,7 @@ impl<'s> Scanner<'s> {
     #[inline]
     fn name_end(&self, at: usize) -> Result<usize, Declined> {
         let bytes = self.bytes;
-        if !bytes.get(at).is_some_and(|&b| class(b) & NAME_START != 0) {
+        if bytes.get(at).is_none_or(|&b| class(b) & NAME_START == 0) {
             return Err(Declined);
         }
         let rest = &bytes[at + 1..];
