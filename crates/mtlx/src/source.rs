@@ -95,42 +95,64 @@ impl LineIndex {
 #[derive(Clone, Debug)]
 pub struct SourceFile {
     path: PathBuf,
-    text: Arc<[u8]>,
-    /// The same bytes as text, when they are UTF-8: a document's names and
-    /// values are read from here as they stand in the file.
-    utf8: Option<Arc<str>>,
+    contents: Contents,
+    /// For [`SourceFile::text_arc`] of a file held as text: made on first use.
+    bytes: std::sync::OnceLock<Arc<[u8]>>,
     /// Built on first use: most reads never report a position.
     lines: std::sync::OnceLock<LineIndex>,
     version: Option<String>,
 }
 
+/// How a file's bytes are held.
+#[derive(Clone, Debug)]
+enum Contents {
+    /// As given to [`SourceFile::new`].
+    Bytes(Arc<[u8]>),
+    /// As read, when they are UTF-8: a document's names and values are
+    /// read from here as they stand in the file, never copied.
+    Text(Arc<String>),
+}
+
 impl SourceFile {
     /// A source file holding `text`, read from `path`.
     pub fn new(path: PathBuf, text: Arc<[u8]>) -> SourceFile {
-        SourceFile { path, text, utf8: None, lines: std::sync::OnceLock::new(), version: None }
+        SourceFile::with(path, Contents::Bytes(text))
     }
 
-    /// A source file holding `bytes`, read from `path`; UTF-8 bytes are
-    /// kept once, both as bytes and as text.
+    fn with(path: PathBuf, contents: Contents) -> SourceFile {
+        SourceFile {
+            path,
+            contents,
+            bytes: std::sync::OnceLock::new(),
+            lines: std::sync::OnceLock::new(),
+            version: None,
+        }
+    }
+
+    /// A source file holding `bytes`, read from `path`. UTF-8 bytes are
+    /// kept as they are, as text (checked once, here, and never copied).
     pub(crate) fn from_bytes(path: PathBuf, bytes: Vec<u8>) -> SourceFile {
         match String::from_utf8(bytes) {
-            Ok(text) => {
-                let text: Arc<str> = Arc::from(text);
-                let bytes: Arc<[u8]> = Arc::from(Arc::clone(&text));
-                SourceFile { path, text: bytes, utf8: Some(text), lines: std::sync::OnceLock::new(), version: None }
-            }
+            Ok(text) => SourceFile::with(path, Contents::Text(Arc::new(text))),
             Err(e) => SourceFile::new(path, Arc::from(e.into_bytes())),
         }
     }
 
-    /// The file's text, if it is UTF-8.
+    /// The file's text, if it was read as UTF-8.
+    #[inline]
     pub(crate) fn utf8(&self) -> Option<&str> {
-        self.utf8.as_deref()
+        match &self.contents {
+            Contents::Text(text) => Some(text),
+            Contents::Bytes(_) => None,
+        }
     }
 
-    /// A shared handle to the file's text, if it is UTF-8.
-    pub(crate) fn utf8_arc(&self) -> Option<Arc<str>> {
-        self.utf8.clone()
+    /// A shared handle to the file's text, if it was read as UTF-8.
+    pub(crate) fn utf8_arc(&self) -> Option<Arc<String>> {
+        match &self.contents {
+            Contents::Text(text) => Some(Arc::clone(text)),
+            Contents::Bytes(_) => None,
+        }
     }
 
     /// The `version` attribute of the file's `<materialx>` element, as
@@ -150,22 +172,28 @@ impl SourceFile {
 
     /// The bytes of the file.
     pub fn text(&self) -> &[u8] {
-        &self.text
+        match &self.contents {
+            Contents::Bytes(bytes) => bytes,
+            Contents::Text(text) => text.as_bytes(),
+        }
     }
 
     /// A shared handle to the bytes of the file.
     pub fn text_arc(&self) -> Arc<[u8]> {
-        Arc::clone(&self.text)
+        match &self.contents {
+            Contents::Bytes(bytes) => Arc::clone(bytes),
+            Contents::Text(text) => Arc::clone(self.bytes.get_or_init(|| Arc::from(text.as_bytes()))),
+        }
     }
 
     /// The file's line index.
     pub fn lines(&self) -> &LineIndex {
-        self.lines.get_or_init(|| LineIndex::new(&self.text))
+        self.lines.get_or_init(|| LineIndex::new(self.text()))
     }
 
     /// The line and column of byte `offset`.
     pub fn line_col(&self, offset: u32) -> LineCol {
-        self.lines().line_col(&self.text, offset as usize)
+        self.lines().line_col(self.text(), offset as usize)
     }
 }
 

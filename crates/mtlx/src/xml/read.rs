@@ -257,21 +257,20 @@ fn parse_file(
     options: &ReadOptions,
     tokenizer: Tokenizer,
 ) -> Result<(), Failure> {
-    let source = doc.file(file).text_arc();
-    let mut base = 0;
-    if source.starts_with(&[0xEF, 0xBB, 0xBF]) {
-        base = 3;
-    } else if source.starts_with(&[0xFF, 0xFE]) || source.starts_with(&[0xFE, 0xFF]) {
-        return Err(syntax(doc, file, 0, "the file is UTF-16; MaterialX documents are UTF-8").into());
-    }
-    let body = &source[base..];
     // The text was checked once, when the file was read (`SourceFile::from_bytes`).
     let Some(utf8) = doc.file(file).utf8_arc() else {
-        let at = std::str::from_utf8(body).err().map_or(0, |e| e.valid_up_to());
+        let source = doc.file(file).text_arc();
+        if source.starts_with(&[0xFF, 0xFE]) || source.starts_with(&[0xFE, 0xFF]) {
+            return Err(syntax(doc, file, 0, "the file is UTF-16; MaterialX documents are UTF-8").into());
+        }
+        let base = if source.starts_with(&[0xEF, 0xBB, 0xBF]) { 3 } else { 0 };
+        let at = std::str::from_utf8(&source[base..]).err().map_or(0, |e| e.valid_up_to());
         return Err(syntax(doc, file, base + at, "the file is not valid UTF-8").into());
     };
     // A byte-order mark is one character: the text after it starts at `base`.
+    let base = if utf8.starts_with('\u{feff}') { 3 } else { 0 };
     let text = utf8.get(base..).unwrap_or("");
+    let body = text.as_bytes();
     // XML forbids NUL anywhere in a document (and pugixml stops reading at
     // one), so a NUL byte is malformed input, not data to carry.
     if let Some(at) = memchr::memchr(0, body) {
@@ -301,7 +300,7 @@ fn parse_file(
         Tokenizer::Fast => reading.scan_fast()?,
         Tokenizer::QuickXml => reading.scan_quick_xml()?,
     }
-    reading.finish(source.len())?;
+    reading.finish(utf8.len())?;
     Ok(())
 }
 
