@@ -1,6 +1,6 @@
 //! Interned strings for the small vocabularies of a document: categories and
 //! attribute names. Element names and values are not interned (they are
-//! mostly unique); they live in the document's text buffer.
+//! mostly unique); they stay in the source text, or the document's text buffer.
 //!
 //! The commonest attribute names and categories are interned up front, in
 //! a fixed order, so their symbols are the same in every document and are

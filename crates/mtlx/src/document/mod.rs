@@ -1,8 +1,10 @@
 //! The document model: every element of a MaterialX document in one arena.
 //!
 //! A [`Document`] owns a `Vec` of element records addressed by [`ElementId`],
-//! a flat `Vec` of attribute records, and one text buffer that holds every
-//! name, attribute value and comment. Each element knows its kind, category
+//! a flat `Vec` of attribute records, and its text: names, attribute values
+//! and comments read as they stand in a file refer into that file (which
+//! the document keeps); decoded text and text set by edits live in one text
+//! buffer. Each element knows its kind, category
 //! (the XML tag), name, attributes in source order, parent, children (a linked
 //! list of siblings, so insertion and removal are O(1)) and where it came from.
 //!

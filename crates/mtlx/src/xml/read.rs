@@ -1,4 +1,13 @@
-//! Reading `.mtlx` files into a [`Document`], with quick-xml.
+//! Reading `.mtlx` files into a [`Document`].
+//!
+//! Two tokenizers feed one builder ([`Reading`]), so both build documents
+//! the same way. The fast scanner (`scan.rs`) reads the XML subset
+//! MaterialX documents use, straight from the validated text; whenever it
+//! meets anything else, or the document has any error, the whole document
+//! is read again with quick-xml, which is the authority on what a document
+//! means and gives every error message with its line and column. Names and
+//! values that need no decoding are never copied: they refer into the
+//! source file, which the document keeps.
 //!
 //! The reader is iterative (no recursion on the XML nesting), so hostile
 //! nesting cannot overflow the stack; depth is bounded by
@@ -113,9 +122,9 @@ pub fn read_str(text: &str, path: impl AsRef<Path>, options: &ReadOptions) -> Re
 
 /// Reads a document from raw bytes, as if they were the file `path`.
 ///
-/// The document is read by the fast scanner ([`super::scan`]) when every
-/// file of it keeps to the XML that MaterialX documents use, else (and on
-/// any error) by quick-xml, which therefore gives every error message.
+/// The document is read by a fast scanner of its own when every file of it
+/// keeps to the XML that MaterialX documents use, else (and on any error)
+/// by quick-xml, which therefore gives every error message.
 pub fn read_bytes(bytes: Vec<u8>, path: &Path, options: &ReadOptions) -> Result<Document, ReadError> {
     let file = SourceFile::from_bytes(path.to_path_buf(), bytes);
     match read_with(file.clone(), path, options, Tokenizer::Fast) {

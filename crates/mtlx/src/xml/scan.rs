@@ -22,8 +22,9 @@ use std::borrow::Cow;
 #[derive(Debug)]
 pub(super) struct Declined;
 
-/// One attribute of a start tag: its value is the raw text between the
-/// quotes until [`decode`](super::read) replaces it where it must.
+/// One attribute of a start tag: its name, its value (the raw text between
+/// the quotes, until the reader decodes it where it must) and the span of
+/// the value.
 pub(super) type Attribute<'s> = (&'s str, Cow<'s, str>, Span);
 
 /// One piece of markup or character data.
