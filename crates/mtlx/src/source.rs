@@ -20,12 +20,14 @@ pub struct Span {
 
 impl Span {
     /// A span from byte offsets (saturating at `u32::MAX`).
+    #[inline]
     pub fn new(start: usize, end: usize) -> Span {
         let clamp = |v: usize| u32::try_from(v).unwrap_or(u32::MAX);
         Span { start: clamp(start), end: clamp(end) }
     }
 
     /// The span as a `usize` range.
+    #[inline]
     pub fn range(self) -> std::ops::Range<usize> {
         self.start as usize..self.end as usize
     }

@@ -158,6 +158,7 @@ impl Document {
     }
 
     /// [`Document::push_attr_raw`] with the value already in the text buffer.
+    #[inline]
     pub(crate) fn push_attr_read(&mut self, id: ElementId, name: &str, value: TextRef, span: Span) {
         let sym = self.symbols.intern(name);
         self.ensure_attrs_at_end(id);
@@ -172,6 +173,7 @@ impl Document {
     /// Moves an element's attribute records to the end of the attribute
     /// vector, so one more can be pushed. Amortised O(1) for the element
     /// being built; the old records become garbage.
+    #[inline]
     fn ensure_attrs_at_end(&mut self, id: ElementId) {
         let r = self.data(id).attrs;
         if (r.start + r.len) as usize == self.attrs.len() {

@@ -185,10 +185,16 @@ fn hash(s: &str) -> u64 {
 }
 
 impl Interner {
+    #[inline]
     pub(crate) fn intern(&mut self, s: &str) -> Sym {
-        if let Some(sym) = well_known(s) {
-            return sym;
+        match well_known(s) {
+            Some(sym) => sym,
+            None => self.intern_other(s),
         }
+    }
+
+    /// [`Interner::intern`] of a string that is not well-known.
+    fn intern_other(&mut self, s: &str) -> Sym {
         let h = hash(s);
         let strings = &self.strings;
         let eq = |sym: &Sym| &*strings[sym.0 as usize - WELL_KNOWN.len()] == s;
