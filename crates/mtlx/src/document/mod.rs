@@ -43,7 +43,8 @@ pub use views::*;
 
 use crate::source::{FileId, LineCol, Origin, SourceFile, Span};
 use child_index::ChildIndex;
-use interner::{Interner, Sym};
+use interner::Interner;
+pub(crate) use interner::Sym;
 use std::hash::BuildHasher;
 
 use std::path::Path;
@@ -312,6 +313,11 @@ impl Document {
         self.symbols.resolve(self.data(id).category)
     }
 
+    /// The symbol of the element's category, for tables indexed by category.
+    pub(crate) fn category_symbol(&self, id: ElementId) -> Sym {
+        self.data(id).category
+    }
+
     /// The element's name; empty for the document and for trivia.
     pub fn name(&self, id: ElementId) -> &str {
         match self.data(id).kind {
@@ -345,6 +351,18 @@ impl Document {
         let sym = self.symbols.get(name)?;
         let file = self.data(id).file;
         self.attr_slice(id).iter().find(|a| a.name == sym).map(|a| self.text_in(file, a.value))
+    }
+
+    /// The symbol of attribute name `name` in this document, if any element
+    /// may carry it: with [`Document::attribute_symbols`], a caller reading
+    /// the same few attributes of many elements compares integers, not names.
+    pub(crate) fn attribute_symbol(&self, name: &str) -> Option<Sym> {
+        self.symbols.get(name)
+    }
+
+    /// The element's attributes in source order, as (name symbol, value).
+    pub(crate) fn attribute_symbols(&self, id: ElementId) -> impl Iterator<Item = (Sym, &str)> + '_ {
+        self.attr_slice(id).iter().map(move |a| (a.name, self.text_of(a.value)))
     }
 
     /// Whether the element has attribute `name` (possibly empty).
@@ -444,6 +462,11 @@ impl Document {
     /// The first child, trivia included.
     pub fn first_child(&self, id: ElementId) -> Option<ElementId> {
         self.data(id).first_child
+    }
+
+    /// The last child, trivia included.
+    pub(crate) fn last_child(&self, id: ElementId) -> Option<ElementId> {
+        self.data(id).last_child
     }
 
     /// The next sibling, trivia included.
