@@ -362,7 +362,8 @@ impl Document {
 
     /// The element's attributes in source order, as (name symbol, value).
     pub(crate) fn attribute_symbols(&self, id: ElementId) -> impl Iterator<Item = (Sym, &str)> + '_ {
-        self.attr_slice(id).iter().map(move |a| (a.name, self.text_of(a.value)))
+        let file = self.data(id).file;
+        self.attr_slice(id).iter().map(move |a| (a.name, self.text_in(file, a.value)))
     }
 
     /// Whether the element has attribute `name` (possibly empty).
