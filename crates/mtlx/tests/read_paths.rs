@@ -145,6 +145,17 @@ fn the_fast_path_declines_what_it_does_not_read_and_errors_keep_their_place() {
         assert!(!compare(text.as_bytes(), path), "{text}");
         assert!(mtlx::read_str(text, path, &options()).is_ok(), "{text}");
     }
+    // After a byte-order mark, names and values still come from the right
+    // place in the file.
+    let bom = "\u{feff}<materialx version=\"1.39\">\n  <constant name=\"c\" type=\"float\">\n    <input name=\"value\" type=\"float\" value=\"0.5\" />\n  </constant>\n</materialx>\n";
+    assert!(compare(bom.as_bytes(), path));
+    let doc = mtlx::read_str(bom, path, &options()).unwrap();
+    let c = doc.child(doc.root(), "c").unwrap();
+    let input = doc.child(c, "value").unwrap();
+    assert_eq!((doc.name(c), doc.attribute(c, "type")), ("c", Some("float")));
+    assert_eq!(doc.attribute(input, "value"), Some("0.5"));
+    let origin = doc.attribute_origin(input, "value").unwrap();
+    assert_eq!(&doc.file(origin.file).text()[origin.span.range()], b"0.5");
     // Errors come from quick-xml's path, with its line and column.
     let broken =
         "<?xml version=\"1.0\"?>\n<materialx version=\"1.39\">\n  <image name=\"i\" type=\"color3\">\n</materialx>\n";
