@@ -132,8 +132,21 @@ impl Document {
         name: &str,
         origin: Option<(FileId, Span)>,
     ) -> ElementId {
-        let category = self.symbols.intern(category);
         let name_ref = self.store_text(name);
+        self.push_read(parent, kind, category, name_ref, origin)
+    }
+
+    /// [`Document::push_raw`] with the name (or content) already in the
+    /// text buffer.
+    pub(crate) fn push_read(
+        &mut self,
+        parent: ElementId,
+        kind: ElementKind,
+        category: &str,
+        name_ref: TextRef,
+        origin: Option<(FileId, Span)>,
+    ) -> ElementId {
+        let category = self.symbols.intern(category);
         let (file, span) = origin.map_or((NO_FILE, Span::default()), |(f, s)| (f.0, s));
         let id = ElementId::from_index(self.elements.len());
         self.elements.push(ElementData {
@@ -160,8 +173,14 @@ impl Document {
     /// Appends an attribute during reading: no look-up for an existing one
     /// (XML forbids repeated attributes, and the reader checks that).
     pub(crate) fn push_attr_raw(&mut self, id: ElementId, name: &str, value: &str, span: Span) {
-        let sym = self.symbols.intern(name);
         let value = self.store_text(value);
+        self.push_attr_read(id, name, value, span);
+    }
+
+    /// [`Document::push_attr_raw`] with the value already in the text buffer.
+    #[inline]
+    pub(crate) fn push_attr_read(&mut self, id: ElementId, name: &str, value: TextRef, span: Span) {
+        let sym = self.symbols.intern(name);
         self.ensure_attrs_at_end(id);
         self.attrs.push(AttrData { name: sym, value, span });
         self.data_mut(id).attrs.len += 1;
@@ -174,6 +193,7 @@ impl Document {
     /// Moves an element's attribute records to the end of the attribute
     /// vector, so one more can be pushed. Amortised O(1) for the element
     /// being built; the old records become garbage.
+    #[inline]
     fn ensure_attrs_at_end(&mut self, id: ElementId) {
         let r = self.data(id).attrs;
         if (r.start + r.len) as usize == self.attrs.len() {
@@ -186,11 +206,11 @@ impl Document {
 
     fn index_name(&mut self, id: ElementId) {
         let data = self.data(id);
-        if data.kind.is_trivia() || data.name.len == 0 {
+        if data.kind.is_trivia() || data.name.is_empty() {
             return;
         }
         let Some(parent) = data.parent else { return };
-        let name = self.text_of(data.name);
+        let name = self.name_of(data);
         let names = self.data(parent).names;
         if names & WIDE == 0 {
             if self.scan_children(parent, name, Some(id)).is_some() {
@@ -201,7 +221,7 @@ impl Document {
         }
         let hash = name_hash(name);
         let table = &self.name_tables[(names & !WIDE) as usize];
-        let existing = table.find(hash, |other| self.text_of(self.data(other).name) == name);
+        let existing = table.find(hash, |other| self.name_of(self.data(other)) == name);
         match existing {
             Some(_) => {
                 self.data_mut(id).flags |= FLAG_DUPLICATE;
@@ -228,8 +248,8 @@ impl Document {
         table.reserve(names as usize * 2);
         for c in self.children(parent) {
             let d = self.data(c);
-            if c != id && !d.kind.is_trivia() && d.name.len != 0 && d.flags & FLAG_DUPLICATE == 0 {
-                table.insert(name_hash(self.text_of(d.name)), c);
+            if c != id && !d.kind.is_trivia() && !d.name.is_empty() && d.flags & FLAG_DUPLICATE == 0 {
+                table.insert(name_hash(self.name_of(d)), c);
             }
         }
         let index = self.name_tables.len() as u32;
@@ -245,7 +265,7 @@ impl Document {
 
     fn unindex_name_with(&mut self, id: ElementId, promote: bool) {
         let data = self.data(id);
-        if data.kind.is_trivia() || data.name.len == 0 {
+        if data.kind.is_trivia() || data.name.is_empty() {
             return;
         }
         let Some(parent) = data.parent else { return };
@@ -254,7 +274,7 @@ impl Document {
             self.duplicates -= 1;
             return;
         }
-        let name = self.text_of(data.name).to_owned();
+        let name = self.name_of(data).to_owned();
         let hash = name_hash(&name);
         let names = self.data(parent).names;
         if names & WIDE != 0 {

@@ -1,8 +1,10 @@
 //! The document model: every element of a MaterialX document in one arena.
 //!
 //! A [`Document`] owns a `Vec` of element records addressed by [`ElementId`],
-//! a flat `Vec` of attribute records, and one text buffer that holds every
-//! name, attribute value and comment. Each element knows its kind, category
+//! a flat `Vec` of attribute records, and its text: names, attribute values
+//! and comments read as they stand in a file refer into that file (which
+//! the document keeps); decoded text and text set by edits live in one text
+//! buffer. Each element knows its kind, category
 //! (the XML tag), name, attributes in source order, parent, children (a linked
 //! list of siblings, so insertion and removal are O(1)) and where it came from.
 //!
@@ -48,11 +50,43 @@ use std::hash::BuildHasher;
 use std::path::Path;
 use std::sync::Arc;
 
-/// A range of the document's text buffer.
+/// A range of text: of the document's text buffer, or (flagged
+/// [`IN_FILE`]) of the source file of the element it belongs to, for a
+/// name or value read as it stands in the file, which is then never copied.
+/// Text that had to be decoded, and text added by edits, is in the buffer.
 #[derive(Copy, Clone, Debug, Default, PartialEq, Eq)]
-struct TextRef {
+pub(crate) struct TextRef {
     start: u32,
     len: u32,
+}
+
+/// In `TextRef::len`: the range is in the element's source file.
+const IN_FILE: u32 = 1 << 31;
+
+impl TextRef {
+    /// Bytes `start..start + len` of the source file of the element the
+    /// text will belong to; `None` if the range cannot be represented.
+    #[inline]
+    pub(crate) fn in_file(start: usize, len: usize) -> Option<TextRef> {
+        if len == 0 {
+            return Some(TextRef::default());
+        }
+        let start = u32::try_from(start).ok()?;
+        let len = u32::try_from(len).ok().filter(|&l| l < IN_FILE)?;
+        Some(TextRef { start, len: len | IN_FILE })
+    }
+
+    /// The length of the text, in bytes.
+    #[inline]
+    fn byte_len(self) -> usize {
+        (self.len & !IN_FILE) as usize
+    }
+
+    /// Whether the text is empty.
+    #[inline]
+    fn is_empty(self) -> bool {
+        self.len == 0
+    }
 }
 
 /// A range of the document's attribute records.
@@ -154,6 +188,14 @@ impl std::fmt::Debug for Document {
     }
 }
 
+/// String equality for short strings (names), compared inline: most
+/// differ in length or in their first bytes, and a call to `memcmp` costs
+/// more than the comparison.
+#[inline]
+fn short_eq(a: &str, b: &str) -> bool {
+    a.len() == b.len() && a.bytes().zip(b.bytes()).all(|(x, y)| x == y)
+}
+
 fn name_hash(name: &str) -> u64 {
     rustc_hash::FxBuildHasher.hash_one(name)
 }
@@ -200,21 +242,33 @@ impl Document {
         &self.elements[id.index()]
     }
 
+    /// The text `r` of an element from source file `file`.
     #[inline]
-    fn text_of(&self, r: TextRef) -> &str {
-        &self.text[r.start as usize..(r.start + r.len) as usize]
+    fn text_in(&self, file: u32, r: TextRef) -> &str {
+        if r.len & IN_FILE == 0 {
+            return &self.text[r.start as usize..(r.start + r.len) as usize];
+        }
+        let (start, len) = (r.start as usize, (r.len & !IN_FILE) as usize);
+        self.files.get(file as usize).and_then(|f| f.utf8()).and_then(|t| t.get(start..start + len)).unwrap_or("")
+    }
+
+    /// The name (or content) of an element.
+    #[inline]
+    fn name_of(&self, d: &ElementData) -> &str {
+        self.text_in(d.file, d.name)
     }
 
     /// Reserves room for a document read from `bytes` of XML, so reading
-    /// grows no vector (MaterialX documents run at roughly one element per
-    /// 60 bytes and one attribute per 30).
+    /// grows no vector: MaterialX documents run at roughly one element per
+    /// 60 bytes and one attribute per 30, generated ones more densely, and
+    /// room reserved but never used costs no memory (its pages are never
+    /// touched).
     pub(crate) fn reserve_for_text(&mut self, bytes: usize) {
-        self.elements.reserve(bytes / 60);
-        self.attrs.reserve(bytes / 30);
-        self.text.reserve(bytes / 3);
+        self.elements.reserve(bytes / 40);
+        self.attrs.reserve(bytes / 20);
     }
 
-    fn store_text(&mut self, s: &str) -> TextRef {
+    pub(crate) fn store_text(&mut self, s: &str) -> TextRef {
         if s.is_empty() {
             return TextRef::default();
         }
@@ -268,14 +322,14 @@ impl Document {
     pub fn name(&self, id: ElementId) -> &str {
         match self.data(id).kind {
             ElementKind::Comment | ElementKind::Text => "",
-            _ => self.text_of(self.data(id).name),
+            _ => self.name_of(self.data(id)),
         }
     }
 
     /// The content of a comment or text element (empty for any other element).
     pub fn content(&self, id: ElementId) -> &str {
         match self.data(id).kind {
-            ElementKind::Comment | ElementKind::Text => self.text_of(self.data(id).name),
+            ElementKind::Comment | ElementKind::Text => self.name_of(self.data(id)),
             _ => "",
         }
     }
@@ -295,7 +349,8 @@ impl Document {
     pub fn attribute(&self, id: ElementId, name: &str) -> Option<&str> {
         // The symbol of a common name comes without hashing (see interner.rs).
         let sym = self.symbols.get(name)?;
-        self.attr_slice(id).iter().find(|a| a.name == sym).map(|a| self.text_of(a.value))
+        let file = self.data(id).file;
+        self.attr_slice(id).iter().find(|a| a.name == sym).map(|a| self.text_in(file, a.value))
     }
 
     /// The symbol of attribute name `name` in this document, if any element
@@ -307,7 +362,8 @@ impl Document {
 
     /// The element's attributes in source order, as (name symbol, value).
     pub(crate) fn attribute_symbols(&self, id: ElementId) -> impl Iterator<Item = (Sym, &str)> + '_ {
-        self.attr_slice(id).iter().map(move |a| (a.name, self.text_of(a.value)))
+        let file = self.data(id).file;
+        self.attr_slice(id).iter().map(move |a| (a.name, self.text_in(file, a.value)))
     }
 
     /// Whether the element has attribute `name` (possibly empty).
@@ -317,7 +373,8 @@ impl Document {
 
     /// The element's attributes in source order, `name` excluded.
     pub fn attributes(&self, id: ElementId) -> impl ExactSizeIterator<Item = (&str, &str)> + '_ {
-        self.attr_slice(id).iter().map(move |a| (self.symbols.resolve(a.name), self.text_of(a.value)))
+        let file = self.data(id).file;
+        self.attr_slice(id).iter().map(move |a| (self.symbols.resolve(a.name), self.text_in(file, a.value)))
     }
 
     fn attr_slice(&self, id: ElementId) -> &[AttrData] {
@@ -436,7 +493,7 @@ impl Document {
             return self.scan_children(parent, name, None);
         }
         let table = &self.name_tables[(data.names & !WIDE) as usize];
-        table.find(name_hash(name), |id| self.text_of(self.data(id).name) == name)
+        table.find(name_hash(name), |id| self.name_of(self.data(id)) == name)
     }
 
     /// The indexed child of `parent` called `name` (not a duplicate, not
@@ -444,7 +501,11 @@ impl Document {
     fn scan_children(&self, parent: ElementId, name: &str, except: Option<ElementId>) -> Option<ElementId> {
         self.children(parent).find(|&c| {
             let d = self.data(c);
-            Some(c) != except && !d.kind.is_trivia() && d.flags & FLAG_DUPLICATE == 0 && self.text_of(d.name) == name
+            Some(c) != except
+                && !d.kind.is_trivia()
+                && d.flags & FLAG_DUPLICATE == 0
+                && d.name.byte_len() == name.len()
+                && short_eq(self.name_of(d), name)
         })
     }
 
