@@ -1,4 +1,5 @@
-//! Edited corpus documents as MaterialX 1.39.5 sees them: every grouping at
+//! Edited corpus documents as MaterialX 1.39.5 sees them: the flattening of
+//! every node instance, the dissolving of every nodegraph, every grouping at
 //! document scope, every completion and minimisation and every publication
 //! (with and without `--replace`) of each corpus document is written out and
 //! validated by MaterialX's own `Document::validate`, all in one Python
@@ -12,7 +13,7 @@
 use crate::edit_group::{document_scope_sets, fixture};
 use crate::edit_publish::{compound_graphs, options};
 use crate::support::{corpus_documents, read_with_library, short, standard_library};
-use mtlx::edit::{GroupError, complete, flatten_all_nodegraphs, group, minimize, publish};
+use mtlx::edit::{GroupError, complete, flatten_all_nodegraphs, flatten_all_nodes, group, minimize, publish};
 use mtlx::{Document, ElementId, ElementKind, WriteOptions};
 use serde_json::Value;
 use std::path::{Path, PathBuf};
@@ -137,6 +138,12 @@ fn edit_all(outputs: &mut Outputs, k: usize, original: &Document) {
             Err(e) => panic!("group half of {} refused: {e}", original.path(g)),
         }
     }
+    // `mtlx flatten`'s default: every node instance with a nodegraph
+    // implementation replaced by its graph (issue: MaterialX's own
+    // flattening leaves invalid documents; ours must not).
+    let mut flattened = original.clone();
+    flatten_all_nodes(&mut flattened).expect("flatten");
+    outputs.add(k, "flatten".to_owned(), &flattened);
     let mut completed = original.clone();
     complete(&mut completed).expect("complete");
     outputs.add(k, "complete".to_owned(), &completed);
@@ -194,6 +201,7 @@ fn every_edited_corpus_document_is_valid_for_materialx_where_the_original_is() {
         let kind = e.edit.split([' ', ',']).next().unwrap_or("");
         let kind = match e.edit.as_str() {
             "written as read" => "write",
+            "flatten --all-nodegraphs" => "dissolve",
             _ if e.baseline.is_some() => "group-then-flatten",
             _ => kind,
         };
