@@ -3,7 +3,7 @@
 //! ```text
 //! scaling [--library DIR] [--sizes 1000,10000,100000,1000000] [--json]
 //! scaling generate NODES OUT.mtlx
-//! scaling measure LIBRARY_DIR FILE [read]
+//! scaling measure LIBRARY_DIR FILE [read|every]
 //! ```
 //!
 //! The first form writes a synthetic document of each size
@@ -12,23 +12,31 @@
 //! a fresh process (`measure`), so that every size's peak memory is its
 //! own, and prints a table (or JSON lines with `--json`).
 //!
-//! `measure` loads the libraries, then reads FILE from disk, validates it
-//! and walks upstream from every root, timing each phase (wall time, and
+//! `measure` loads the libraries, then reads FILE from disk, validates it,
+//! walks upstream from every root, writes it to a string, builds the shader
+//! graph of every renderable element and flattens every node instance (in
+//! that order: flattening edits the document), timing each phase (wall time, and
 //! CPU time, which the table shows: it is the steadier on a shared machine). Peak memory is the
 //! process's high-water mark (`VmHWM` in `/proc/self/status`) less its
 //! resident size just before reading: what the document and the work on it
 //! cost, the libraries excluded. `read_peak` is taken right after reading;
-//! `peak` after all phases.
+//! `peak` after all phases. The table's `total` is read + validate +
+//! traverse (the one-million-node budget); the other phases stand beside it.
 //!
-//! With `read`, `measure` stops after reading (for the peak memory of the
-//! document alone). `generate` writes one document, for bench/compare.py
+//! Without a phase argument, `measure` stops after traversing (so that a
+//! peak taken from outside, as bench/compare.py takes it, is that of read +
+//! validate + traverse); with `read`, after reading (for the peak memory of
+//! the document alone); with `every` (what the table runs) it goes on to
+//! write, shader graphs and flattening. `generate` writes one document, for bench/compare.py
 //! and MaterialX.
 
 #![forbid(unsafe_code)]
 
+use mtlx::edit::flatten_all_nodes;
+use mtlx::shadergraph::{renderable_elements, shader_graph};
 use mtlx::synthetic::{SyntheticSpec, generate};
 use mtlx::traverse::{Upstream, UpstreamOptions, roots};
-use mtlx::{ReadOptions, read_file, validate};
+use mtlx::{ReadOptions, WriteOptions, read_file, validate, write_string};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::Instant;
@@ -46,12 +54,13 @@ fn main() -> Result<()> {
             Ok(())
         }
         Some("measure") => {
-            let (library, file, read_only) = match args.as_slice() {
-                [_, library, file] => (library, file, false),
-                [_, library, file, phase] if phase == "read" => (library, file, true),
+            let (library, file, phases) = match args.as_slice() {
+                [_, library, file] => (library, file, Phases::Core),
+                [_, library, file, phase] if phase == "read" => (library, file, Phases::Read),
+                [_, library, file, phase] if phase == "every" => (library, file, Phases::Every),
                 _ => return Err(USAGE.into()),
             };
-            let m = measure(Path::new(library), Path::new(file), read_only)?;
+            let m = measure(Path::new(library), Path::new(file), phases)?;
             println!("{}", m.json());
             Ok(())
         }
@@ -59,8 +68,18 @@ fn main() -> Result<()> {
     }
 }
 
-const USAGE: &str =
-    "usage: scaling [--library DIR] [--sizes N,N,...] [--json] | generate NODES OUT | measure LIBRARY FILE [read]";
+const USAGE: &str = "usage: scaling [--library DIR] [--sizes N,N,...] [--json] | generate NODES OUT | measure LIBRARY FILE [read|every]";
+
+/// How far `measure` goes.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Phases {
+    /// Reading only.
+    Read,
+    /// Read, validate, traverse.
+    Core,
+    /// Those, then write, shader graphs, flatten.
+    Every,
+}
 
 fn sweep(args: &[String]) -> Result<()> {
     let mut library: Option<PathBuf> = None;
@@ -87,14 +106,25 @@ fn sweep(args: &[String]) -> Result<()> {
     let dir = std::env::temp_dir();
     if !json {
         println!(
-            "{:>9} {:>10} {:>9} {:>9} {:>9} {:>9} {:>9} {:>10} {:>9}",
-            "nodes", "elements", "read", "validate", "traverse", "total", "ns/elem", "peak MB", "B/elem"
+            "{:>9} {:>10} {:>9} {:>9} {:>9} {:>9} {:>9} {:>10} {:>9} {:>9} {:>11} {:>9}",
+            "nodes",
+            "elements",
+            "read",
+            "validate",
+            "traverse",
+            "total",
+            "ns/elem",
+            "peak MB",
+            "B/elem",
+            "write",
+            "shadergraph",
+            "flatten"
         );
     }
     for &n in &sizes {
         let file = dir.join(format!("mtlx-scaling-{}-{n}.mtlx", std::process::id()));
         std::fs::write(&file, generate(&SyntheticSpec::validation(n)))?;
-        let out = Command::new(&exe).arg("measure").arg(&library).arg(&file).output();
+        let out = Command::new(&exe).arg("measure").arg(&library).arg(&file).arg("every").output();
         std::fs::remove_file(&file).ok();
         let out = out?;
         if !out.status.success() {
@@ -109,7 +139,7 @@ fn sweep(args: &[String]) -> Result<()> {
         let f = |k: &str| m[k].as_f64().unwrap_or(f64::NAN);
         let total = f("read_cpu") + f("validate_cpu") + f("traverse_cpu");
         println!(
-            "{:>9} {:>10} {:>8.1}ms {:>7.1}ms {:>7.1}ms {:>7.1}ms {:>9.0} {:>10.1} {:>9.0}  (wall {:.1}ms)",
+            "{:>9} {:>10} {:>7.1}ms {:>7.1}ms {:>7.1}ms {:>7.1}ms {:>9.0} {:>10.1} {:>9.0} {:>7.1}ms {:>9.1}ms {:>7.1}ms  (wall {:.1}ms)",
             f("nodes"),
             f("elements"),
             f("read_cpu") * 1e3,
@@ -119,6 +149,9 @@ fn sweep(args: &[String]) -> Result<()> {
             total * 1e9 / f("elements"),
             f("peak") / 1e6,
             f("peak") / f("elements"),
+            f("write_cpu") * 1e3,
+            f("shadergraph_cpu") * 1e3,
+            f("flatten_cpu") * 1e3,
             (f("read") + f("validate") + f("traverse")) * 1e3,
         );
     }
@@ -135,8 +168,17 @@ struct Measurement {
     read: (f64, f64),
     validate: (f64, f64),
     traverse: (f64, f64),
+    write: (f64, f64),
+    shadergraph: (f64, f64),
+    flatten: (f64, f64),
+    /// Shader graphs built, and node instances flattened.
+    graphs: usize,
+    flattened: usize,
     read_peak: u64,
+    /// After read, validate and traverse.
     peak: u64,
+    /// After every phase that ran.
+    every_peak: u64,
 }
 
 impl Measurement {
@@ -153,14 +195,23 @@ impl Measurement {
             "read_cpu": self.read.1,
             "validate_cpu": self.validate.1,
             "traverse_cpu": self.traverse.1,
+            "write": self.write.0,
+            "shadergraph": self.shadergraph.0,
+            "flatten": self.flatten.0,
+            "write_cpu": self.write.1,
+            "shadergraph_cpu": self.shadergraph.1,
+            "flatten_cpu": self.flatten.1,
+            "shader_graphs": self.graphs,
+            "flattened": self.flattened,
             "read_peak": self.read_peak,
             "peak": self.peak,
+            "every_peak": self.every_peak,
         })
         .to_string()
     }
 }
 
-fn measure(library: &Path, file: &Path, read_only: bool) -> Result<Measurement> {
+fn measure(library: &Path, file: &Path, phases: Phases) -> Result<Measurement> {
     let library = mtlx::library::load_shared(&[library.to_path_buf()])?;
     let bytes = std::fs::metadata(file)?.len();
     let baseline = status_kib("VmRSS:").ok_or("no /proc/self/status")?;
@@ -173,7 +224,7 @@ fn measure(library: &Path, file: &Path, read_only: bool) -> Result<Measurement> 
     let read = clock.elapsed();
     let read_peak = status_kib("VmHWM:").unwrap_or(0).saturating_sub(baseline) * 1024;
     doc.set_library(Some(library));
-    if read_only {
+    if phases == Phases::Read {
         return Ok(Measurement {
             nodes: 0,
             elements: doc.element_count(),
@@ -183,8 +234,14 @@ fn measure(library: &Path, file: &Path, read_only: bool) -> Result<Measurement> 
             read,
             validate: (0.0, 0.0),
             traverse: (0.0, 0.0),
+            write: (0.0, 0.0),
+            shadergraph: (0.0, 0.0),
+            flatten: (0.0, 0.0),
+            graphs: 0,
+            flattened: 0,
             read_peak,
             peak: read_peak,
+            every_peak: read_peak,
         });
     }
 
@@ -203,22 +260,44 @@ fn measure(library: &Path, file: &Path, read_only: bool) -> Result<Measurement> 
         }
     }
     let traverse = clock.elapsed();
-    // Flattening joins these phases once the crate offers it.
     let peak = status_kib("VmHWM:").unwrap_or(0).saturating_sub(baseline) * 1024;
-
     let nodes = doc.all_elements().filter(|&e| doc.kind(e) == mtlx::ElementKind::Node).count();
-    Ok(Measurement {
+    let elements = doc.element_count();
+    let mut m = Measurement {
         nodes,
-        elements: doc.element_count(),
+        elements,
         bytes,
         diagnostics,
         edges,
         read,
         validate,
         traverse,
+        write: (0.0, 0.0),
+        shadergraph: (0.0, 0.0),
+        flatten: (0.0, 0.0),
+        graphs: 0,
+        flattened: 0,
         read_peak,
         peak,
-    })
+        every_peak: peak,
+    };
+    if phases == Phases::Core {
+        return Ok(m);
+    }
+
+    let clock = Clock::start();
+    std::hint::black_box(write_string(&doc, &WriteOptions::default()));
+    m.write = clock.elapsed();
+
+    let clock = Clock::start();
+    m.graphs = renderable_elements(&doc).into_iter().filter(|&e| shader_graph(&doc, e).is_ok()).count();
+    m.shadergraph = clock.elapsed();
+
+    let clock = Clock::start();
+    m.flattened = flatten_all_nodes(&mut doc)?.nodes_flattened;
+    m.flatten = clock.elapsed();
+    m.every_peak = status_kib("VmHWM:").unwrap_or(0).saturating_sub(baseline) * 1024;
+    Ok(m)
 }
 
 /// A clock of both wall time and this thread's CPU time (Linux's
