@@ -186,6 +186,49 @@ impl Document {
         self.data_mut(id).attrs.len += 1;
     }
 
+    /// Appends an attribute record for the element the reader pushed last,
+    /// whose records (none yet, or only those pushed this way) are at the
+    /// end of the attribute vector; [`Document::close_attrs_read`] then
+    /// counts them in. Saves moving and counting per attribute.
+    #[inline]
+    pub(crate) fn push_attr_of_last(&mut self, name: &str, value: TextRef, span: Span) {
+        let sym = self.symbols.intern(name);
+        self.attrs.push(AttrData { name: sym, value, span });
+    }
+
+    /// Gives `id`, the element pushed last, the records that
+    /// [`Document::push_attr_of_last`] appended since.
+    pub(crate) fn close_attrs_read(&mut self, id: ElementId) {
+        let end = self.attrs.len() as u32;
+        let r = &mut self.data_mut(id).attrs;
+        r.len = end - r.start;
+    }
+
+    /// Whether two attributes of `id` have one name, which XML forbids.
+    /// Compares the interned names: the common ones have symbols below 128,
+    /// so one bit each tells them apart without looking at their text.
+    pub(crate) fn has_repeated_attribute(&self, id: ElementId) -> bool {
+        let r = self.data(id).attrs;
+        let attrs = &self.attrs[r.start as usize..(r.start + r.len) as usize];
+        if attrs.len() < 2 {
+            return false;
+        }
+        let mut seen = 0u128;
+        let mut rare = false;
+        for a in attrs {
+            match 1u128.checked_shl(a.name.0) {
+                Some(bit) if seen & bit != 0 => return true,
+                Some(bit) => seen |= bit,
+                None => rare = true,
+            }
+        }
+        if !rare {
+            return false;
+        }
+        let mut names = rustc_hash::FxHashSet::default();
+        attrs.iter().filter(|a| a.name.0 >= 128).any(|a| !names.insert(a.name))
+    }
+
     pub(crate) fn set_include_origin(&mut self, id: ElementId, include: ElementId) {
         self.data_mut(id).include = Some(include);
     }

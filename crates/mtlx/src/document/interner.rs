@@ -167,7 +167,26 @@ fn well_known(s: &str) -> Option<Sym> {
         (16, b's', b'e') => 65,
         _ => return None,
     };
-    (WELL_KNOWN[index] == s).then_some(Sym(index as u32))
+    same_short(WELL_KNOWN[index].as_bytes(), b).then_some(Sym(index as u32))
+}
+
+/// `a == b` for strings of at most 16 bytes (longer ones are compared as
+/// usual), in two overlapping word loads instead of a call to `memcmp`,
+/// which costs more than the comparison itself.
+#[inline]
+fn same_short(a: &[u8], b: &[u8]) -> bool {
+    let n = a.len();
+    if n != b.len() {
+        return false;
+    }
+    let word = |s: &[u8], at: usize| s.get(at..at + 8).and_then(|w| w.try_into().ok()).map(u64::from_le_bytes);
+    let half = |s: &[u8], at: usize| s.get(at..at + 4).and_then(|w| w.try_into().ok()).map(u32::from_le_bytes);
+    match n {
+        8..=16 => word(a, 0) == word(b, 0) && word(a, n - 8) == word(b, n - 8),
+        4..=7 => half(a, 0) == half(b, 0) && half(a, n - 4) == half(b, n - 4),
+        0..=3 => a.iter().zip(b).all(|(x, y)| x == y),
+        _ => a == b,
+    }
 }
 
 /// A string interner. Strings are never removed. The [`WELL_KNOWN`] ones
@@ -236,6 +255,10 @@ mod tests {
             assert_eq!(well_known(s), Some(Sym(i as u32)));
             assert_eq!(interner.intern(s), Sym(i as u32));
             assert_eq!(interner.resolve(Sym(i as u32)), *s);
+        }
+        // Same length and end bytes as well-known strings, different middles.
+        for s in ["tyqe", "vaxue", "uinXme", "nodenXme", "interfacenXme", "standard_surfXce"] {
+            assert_eq!(well_known(s), None, "{s}");
         }
         let other = interner.intern("texcoord");
         assert_eq!(other, Sym(WELL_KNOWN.len() as u32));

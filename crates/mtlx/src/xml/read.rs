@@ -393,7 +393,11 @@ impl<'s> Reading<'s, '_> {
                             }
                         }
                     }
-                    check_repeated(self.doc, self.file, &self.attrs)?;
+                    // The attributes of other elements are checked on their
+                    // interned names once they are pushed (`add_element`).
+                    if self.stack.is_empty() || tag == "xi:include" {
+                        check_repeated(self.doc, self.file, &self.attrs)?;
+                    }
                     self.start_tag(tag, empty, span)?;
                 }
                 Token::End { tag, start } => self.end_tag(tag, start)?,
@@ -499,7 +503,7 @@ impl<'s> Reading<'s, '_> {
         }
         let scope = self.stack.last().map_or(self.parent, |f| f.element);
         let id = if tag == "xi:include" {
-            let id = self.add_element(scope, ElementKind::Include, tag, TextRef::default(), span);
+            let id = self.add_element(scope, ElementKind::Include, tag, TextRef::default(), span)?;
             let attrs = std::mem::take(&mut self.attrs);
             let resolved =
                 resolve_include(self.doc, file, id, scope, &attrs, start, self.chain, self.options, self.tokenizer);
@@ -517,7 +521,7 @@ impl<'s> Reading<'s, '_> {
                     self.doc.store_text(&name)
                 }
             };
-            self.add_element(scope, kind, tag, name, span)
+            self.add_element(scope, kind, tag, name, span)?
         };
         if depth == 1 {
             self.mark_included(id);
@@ -540,17 +544,33 @@ impl<'s> Reading<'s, '_> {
         }
     }
 
-    fn add_element(&mut self, scope: ElementId, kind: ElementKind, tag: &str, name: TextRef, span: Span) -> ElementId {
+    /// Adds the element and its attributes; declines an attribute repeated
+    /// in the tag (the quick-xml path has checked that already, and reports it).
+    fn add_element(
+        &mut self,
+        scope: ElementId,
+        kind: ElementKind,
+        tag: &str,
+        name: TextRef,
+        span: Span,
+    ) -> Result<ElementId, Declined> {
         let id = self.doc.push_read(scope, kind, tag, name, Some((self.file, span)));
+        let mut names = 0;
         for i in 0..self.attrs.len() {
             let (k, _, vspan) = &self.attrs[i];
             if *k != "name" || kind == ElementKind::Include {
                 let (k, vspan) = (*k, *vspan);
                 let v = self.value_ref(i);
-                self.doc.push_attr_read(id, k, v, vspan);
+                self.doc.push_attr_of_last(k, v, vspan);
+            } else {
+                names += 1;
             }
         }
-        id
+        self.doc.close_attrs_read(id);
+        if names > 1 || self.doc.has_repeated_attribute(id) {
+            return Err(Declined);
+        }
+        Ok(id)
     }
 
     fn end_tag(&mut self, tag: &str, start: usize) -> Result<(), ReadError> {
