@@ -213,17 +213,29 @@ impl Document {
         if attrs.len() < 2 {
             return false;
         }
-        let mut seen = 0u128;
+        let (mut low, mut high) = (0u64, 0u64);
         let mut rare = false;
         for a in attrs {
-            match 1u128.checked_shl(a.name.0) {
-                Some(bit) if seen & bit != 0 => return true,
-                Some(bit) => seen |= bit,
-                None => rare = true,
+            let s = a.name.0;
+            let (seen, bit) = match s {
+                0..64 => (&mut low, 1u64 << s),
+                64..128 => (&mut high, 1u64 << (s - 64)),
+                _ => {
+                    rare = true;
+                    continue;
+                }
+            };
+            if *seen & bit != 0 {
+                return true;
             }
+            *seen |= bit;
         }
         if !rare {
             return false;
+        }
+        if attrs.len() <= 16 {
+            return (1..attrs.len())
+                .any(|i| attrs[i].name.0 >= 128 && attrs[..i].iter().any(|a| a.name == attrs[i].name));
         }
         let mut names = rustc_hash::FxHashSet::default();
         attrs.iter().filter(|a| a.name.0 >= 128).any(|a| !names.insert(a.name))

@@ -170,8 +170,15 @@ impl<'s> Scanner<'s> {
             let mut i = start;
             let mut breaks = 0;
             loop {
-                while chunk(bytes, i) == Some(SPACES) {
-                    i += 8;
+                // Runs of spaces eight bytes at a time: the lowest byte of
+                // `other` that is not zero is the first that is not a space.
+                if let Some(x) = chunk(bytes, i) {
+                    let other = x ^ SPACES;
+                    if other == 0 {
+                        i += 8;
+                        continue;
+                    }
+                    i += (other.trailing_zeros() / 8) as usize;
                 }
                 match bytes.get(i) {
                     Some(&b) if class(b) & SPACE != 0 => {
@@ -271,7 +278,11 @@ impl<'s> Scanner<'s> {
             if class(b) & SPACE == 0 {
                 return Err(Declined);
             }
-            i += bytes[i..].iter().position(|&b| class(b) & SPACE == 0).unwrap_or(bytes.len() - i);
+            // Mostly one space.
+            i += 1;
+            if bytes.get(i).is_some_and(|&b| class(b) & SPACE != 0) {
+                i += bytes[i..].iter().position(|&b| class(b) & SPACE == 0).unwrap_or(bytes.len() - i);
+            }
             match bytes.get(i) {
                 Some(b'>' | b'/') => continue,
                 Some(_) => {}
