@@ -149,6 +149,9 @@ impl Document {
         let category = self.symbols.intern(category);
         let (file, span) = origin.map_or((NO_FILE, Span::default()), |(f, s)| (f.0, s));
         let id = ElementId::from_index(self.elements.len());
+        // Linked last under `parent` as it is made (what `link` does for
+        // `Position::Last`, without looking the new element up again).
+        let prev = self.data(parent).last_child;
         self.elements.push(ElementData {
             kind,
             flags: 0,
@@ -158,14 +161,19 @@ impl Document {
             parent: Some(parent),
             first_child: None,
             last_child: None,
-            prev: None,
+            prev,
             next: None,
             file,
             span,
             include: None,
             names: 0,
         });
-        self.link(id, parent, Position::Last);
+        match prev {
+            Some(p) => self.data_mut(p).next = Some(id),
+            None => self.data_mut(parent).first_child = Some(id),
+        }
+        self.data_mut(parent).last_child = Some(id);
+        self.count_child(parent, id);
         self.index_name(id);
         id
     }
