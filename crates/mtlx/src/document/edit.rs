@@ -149,6 +149,9 @@ impl Document {
         let category = self.symbols.intern(category);
         let (file, span) = origin.map_or((NO_FILE, Span::default()), |(f, s)| (f.0, s));
         let id = ElementId::from_index(self.elements.len());
+        // Linked last under `parent` as it is made (what `link` does for
+        // `Position::Last`, without looking the new element up again).
+        let prev = self.data(parent).last_child;
         self.elements.push(ElementData {
             kind,
             flags: 0,
@@ -158,14 +161,19 @@ impl Document {
             parent: Some(parent),
             first_child: None,
             last_child: None,
-            prev: None,
+            prev,
             next: None,
             file,
             span,
             include: None,
             names: 0,
         });
-        self.link(id, parent, Position::Last);
+        match prev {
+            Some(p) => self.data_mut(p).next = Some(id),
+            None => self.data_mut(parent).first_child = Some(id),
+        }
+        self.data_mut(parent).last_child = Some(id);
+        self.count_child(parent, id);
         self.index_name(id);
         id
     }
@@ -184,6 +192,61 @@ impl Document {
         self.ensure_attrs_at_end(id);
         self.attrs.push(AttrData { name: sym, value, span });
         self.data_mut(id).attrs.len += 1;
+    }
+
+    /// Appends an attribute record for the element the reader pushed last,
+    /// whose records (none yet, or only those pushed this way) are at the
+    /// end of the attribute vector; [`Document::close_attrs_read`] then
+    /// counts them in. Saves moving and counting per attribute.
+    #[inline]
+    pub(crate) fn push_attr_of_last(&mut self, name: &str, value: TextRef, span: Span) {
+        let sym = self.symbols.intern(name);
+        self.attrs.push(AttrData { name: sym, value, span });
+    }
+
+    /// Gives `id`, the element pushed last, the records that
+    /// [`Document::push_attr_of_last`] appended since.
+    pub(crate) fn close_attrs_read(&mut self, id: ElementId) {
+        let end = self.attrs.len() as u32;
+        let r = &mut self.data_mut(id).attrs;
+        r.len = end - r.start;
+    }
+
+    /// Whether two attributes of `id` have one name, which XML forbids.
+    /// Compares the interned names: the common ones have symbols below 128,
+    /// so one bit each tells them apart without looking at their text.
+    pub(crate) fn has_repeated_attribute(&self, id: ElementId) -> bool {
+        let r = self.data(id).attrs;
+        let attrs = &self.attrs[r.start as usize..(r.start + r.len) as usize];
+        if attrs.len() < 2 {
+            return false;
+        }
+        let (mut low, mut high) = (0u64, 0u64);
+        let mut rare = false;
+        for a in attrs {
+            let s = a.name.0;
+            let (seen, bit) = match s {
+                0..64 => (&mut low, 1u64 << s),
+                64..128 => (&mut high, 1u64 << (s - 64)),
+                _ => {
+                    rare = true;
+                    continue;
+                }
+            };
+            if *seen & bit != 0 {
+                return true;
+            }
+            *seen |= bit;
+        }
+        if !rare {
+            return false;
+        }
+        if attrs.len() <= 16 {
+            return (1..attrs.len())
+                .any(|i| attrs[i].name.0 >= 128 && attrs[..i].iter().any(|a| a.name == attrs[i].name));
+        }
+        let mut names = rustc_hash::FxHashSet::default();
+        attrs.iter().filter(|a| a.name.0 >= 128).any(|a| !names.insert(a.name))
     }
 
     pub(crate) fn set_include_origin(&mut self, id: ElementId, include: ElementId) {
