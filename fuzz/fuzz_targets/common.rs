@@ -1,25 +1,36 @@
 //! What the targets share: the standard libraries, loaded once, so that
 //! definitions take part (from `$MTLX_LIBRARY_PATH` or the set-up script's
-//! folder; without them documents are checked on their own).
+//! folder; without them documents are checked on their own), and the
+//! options every target reads with.
 
 use mtlx::{Document, ReadOptions, read_bytes};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::sync::{Arc, OnceLock};
+
+fn library_dirs() -> &'static [PathBuf] {
+    static DIRS: OnceLock<Vec<PathBuf>> = OnceLock::new();
+    DIRS.get_or_init(|| mtlx::library::default_library_dirs().into_iter().filter(|d| d.is_dir()).collect())
+}
 
 pub fn library() -> Option<Arc<Document>> {
     static LIBRARY: OnceLock<Option<Arc<Document>>> = OnceLock::new();
     LIBRARY
         .get_or_init(|| {
-            let dirs: Vec<_> = mtlx::library::default_library_dirs().into_iter().filter(|d| d.is_dir()).collect();
-            if dirs.is_empty() { None } else { mtlx::library::load_shared(&dirs).ok() }
+            let dirs = library_dirs();
+            if dirs.is_empty() { None } else { mtlx::library::load_shared(dirs).ok() }
         })
         .clone()
 }
 
+/// Inputs up to 1 MiB; an `xi:include` not found beside the input is looked
+/// for in the library folders (so that includes of library files resolve).
+pub fn read_options() -> ReadOptions {
+    ReadOptions { max_file_size: 1 << 20, search_path: library_dirs().to_vec(), ..ReadOptions::default() }
+}
+
 /// The fuzz input read as a document with the libraries attached.
 pub fn document(data: &[u8]) -> Option<Document> {
-    let options = ReadOptions { max_file_size: 1 << 20, ..ReadOptions::default() };
-    let mut doc = read_bytes(data.to_vec(), Path::new("fuzz.mtlx"), &options).ok()?;
+    let mut doc = read_bytes(data.to_vec(), Path::new("fuzz.mtlx"), &read_options()).ok()?;
     doc.set_library(library());
     Some(doc)
 }

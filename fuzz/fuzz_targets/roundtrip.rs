@@ -2,13 +2,24 @@
 //! elements and the same text (the writer's fixed point).
 #![no_main]
 
+#[allow(dead_code)]
+mod common;
+
+// With `--features structured`, libFuzzer mutates documents, not bytes.
+#[cfg(feature = "structured")]
+mod structure;
+#[cfg(feature = "structured")]
+libfuzzer_sys::fuzz_mutator!(|data: &mut [u8], size: usize, max_size: usize, seed: u32| {
+    structure::mutate(data, size, max_size, seed)
+});
+
 use libfuzzer_sys::fuzz_target;
-use mtlx::{ReadOptions, WriteOptions, read_bytes, write_string};
+use mtlx::{WriteOptions, read_bytes, write_string};
 use std::path::Path;
 
 fuzz_target!(|data: &[u8]| {
     let path = Path::new("fuzz.mtlx");
-    let options = ReadOptions::default();
+    let options = common::read_options();
     let Ok(doc) = read_bytes(data.to_vec(), path, &options) else { return };
     let text = write_string(&doc, &WriteOptions::default());
     let again = match read_bytes(text.clone().into_bytes(), path, &options) {
