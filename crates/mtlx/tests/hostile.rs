@@ -156,3 +156,33 @@ fn text_keeps_the_blank_lines_around_it() {
     let doc = mtlx::read_file(&path, &ReadOptions::default()).unwrap();
     assert_eq!(write_string(&doc, &WriteOptions::default()), text);
 }
+
+fn regression_case(name: &str) -> mtlx::Document {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/regressions").join(name);
+    mtlx::read_file(&path, &ReadOptions::default()).unwrap_or_else(|e| panic!("{name}: {e}"))
+}
+
+#[test]
+fn a_definition_that_instantiates_itself_is_a_cycle_everywhere() {
+    // Found through the structure-aware mutations: a functional nodegraph
+    // holding a node of its own nodedef (or of a nodedef whose graph holds
+    // one of its own) made the shader graph expand without end until the
+    // stack overflowed.
+    use mtlx::shadergraph::{ShaderGraphError, shader_graph};
+    use mtlx::traverse::{Upstream, UpstreamOptions};
+    for (file, again) in
+        [("recursive_definition.mtlx", "NG_loop_float/inner"), ("mutual_definitions.mtlx", "NG_pong_float/p")]
+    {
+        let doc = regression_case(file);
+        let result = doc.find_path("result").expect("result");
+        match shader_graph(&doc, result) {
+            Err(ShaderGraphError::Cycle(node)) => assert_eq!(node, again, "{file}"),
+            other => panic!("{file}: {other:?}"),
+        }
+        let walk: Vec<_> = Upstream::new(&doc, result, UpstreamOptions { into_definitions: true }).collect();
+        assert!(walk.last().is_some_and(|step| step.is_err()), "{file}: the walk into definitions ends with a cycle");
+        let mut flat = doc.clone();
+        let refused = mtlx::edit::flatten_all_nodes(&mut flat).expect_err("flattening never ends: refused");
+        assert!(refused.to_string().contains("instantiates it again"), "{file}: {refused}");
+    }
+}

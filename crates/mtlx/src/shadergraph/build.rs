@@ -167,6 +167,17 @@ impl<'a> Builder<'a> {
         Upstream { node, node_name: self.nodes[node].name.clone(), output }
     }
 
+    /// Whether context `ctx` or one it nests in is an expansion of `graph`.
+    fn expanding(&self, mut ctx: Ctx, graph: DefRef) -> bool {
+        while let Some(Some(e)) = self.expansions.get(ctx) {
+            if e.graph == graph {
+                return true;
+            }
+            ctx = e.parent;
+        }
+        false
+    }
+
     fn path(&self, r: DefRef) -> String {
         r.doc(self.doc).path(r.id)
     }
@@ -229,6 +240,12 @@ impl<'a> Builder<'a> {
             defs.implementation(nodedef, TARGET).filter(|i| i.doc(doc).kind(i.id) == ElementKind::NodeGraph)
         });
         if let Some(graph) = graph {
+            // A graph that instantiates itself, directly or through other
+            // definitions, would expand without end: each expansion is a new
+            // context, so the in-progress mark does not see it.
+            if self.expanding(ctx, graph) {
+                return Err(ShaderGraphError::Cycle(self.path(node)));
+            }
             let prefix = self.node_name(ctx, node);
             let c = self.expansions.len();
             self.expansions.push(Some(Expansion { parent: ctx, instance: node, nodedef, graph, prefix }));
