@@ -255,7 +255,7 @@ fn escape(s: &str) -> String {
 impl Mutation {
     fn edit(&mut self, doc: &mut Document) {
         let elements: Vec<ElementId> = doc.all_elements().collect();
-        match self.rng.below(18) {
+        match self.rng.below(20) {
             0 => self.duplicate(doc, &elements),
             1 => {
                 if let Some(e) = self.rng.pick(&elements) {
@@ -273,7 +273,8 @@ impl Mutation {
             13 => self.wrap(doc, &elements),
             14 => self.add_library_node(doc, &elements),
             15 => self.add_element(doc, &elements),
-            16 => {
+            16 | 17 => self.recursive_definition(doc, &elements),
+            18 => {
                 if let Some(href) = self.rng.pick(INCLUDES) {
                     self.includes.push(href);
                 }
@@ -560,6 +561,67 @@ impl Mutation {
                 let _ = doc.set_attribute(p, "nodename", &name);
             }
         }
+    }
+
+    /// A functional nodegraph that holds a node of its own nodedef, or of
+    /// another document nodedef (recursion through several definitions).
+    fn recursive_definition(&mut self, doc: &mut Document, elements: &[ElementId]) {
+        let nodedefs: Vec<_> = doc.children_of_kind(ElementId::ROOT, ElementKind::NodeDef).collect();
+        let graphs: Vec<_> = doc.children_of_kind(ElementId::ROOT, ElementKind::NodeGraph).collect();
+        let nodedef = match self.rng.pick(&nodedefs) {
+            Some(nd) if !self.rng.chance(3) => nd,
+            _ => {
+                let name = doc.unique_child_name(ElementId::ROOT, "ND_fuzzrec1");
+                let Ok(nd) = doc.add_element(ElementId::ROOT, "nodedef", &name, Position::First) else { return };
+                let _ = doc.set_attribute(nd, "node", "fuzzrec");
+                if let Ok(out) = doc.add_element(nd, "output", "out", Position::Last) {
+                    let _ = doc.set_attribute(out, "type", "float");
+                }
+                nd
+            }
+        };
+        let graph = match self.rng.pick(&graphs) {
+            Some(g) if !self.rng.chance(3) => g,
+            _ => {
+                let name = doc.unique_child_name(ElementId::ROOT, "NG_fuzzrec1");
+                let Ok(g) = doc.add_element(ElementId::ROOT, "nodegraph", &name, Position::Last) else { return };
+                g
+            }
+        };
+        let nd_name = doc.name(nodedef).to_owned();
+        let _ = doc.set_attribute(graph, "nodedef", &nd_name);
+        // The node inside: of this nodedef, or of another of the document's.
+        let inner_def = if self.rng.chance(2) { nodedef } else { self.rng.pick(&nodedefs).unwrap_or(nodedef) };
+        let category = doc.attribute(inner_def, "node").unwrap_or("fuzzrec").to_owned();
+        let ty = doc
+            .children_of_kind(inner_def, ElementKind::Output)
+            .next()
+            .and_then(|o| doc.attribute(o, "type"))
+            .unwrap_or("float")
+            .to_owned();
+        let name = doc.unique_child_name(graph, "again1");
+        let Ok(inner) = doc.add_element(graph, &category, &name, Position::First) else { return };
+        let _ = doc.set_attribute(inner, "type", &ty);
+        let existing = doc.children_of_kind(graph, ElementKind::Output).next();
+        let out = match existing {
+            Some(o) => Some(o),
+            None => doc.add_element(graph, "output", "out", Position::Last).ok(),
+        };
+        if let Some(out) = out {
+            let _ = doc.set_attribute(out, "type", &ty);
+            let _ = doc.set_attribute(out, "nodename", &name);
+        }
+        // And an instance at the top, read by an output, so walks start there.
+        let top_name = doc.unique_child_name(ElementId::ROOT, "instance1");
+        if let Ok(top) = doc.add_element(ElementId::ROOT, &category, &top_name, Position::Last) {
+            let _ = doc.set_attribute(top, "type", &ty);
+            let out_name = doc.unique_child_name(ElementId::ROOT, "result1");
+            if let Ok(o) = doc.add_element(ElementId::ROOT, "output", &out_name, Position::Last) {
+                let _ = doc.set_attribute(o, "type", &ty);
+                let _ = doc.set_attribute(o, "nodename", &top_name);
+            }
+        }
+        let _ = elements;
     }
 
     fn add_element(&mut self, doc: &mut Document, elements: &[ElementId]) {
