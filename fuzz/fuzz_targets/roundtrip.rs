@@ -26,7 +26,8 @@ fuzz_target!(|data: &[u8]| {
         Ok(d) => d,
         Err(e) => panic!("written text does not read back: {e}\n{text}"),
     };
-    let paths = |d: &mtlx::Document| d.all_elements().map(|e| (d.path(e), d.category(e).to_owned())).collect::<Vec<_>>();
+    let paths =
+        |d: &mtlx::Document| d.all_elements().map(|e| (d.path(e), d.category(e).to_owned())).collect::<Vec<_>>();
     assert_eq!(paths(&doc), paths(&again));
     assert_eq!(write_string(&again, &WriteOptions::default()), text);
 });

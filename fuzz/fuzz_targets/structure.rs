@@ -289,10 +289,7 @@ impl Mutation {
     fn containers(&self, doc: &Document, elements: &[ElementId]) -> Vec<ElementId> {
         let mut c = vec![ElementId::ROOT];
         c.extend(elements.iter().copied().filter(|&e| {
-            matches!(
-                doc.kind(e),
-                ElementKind::NodeGraph | ElementKind::NodeDef | ElementKind::Node | ElementKind::Look
-            )
+            matches!(doc.kind(e), ElementKind::NodeGraph | ElementKind::NodeDef | ElementKind::Node | ElementKind::Look)
         }));
         c
     }
@@ -378,7 +375,8 @@ impl Mutation {
     fn retarget(&mut self, doc: &mut Document, elements: &[ElementId]) {
         let ports = Self::of_kind(doc, elements, &[ElementKind::Input, ElementKind::Output]);
         let Some(port) = self.rng.pick(&ports) else { return };
-        let attr = self.rng.pick(&["nodename", "nodename", "nodegraph", "output", "interfacename"]).unwrap_or("nodename");
+        let attr =
+            self.rng.pick(&["nodename", "nodename", "nodegraph", "output", "interfacename"]).unwrap_or("nodename");
         let candidates = match attr {
             "nodename" => Self::of_kind(doc, elements, &[ElementKind::Node]),
             "nodegraph" => Self::of_kind(doc, elements, &[ElementKind::NodeGraph]),
@@ -419,9 +417,7 @@ impl Mutation {
         let Some(e) = e else { return };
         let mut names: Vec<String> = TYPES.iter().map(|t| t.to_string()).collect();
         // Types the document itself defines.
-        names.extend(
-            doc.children_of_kind(ElementId::ROOT, ElementKind::TypeDef).map(|t| doc.name(t).to_owned()),
-        );
+        names.extend(doc.children_of_kind(ElementId::ROOT, ElementKind::TypeDef).map(|t| doc.name(t).to_owned()));
         let t = names[self.rng.below(names.len())].clone();
         let _ = doc.set_attribute(e, "type", &t);
     }
@@ -498,9 +494,8 @@ impl Mutation {
     }
 
     fn wrap(&mut self, doc: &mut Document, elements: &[ElementId]) {
-        let graphs: Vec<_> = std::iter::once(ElementId::ROOT)
-            .chain(Self::of_kind(doc, elements, &[ElementKind::NodeGraph]))
-            .collect();
+        let graphs: Vec<_> =
+            std::iter::once(ElementId::ROOT).chain(Self::of_kind(doc, elements, &[ElementKind::NodeGraph])).collect();
         let Some(scope) = self.rng.pick(&graphs) else { return };
         let nodes: Vec<_> = doc.children_of_kind(scope, ElementKind::Node).collect();
         if nodes.is_empty() {
@@ -527,9 +522,8 @@ impl Mutation {
     }
 
     fn add_library_node(&mut self, doc: &mut Document, elements: &[ElementId]) {
-        let graphs: Vec<_> = std::iter::once(ElementId::ROOT)
-            .chain(Self::of_kind(doc, elements, &[ElementKind::NodeGraph]))
-            .collect();
+        let graphs: Vec<_> =
+            std::iter::once(ElementId::ROOT).chain(Self::of_kind(doc, elements, &[ElementKind::NodeGraph])).collect();
         let Some(scope) = self.rng.pick(&graphs) else { return };
         let defs = &catalogue().nodedefs;
         let def = &defs[self.rng.below(defs.len())];

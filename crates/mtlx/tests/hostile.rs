@@ -186,3 +186,40 @@ fn a_definition_that_instantiates_itself_is_a_cycle_everywhere() {
         assert!(refused.to_string().contains("instantiates it again"), "{file}: {refused}");
     }
 }
+
+/// `levels` definitions, each implemented by a graph holding two instances
+/// of the one below: the top instance expands to 2^(levels-1) leaf nodes.
+fn doubling_definitions(levels: usize) -> mtlx::Document {
+    let mut text = String::from("<?xml version=\"1.0\"?>\n<materialx version=\"1.39\">\n");
+    for i in 0..levels {
+        text.push_str(&format!(
+            "  <nodedef name=\"ND_l{i}\" node=\"l{i}\"><input name=\"in\" type=\"float\" value=\"0\" /><output name=\"out\" type=\"float\" /></nodedef>\n"
+        ));
+        if i > 0 {
+            let below = i - 1;
+            text.push_str(&format!(
+                "  <nodegraph name=\"NG_l{i}\" nodedef=\"ND_l{i}\"><l{below} name=\"b\" type=\"float\"><input name=\"in\" type=\"float\" interfacename=\"in\" /></l{below}><l{below} name=\"a\" type=\"float\"><input name=\"in\" type=\"float\" nodename=\"b\" /></l{below}><output name=\"out\" type=\"float\" nodename=\"a\" /></nodegraph>\n"
+            ));
+        }
+    }
+    text.push_str(&format!("  <l{} name=\"top\" type=\"float\" />\n", levels - 1));
+    text.push_str("  <output name=\"result\" type=\"float\" nodename=\"top\" />\n</materialx>\n");
+    read(text.into_bytes()).expect("reads")
+}
+
+#[test]
+fn definitions_that_double_at_each_level_are_refused_by_the_shader_graph() {
+    // 42 elements that expand to 2^20 nodes: the shader graph stops at its
+    // node budget instead of taking gigabytes and minutes.
+    use mtlx::shadergraph::{ShaderGraphError, shader_graph};
+    let small = doubling_definitions(4);
+    let graph = shader_graph(&small, small.find_path("result").expect("result")).expect("small enough");
+    assert_eq!(graph.nodes.len(), 8);
+    let doc = doubling_definitions(21);
+    let started = std::time::Instant::now();
+    match shader_graph(&doc, doc.find_path("result").expect("result")) {
+        Err(ShaderGraphError::TooLarge(top)) => assert!(top.starts_with("NG_l"), "{top}"),
+        other => panic!("{:?}", other.map(|g| g.nodes.len())),
+    }
+    assert!(started.elapsed().as_secs() < 30, "refused promptly");
+}

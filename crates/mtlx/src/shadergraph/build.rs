@@ -10,7 +10,7 @@
 
 use super::publish::{is_editable, is_value_type};
 use super::{
-    GraphOutput, MAX_DEPTH, PublicInput, PublicKind, ShaderGraph, ShaderGraphError, ShaderInput, ShaderNode,
+    GraphOutput, MAX_DEPTH, MAX_NODES, PublicInput, PublicKind, ShaderGraph, ShaderGraphError, ShaderInput, ShaderNode,
     ShaderOutput, TARGET, Upstream,
 };
 use crate::connections::{self, Connection, Source};
@@ -220,6 +220,9 @@ impl<'a> Builder<'a> {
         }
         if self.depth >= MAX_DEPTH {
             return Err(ShaderGraphError::TooDeep(self.path(node)));
+        }
+        if self.nodes.len() + self.expansions.len() >= MAX_NODES {
+            return Err(ShaderGraphError::TooLarge(self.path(node)));
         }
         self.depth += 1;
         self.states.insert((ctx, node), State::InProgress);

@@ -253,10 +253,19 @@ pub enum ShaderGraphError {
     /// The graph nests deeper than [`MAX_DEPTH`] nodes.
     #[error("the graph upstream of '{0}' nests deeper than {MAX_DEPTH} nodes")]
     TooDeep(String),
+    /// Expanding the definitions would create more than [`MAX_NODES`] nodes
+    /// (a few definitions that each instantiate the next twice grow it
+    /// exponentially).
+    #[error("the graph upstream of '{0}' expands to more than {MAX_NODES} nodes")]
+    TooLarge(String),
 }
 
 /// How deep dependencies may nest (a guard for the recursive build).
 pub const MAX_DEPTH: usize = 400;
+
+/// How many nodes and expansions one shader graph may hold (real ones hold
+/// hundreds; the bound keeps a small hostile document from taking gigabytes).
+pub const MAX_NODES: usize = 100_000;
 
 /// The shader-generation graph of `element`: a material node, a shader node
 /// or an output (see the module docs).
