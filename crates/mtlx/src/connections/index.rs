@@ -8,12 +8,24 @@
 //! those to the index, which therefore stays right across edits without
 //! being rebuilt. Queries then resolve each candidate port, which filters
 //! out a name that now resolves elsewhere (or nowhere).
+//!
+//! The table stores no names. An entry holds the (scope, kind) of its key,
+//! the key's hash and its ports; the name is the one its first port's
+//! binding attribute holds, read from the document when a look-up compares
+//! keys. That is exact because a registered port's binding never changes
+//! while it is registered (the edits unregister it first, and register it
+//! again after), and an entry whose last port leaves is removed. So building
+//! the index allocates nothing per key, and most entries (one port each)
+//! nothing at all.
+//!
+//! Each entry's ports are kept in element-id order (document order for a
+//! document as read), whether the index was built in one pass or kept up
+//! through edits: the two agree.
 
 use super::port_scope;
 use crate::document::{Document, ElementId, ElementKind};
-use hashbrown::{Equivalent, HashMap};
-use rustc_hash::FxBuildHasher;
-use std::hash::{Hash, Hasher};
+use hashbrown::HashTable;
+use std::hash::{BuildHasher, Hash, Hasher};
 
 /// Which binding attribute a reference comes from.
 #[derive(Copy, Clone, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -28,55 +40,136 @@ pub enum RefKind {
     DocumentOutput,
 }
 
-#[derive(Clone, Debug, PartialEq, Eq)]
-struct Key {
-    scope: ElementId,
-    kind: RefKind,
-    name: Box<str>,
-}
-
-impl Hash for Key {
-    fn hash<H: Hasher>(&self, state: &mut H) {
-        self.scope.hash(state);
-        self.kind.hash(state);
-        (*self.name).hash(state);
+impl RefKind {
+    /// The attribute that holds the name.
+    fn attribute(self) -> &'static str {
+        match self {
+            RefKind::Node => "nodename",
+            RefKind::Graph => "nodegraph",
+            RefKind::Interface => "interfacename",
+            RefKind::DocumentOutput => "output",
+        }
     }
 }
 
-/// A borrowed key, so look-ups need no allocation.
-struct KeyRef<'a> {
+/// One key's ports, in element-id order: the first inline, and when there
+/// are several, all of them in a vector of their own. 24 bytes an entry,
+/// so the table of a large document stays small.
+#[derive(Clone, Debug)]
+struct Entry {
+    /// The upper half of the key's hash, to tell keys apart without
+    /// reading the document.
+    tag: u32,
     scope: ElementId,
     kind: RefKind,
-    name: &'a str,
+    /// The first port; the key's name is its binding attribute's value.
+    first: ElementId,
+    /// Every port (`first` included) when there are two or more (boxed:
+    /// 8 bytes in every entry rather than a vector's 24).
+    #[allow(clippy::box_collection)]
+    all: Option<Box<Vec<ElementId>>>,
 }
 
-impl Hash for KeyRef<'_> {
-    fn hash<H: Hasher>(&self, state: &mut H) {
-        self.scope.hash(state);
-        self.kind.hash(state);
-        self.name.hash(state);
+impl Entry {
+    fn ports(&self) -> &[ElementId] {
+        match &self.all {
+            Some(all) => all,
+            None => std::slice::from_ref(&self.first),
+        }
     }
-}
 
-impl Equivalent<Key> for KeyRef<'_> {
-    fn equivalent(&self, key: &Key) -> bool {
-        self.scope == key.scope && self.kind == key.kind && self.name == &*key.name
+    /// Adds `port` in id order (no-op if it is there already).
+    fn insert(&mut self, port: ElementId) {
+        match &mut self.all {
+            None if self.first == port => {}
+            None => {
+                let (a, b) = if self.first < port { (self.first, port) } else { (port, self.first) };
+                self.all = Some(Box::new(vec![a, b]));
+            }
+            Some(all) => {
+                // Ports registered in id order (a build, a copy) go last.
+                if all.last().is_some_and(|&l| l < port) {
+                    all.push(port);
+                } else if let Err(at) = all.binary_search(&port) {
+                    all.insert(at, port);
+                }
+            }
+        }
+        self.first = self.ports()[0];
+    }
+
+    /// Removes `port`; returns whether none is left.
+    fn remove(&mut self, port: ElementId) -> bool {
+        let Some(all) = &mut self.all else { return self.first == port };
+        if let Ok(at) = all.binary_search(&port) {
+            all.remove(at);
+        }
+        match all.len() {
+            0 => return true,
+            1 => {
+                self.first = all[0];
+                self.all = None;
+            }
+            _ => self.first = all[0],
+        }
+        false
     }
 }
 
 /// Ports by the (scope, kind, name) their bindings refer to. See the module docs.
 #[derive(Clone, Debug, Default)]
 pub struct ConnectionIndex {
-    ports: HashMap<Key, Vec<ElementId>, FxBuildHasher>,
+    entries: HashTable<Entry>,
 }
 
-/// The references a port makes: (kind, name) pairs.
+fn key_hash(scope: ElementId, kind: RefKind, name: &str) -> u64 {
+    let mut h = rustc_hash::FxBuildHasher.build_hasher();
+    scope.hash(&mut h);
+    kind.hash(&mut h);
+    name.hash(&mut h);
+    h.finish()
+}
+
+fn tag(hash: u64) -> u32 {
+    (hash >> 32) as u32
+}
+
+/// The name of `entry`'s key: its first port's binding.
+fn name_of<'d>(doc: &'d Document, entry: &Entry) -> &'d str {
+    doc.attribute(entry.first, entry.kind.attribute()).unwrap_or("")
+}
+
+/// The hash of `entry`'s key, recomputed (when the table grows).
+fn entry_hash(doc: &Document, entry: &Entry) -> u64 {
+    key_hash(entry.scope, entry.kind, name_of(doc, entry))
+}
+
+/// Whether `entry` is the key (scope, kind, name) of `doc`, whose hash is
+/// `hash`. The tag, scope and kind are compared first, so the document is
+/// read (for the name) only when the key almost surely matches.
+fn is_key(doc: &Document, entry: &Entry, hash: u64, scope: ElementId, kind: RefKind, name: &str) -> bool {
+    entry.tag == tag(hash) && entry.scope == scope && entry.kind == kind && name_of(doc, entry) == name
+}
+
+/// The references a port makes: (kind, name) pairs, from one pass over its
+/// attributes.
 fn references(doc: &Document, port: ElementId) -> impl Iterator<Item = (RefKind, &str)> {
-    let attr = |k: &str| doc.attribute(port, k).filter(|v| !v.is_empty());
-    let nodename = attr("nodename");
-    let nodegraph = attr("nodegraph");
-    let interfacename = attr("interfacename");
-    let bare_output = if nodename.is_none() && nodegraph.is_none() { attr("output") } else { None };
+    let (mut nodename, mut nodegraph, mut interfacename, mut output) = (None, None, None, None);
+    for (k, v) in doc.attributes(port) {
+        if v.is_empty() {
+            continue;
+        }
+        let slot = match k {
+            "nodename" => &mut nodename,
+            "nodegraph" => &mut nodegraph,
+            "interfacename" => &mut interfacename,
+            "output" => &mut output,
+            _ => continue,
+        };
+        // The first of a repeated attribute wins, as `Document::attribute` finds it.
+        slot.get_or_insert(v);
+    }
+    let bare_output = if nodename.is_none() && nodegraph.is_none() { output } else { None };
     [
         nodename.map(|n| (RefKind::Node, n)),
         nodegraph.map(|n| (RefKind::Graph, n)),
@@ -91,15 +184,36 @@ impl ConnectionIndex {
     /// Indexes every port of `doc`.
     pub fn build(doc: &Document) -> ConnectionIndex {
         let mut index = ConnectionIndex::default();
-        for id in doc.all_elements() {
-            index.add_port(doc, id);
+        // Room for a reference per three elements (a node and its two
+        // inputs, one of them connected), so most documents are indexed
+        // without the table growing.
+        index.entries.reserve(doc.arena_len() / 3, |e| entry_hash(doc, e));
+        // In arena order, which is id order: each entry's ports come out
+        // sorted, and the walk reads the arena front to back.
+        for i in 1..doc.arena_len() {
+            let port = ElementId::from_index(i);
+            if doc.kind(port).is_port() && doc.is_live(port) {
+                index.add_port(doc, port);
+            }
         }
         index
     }
 
-    /// The ports registered under (scope, kind, name).
-    pub fn ports(&self, scope: ElementId, kind: RefKind, name: &str) -> &[ElementId] {
-        self.ports.get(&KeyRef { scope, kind, name }).map_or(&[], Vec::as_slice)
+    /// The ports registered under (scope, kind, name) in `doc` (the
+    /// document the index belongs to), in element-id order.
+    pub fn ports(&self, doc: &Document, scope: ElementId, kind: RefKind, name: &str) -> &[ElementId] {
+        let hash = key_hash(scope, kind, name);
+        self.entries.find(hash, |e| is_key(doc, e, hash, scope, kind, name)).map_or(&[], Entry::ports)
+    }
+
+    fn insert(&mut self, doc: &Document, scope: ElementId, kind: RefKind, name: &str, port: ElementId) {
+        let hash = key_hash(scope, kind, name);
+        match self.entries.entry(hash, |e| is_key(doc, e, hash, scope, kind, name), |e| entry_hash(doc, e)) {
+            hashbrown::hash_table::Entry::Occupied(mut o) => o.get_mut().insert(port),
+            hashbrown::hash_table::Entry::Vacant(v) => {
+                v.insert(Entry { tag: tag(hash), scope, kind, first: port, all: None });
+            }
+        }
     }
 
     /// Registers the references of `port` (a no-op for other elements).
@@ -107,15 +221,12 @@ impl ConnectionIndex {
         if !doc.kind(port).is_port() {
             return;
         }
-        let Some(scope) = port_scope(doc, port) else { return };
+        // Most ports of a large document hold a value: their scope (a walk
+        // to the parent) is looked up only when they refer to something.
+        let mut scope = None;
         for (kind, name) in references(doc, port) {
-            let key = KeyRef { scope, kind, name };
-            match self.ports.get_mut(&key) {
-                Some(list) => list.push(port),
-                None => {
-                    self.ports.insert(Key { scope, kind, name: name.into() }, vec![port]);
-                }
-            }
+            let Some(s) = *scope.get_or_insert_with(|| port_scope(doc, port)) else { return };
+            self.insert(doc, s, kind, name, port);
         }
     }
 
@@ -127,9 +238,11 @@ impl ConnectionIndex {
         }
         let Some(scope) = port_scope(doc, port) else { return };
         for (kind, name) in references(doc, port) {
-            let key = KeyRef { scope, kind, name };
-            if let Some(list) = self.ports.get_mut(&key) {
-                list.retain(|&p| p != port);
+            let hash = key_hash(scope, kind, name);
+            if let Ok(mut o) = self.entries.find_entry(hash, |e| is_key(doc, e, hash, scope, kind, name)) {
+                if o.get_mut().remove(port) {
+                    o.remove();
+                }
             }
         }
     }

@@ -36,6 +36,10 @@ pub enum EditError {
     Refused(String),
 }
 
+/// For [`Document::copy_from_rewriting`]: the attributes a copy of a source
+/// element gets, or `None` for the source's own.
+pub(crate) type Rewrite<'r, 'a> = &'r mut dyn FnMut(ElementId) -> Option<Vec<(&'a str, &'a str)>>;
+
 /// Where a new child goes among its siblings.
 #[derive(Copy, Clone, Debug, PartialEq, Eq)]
 pub enum Position {
@@ -66,21 +70,37 @@ impl Document {
     pub(crate) fn touched(&mut self, id: ElementId, attr: Option<&str>) {
         self.revision += 1;
         self.derived.library_types = Default::default();
-        let definition_kind = matches!(
-            self.kind(id),
+        let definition_kind = match self.kind(id) {
             ElementKind::NodeDef
-                | ElementKind::Implementation
-                | ElementKind::NodeGraph
-                | ElementKind::TargetDef
-                | ElementKind::TypeDef
-                | ElementKind::Document
-        );
+            | ElementKind::Implementation
+            | ElementKind::TargetDef
+            | ElementKind::TypeDef
+            | ElementKind::Document => true,
+            // A nodegraph added, copied, moved or removed changes the
+            // definitions only when it is one or holds one: flattening
+            // copies compound graphs by the thousand, and rebuilding the
+            // index after each would be quadratic.
+            ElementKind::NodeGraph if attr.is_none() => self.holds_definitions(id),
+            ElementKind::NodeGraph => true,
+            _ => false,
+        };
         let definition_attr = attr.is_none_or(|a| {
             matches!(a, "node" | "nodedef" | "nodegraph" | "namespace" | "name" | "inherit" | "target")
         });
         if definition_kind && definition_attr {
             self.derived.definitions = Default::default();
         }
+    }
+
+    /// Whether the subtree of `top` holds an element the definition index
+    /// records: a nodedef, an implementation (a nodegraph naming a nodedef
+    /// included), a targetdef or a typedef.
+    fn holds_definitions(&self, top: ElementId) -> bool {
+        self.descendants(top).any(|e| match self.kind(e) {
+            ElementKind::NodeDef | ElementKind::Implementation | ElementKind::TargetDef | ElementKind::TypeDef => true,
+            ElementKind::NodeGraph => self.attribute(e, "nodedef").is_some_and(|n| !n.is_empty()),
+            _ => false,
+        })
     }
 
     /// Runs `f` on the connection index, if it has been built.
@@ -112,8 +132,21 @@ impl Document {
         name: &str,
         origin: Option<(FileId, Span)>,
     ) -> ElementId {
-        let category = self.symbols.intern(category);
         let name_ref = self.store_text(name);
+        self.push_read(parent, kind, category, name_ref, origin)
+    }
+
+    /// [`Document::push_raw`] with the name (or content) already in the
+    /// text buffer.
+    pub(crate) fn push_read(
+        &mut self,
+        parent: ElementId,
+        kind: ElementKind,
+        category: &str,
+        name_ref: TextRef,
+        origin: Option<(FileId, Span)>,
+    ) -> ElementId {
+        let category = self.symbols.intern(category);
         let (file, span) = origin.map_or((NO_FILE, Span::default()), |(f, s)| (f.0, s));
         let id = ElementId::from_index(self.elements.len());
         self.elements.push(ElementData {
@@ -140,8 +173,14 @@ impl Document {
     /// Appends an attribute during reading: no look-up for an existing one
     /// (XML forbids repeated attributes, and the reader checks that).
     pub(crate) fn push_attr_raw(&mut self, id: ElementId, name: &str, value: &str, span: Span) {
-        let sym = self.symbols.intern(name);
         let value = self.store_text(value);
+        self.push_attr_read(id, name, value, span);
+    }
+
+    /// [`Document::push_attr_raw`] with the value already in the text buffer.
+    #[inline]
+    pub(crate) fn push_attr_read(&mut self, id: ElementId, name: &str, value: TextRef, span: Span) {
+        let sym = self.symbols.intern(name);
         self.ensure_attrs_at_end(id);
         self.attrs.push(AttrData { name: sym, value, span });
         self.data_mut(id).attrs.len += 1;
@@ -154,6 +193,7 @@ impl Document {
     /// Moves an element's attribute records to the end of the attribute
     /// vector, so one more can be pushed. Amortised O(1) for the element
     /// being built; the old records become garbage.
+    #[inline]
     fn ensure_attrs_at_end(&mut self, id: ElementId) {
         let r = self.data(id).attrs;
         if (r.start + r.len) as usize == self.attrs.len() {
@@ -166,11 +206,11 @@ impl Document {
 
     fn index_name(&mut self, id: ElementId) {
         let data = self.data(id);
-        if data.kind.is_trivia() || data.name.len == 0 {
+        if data.kind.is_trivia() || data.name.is_empty() {
             return;
         }
         let Some(parent) = data.parent else { return };
-        let name = self.text_of(data.name);
+        let name = self.name_of(data);
         let names = self.data(parent).names;
         if names & WIDE == 0 {
             if self.scan_children(parent, name, Some(id)).is_some() {
@@ -181,7 +221,7 @@ impl Document {
         }
         let hash = name_hash(name);
         let table = &self.name_tables[(names & !WIDE) as usize];
-        let existing = table.find(hash, |other| self.text_of(self.data(other).name) == name);
+        let existing = table.find(hash, |other| self.name_of(self.data(other)) == name);
         match existing {
             Some(_) => {
                 self.data_mut(id).flags |= FLAG_DUPLICATE;
@@ -208,8 +248,8 @@ impl Document {
         table.reserve(names as usize * 2);
         for c in self.children(parent) {
             let d = self.data(c);
-            if c != id && !d.kind.is_trivia() && d.name.len != 0 && d.flags & FLAG_DUPLICATE == 0 {
-                table.insert(name_hash(self.text_of(d.name)), c);
+            if c != id && !d.kind.is_trivia() && !d.name.is_empty() && d.flags & FLAG_DUPLICATE == 0 {
+                table.insert(name_hash(self.name_of(d)), c);
             }
         }
         let index = self.name_tables.len() as u32;
@@ -225,7 +265,7 @@ impl Document {
 
     fn unindex_name_with(&mut self, id: ElementId, promote: bool) {
         let data = self.data(id);
-        if data.kind.is_trivia() || data.name.len == 0 {
+        if data.kind.is_trivia() || data.name.is_empty() {
             return;
         }
         let Some(parent) = data.parent else { return };
@@ -234,7 +274,7 @@ impl Document {
             self.duplicates -= 1;
             return;
         }
-        let name = self.text_of(data.name).to_owned();
+        let name = self.name_of(data).to_owned();
         let hash = name_hash(&name);
         let names = self.data(parent).names;
         if names & WIDE != 0 {
@@ -548,7 +588,23 @@ impl Document {
         name: &str,
         pos: Position,
     ) -> Result<ElementId, EditError> {
-        self.copy_with(from, src, parent, name, pos, None)
+        self.copy_with(from, src, parent, name, pos, None, None)
+    }
+
+    /// As [`Document::copy_from`], but each copied element takes the
+    /// attributes `rewrite` gives for its source element, when it gives
+    /// some (in place of the source's own): a copy that is to be rewired
+    /// is written once, in its final form.
+    pub(crate) fn copy_from_rewriting(
+        &mut self,
+        from: &Document,
+        src: ElementId,
+        parent: ElementId,
+        name: &str,
+        pos: Position,
+        rewrite: Rewrite<'_, '_>,
+    ) -> Result<ElementId, EditError> {
+        self.copy_with(from, src, parent, name, pos, None, Some(rewrite))
     }
 
     /// As [`Document::copy_from`], but the copies keep their origins: the
@@ -571,9 +627,10 @@ impl Document {
             };
             map.push(id);
         }
-        self.copy_with(from, src, parent, name, pos, Some(&map))
+        self.copy_with(from, src, parent, name, pos, Some(&map), None)
     }
 
+    #[allow(clippy::too_many_arguments)]
     fn copy_with(
         &mut self,
         from: &Document,
@@ -582,6 +639,7 @@ impl Document {
         name: &str,
         pos: Position,
         files: Option<&[FileId]>,
+        mut rewrite: Option<Rewrite<'_, '_>>,
     ) -> Result<ElementId, EditError> {
         if !from.is_live(src) {
             return Err(EditError::NoSuchElement(src));
@@ -598,13 +656,19 @@ impl Document {
         let mut work = vec![(src, top)];
         while let Some((s, d)) = work.pop() {
             self.copy_origin(from, s, d, files);
-            for (k, v) in from.attributes(s) {
-                let span = if files.is_some() {
-                    from.attribute_origin(s, k).map_or(Span::default(), |o| o.span)
-                } else {
-                    Span::default()
-                };
-                self.push_attr_raw(d, k, v, span);
+            if let Some(attrs) = rewrite.as_mut().and_then(|r| r(s)) {
+                for (k, v) in attrs {
+                    self.push_attr_raw(d, k, v, Span::default());
+                }
+            } else {
+                for (k, v) in from.attributes(s) {
+                    let span = if files.is_some() {
+                        from.attribute_origin(s, k).map_or(Span::default(), |o| o.span)
+                    } else {
+                        Span::default()
+                    };
+                    self.push_attr_raw(d, k, v, span);
+                }
             }
             for child in from.children(s) {
                 let kind = from.kind(child);

@@ -39,11 +39,11 @@
 //! indexes right, so each step costs what it touches and flattening a whole
 //! document is linear in its size (plus what the copies add).
 
-use super::namer::Namer;
+use super::namer::{self, Namer};
 use crate::connections::{self, Downstream, RefKind, Source};
 use crate::definitions::{DefRef, Definitions};
 use crate::document::{Document, EditError, ElementId, ElementKind, Position};
-use rustc_hash::FxHashMap;
+use rustc_hash::{FxHashMap, FxHashSet};
 use std::rc::Rc;
 use std::sync::Arc;
 
@@ -196,6 +196,9 @@ struct Template {
     /// Output name → feed, and the first output's name.
     feeds: FxHashMap<String, Feed>,
     first_output: Option<String>,
+    /// Whether the items hold definitions (a nodedef, an implementation, a
+    /// functional nodegraph...), which a copy adds to the document.
+    defines: bool,
 }
 
 /// Flattens nodes and nodegraphs, remembering across calls the names it
@@ -207,6 +210,12 @@ pub struct Flattener {
     templates: FxHashMap<DefRef, Rc<Template>>,
     defaults: FxHashMap<DefRef, Rc<FxHashMap<String, Binding>>>,
     geom_nodes: FxHashMap<(ElementId, String, String), ElementId>,
+    /// Nodes of the scope being flattened with their definition and
+    /// graph implementation (or none), resolved before its first edit.
+    resolved: FxHashMap<ElementId, Option<(DefRef, DefRef)>>,
+    /// Set once a copy has brought definitions into the document: from
+    /// then on every node is resolved when it is expanded.
+    resolved_stale: bool,
     /// Node categories (qualified) with at least one graph-implemented nodedef.
     graph_categories: FxHashMap<String, bool>,
     /// For nodes made by flattening: the expansion they came from, to stop
@@ -244,27 +253,56 @@ impl Flattener {
     /// included), until none is left.
     pub fn flatten_all_nodes(&mut self, doc: &mut Document) -> Result<FlattenSummary, FlattenError> {
         let before = self.summary;
+        let done = self.flatten_scopes(doc);
+        // Resolutions hold for one scan only: never carry them to a later call.
+        self.resolved.clear();
+        done?;
+        Ok(self.since(before))
+    }
+
+    fn flatten_scopes(&mut self, doc: &mut Document) -> Result<(), FlattenError> {
         let mut scopes = vec![ElementId::ROOT];
         while let Some(scope) = scopes.pop() {
             if !doc.is_live(scope) {
                 continue;
             }
-            let children: Vec<ElementId> = doc.child_elements(scope).collect();
             let defs = Definitions::of(doc);
             let mut work: Vec<ElementId> = Vec::new();
             let mut kept: Vec<ElementId> = Vec::new();
-            for &c in children.iter().rev() {
+            let mut inner: Vec<ElementId> = Vec::new();
+            // One pass over the scope, keeping only the nodes that may be
+            // graph-implemented: on a large document most are not, and
+            // each child is looked at once.
+            //
+            // Their definitions are resolved here, before any edit of the
+            // scope: the definitions' caches hold between edits only, and
+            // what an expansion changes (copies, and the bindings of the
+            // ports it reconnects) decides no other node's definition,
+            // unless a copy brings definitions of its own (`resolved_stale`).
+            self.resolved.clear();
+            for c in doc.children(scope) {
                 match doc.kind(c) {
+                    ElementKind::Node if !self.may_be_graph_implemented(doc, c) => {}
+                    ElementKind::Node
+                        if !self.resolved_stale && {
+                            let r = self.resolve(doc, c);
+                            self.resolved.insert(c, r);
+                            r.is_none()
+                        } => {}
                     // A material node at document scope is a root: replacing
                     // it would lose the root. What feeds it is flattened, and
                     // what it feeds gets a flattened copy of it.
                     ElementKind::Node if scope == ElementId::ROOT && is_material(doc, c) => kept.push(c),
                     ElementKind::Node => work.push(c),
-                    ElementKind::NodeGraph if !defs.is_functional(DefRef::local(c)) => scopes.push(c),
+                    ElementKind::NodeGraph if !defs.is_functional(DefRef::local(c)) => inner.push(c),
                     _ => {}
                 }
             }
-            for &root in kept.iter().rev() {
+            let stale_before = self.resolved_stale;
+            // Stacks: the first child is handled first.
+            work.reverse();
+            scopes.extend(inner.into_iter().rev());
+            for &root in &kept {
                 if Downstream::of(doc).ports_on_node(root).next().is_some() {
                     if let Some(made) = self.expand(doc, root, Keep::Node)? {
                         work.extend(made.iter().rev().filter(|&&m| doc.kind(m) == ElementKind::Node));
@@ -286,8 +324,14 @@ impl Flattener {
                     }
                 }
             }
+            if self.resolved_stale && !stale_before {
+                // A copy brought definitions while the scope was worked
+                // on: look at it again, nodes the scan passed over
+                // included (this happens once).
+                scopes.push(scope);
+            }
         }
-        Ok(self.since(before))
+        Ok(())
     }
 
     /// Dissolves compound nodegraph `graph` into its parent scope.
@@ -337,19 +381,13 @@ impl Flattener {
         node: ElementId,
         keep: Keep,
     ) -> Result<Option<Vec<ElementId>>, FlattenError> {
-        if !self.may_be_graph_implemented(doc, node) {
-            return Ok(None);
-        }
-        let defs = Definitions::of(doc);
-        let Some(nodedef) = defs.nodedef(node) else {
+        let resolved = match self.resolved.remove(&node) {
+            Some(pre) if !self.resolved_stale => pre,
+            _ => self.resolve(doc, node),
+        };
+        let Some((nodedef, graph)) = resolved else {
             return Ok(None);
         };
-        let Some(graph) = defs.implementation(nodedef, "") else {
-            return Ok(None);
-        };
-        if graph.doc(doc).kind(graph.id) != ElementKind::NodeGraph {
-            return Ok(None);
-        }
         let chain = self.chain_of.get(&node).copied();
         if self.chain_contains(chain, graph) {
             return Err(FlattenError::Recursive { node: doc.path(node), graph: graph.element(doc).path() });
@@ -382,49 +420,54 @@ impl Flattener {
             downstream.push((port, feed.clone()));
         }
 
-        // Copies, under fresh names where the scope has the name taken.
+        // Fresh names for every copy first (free in the scope and among
+        // themselves), so each copy is written once, its connections to the
+        // others and to the interface already in their final form.
         let mut renamed: FxHashMap<String, String> = FxHashMap::default();
-        let mut made = Vec::with_capacity(template.items.len());
+        let mut names: Vec<String> = Vec::with_capacity(template.items.len());
+        let mut issued: FxHashSet<String> = FxHashSet::default();
         for &item in &template.items {
             let old = template.doc.name(item);
-            let name = self.namer.fresh(doc, scope, old);
-            let copy = doc.copy_from(&template.doc, item, scope, &name, Position::Before(node))?;
-            renamed.insert(old.to_owned(), name);
+            let name = self.namer.fresh_where(doc, scope, old, |n| !issued.contains(n));
+            issued.insert(name.clone());
+            renamed.insert(old.to_owned(), name.clone());
+            names.push(name);
+        }
+        let tdoc: &Document = &template.doc;
+        let mut made = Vec::with_capacity(template.items.len());
+        // Ports bound to a geometric property: bound after the copies, as
+        // that makes a node of its own.
+        let mut later: FxHashSet<ElementId> = FxHashSet::default();
+        let mut filled = 0;
+        for (&item, name) in template.items.iter().zip(&names) {
+            let is_graph = tdoc.kind(item) == ElementKind::NodeGraph;
+            let mut rewrite = |port: ElementId| {
+                // A node's ports and a nested graph's interface inputs live
+                // in the scope; a nested graph's outputs look inside it.
+                let kind = tdoc.kind(port);
+                let wired = tdoc.parent(port) == Some(item)
+                    && (kind == ElementKind::Input || (kind == ElementKind::Output && !is_graph));
+                if !wired {
+                    return None;
+                }
+                rewired(tdoc, port, &renamed, &bindings, &defaults, &mut later, &mut filled)
+            };
+            let copy = doc.copy_from_rewriting(tdoc, item, scope, name, Position::Before(node), &mut rewrite)?;
             made.push(copy);
         }
-
-        // Connections of the copies: among themselves, and to the interface.
-        for &copy in &made {
-            // A node's ports and a nested graph's interface inputs live in
-            // the scope; a nested graph's outputs look inside it.
-            let is_graph = doc.kind(copy) == ElementKind::NodeGraph;
-            let ports: Vec<ElementId> = doc
-                .children(copy)
-                .filter(|&p| match doc.kind(p) {
-                    ElementKind::Input => true,
-                    ElementKind::Output => !is_graph,
-                    _ => false,
-                })
-                .collect();
-            for port in ports {
-                for attr in ["nodename", "nodegraph"] {
-                    let new = doc.attribute(port, attr).and_then(|n| renamed.get(n)).cloned();
-                    if let Some(new) = new {
-                        doc.set_attribute(port, attr, &new)?;
-                    }
-                }
-                let Some(name) = doc.attribute(port, "interfacename").map(str::to_owned) else {
-                    continue;
-                };
-                if doc.kind(port) != ElementKind::Input {
-                    continue;
-                }
-                match bindings.get(&name).or_else(|| defaults.get(&name)) {
-                    Some(binding) => self.bind(doc, port, binding, scope, node)?,
-                    // Bound to nothing the definition declares: keep the
-                    // port's own value, drop the dangling reference.
-                    None => {
-                        doc.remove_attribute(port, "interfacename")?;
+        self.summary.values_filled += filled;
+        if template.defines {
+            self.resolved_stale = true;
+        }
+        if !later.is_empty() {
+            for (&item, &copy) in template.items.iter().zip(&made) {
+                let pairs: Vec<(ElementId, ElementId)> = tdoc.children(item).zip(doc.children(copy)).collect();
+                for (source, port) in pairs {
+                    if later.contains(&source) {
+                        let wanted = tdoc.attribute(source, "interfacename").unwrap_or("");
+                        if let Some(binding) = bindings.get(wanted).or_else(|| defaults.get(wanted)) {
+                            self.bind(doc, port, binding, scope, node)?;
+                        }
                     }
                 }
             }
@@ -453,6 +496,17 @@ impl Flattener {
         self.summary.nodes_flattened += 1;
         self.summary.elements_created += made.len();
         Ok(Some(made))
+    }
+
+    /// The nodedef of `node` and its implementation, when that is a nodegraph.
+    fn resolve(&mut self, doc: &Document, node: ElementId) -> Option<(DefRef, DefRef)> {
+        if !self.may_be_graph_implemented(doc, node) {
+            return None;
+        }
+        let defs = Definitions::of(doc);
+        let nodedef = defs.nodedef(node)?;
+        let graph = defs.implementation(nodedef, "")?;
+        (graph.doc(doc).kind(graph.id) == ElementKind::NodeGraph).then_some((nodedef, graph))
     }
 
     /// Whether any definition the node could resolve to is implemented by a
@@ -528,7 +582,7 @@ impl Flattener {
                 (Arc::new(scratch), id)
             }
         };
-        let items = tdoc
+        let items: Vec<ElementId> = tdoc
             .child_elements(id)
             .filter(|&c| matches!(tdoc.kind(c), ElementKind::Node | ElementKind::NodeGraph))
             .collect();
@@ -538,7 +592,16 @@ impl Flattener {
             first_output.get_or_insert_with(|| tdoc.name(o).to_owned());
             feeds.entry(tdoc.name(o).to_owned()).or_insert_with(|| Feed::of(&tdoc, o));
         }
-        let t = Rc::new(Template { doc: tdoc, graph: id, items, feeds, first_output });
+        let defines = items.iter().any(|&item| {
+            tdoc.descendants(item).any(|e| match tdoc.kind(e) {
+                ElementKind::NodeDef | ElementKind::Implementation | ElementKind::TargetDef | ElementKind::TypeDef => {
+                    true
+                }
+                ElementKind::NodeGraph => tdoc.attribute(e, "nodedef").is_some_and(|n| !n.is_empty()),
+                _ => false,
+            })
+        });
+        let t = Rc::new(Template { doc: tdoc, graph: id, items, feeds, first_output, defines });
         self.templates.insert(graph, Rc::clone(&t));
         Ok(t)
     }
@@ -692,7 +755,7 @@ impl Flattener {
         let mut renames = Vec::new();
         for &item in &items {
             let kind = doc.kind(item);
-            if kind.is_trivia() || doc.name(item).is_empty() || doc.child(scope, doc.name(item)).is_none() {
+            if kind.is_trivia() || doc.name(item).is_empty() || !namer::is_taken(doc, scope, doc.name(item)) {
                 continue;
             }
             let refs: Vec<(ElementId, &'static str)> = match kind {
@@ -745,6 +808,64 @@ impl Flattener {
         self.summary.nodegraphs_dissolved += 1;
         Ok(())
     }
+}
+
+/// The attributes the copy of template port `port` gets: its connections
+/// to other copies renamed, and a binding to the interface replaced by what
+/// the instance (or the definition's default) binds there, as
+/// [`Flattener::bind`] would leave it. `None` when the copy is the port as
+/// it is. A binding to a geometric property is left for `bind` (`later`).
+fn rewired<'a>(
+    tdoc: &'a Document,
+    port: ElementId,
+    renamed: &'a FxHashMap<String, String>,
+    bindings: &'a FxHashMap<String, Binding>,
+    defaults: &'a FxHashMap<String, Binding>,
+    later: &mut FxHashSet<ElementId>,
+    filled: &mut usize,
+) -> Option<Vec<(&'a str, &'a str)>> {
+    let mut changed = false;
+    let mut out: Vec<(&'a str, &'a str)> = tdoc
+        .attributes(port)
+        .map(|(k, v)| match renamed.get(v).filter(|_| k == "nodename" || k == "nodegraph") {
+            Some(new) => {
+                changed = true;
+                (k, new.as_str())
+            }
+            None => (k, v),
+        })
+        .collect();
+    let interface = if tdoc.kind(port) == ElementKind::Input { tdoc.attribute(port, "interfacename") } else { None };
+    let Some(wanted) = interface else {
+        return changed.then_some(out);
+    };
+    match bindings.get(wanted).or_else(|| defaults.get(wanted)) {
+        // Bound to nothing the definition declares: keep the port's own
+        // value, drop the dangling reference.
+        None => out.retain(|(k, _)| *k != "interfacename"),
+        Some(binding) if binding.geomprop.is_some() => {
+            later.insert(port);
+            return changed.then_some(out);
+        }
+        Some(binding) => {
+            out.retain(|(k, _)| !BINDING_ATTRIBUTES.contains(k) && *k != "defaultgeomprop");
+            for (k, v) in &binding.attrs {
+                match out.iter_mut().find(|(existing, _)| existing == k) {
+                    Some(slot) => slot.1 = v,
+                    None => out.push((k, v)),
+                }
+            }
+            if !out.iter().any(|(k, _)| BINDING_ATTRIBUTES.contains(k)) {
+                let ty = out.iter().find(|(k, _)| *k == "type").map_or("", |(_, v)| *v);
+                let zero = zero_value(ty);
+                out.push(("value", zero));
+                if !zero.is_empty() {
+                    *filled += 1;
+                }
+            }
+        }
+    }
+    Some(out)
 }
 
 /// Reconnects `port` to what `feed` delivers, names passed through `renamed`.
