@@ -3,6 +3,17 @@
 //! and origin, and the written output).
 #![no_main]
 
+#[allow(dead_code)]
+mod common;
+
+// With `--features structured`, libFuzzer mutates documents, not bytes.
+#[cfg(feature = "structured")]
+mod structure;
+#[cfg(feature = "structured")]
+libfuzzer_sys::fuzz_mutator!(|data: &mut [u8], size: usize, max_size: usize, seed: u32| {
+    structure::mutate(data, size, max_size, seed)
+});
+
 use libfuzzer_sys::fuzz_target;
 use mtlx::xml::read::{read_bytes_fast, read_bytes_quick_xml};
 use mtlx::{Document, ReadOptions, WriteOptions, write_string};
