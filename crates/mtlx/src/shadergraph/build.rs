@@ -10,7 +10,7 @@
 
 use super::publish::{is_editable, is_value_type};
 use super::{
-    GraphOutput, MAX_DEPTH, PublicInput, PublicKind, ShaderGraph, ShaderGraphError, ShaderInput, ShaderNode,
+    GraphOutput, MAX_DEPTH, MAX_NODES, PublicInput, PublicKind, ShaderGraph, ShaderGraphError, ShaderInput, ShaderNode,
     ShaderOutput, TARGET, Upstream,
 };
 use crate::connections::{self, Connection, Source};
@@ -167,6 +167,17 @@ impl<'a> Builder<'a> {
         Upstream { node, node_name: self.nodes[node].name.clone(), output }
     }
 
+    /// Whether context `ctx` or one it nests in is an expansion of `graph`.
+    fn expanding(&self, mut ctx: Ctx, graph: DefRef) -> bool {
+        while let Some(Some(e)) = self.expansions.get(ctx) {
+            if e.graph == graph {
+                return true;
+            }
+            ctx = e.parent;
+        }
+        false
+    }
+
     fn path(&self, r: DefRef) -> String {
         r.doc(self.doc).path(r.id)
     }
@@ -210,6 +221,9 @@ impl<'a> Builder<'a> {
         if self.depth >= MAX_DEPTH {
             return Err(ShaderGraphError::TooDeep(self.path(node)));
         }
+        if self.nodes.len() + self.expansions.len() >= MAX_NODES {
+            return Err(ShaderGraphError::TooLarge(self.path(node)));
+        }
         self.depth += 1;
         self.states.insert((ctx, node), State::InProgress);
         let made = self.create(ctx, node);
@@ -229,6 +243,12 @@ impl<'a> Builder<'a> {
             defs.implementation(nodedef, TARGET).filter(|i| i.doc(doc).kind(i.id) == ElementKind::NodeGraph)
         });
         if let Some(graph) = graph {
+            // A graph that instantiates itself, directly or through other
+            // definitions, would expand without end: each expansion is a new
+            // context, so the in-progress mark does not see it.
+            if self.expanding(ctx, graph) {
+                return Err(ShaderGraphError::Cycle(self.path(node)));
+            }
             let prefix = self.node_name(ctx, node);
             let c = self.expansions.len();
             self.expansions.push(Some(Expansion { parent: ctx, instance: node, nodedef, graph, prefix }));
