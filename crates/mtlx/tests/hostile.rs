@@ -223,3 +223,26 @@ fn definitions_that_double_at_each_level_are_refused_by_the_shader_graph() {
     }
     assert!(started.elapsed().as_secs() < 30, "refused promptly");
 }
+
+#[test]
+fn definitions_that_double_at_each_level_are_refused_by_flattening() {
+    // The same 42 elements: flattening would make 2^20 leaf nodes. It stops
+    // at the flattener's element budget with an error naming the node.
+    use mtlx::edit::{FlattenError, Flattener, flatten_all_nodes};
+    let mut small = doubling_definitions(4);
+    let summary = flatten_all_nodes(&mut small).expect("small enough");
+    assert_eq!(summary.nodes_flattened, 1 + 2 + 4, "every level expanded");
+    let mut doc = doubling_definitions(21);
+    match flatten_all_nodes(&mut doc) {
+        Err(FlattenError::TooLarge { limit, .. }) => assert!(limit > 1_000_000, "the default budget: {limit}"),
+        other => panic!("{other:?}"),
+    }
+    // A budget of one's own is kept to.
+    let mut doc = doubling_definitions(8);
+    match Flattener::with_element_limit(200).flatten_all_nodes(&mut doc) {
+        Err(FlattenError::TooLarge { limit: 200, node }) => assert!(!node.is_empty()),
+        other => panic!("{other:?}"),
+    }
+    let mut doc = doubling_definitions(8);
+    assert!(flatten_all_nodes(&mut doc).is_ok(), "128 leaves are well within the default budget");
+}

@@ -85,6 +85,19 @@ pub enum FlattenError {
         /// The implementation graph.
         graph: String,
     },
+    /// The flattened document would pass the element budget
+    /// ([`Flattener::with_element_limit`]): definitions whose graphs hold
+    /// several instances of the next definition down grow exponentially.
+    #[error(
+        "flattening '{node}' takes the document past {limit} elements: its definitions expand without bound in \
+         practice (each level holding several instances of the next?)"
+    )]
+    TooLarge {
+        /// The node whose expansion passed the budget.
+        node: String,
+        /// The budget, in element slots.
+        limit: usize,
+    },
     /// An edit failed.
     #[error(transparent)]
     Edit(#[from] EditError),
@@ -223,13 +236,31 @@ pub struct Flattener {
     chain_of: FxHashMap<ElementId, usize>,
     /// Expansions: (graph expanded, the expansion it happened in).
     chains: Vec<(DefRef, Option<usize>)>,
+    /// The most element slots the document may reach: set by
+    /// [`Flattener::with_element_limit`], else on first use from the
+    /// document's size (see [`DEFAULT_GROWTH`]).
+    element_limit: Option<usize>,
     summary: FlattenSummary,
 }
+
+/// By default a flattening may take a document to this many times its
+/// size, plus [`DEFAULT_HEADROOM`] elements: far beyond what real libraries
+/// need (the corpus grows by at most a few times), and a stop, with an
+/// error, for definitions that double at every level.
+pub const DEFAULT_GROWTH: usize = 8;
+/// See [`DEFAULT_GROWTH`].
+pub const DEFAULT_HEADROOM: usize = 1_000_000;
 
 impl Flattener {
     /// A flattener with no memory.
     pub fn new() -> Flattener {
         Flattener::default()
+    }
+
+    /// A flattener that refuses to take a document past `limit` element
+    /// slots (removed elements count until the document is rebuilt).
+    pub fn with_element_limit(limit: usize) -> Flattener {
+        Flattener { element_limit: Some(limit), ..Flattener::default() }
     }
 
     /// What this flattener has done so far.
@@ -392,6 +423,9 @@ impl Flattener {
         if self.chain_contains(chain, graph) {
             return Err(FlattenError::Recursive { node: doc.path(node), graph: graph.element(doc).path() });
         }
+        let limit = *self
+            .element_limit
+            .get_or_insert_with(|| doc.arena_len().saturating_mul(DEFAULT_GROWTH).saturating_add(DEFAULT_HEADROOM));
         let template = self.template(doc, graph)?;
         let defaults = self.defaults(doc, nodedef);
         let scope = doc.parent(node).unwrap_or(ElementId::ROOT);
@@ -475,6 +509,9 @@ impl Flattener {
 
         for (port, feed) in downstream {
             connect_to_feed(doc, port, &feed, &renamed)?;
+        }
+        if doc.arena_len() > limit {
+            return Err(FlattenError::TooLarge { node: doc.path(node), limit });
         }
         if keep == Keep::Nothing {
             doc.remove(node)?;
