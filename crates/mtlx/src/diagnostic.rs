@@ -106,6 +106,9 @@ codes! {
     InheritanceCycle = "MTLX-E008", Error, "an inherit chain comes back to itself";
     /// `<input>` directly in the document.
     DocumentInput = "MTLX-E009", Error, "an <input> at document scope (a document has no interface)";
+    /// A document-scope node or compound nodegraph named like an element
+    /// of the data library.
+    LibraryNameTaken = "MTLX-W010", Warning, "a document-scope node or nodegraph has the name of a data library element (MaterialX then finds the library's element, and no connection to it resolves)";
 
     /// A connection names a node, nodegraph or output that is not in scope.
     DanglingConnection = "MTLX-E101", Error, "a connection names a node, nodegraph or output that is not in its scope";

@@ -93,6 +93,7 @@ const FIXTURES: &[(&str, Code, Option<&str>, u32)] = &[
     ("e007_err_invalid_inheritance", Code::InvalidInheritance, Some("ND_a"), 3),
     ("e008_err_inheritance_cycle", Code::InheritanceCycle, Some("ND_a"), 3),
     ("e009_err_document_input", Code::DocumentInput, Some("i"), 3),
+    ("w010_warn_library_name_taken", Code::LibraryNameTaken, Some("material"), 3),
     ("e101_err_dangling_nodename", Code::DanglingConnection, Some("n/in"), 8),
     ("e102_err_no_such_output", Code::NoSuchOutput, Some("m/in"), 12),
     ("e103_err_output_on_single_output", Code::OutputOnSingleOutput, Some("m/in"), 9),
@@ -144,10 +145,16 @@ fn fixture_dir() -> std::path::PathBuf {
 }
 
 /// Reads a fixture on its own: fixtures declare the definitions they need,
-/// so they run without the standard library.
+/// so they run without the standard library. A fixture about the data
+/// library has a small one of its own beside it, in `NAME.library/`.
 fn read_fixture(name: &str) -> mtlx::Document {
     let path = fixture_dir().join(format!("{name}.mtlx"));
-    mtlx::read_file(&path, &mtlx::ReadOptions::default()).unwrap_or_else(|e| panic!("{name}: {e}"))
+    let mut doc = mtlx::read_file(&path, &mtlx::ReadOptions::default()).unwrap_or_else(|e| panic!("{name}: {e}"));
+    let library = fixture_dir().join(format!("{name}.library"));
+    if library.is_dir() {
+        doc.set_library(Some(mtlx::library::load_shared(&[library]).unwrap_or_else(|e| panic!("{name}: {e}"))));
+    }
+    doc
 }
 
 #[test]

@@ -1,6 +1,7 @@
 //! Names and document structure: valid names (the specification's
 //! `[A-Za-z_][A-Za-z0-9_]*`), unique sibling names, no nested documents,
-//! no document-scope inputs, a supported version.
+//! no document-scope inputs, a supported version, no document-scope node
+//! or compound nodegraph named like a data library element.
 //!
 //! MaterialX 1.39.5's `isValidName` also accepts `:` and a leading digit;
 //! here `:` is an error (a namespace qualifies references, never a name) and
@@ -66,6 +67,34 @@ pub(super) fn check_element(c: &mut Checker<'_>, id: ElementId) {
             id,
             "a <materialx> element inside the document (MaterialX ignores it and everything in it)",
         );
+    }
+    if doc.parent(id) == Some(doc.root()) && !name.is_empty() {
+        // MaterialX looks a document-scope name up in the data library
+        // first: a connection to a node named `material` (a typedef) finds
+        // the typedef and fails ("Invalid port connection"). Functional
+        // graphs are never named by a connection, and library files brought
+        // in by an include repeat the library's names by design.
+        let named_by_connections = match doc.kind(id) {
+            ElementKind::Node => true,
+            ElementKind::NodeGraph => !doc.has_attribute(id, "nodedef"),
+            _ => false,
+        };
+        if named_by_connections
+            && doc.included_by(id).is_none()
+            && let Some(library) = doc.library()
+            && let Some(other) = library.child(library.root(), name)
+        {
+            c.report(
+                Code::LibraryNameTaken,
+                id,
+                format!(
+                    "'{name}' is also the name of the data library's <{}>: MaterialX resolves a connection to \
+                     '{name}' to that element, not to this {}",
+                    library.category(other),
+                    doc.category(id)
+                ),
+            );
+        }
     }
     if doc.kind(id) == ElementKind::Input && doc.parent(id) == Some(doc.root()) {
         c.report(
