@@ -2,7 +2,7 @@
 //! and the errors that end a run.
 
 use crate::args::ReadArgs;
-use mtlx::{Document, ReadOptions};
+use mtlx::{Document, ElementId, ElementKind, ReadOptions};
 use std::fmt;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -121,4 +121,30 @@ impl ReadArgs {
         doc.set_library(library);
         Ok(doc)
     }
+}
+
+/// The element of kind `kind` at `path` (`what` names the kind in
+/// messages). A nodegraph may also be named alone, without its path: the
+/// first nodegraph of that name at any depth. Refused (exit 1) when there
+/// is none, so every path of a run is checked before anything changes.
+pub fn locate(doc: &Document, path: &str, kind: ElementKind, what: &str) -> CliResult<ElementId> {
+    let found = doc.find_path(path).filter(|&e| e != ElementId::ROOT).or_else(|| {
+        (kind == ElementKind::NodeGraph && !path.contains('/'))
+            .then(|| doc.all_elements().find(|&e| doc.kind(e) == kind && doc.name(e) == path))
+            .flatten()
+    });
+    match found {
+        Some(e) if doc.kind(e) == kind => Ok(e),
+        Some(_) => Err(CliError::Refused(format!("'{path}' is not a {what}"))),
+        None => Err(CliError::Refused(format!("no {what} '{path}' in the document"))),
+    }
+}
+
+/// Writes an edited document to `output` (atomically) or standard output,
+/// with included content in place of `xi:include` directives: an edit may
+/// have changed or moved what they brought in.
+pub fn write_edited(doc: &Document, output: Option<&Path>) -> CliResult {
+    let text = mtlx::write_string(doc, &mtlx::WriteOptions { inline_includes: true });
+    crate::output::emit(output, &text)?;
+    Ok(Outcome::Done)
 }

@@ -4,8 +4,7 @@
 //! that only repeats its declaration.
 
 use crate::args::CompleteArgs;
-use crate::commands::group::write;
-use crate::common::{CliError, CliResult};
+use crate::common::{CliError, CliResult, write_edited};
 
 pub fn run(args: CompleteArgs) -> CliResult {
     let mut doc = args.read.read_with_library(&args.file)?;
@@ -26,5 +25,5 @@ pub fn run(args: CompleteArgs) -> CliResult {
             s.inputs_added, s.outputs_added, s.nodes_changed, s.geomprop_defaults_left_out
         );
     }
-    write(&doc, args.output.as_deref())
+    write_edited(&doc, args.output.as_deref())
 }

@@ -6,9 +6,8 @@
 //! brought in.
 
 use crate::args::GroupArgs;
-use crate::common::{CliError, CliResult, Outcome};
-use crate::output::emit;
-use mtlx::{Document, ElementId, ElementKind};
+use crate::common::{CliError, CliResult, locate, write_edited};
+use mtlx::ElementKind;
 
 pub fn run(args: GroupArgs) -> CliResult {
     let mut doc = args.read.read_with_library(&args.file)?;
@@ -27,21 +26,5 @@ pub fn run(args: GroupArgs) -> CliResult {
         grouped.inputs.len(),
         grouped.outputs.len()
     );
-    write(&doc, args.output.as_deref())
-}
-
-/// The element of kind `kind` at `path`; refused (exit 1) when there is none.
-pub fn locate(doc: &Document, path: &str, kind: ElementKind, what: &str) -> CliResult<ElementId> {
-    match doc.find_path(path).filter(|&e| e != ElementId::ROOT) {
-        Some(e) if doc.kind(e) == kind => Ok(e),
-        Some(_) => Err(CliError::Refused(format!("'{path}' is not a {what}"))),
-        None => Err(CliError::Refused(format!("no {what} '{path}' in the document"))),
-    }
-}
-
-/// Writes the edited document (includes inlined) to `output` or stdout.
-pub fn write(doc: &Document, output: Option<&std::path::Path>) -> CliResult {
-    let text = mtlx::write_string(doc, &mtlx::WriteOptions { inline_includes: true });
-    emit(output, &text)?;
-    Ok(Outcome::Done)
+    write_edited(&doc, args.output.as_deref())
 }

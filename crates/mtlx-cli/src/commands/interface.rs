@@ -3,8 +3,7 @@
 //! with every reference to it.
 
 use crate::args::InterfaceArgs;
-use crate::commands::group::write;
-use crate::common::{CliError, CliResult};
+use crate::common::{CliError, CliResult, locate, write_edited};
 use mtlx::edit::{publish_input, rename_port, unpublish_input};
 use mtlx::{ElementId, ElementKind};
 
@@ -16,10 +15,7 @@ pub fn run(args: InterfaceArgs) -> CliResult {
         let (node_path, input) = path
             .rsplit_once('/')
             .ok_or_else(|| CliError::Refused(format!("'{path}' is not the path of a node's input")))?;
-        let node = match doc.find_path(node_path) {
-            Some(n) if doc.kind(n) == ElementKind::Node => n,
-            _ => return Err(CliError::Refused(format!("no node '{node_path}' in the document"))),
-        };
+        let node = locate(&doc, node_path, ElementKind::Node, "node")?;
         let iface = publish_input(&mut doc, node, input, args.as_name.as_deref()).map_err(refused)?;
         eprintln!("mtlx: published '{path}' as '{}'", doc.path(iface));
     } else if let Some(path) = &args.unpublish {
@@ -31,7 +27,7 @@ pub fn run(args: InterfaceArgs) -> CliResult {
         let n = rename_port(&mut doc, p, to).map_err(refused)?;
         eprintln!("mtlx: renamed '{path}' to '{to}'; {n} reference(s) followed");
     }
-    write(&doc, args.output.as_deref())
+    write_edited(&doc, args.output.as_deref())
 }
 
 fn port(doc: &mtlx::Document, path: &str) -> CliResult<ElementId> {

@@ -2,11 +2,12 @@
 //!
 //! Every file is read against the same data libraries (loaded once) and
 //! validated; files are checked in parallel (with a progress bar on a
-//! terminal) and reported in the order given. Text output renders each diagnostic like a compiler does, with
-//! the source line and a caret, on standard error; JSON goes to standard
-//! output as the contract lays out. A file that cannot be read or is not
-//! well-formed gets one `MTLX-E000` diagnostic and makes the exit status 2;
-//! otherwise the status is 1 when any file is not ok, else 0.
+//! terminal) and reported in the order given. Text output renders each
+//! diagnostic like a compiler does, with the source line and a caret, on
+//! standard error; JSON goes to standard output as the contract lays out.
+//! A file that cannot be read or is not well-formed gets one `MTLX-E000`
+//! diagnostic and makes the exit status 2; otherwise the status is 1 when
+//! any file is not ok, else 0.
 
 use crate::args::{TextOrJson, ValidateArgs};
 use crate::batch;
