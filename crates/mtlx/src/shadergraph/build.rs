@@ -319,14 +319,7 @@ impl<'a> Builder<'a> {
             }
             inputs.push(input);
         }
-        let outputs = defs
-            .active_outputs(nodedef)
-            .into_iter()
-            .map(|o| {
-                let o = o.element(doc);
-                ShaderOutput { name: o.name().to_owned(), type_name: o.type_name().unwrap_or("").to_owned() }
-            })
-            .collect();
+        let outputs = self.shader_outputs(nodedef);
         self.nodes.push(ShaderNode {
             name,
             category: node.doc(doc).category(node.id).to_owned(),
@@ -519,10 +512,7 @@ impl<'a> Builder<'a> {
     fn node_output(&mut self, ctx: Ctx, node: DefRef, output_name: Option<&str>) -> Result<Feed> {
         match self.make(ctx, node)? {
             Made::Node(i) => {
-                let output = match output_name {
-                    Some(o) => o.to_owned(),
-                    None => self.nodes[i].outputs.first().map_or_else(|| "out".to_owned(), |o| o.name.clone()),
-                };
+                let output = output_name.map_or_else(|| self.first_output(i), str::to_owned);
                 Ok(Feed::Out { node: i, output })
             }
             Made::Expanded(c) => {
@@ -604,15 +594,7 @@ impl<'a> Builder<'a> {
             }
             inputs.push(shader_input);
         }
-        let outputs = self
-            .defs
-            .active_outputs(nodedef)
-            .into_iter()
-            .map(|o| {
-                let o = o.element(doc);
-                ShaderOutput { name: o.name().to_owned(), type_name: o.type_name().unwrap_or("").to_owned() }
-            })
-            .collect();
+        let outputs = self.shader_outputs(nodedef);
         let wanted = match &self.expansions[ctx] {
             None => format!("geomprop_{geomprop}"),
             Some(e) => format!("{}/geomprop_{geomprop}", e.prefix),
@@ -632,6 +614,16 @@ impl<'a> Builder<'a> {
 
     fn first_output(&self, node: usize) -> String {
         self.nodes[node].outputs.first().map_or_else(|| "out".to_owned(), |o| o.name.clone())
+    }
+
+    /// The outputs nodes of definition `nodedef` get.
+    fn shader_outputs(&self, nodedef: DefRef) -> Vec<ShaderOutput> {
+        let doc = self.doc;
+        let outputs = self.defs.active_outputs(nodedef).into_iter().map(|o| {
+            let o = o.element(doc);
+            ShaderOutput { name: o.name().to_owned(), type_name: o.type_name().unwrap_or("").to_owned() }
+        });
+        outputs.collect()
     }
 }
 
