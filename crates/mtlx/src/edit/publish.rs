@@ -23,7 +23,7 @@
 
 use super::group::{clear_connection, is_valid_name};
 use super::namer::Namer;
-use crate::connections::{Downstream, RefKind};
+use crate::connections::{Bindings, Downstream, RefKind};
 use crate::definitions::{DefRef, Definitions};
 use crate::document::{Document, EditError, ElementId, ElementKind, Position};
 
@@ -194,7 +194,7 @@ fn replace(
     // The interface inputs that are connected: the instance's inputs.
     let mut inputs: Vec<(String, Vec<(String, String)>)> = Vec::new();
     for i in doc.children_of_kind(graph, ElementKind::Input) {
-        if !CONNECTION.iter().any(|k| doc.attribute(i, k).is_some_and(|v| !v.is_empty())) {
+        if !Bindings::of(doc, i).is_connected() {
             continue;
         }
         let attrs = doc
