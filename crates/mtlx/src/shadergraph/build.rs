@@ -36,6 +36,8 @@ struct Expansion {
     graph: DefRef,
     /// The instance's name in the graph: the prefix of its nodes' names.
     prefix: String,
+    /// What the instance binds to each of its inputs, by name, once met.
+    ports: FxHashMap<String, Feed>,
 }
 
 /// What an input reads.
@@ -82,7 +84,6 @@ pub(super) struct Builder<'a> {
     /// Index `c` holds context `c`; [`TOP`] has none.
     expansions: Vec<Option<Expansion>>,
     states: FxHashMap<(Ctx, DefRef), State>,
-    instance_ports: FxHashMap<(Ctx, String), Feed>,
     geom_nodes: FxHashMap<(Ctx, String), usize>,
     sockets: FxHashMap<String, usize>,
     names: FxHashSet<String>,
@@ -92,6 +93,9 @@ pub(super) struct Builder<'a> {
     /// The nodegraph implementing each nodedef met, if any (the look-up
     /// resolves the target's inheritance each time).
     graph_implementations: FxHashMap<DefRef, Option<DefRef>>,
+    /// The nodedef of each node element met: a node of a functional graph
+    /// is made again in every expansion of that graph.
+    nodedefs: FxHashMap<DefRef, Option<DefRef>>,
 }
 
 type Result<T> = std::result::Result<T, ShaderGraphError>;
@@ -113,7 +117,6 @@ impl<'a> Builder<'a> {
             public: Vec::new(),
             expansions: vec![None],
             states: FxHashMap::default(),
-            instance_ports: FxHashMap::default(),
             geom_nodes: FxHashMap::default(),
             sockets: FxHashMap::default(),
             names: FxHashSet::default(),
@@ -121,6 +124,7 @@ impl<'a> Builder<'a> {
             root_graph: None,
             depth: 0,
             graph_implementations: FxHashMap::default(),
+            nodedefs: FxHashMap::default(),
         }
     }
 
@@ -182,11 +186,11 @@ impl<'a> Builder<'a> {
         r.doc(self.doc).path(r.id)
     }
 
-    fn nodedef(&self, node: DefRef) -> Result<DefRef> {
-        self.defs
-            .nodedef_match(node, "", false)
-            .map(|m| m.nodedef)
-            .ok_or_else(|| ShaderGraphError::NoNodeDef(self.path(node)))
+    fn nodedef(&mut self, node: DefRef) -> Result<DefRef> {
+        let defs = self.defs;
+        let nodedef =
+            *self.nodedefs.entry(node).or_insert_with(|| defs.nodedef_match(node, "", false).map(|m| m.nodedef));
+        nodedef.ok_or_else(|| ShaderGraphError::NoNodeDef(self.path(node)))
     }
 
     fn unique_name(&mut self, wanted: String) -> String {
@@ -251,7 +255,14 @@ impl<'a> Builder<'a> {
             }
             let prefix = self.node_name(ctx, node);
             let c = self.expansions.len();
-            self.expansions.push(Some(Expansion { parent: ctx, instance: node, nodedef, graph, prefix }));
+            self.expansions.push(Some(Expansion {
+                parent: ctx,
+                instance: node,
+                nodedef,
+                graph,
+                prefix,
+                ports: FxHashMap::default(),
+            }));
             // MaterialX builds every input of the instance, used inside or not.
             for decl in defs.active_inputs(nodedef) {
                 self.instance_port(c, decl)?;
@@ -478,10 +489,10 @@ impl<'a> Builder<'a> {
     fn instance_port(&mut self, c: Ctx, decl: DefRef) -> Result<Feed> {
         let doc = self.doc;
         let name = decl.element(doc).name();
-        if let Some(feed) = self.instance_ports.get(&(c, name.to_owned())) {
+        let Some(e) = self.expansions[c].as_ref() else { unreachable_top() };
+        if let Some(feed) = e.ports.get(name) {
             return Ok(feed.clone());
         }
-        let Some(e) = self.expansions[c].as_ref() else { unreachable_top() };
         let (parent, instance, nodedef) = (e.parent, e.instance, e.nodedef);
         let decl = self.defs.active_input(nodedef, name).unwrap_or(decl);
         let mut feed = self.input_feed(parent, instance, decl)?;
@@ -504,7 +515,9 @@ impl<'a> Builder<'a> {
                 feed = Feed::Public(self.add_public(path, uniform, type_name, value.clone(), kind));
             }
         }
-        self.instance_ports.insert((c, name.to_owned()), feed.clone());
+        if let Some(e) = self.expansions[c].as_mut() {
+            e.ports.insert(name.to_owned(), feed.clone());
+        }
         Ok(feed)
     }
 
