@@ -39,8 +39,9 @@
 //! indexes right, so each step costs what it touches and flattening a whole
 //! document is linear in its size (plus what the copies add).
 
+use super::group;
 use super::namer::{self, Namer};
-use crate::connections::{self, Downstream, RefKind, Source};
+use crate::connections::{self, Downstream, Source};
 use crate::definitions::{DefRef, Definitions};
 use crate::document::{Document, EditError, ElementId, ElementKind, Position};
 use rustc_hash::{FxHashMap, FxHashSet};
@@ -784,10 +785,7 @@ impl Flattener {
         // validation lets it pass while a graph of that name exists, but
         // connects nothing through it): once the graph is gone it would
         // dangle, so it goes, with its `output`.
-        let mut dangling = Vec::new();
-        if doc.child_of_kind(scope, doc.name(graph), ElementKind::Node).is_none() {
-            dangling.extend_from_slice(ds.referring(scope, RefKind::Node, doc.name(graph)));
-        }
+        let dangling = group::node_references_to_graph(doc, scope, graph);
         // Items whose name the parent scope already uses, and who refers to them.
         let mut renames = Vec::new();
         for &item in &items {
@@ -821,8 +819,7 @@ impl Flattener {
         }
         let none = FxHashMap::default();
         for port in dangling {
-            doc.remove_attribute(port, "nodename")?;
-            doc.remove_attribute(port, "output")?;
+            group::clear_node_reference(doc, port)?;
         }
         for (port, k) in outside {
             connect_to_feed(doc, port, &feeds[k], &none)?;

@@ -30,7 +30,7 @@
 //! `split_outr`).
 
 use super::namer::Namer;
-use crate::connections::{self, Broken, Downstream, Source};
+use crate::connections::{self, Broken, Downstream, RefKind, Source};
 use crate::definitions::Definitions;
 use crate::document::{Document, EditError, ElementId, ElementKind, Position};
 use rustc_hash::{FxHashMap, FxHashSet};
@@ -405,6 +405,25 @@ fn output_type(doc: &Document, node: ElementId, output: Option<&str>, consumer: 
         }
     }
     doc.attribute(consumer, "type").unwrap_or("").to_owned()
+}
+
+/// The ports of `scope` whose `nodename` names `graph`, when no node of
+/// the scope has that name: no connection (MaterialX finds no node by that
+/// name), but one once a node takes the name or the graph's contents move
+/// out, so a graph being dissolved or replaced drops them
+/// ([`clear_node_reference`]).
+pub(crate) fn node_references_to_graph(doc: &Document, scope: ElementId, graph: ElementId) -> Vec<ElementId> {
+    if doc.child_of_kind(scope, doc.name(graph), ElementKind::Node).is_some() {
+        return Vec::new();
+    }
+    Downstream::of(doc).referring(scope, RefKind::Node, doc.name(graph)).to_vec()
+}
+
+/// Removes the `nodename` of `port`, with its `output`.
+pub(crate) fn clear_node_reference(doc: &mut Document, port: ElementId) -> Result<(), EditError> {
+    doc.remove_attribute(port, "nodename")?;
+    doc.remove_attribute(port, "output")?;
+    Ok(())
 }
 
 /// Removes every connection attribute of `port` (its value stays).

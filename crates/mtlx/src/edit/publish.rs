@@ -21,9 +21,9 @@
 //!   out), and every port connected to one of its outputs is reconnected to
 //!   the instance (by `output` when it has several).
 
-use super::group::{clear_connection, is_valid_name};
+use super::group::{clear_connection, clear_node_reference, is_valid_name, node_references_to_graph};
 use super::namer::Namer;
-use crate::connections::{Bindings, Downstream, RefKind};
+use crate::connections::{Bindings, Downstream};
 use crate::definitions::{DefRef, Definitions};
 use crate::document::{Document, EditError, ElementId, ElementKind, Position};
 
@@ -187,10 +187,7 @@ fn replace(
     // node by that name); once an instance takes the name it would connect
     // to it, so it goes, with its `output`, as when a graph is dissolved.
     let scope = doc.parent(graph).unwrap_or(ElementId::ROOT);
-    let mut dangling: Vec<ElementId> = Vec::new();
-    if doc.child_of_kind(scope, doc.name(graph), ElementKind::Node).is_none() {
-        dangling.extend_from_slice(ds.referring(scope, RefKind::Node, doc.name(graph)));
-    }
+    let dangling = node_references_to_graph(doc, scope, graph);
     // The interface inputs that are connected: the instance's inputs.
     let mut inputs: Vec<(String, Vec<(String, String)>)> = Vec::new();
     for i in doc.children_of_kind(graph, ElementKind::Input) {
@@ -216,8 +213,7 @@ fn replace(
     let pos = doc.next_sibling(graph).map_or(Position::Last, Position::Before);
     doc.remove(graph)?;
     for port in dangling {
-        doc.remove_attribute(port, "nodename")?;
-        doc.remove_attribute(port, "output")?;
+        clear_node_reference(doc, port)?;
     }
     let node = doc.add_element(scope, category, &name, pos)?;
     doc.set_attribute(node, "type", &node_type)?;
