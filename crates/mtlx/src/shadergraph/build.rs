@@ -84,7 +84,8 @@ pub(super) struct Builder<'a> {
     /// Index `c` holds context `c`; [`TOP`] has none.
     expansions: Vec<Option<Expansion>>,
     states: FxHashMap<(Ctx, DefRef), State>,
-    geom_nodes: FxHashMap<(Ctx, String), usize>,
+    /// The geometric node of each geometric property, per context.
+    geom_nodes: FxHashMap<Ctx, FxHashMap<String, usize>>,
     sockets: FxHashMap<String, usize>,
     names: FxHashSet<String>,
     root_node: Option<DefRef>,
@@ -564,7 +565,7 @@ impl<'a> Builder<'a> {
     /// The geometric node `geomprop_<NAME>` of context `ctx` (one per
     /// context, as MaterialX makes one per shader graph).
     fn geom_feed(&mut self, ctx: Ctx, geomprop: &str, type_name: &str, node: DefRef, input: &str) -> Result<Feed> {
-        if let Some(&i) = self.geom_nodes.get(&(ctx, geomprop.to_owned())) {
+        if let Some(&i) = self.geom_nodes.get(&ctx).and_then(|made| made.get(geomprop)) {
             return Ok(Feed::Out { node: i, output: self.first_output(i) });
         }
         let doc = self.doc;
@@ -621,7 +622,7 @@ impl<'a> Builder<'a> {
             inputs,
             outputs,
         });
-        self.geom_nodes.insert((ctx, geomprop.to_owned()), index);
+        self.geom_nodes.entry(ctx).or_default().insert(geomprop.to_owned(), index);
         Ok(Feed::Out { node: index, output: self.first_output(index) })
     }
 
