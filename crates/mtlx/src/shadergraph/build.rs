@@ -36,6 +36,8 @@ struct Expansion {
     graph: DefRef,
     /// The instance's name in the graph: the prefix of its nodes' names.
     prefix: String,
+    /// What the instance binds to each of its inputs, by name, once met.
+    ports: FxHashMap<String, Feed>,
 }
 
 /// What an input reads.
@@ -82,8 +84,8 @@ pub(super) struct Builder<'a> {
     /// Index `c` holds context `c`; [`TOP`] has none.
     expansions: Vec<Option<Expansion>>,
     states: FxHashMap<(Ctx, DefRef), State>,
-    instance_ports: FxHashMap<(Ctx, String), Feed>,
-    geom_nodes: FxHashMap<(Ctx, String), usize>,
+    /// The geometric node of each geometric property, per context.
+    geom_nodes: FxHashMap<Ctx, FxHashMap<String, usize>>,
     sockets: FxHashMap<String, usize>,
     names: FxHashSet<String>,
     root_node: Option<DefRef>,
@@ -92,6 +94,9 @@ pub(super) struct Builder<'a> {
     /// The nodegraph implementing each nodedef met, if any (the look-up
     /// resolves the target's inheritance each time).
     graph_implementations: FxHashMap<DefRef, Option<DefRef>>,
+    /// The nodedef of each node element met: a node of a functional graph
+    /// is made again in every expansion of that graph.
+    nodedefs: FxHashMap<DefRef, Option<DefRef>>,
 }
 
 type Result<T> = std::result::Result<T, ShaderGraphError>;
@@ -113,7 +118,6 @@ impl<'a> Builder<'a> {
             public: Vec::new(),
             expansions: vec![None],
             states: FxHashMap::default(),
-            instance_ports: FxHashMap::default(),
             geom_nodes: FxHashMap::default(),
             sockets: FxHashMap::default(),
             names: FxHashSet::default(),
@@ -121,6 +125,7 @@ impl<'a> Builder<'a> {
             root_graph: None,
             depth: 0,
             graph_implementations: FxHashMap::default(),
+            nodedefs: FxHashMap::default(),
         }
     }
 
@@ -182,11 +187,11 @@ impl<'a> Builder<'a> {
         r.doc(self.doc).path(r.id)
     }
 
-    fn nodedef(&self, node: DefRef) -> Result<DefRef> {
-        self.defs
-            .nodedef_match(node, "", false)
-            .map(|m| m.nodedef)
-            .ok_or_else(|| ShaderGraphError::NoNodeDef(self.path(node)))
+    fn nodedef(&mut self, node: DefRef) -> Result<DefRef> {
+        let defs = self.defs;
+        let nodedef =
+            *self.nodedefs.entry(node).or_insert_with(|| defs.nodedef_match(node, "", false).map(|m| m.nodedef));
+        nodedef.ok_or_else(|| ShaderGraphError::NoNodeDef(self.path(node)))
     }
 
     fn unique_name(&mut self, wanted: String) -> String {
@@ -251,7 +256,14 @@ impl<'a> Builder<'a> {
             }
             let prefix = self.node_name(ctx, node);
             let c = self.expansions.len();
-            self.expansions.push(Some(Expansion { parent: ctx, instance: node, nodedef, graph, prefix }));
+            self.expansions.push(Some(Expansion {
+                parent: ctx,
+                instance: node,
+                nodedef,
+                graph,
+                prefix,
+                ports: FxHashMap::default(),
+            }));
             // MaterialX builds every input of the instance, used inside or not.
             for decl in defs.active_inputs(nodedef) {
                 self.instance_port(c, decl)?;
@@ -319,14 +331,7 @@ impl<'a> Builder<'a> {
             }
             inputs.push(input);
         }
-        let outputs = defs
-            .active_outputs(nodedef)
-            .into_iter()
-            .map(|o| {
-                let o = o.element(doc);
-                ShaderOutput { name: o.name().to_owned(), type_name: o.type_name().unwrap_or("").to_owned() }
-            })
-            .collect();
+        let outputs = self.shader_outputs(nodedef);
         self.nodes.push(ShaderNode {
             name,
             category: node.doc(doc).category(node.id).to_owned(),
@@ -485,10 +490,10 @@ impl<'a> Builder<'a> {
     fn instance_port(&mut self, c: Ctx, decl: DefRef) -> Result<Feed> {
         let doc = self.doc;
         let name = decl.element(doc).name();
-        if let Some(feed) = self.instance_ports.get(&(c, name.to_owned())) {
+        let Some(e) = self.expansions[c].as_ref() else { unreachable_top() };
+        if let Some(feed) = e.ports.get(name) {
             return Ok(feed.clone());
         }
-        let Some(e) = self.expansions[c].as_ref() else { unreachable_top() };
         let (parent, instance, nodedef) = (e.parent, e.instance, e.nodedef);
         let decl = self.defs.active_input(nodedef, name).unwrap_or(decl);
         let mut feed = self.input_feed(parent, instance, decl)?;
@@ -511,7 +516,9 @@ impl<'a> Builder<'a> {
                 feed = Feed::Public(self.add_public(path, uniform, type_name, value.clone(), kind));
             }
         }
-        self.instance_ports.insert((c, name.to_owned()), feed.clone());
+        if let Some(e) = self.expansions[c].as_mut() {
+            e.ports.insert(name.to_owned(), feed.clone());
+        }
         Ok(feed)
     }
 
@@ -519,10 +526,7 @@ impl<'a> Builder<'a> {
     fn node_output(&mut self, ctx: Ctx, node: DefRef, output_name: Option<&str>) -> Result<Feed> {
         match self.make(ctx, node)? {
             Made::Node(i) => {
-                let output = match output_name {
-                    Some(o) => o.to_owned(),
-                    None => self.nodes[i].outputs.first().map_or_else(|| "out".to_owned(), |o| o.name.clone()),
-                };
+                let output = output_name.map_or_else(|| self.first_output(i), str::to_owned);
                 Ok(Feed::Out { node: i, output })
             }
             Made::Expanded(c) => {
@@ -561,7 +565,7 @@ impl<'a> Builder<'a> {
     /// The geometric node `geomprop_<NAME>` of context `ctx` (one per
     /// context, as MaterialX makes one per shader graph).
     fn geom_feed(&mut self, ctx: Ctx, geomprop: &str, type_name: &str, node: DefRef, input: &str) -> Result<Feed> {
-        if let Some(&i) = self.geom_nodes.get(&(ctx, geomprop.to_owned())) {
+        if let Some(&i) = self.geom_nodes.get(&ctx).and_then(|made| made.get(geomprop)) {
             return Ok(Feed::Out { node: i, output: self.first_output(i) });
         }
         let doc = self.doc;
@@ -604,15 +608,7 @@ impl<'a> Builder<'a> {
             }
             inputs.push(shader_input);
         }
-        let outputs = self
-            .defs
-            .active_outputs(nodedef)
-            .into_iter()
-            .map(|o| {
-                let o = o.element(doc);
-                ShaderOutput { name: o.name().to_owned(), type_name: o.type_name().unwrap_or("").to_owned() }
-            })
-            .collect();
+        let outputs = self.shader_outputs(nodedef);
         let wanted = match &self.expansions[ctx] {
             None => format!("geomprop_{geomprop}"),
             Some(e) => format!("{}/geomprop_{geomprop}", e.prefix),
@@ -626,12 +622,22 @@ impl<'a> Builder<'a> {
             inputs,
             outputs,
         });
-        self.geom_nodes.insert((ctx, geomprop.to_owned()), index);
+        self.geom_nodes.entry(ctx).or_default().insert(geomprop.to_owned(), index);
         Ok(Feed::Out { node: index, output: self.first_output(index) })
     }
 
     fn first_output(&self, node: usize) -> String {
         self.nodes[node].outputs.first().map_or_else(|| "out".to_owned(), |o| o.name.clone())
+    }
+
+    /// The outputs nodes of definition `nodedef` get.
+    fn shader_outputs(&self, nodedef: DefRef) -> Vec<ShaderOutput> {
+        let doc = self.doc;
+        let outputs = self.defs.active_outputs(nodedef).into_iter().map(|o| {
+            let o = o.element(doc);
+            ShaderOutput { name: o.name().to_owned(), type_name: o.type_name().unwrap_or("").to_owned() }
+        });
+        outputs.collect()
     }
 }
 
