@@ -6,6 +6,7 @@
 use super::Direction;
 use super::model::Diagram;
 use super::svg;
+use crate::xml::escape::escape_text_into;
 
 const STYLE: &str = r#"
 html, body { margin: 0; height: 100%; font-family: system-ui, sans-serif; background: #f7f8fa; }
@@ -92,7 +93,9 @@ const SCRIPT: &str = r#"
 /// The HTML page of `diagram`, titled `title` (the document's name, say).
 pub fn render(diagram: &Diagram, direction: Direction, title: &str) -> String {
     let svg = svg::render(diagram, direction);
-    let title = escape(title);
+    let mut escaped = String::with_capacity(title.len());
+    escape_text_into(&mut escaped, title);
+    let title = escaped;
     let summary =
         format!("{} nodes, {} edges, {} nodegraphs", diagram.nodes.len(), diagram.edges.len(), diagram.clusters.len());
     format!(
@@ -102,8 +105,4 @@ pub fn render(diagram: &Diagram, direction: Direction, title: &str) -> String {
          <button id=\"fit\" title=\"Fit\">fit</button></header>\n<div id=\"view\">\n{svg}</div>\n<div id=\"tip\"></div>\n\
          <script>{SCRIPT}</script>\n</body>\n</html>\n"
     )
-}
-
-fn escape(s: &str) -> String {
-    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;")
 }
