@@ -168,8 +168,9 @@ impl Diagram {
                 clean = true;
             }
             let (ix, new) = builder.node(DefRef::local(root), None);
-            builder.diagram.nodes[ix].root = true;
-            if !builder.diagram.roots.contains(&ix) {
+            // The flag tells whether `ix` is in `roots` already.
+            if !builder.diagram.nodes[ix].root {
+                builder.diagram.nodes[ix].root = true;
                 builder.diagram.roots.push(ix);
             }
             if new {
