@@ -6,7 +6,7 @@
 //! is the Mermaid identifier.
 
 use super::mermaid;
-use super::model::{Diagram, EdgeKind, NodeKind};
+use super::model::Diagram;
 use serde_json::{Value, json};
 
 /// The JSON value of `diagram`.
@@ -26,11 +26,7 @@ pub fn to_value(diagram: &Diagram) -> Value {
             json!({
                 "id": ids.nodes[i],
                 "path": n.path,
-                "kind": match n.kind {
-                    NodeKind::Node => "node",
-                    NodeKind::Output => "output",
-                    NodeKind::InterfaceInput => "interface_input",
-                },
+                "kind": n.kind.name(),
                 "category": n.category,
                 "type": n.ty,
                 "cluster": cluster_path(n.cluster),
@@ -48,12 +44,7 @@ pub fn to_value(diagram: &Diagram) -> Value {
                 "from": diagram.nodes[e.from].path,
                 "to": diagram.nodes[e.to].path,
                 "input": e.input,
-                "kind": match e.kind {
-                    EdgeKind::Connection => "connection",
-                    EdgeKind::Output => "output",
-                    EdgeKind::Interface => "interface",
-                    EdgeKind::Definition => "definition",
-                },
+                "kind": e.kind.name(),
             })
         })
         .collect();

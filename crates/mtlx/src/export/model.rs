@@ -32,6 +32,17 @@ pub enum NodeKind {
     InterfaceInput,
 }
 
+impl NodeKind {
+    /// The kind's name in SVG `data-kind` and JSON `kind`.
+    pub fn name(self) -> &'static str {
+        match self {
+            NodeKind::Node => "node",
+            NodeKind::Output => "output",
+            NodeKind::InterfaceInput => "interface_input",
+        }
+    }
+}
+
 /// What a diagram edge stands for.
 #[derive(Copy, Clone, Debug, PartialEq, Eq, Hash)]
 pub enum EdgeKind {
@@ -44,6 +55,18 @@ pub enum EdgeKind {
     /// From a functional graph's output to the node it implements, when
     /// descending into definitions (`-.->`).
     Definition,
+}
+
+impl EdgeKind {
+    /// The kind's name in SVG `data-kind` and JSON `kind`.
+    pub fn name(self) -> &'static str {
+        match self {
+            EdgeKind::Connection => "connection",
+            EdgeKind::Output => "output",
+            EdgeKind::Interface => "interface",
+            EdgeKind::Definition => "definition",
+        }
+    }
 }
 
 /// An input of a node, as shown on hover and with `values`.

@@ -142,26 +142,17 @@ pub fn render(diagram: &Diagram, direction: Direction) -> String {
             f = attr(&diagram.nodes[edge.from].path),
             t = attr(&diagram.nodes[edge.to].path),
             i = attr(edge.input.as_deref().unwrap_or("")),
-            k = edge_kind(edge.kind),
+            k = edge.kind.name(),
             d = path_data(points, direction),
         );
     }
     out.push_str("</g>\n<g class=\"nodes\">\n");
     let ports = port_positions(diagram, &lay);
-    for (i, node_ports) in ports.iter().enumerate().take(diagram.nodes.len()) {
+    for (i, node_ports) in ports.iter().enumerate() {
         draw_node(&mut out, diagram, i, lay.nodes[i], node_ports, direction);
     }
     out.push_str("</g>\n</svg>\n");
     out
-}
-
-fn edge_kind(kind: EdgeKind) -> &'static str {
-    match kind {
-        EdgeKind::Connection => "connection",
-        EdgeKind::Output => "output",
-        EdgeKind::Interface => "interface",
-        EdgeKind::Definition => "definition",
-    }
 }
 
 /// Each node's ports: (input name, where its edge arrives).
@@ -184,11 +175,7 @@ fn draw_node(out: &mut String, diagram: &Diagram, i: usize, r: Rect, ports: &[(S
         NodeKind::Node => ("#ffffff", "#445", "#112", 3.0),
     };
     let stroke_width = if n.root { 2.5 } else { 1.2 };
-    let kind = match n.kind {
-        NodeKind::Node => "node",
-        NodeKind::Output => "output",
-        NodeKind::InterfaceInput => "interface_input",
-    };
+    let kind = n.kind.name();
     let _ = write!(out, r#"<g class="node" data-path="{}" data-kind="{kind}">"#, attr(&n.path));
     let _ = write!(out, "<title>{}</title>", text(&tooltip(diagram, i)));
     let _ = write!(
