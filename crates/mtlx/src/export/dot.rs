@@ -15,10 +15,7 @@ use std::fmt::Write;
 pub fn render(diagram: &Diagram, direction: Direction) -> String {
     let ids = diagram.identifiers(&[], |_| false);
     let members = diagram.members();
-    let mut children = vec![Vec::new(); diagram.clusters.len() + 1];
-    for (c, cluster) in diagram.clusters.iter().enumerate() {
-        children[cluster.parent.unwrap_or(diagram.clusters.len())].push(c);
-    }
+    let children = diagram.cluster_children();
     let node_line = |i: usize| {
         let n = &diagram.nodes[i];
         let mut label = quote(&n.path);

@@ -105,10 +105,7 @@ pub fn render(diagram: &Diagram, direction: Direction) -> String {
     let _ = writeln!(out, "graph {};", direction.mermaid());
     let _ = writeln!(out, "  subgraph {DOCUMENT_ID} [{DOCUMENT_ID}]");
     let members = diagram.members();
-    let mut children = vec![Vec::new(); diagram.clusters.len() + 1];
-    for (c, cluster) in diagram.clusters.iter().enumerate() {
-        children[cluster.parent.unwrap_or(diagram.clusters.len())].push(c);
-    }
+    let children = diagram.cluster_children();
     // Clusters are written depth first, children before the loose nodes.
     let mut stack: Vec<(usize, bool)> = children[diagram.clusters.len()].iter().rev().map(|&c| (c, false)).collect();
     let top = diagram.clusters.len();

@@ -231,6 +231,16 @@ impl Diagram {
         out
     }
 
+    /// The clusters directly in each cluster (by cluster index), and the
+    /// top-level ones (last entry).
+    pub fn cluster_children(&self) -> Vec<Vec<ClusterIx>> {
+        let mut out = vec![Vec::new(); self.clusters.len() + 1];
+        for (c, cluster) in self.clusters.iter().enumerate() {
+            out[cluster.parent.unwrap_or(self.clusters.len())].push(c);
+        }
+        out
+    }
+
     /// Identifiers for every cluster and node, unique together and free of
     /// reserved words, readable (derived from the path) where possible.
     /// `taken` are taken before any element's; `is_reserved` must not hold
