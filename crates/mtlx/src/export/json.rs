@@ -11,7 +11,7 @@ use serde_json::{Value, json};
 
 /// The JSON value of `diagram`.
 pub fn to_value(diagram: &Diagram) -> Value {
-    let ids = diagram.identifiers(&["Document"], mermaid::is_reserved);
+    let ids = mermaid::identifiers(diagram);
     let cluster_path = |c: Option<usize>| c.map(|c| diagram.clusters[c].path.clone());
     let nodes: Vec<Value> = diagram
         .nodes

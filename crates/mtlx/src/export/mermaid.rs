@@ -25,7 +25,7 @@
 //! Labels and edge texts outside the plain path alphabet are quoted, with
 //! Mermaid's `#...;` entities for the characters that would break them.
 
-use super::model::{Diagram, EdgeKind, NodeKind};
+use super::model::{Diagram, EdgeKind, Identifiers, NodeKind};
 use super::{Direction, value_lines};
 use std::fmt::Write;
 
@@ -75,9 +75,14 @@ pub fn is_reserved(id: &str) -> bool {
     KEYWORDS.contains(&id.to_ascii_lowercase().as_str())
 }
 
+/// The Mermaid identifiers of `diagram`'s clusters and nodes.
+pub fn identifiers(diagram: &Diagram) -> Identifiers {
+    diagram.identifiers(&[DOCUMENT_ID], is_reserved)
+}
+
 /// The Mermaid text of `diagram`, flowing in `direction`.
 pub fn render(diagram: &Diagram, direction: Direction) -> String {
-    let ids = diagram.identifiers(&[DOCUMENT_ID], is_reserved);
+    let ids = identifiers(diagram);
     let shapes: Vec<String> = diagram
         .nodes
         .iter()
