@@ -252,18 +252,14 @@ pub fn layout(diagram: &Diagram, sizes: &[(f64, f64)], direction: Direction, spa
             cluster_rects[c] = (u0, v0, u1 - u0, v1 - v0);
         }
     }
-    let u_min = items
-        .iter()
-        .enumerate()
-        .map(|(i, _)| u[i])
-        .chain(cluster_rects.iter().zip(&span).filter(|(_, s)| s.is_some()).map(|(r, _)| r.0))
-        .fold(f64::INFINITY, f64::min);
+    let drawn_clusters = || cluster_rects.iter().zip(&span).filter(|(_, s)| s.is_some()).map(|(r, _)| r);
+    let u_min = u.iter().copied().chain(drawn_clusters().map(|r| r.0)).fold(f64::INFINITY, f64::min);
     let u_min = if u_min.is_finite() { u_min } else { 0.0 };
-    let u_max = items
+    let u_max = u
         .iter()
-        .enumerate()
-        .map(|(i, it)| u[i] + it.u_ext)
-        .chain(cluster_rects.iter().zip(&span).filter(|(_, s)| s.is_some()).map(|(r, _)| r.0 + r.2))
+        .zip(&items)
+        .map(|(u, it)| u + it.u_ext)
+        .chain(drawn_clusters().map(|r| r.0 + r.2))
         .fold(0.0f64, f64::max);
     let u_total = u_max - u_min;
     let m = spacing.margin;
