@@ -385,17 +385,18 @@ impl Builder<'_> {
     /// step climbs one nodegraph, so this ends.
     fn interface_edges(&mut self, element: DefRef, ix: NodeIx) {
         let d = element.doc(self.doc);
-        let ports: Vec<(ElementId, Option<String>)> = match d.kind(element.id) {
-            ElementKind::Node => {
-                d.children_of_kind(element.id, ElementKind::Input).map(|i| (i, Some(d.name(i).to_owned()))).collect()
-            }
-            ElementKind::Input => vec![(element.id, None)],
+        // A node's edges are labelled with its input; an interface input's
+        // edge to the one it is bound to is not.
+        let (ports, labelled): (Vec<ElementId>, bool) = match d.kind(element.id) {
+            ElementKind::Node => (d.children_of_kind(element.id, ElementKind::Input).collect(), true),
+            ElementKind::Input => (vec![element.id], false),
             _ => return,
         };
         let wrap = |r: DefRef| DefRef { in_library: element.in_library || r.in_library, id: r.id };
-        for (port, name) in ports {
+        for port in ports {
             let Ok(Some(conn)) = connections::connection(d, port) else { continue };
             let Source::Interface { graph, input: interface } = conn.source else { continue };
+            let name = labelled.then(|| d.name(port).to_owned());
             let graph = DefRef { in_library: element.in_library, id: graph };
             let interface = wrap(interface);
             let (from, new) = self.node(interface, Some(graph));
