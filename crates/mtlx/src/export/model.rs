@@ -32,6 +32,17 @@ pub enum NodeKind {
     InterfaceInput,
 }
 
+impl NodeKind {
+    /// The kind's name in SVG `data-kind` and JSON `kind`.
+    pub fn name(self) -> &'static str {
+        match self {
+            NodeKind::Node => "node",
+            NodeKind::Output => "output",
+            NodeKind::InterfaceInput => "interface_input",
+        }
+    }
+}
+
 /// What a diagram edge stands for.
 #[derive(Copy, Clone, Debug, PartialEq, Eq, Hash)]
 pub enum EdgeKind {
@@ -44,6 +55,18 @@ pub enum EdgeKind {
     /// From a functional graph's output to the node it implements, when
     /// descending into definitions (`-.->`).
     Definition,
+}
+
+impl EdgeKind {
+    /// The kind's name in SVG `data-kind` and JSON `kind`.
+    pub fn name(self) -> &'static str {
+        match self {
+            EdgeKind::Connection => "connection",
+            EdgeKind::Output => "output",
+            EdgeKind::Interface => "interface",
+            EdgeKind::Definition => "definition",
+        }
+    }
 }
 
 /// An input of a node, as shown on hover and with `values`.
@@ -168,8 +191,9 @@ impl Diagram {
                 clean = true;
             }
             let (ix, new) = builder.node(DefRef::local(root), None);
-            builder.diagram.nodes[ix].root = true;
-            if !builder.diagram.roots.contains(&ix) {
+            // The flag tells whether `ix` is in `roots` already.
+            if !builder.diagram.nodes[ix].root {
+                builder.diagram.nodes[ix].root = true;
                 builder.diagram.roots.push(ix);
             }
             if new {
@@ -203,6 +227,16 @@ impl Diagram {
         let mut out = vec![Vec::new(); self.clusters.len() + 1];
         for (i, n) in self.nodes.iter().enumerate() {
             out[n.cluster.unwrap_or(self.clusters.len())].push(i);
+        }
+        out
+    }
+
+    /// The clusters directly in each cluster (by cluster index), and the
+    /// top-level ones (last entry).
+    pub fn cluster_children(&self) -> Vec<Vec<ClusterIx>> {
+        let mut out = vec![Vec::new(); self.clusters.len() + 1];
+        for (c, cluster) in self.clusters.iter().enumerate() {
+            out[cluster.parent.unwrap_or(self.clusters.len())].push(c);
         }
         out
     }
@@ -351,17 +385,18 @@ impl Builder<'_> {
     /// step climbs one nodegraph, so this ends.
     fn interface_edges(&mut self, element: DefRef, ix: NodeIx) {
         let d = element.doc(self.doc);
-        let ports: Vec<(ElementId, Option<String>)> = match d.kind(element.id) {
-            ElementKind::Node => {
-                d.children_of_kind(element.id, ElementKind::Input).map(|i| (i, Some(d.name(i).to_owned()))).collect()
-            }
-            ElementKind::Input => vec![(element.id, None)],
+        // A node's edges are labelled with its input; an interface input's
+        // edge to the one it is bound to is not.
+        let (ports, labelled): (Vec<ElementId>, bool) = match d.kind(element.id) {
+            ElementKind::Node => (d.children_of_kind(element.id, ElementKind::Input).collect(), true),
+            ElementKind::Input => (vec![element.id], false),
             _ => return,
         };
         let wrap = |r: DefRef| DefRef { in_library: element.in_library || r.in_library, id: r.id };
-        for (port, name) in ports {
+        for port in ports {
             let Ok(Some(conn)) = connections::connection(d, port) else { continue };
             let Source::Interface { graph, input: interface } = conn.source else { continue };
+            let name = labelled.then(|| d.name(port).to_owned());
             let graph = DefRef { in_library: element.in_library, id: graph };
             let interface = wrap(interface);
             let (from, new) = self.node(interface, Some(graph));
