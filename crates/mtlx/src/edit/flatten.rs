@@ -48,8 +48,15 @@ use rustc_hash::{FxHashMap, FxHashSet};
 use std::rc::Rc;
 use std::sync::Arc;
 
-/// Attributes that bind a port: a value, or one connection.
-const BINDING_ATTRIBUTES: [&str; 5] = ["value", "nodename", "nodegraph", "output", "interfacename"];
+/// Attributes that bind a port: a value, or one connection (the
+/// connections module's binding attributes).
+const VALUE_OR_CONNECTION: [&str; 5] = [
+    "value",
+    connections::BINDING_ATTRIBUTES[0],
+    connections::BINDING_ATTRIBUTES[1],
+    connections::BINDING_ATTRIBUTES[2],
+    connections::BINDING_ATTRIBUTES[3],
+];
 /// Attributes that travel with a binding.
 const QUALIFIERS: [&str; 3] = ["colorspace", "unit", "unittype"];
 
@@ -130,7 +137,7 @@ struct Binding {
 impl Binding {
     fn of(doc: &Document, port: ElementId) -> Binding {
         let mut attrs = Vec::new();
-        for k in BINDING_ATTRIBUTES.into_iter().chain(QUALIFIERS) {
+        for k in VALUE_OR_CONNECTION.into_iter().chain(QUALIFIERS) {
             if let Some(v) = doc.attribute(port, k) {
                 // An empty reference binds nothing: never carry it along.
                 if v.is_empty() && k != "value" {
@@ -142,7 +149,7 @@ impl Binding {
         // A connection wins; then a geometric property (a nodedef input may
         // carry both `value` and `defaultgeomprop`: the property is what
         // MaterialX uses); then the value.
-        let connected = attrs.iter().any(|(k, _)| *k != "value" && BINDING_ATTRIBUTES.contains(k));
+        let connected = attrs.iter().any(|(k, _)| connections::BINDING_ATTRIBUTES.contains(k));
         let geomprop = if connected {
             None
         } else {
@@ -673,7 +680,7 @@ impl Flattener {
         scope: ElementId,
         before: ElementId,
     ) -> Result<(), FlattenError> {
-        for k in BINDING_ATTRIBUTES.into_iter().chain(["defaultgeomprop"]) {
+        for k in VALUE_OR_CONNECTION.into_iter().chain(["defaultgeomprop"]) {
             doc.remove_attribute(port, k)?;
         }
         for (k, v) in &binding.attrs {
@@ -694,7 +701,7 @@ impl Flattener {
         // connection"), and a numeric value must parse: an interface input
         // that carries nothing passes on its type's zero, as MaterialX's
         // shader generation reads a missing value.
-        if !BINDING_ATTRIBUTES.iter().any(|k| doc.has_attribute(port, k)) {
+        if !VALUE_OR_CONNECTION.iter().any(|k| doc.has_attribute(port, k)) {
             let zero = zero_value(doc.attribute(port, "type").unwrap_or(""));
             doc.set_attribute(port, "value", zero)?;
             if !zero.is_empty() {
@@ -882,14 +889,14 @@ fn rewired<'a>(
             return changed.then_some(out);
         }
         Some(binding) => {
-            out.retain(|(k, _)| !BINDING_ATTRIBUTES.contains(k) && *k != "defaultgeomprop");
+            out.retain(|(k, _)| !VALUE_OR_CONNECTION.contains(k) && *k != "defaultgeomprop");
             for (k, v) in &binding.attrs {
                 match out.iter_mut().find(|(existing, _)| existing == k) {
                     Some(slot) => slot.1 = v,
                     None => out.push((k, v)),
                 }
             }
-            if !out.iter().any(|(k, _)| BINDING_ATTRIBUTES.contains(k)) {
+            if !out.iter().any(|(k, _)| VALUE_OR_CONNECTION.contains(k)) {
                 let ty = out.iter().find(|(k, _)| *k == "type").map_or("", |(_, v)| *v);
                 let zero = zero_value(ty);
                 out.push(("value", zero));
@@ -909,7 +916,7 @@ fn connect_to_feed(
     feed: &Feed,
     renamed: &FxHashMap<String, String>,
 ) -> Result<(), FlattenError> {
-    for k in BINDING_ATTRIBUTES {
+    for k in VALUE_OR_CONNECTION {
         doc.remove_attribute(port, k)?;
     }
     let mapped = |n: &String| renamed.get(n).unwrap_or(n).clone();
@@ -931,7 +938,7 @@ fn connect_to_feed(
             // A graph output fed by nothing delivers its type's zero (as
             // shader generation reads it); a node input must still bind
             // something, so it gets that zero.
-            if !BINDING_ATTRIBUTES.iter().any(|k| doc.has_attribute(port, k)) {
+            if !VALUE_OR_CONNECTION.iter().any(|k| doc.has_attribute(port, k)) {
                 match doc.kind(port) {
                     ElementKind::Input => {
                         let zero = zero_value(doc.attribute(port, "type").unwrap_or(""));
