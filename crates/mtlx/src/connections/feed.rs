@@ -26,40 +26,11 @@
 //! [`Downstream::ports_fed_by_node`] is the inverse: every port whose
 //! connected node is a given node, found through the connection index.
 
-use super::{Downstream, RefKind, port_scope};
+use super::{Downstream, PortBinding, RefKind, port_scope};
 use crate::document::{Document, ElementId, ElementKind};
 
 fn nonempty<'a>(doc: &'a Document, id: ElementId, key: &str) -> Option<&'a str> {
     doc.attribute(id, key).filter(|v| !v.is_empty())
-}
-
-/// The binding attributes of a port (non-empty ones only), read in one
-/// pass over its attributes: traversal asks for several of them per input.
-#[derive(Default)]
-struct Binding<'a> {
-    nodename: Option<&'a str>,
-    nodegraph: Option<&'a str>,
-    interfacename: Option<&'a str>,
-    output: Option<&'a str>,
-}
-
-impl<'a> Binding<'a> {
-    fn of(doc: &'a Document, port: ElementId) -> Binding<'a> {
-        let mut b = Binding::default();
-        for (key, value) in doc.attributes(port) {
-            if value.is_empty() {
-                continue;
-            }
-            match key {
-                "nodename" => b.nodename = Some(value),
-                "nodegraph" => b.nodegraph = Some(value),
-                "interfacename" => b.interfacename = Some(value),
-                "output" => b.output = Some(value),
-                _ => {}
-            }
-        }
-        b
-    }
 }
 
 fn node_in(doc: &Document, scope: ElementId, name: &str) -> Option<ElementId> {
@@ -87,14 +58,14 @@ fn output_node(doc: &Document, output: ElementId) -> Option<ElementId> {
 fn input_node(doc: &Document, input: ElementId) -> Option<ElementId> {
     let scope = port_scope(doc, input)?;
     let owner = doc.parent(input)?;
-    let binding = Binding::of(doc, input);
+    let binding = PortBinding::of(doc, input);
 
     // Out of a compound nodegraph through a connected interface input. Each
     // step climbs one scope, so this ends.
     if let Some(name) = binding.interfacename {
         if doc.kind(scope) == ElementKind::NodeGraph {
             if let Some(interface) = doc.child_of_kind(scope, name, ElementKind::Input) {
-                let outer = Binding::of(doc, interface);
+                let outer = PortBinding::of(doc, interface);
                 if outer.nodename.is_some() || outer.nodegraph.is_some() {
                     return input_node(doc, interface);
                 }
@@ -123,7 +94,7 @@ fn input_node(doc: &Document, input: ElementId) -> Option<ElementId> {
 /// `PortElement::getConnectedOutput`: a nodegraph's (named or first), else
 /// an output child of the node named by `nodename` (named or first), else
 /// the document-scope output named by `output`.
-fn connected_output(doc: &Document, binding: &Binding<'_>, scope: ElementId) -> Option<ElementId> {
+fn connected_output(doc: &Document, binding: &PortBinding<'_>, scope: ElementId) -> Option<ElementId> {
     let output_name = binding.output;
     let pick = |owner: ElementId| match output_name {
         Some(name) => doc.child_of_kind(owner, name, ElementKind::Output),

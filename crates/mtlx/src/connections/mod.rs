@@ -145,14 +145,7 @@ pub fn port_scope(doc: &Document, port: ElementId) -> Option<ElementId> {
 /// (a value, or nothing), `Err` when its binding refers to nothing.
 pub fn connection(doc: &Document, port: ElementId) -> Result<Option<Connection<'_>>, Broken> {
     let Some(scope) = port_scope(doc, port) else { return Ok(None) };
-    let attr = |k: &str| doc.attribute(port, k).filter(|v| !v.is_empty());
-    let binding = PortBinding {
-        interfacename: attr("interfacename"),
-        nodegraph: attr("nodegraph"),
-        nodename: attr("nodename"),
-        output: attr("output"),
-    };
-    connection_in(doc, port, scope, binding)
+    connection_in(doc, port, scope, PortBinding::of(doc, port))
 }
 
 /// The non-empty binding attributes of a port, for [`connection_in`]: a
@@ -164,6 +157,39 @@ pub(crate) struct PortBinding<'a> {
     pub(crate) nodegraph: Option<&'a str>,
     pub(crate) nodename: Option<&'a str>,
     pub(crate) output: Option<&'a str>,
+}
+
+impl<'a> PortBinding<'a> {
+    /// The binding attributes of `port`, read in one pass over its
+    /// attributes (traversal asks for several of them per input).
+    pub(crate) fn of(doc: &'a Document, port: ElementId) -> PortBinding<'a> {
+        let mut b = PortBinding::default();
+        for (key, value) in doc.attributes(port) {
+            if value.is_empty() {
+                continue;
+            }
+            match key {
+                "nodename" => b.nodename = Some(value),
+                "nodegraph" => b.nodegraph = Some(value),
+                "interfacename" => b.interfacename = Some(value),
+                "output" => b.output = Some(value),
+                _ => {}
+            }
+        }
+        b
+    }
+
+    /// The bindings these attributes make, with a `value` attribute when
+    /// `value` is true.
+    pub(crate) fn bindings(self, value: bool) -> Bindings {
+        Bindings {
+            value,
+            nodename: self.nodename.is_some(),
+            nodegraph: self.nodegraph.is_some(),
+            interfacename: self.interfacename.is_some(),
+            bare_output: self.output.is_some() && self.nodename.is_none() && self.nodegraph.is_none(),
+        }
+    }
 }
 
 /// [`connection`] of `port`, whose scope is `scope` (its [`port_scope`])
@@ -260,16 +286,7 @@ pub struct Bindings {
 impl Bindings {
     /// The bindings of `port`.
     pub fn of(doc: &Document, port: ElementId) -> Bindings {
-        let has = |k: &str| doc.attribute(port, k).is_some_and(|v| !v.is_empty());
-        let nodename = has("nodename");
-        let nodegraph = has("nodegraph");
-        Bindings {
-            value: doc.attribute(port, "value").is_some(),
-            nodename,
-            nodegraph,
-            interfacename: has("interfacename"),
-            bare_output: has("output") && !nodename && !nodegraph,
-        }
+        PortBinding::of(doc, port).bindings(doc.has_attribute(port, "value"))
     }
 
     /// How many bindings there are (MaterialX counts value, nodename,

@@ -7,6 +7,7 @@
 //! to slots once per run, and [`Attrs::read`] fills every slot in a single
 //! scan, comparing integers.
 
+use crate::connections::PortBinding;
 use crate::document::{Document, ElementId, Sym};
 
 /// The attributes read, one slot each.
@@ -113,17 +114,14 @@ impl<'a> Attrs<'a> {
     pub(crate) fn value(&self) -> Option<&'a str> {
         self.get(Slot::Value)
     }
-    pub(crate) fn nodename(&self) -> Option<&'a str> {
-        self.non_empty(Slot::Nodename)
-    }
-    pub(crate) fn nodegraph(&self) -> Option<&'a str> {
-        self.non_empty(Slot::Nodegraph)
-    }
-    pub(crate) fn output(&self) -> Option<&'a str> {
-        self.non_empty(Slot::Output)
-    }
-    pub(crate) fn interfacename(&self) -> Option<&'a str> {
-        self.non_empty(Slot::Interfacename)
+    /// The binding attributes, as [`PortBinding::of`] reads them.
+    pub(crate) fn binding(&self) -> PortBinding<'a> {
+        PortBinding {
+            interfacename: self.non_empty(Slot::Interfacename),
+            nodegraph: self.non_empty(Slot::Nodegraph),
+            nodename: self.non_empty(Slot::Nodename),
+            output: self.non_empty(Slot::Output),
+        }
     }
     pub(crate) fn has_interfacename(&self) -> bool {
         self.get(Slot::Interfacename).is_some()
@@ -173,8 +171,8 @@ mod tests {
             let non_empty = |k: &str| doc.attribute(id, k).filter(|v| !v.is_empty());
             assert_eq!(a.type_attr(), doc.attribute(id, "type"));
             assert_eq!(a.value(), doc.attribute(id, "value"));
-            assert_eq!(a.nodename(), non_empty("nodename"));
-            assert_eq!(a.output(), non_empty("output"));
+            assert_eq!(a.binding().nodename, non_empty("nodename"));
+            assert_eq!(a.binding().output, non_empty("output"));
             assert_eq!(a.uniform(), doc.attribute(id, "uniform"));
             assert_eq!(a.version(), doc.attribute(id, "version"));
             assert_eq!(a.namespace(), non_empty("namespace"));
@@ -182,7 +180,7 @@ mod tests {
         }
         let input = doc.find_path("g/a/in1").unwrap();
         let a = Attrs::read(&doc, &keys, input);
-        assert_eq!((a.nodename(), a.output(), a.uniform()), (None, Some("o"), Some("true")));
+        assert_eq!((a.binding().nodename, a.binding().output, a.uniform()), (None, Some("o"), Some("true")));
         assert!(a.has_collection() && !a.has_interfacename());
     }
 }

@@ -21,7 +21,7 @@ use super::attrs::Attrs;
 use super::{Checker, cycles, type_of};
 use crate::DefRef;
 use crate::connections::{
-    Bindings, Broken, Connection, PortBinding, Source, connection, connection_in, interface_input, port_scope,
+    Bindings, Broken, Connection, Source, connection, connection_in, interface_input, port_scope,
 };
 use crate::diagnostic::Code;
 use crate::document::{ElementId, ElementKind};
@@ -38,19 +38,8 @@ pub(super) fn check_port(c: &mut Checker<'_>, port: ElementId, attrs: &Attrs<'_>
     let Some(owner) = doc.parent(port) else { return };
     let owner_kind = doc.kind(owner);
     let is_input = doc.kind(port) == ElementKind::Input;
-    let binding = PortBinding {
-        interfacename: attrs.interfacename(),
-        nodegraph: attrs.nodegraph(),
-        nodename: attrs.nodename(),
-        output: attrs.output(),
-    };
-    let bindings = Bindings {
-        value: attrs.value().is_some(),
-        nodename: binding.nodename.is_some(),
-        nodegraph: binding.nodegraph.is_some(),
-        interfacename: binding.interfacename.is_some(),
-        bare_output: binding.output.is_some() && binding.nodename.is_none() && binding.nodegraph.is_none(),
-    };
+    let binding = attrs.binding();
+    let bindings = binding.bindings(attrs.value().is_some());
     // Resolved once, for these checks and the cycle check's graph.
     let resolved = connection_in(doc, port, scope, binding);
     if let Ok(Some(conn)) = &resolved {
