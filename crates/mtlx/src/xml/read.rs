@@ -24,7 +24,7 @@
 //! relative to the including file, then along [`ReadOptions::search_path`].
 
 use super::escape::{BadReference, decode_attribute, decode_text};
-use super::scan::{Declined, Scanner, Token};
+use super::scan::{Attribute, Declined, Scanner, Token};
 use crate::document::{Document, ElementId, ElementKind, Position, TextRef};
 use crate::source::{FileId, SourceFile, Span};
 use quick_xml::events::{BytesStart, Event};
@@ -249,10 +249,6 @@ struct Frame<'s> {
     start: usize,
 }
 
-/// One attribute as read: its name and value borrow from the source unless
-/// the value held references to decode.
-type RawAttribute<'s> = (&'s str, Cow<'s, str>, Span);
-
 /// Parses file `file` (already registered in `doc`). For the document's own
 /// file, `include` is `None` and the `<materialx>` element is the document
 /// root; for an included file, its top-level elements go under `parent`
@@ -330,7 +326,7 @@ struct Reading<'s, 'd> {
     stack: Vec<Frame<'s>>,
     /// The attributes of the current tag; reused for every element, so
     /// reading allocates per document, not per attribute.
-    attrs: Vec<RawAttribute<'s>>,
+    attrs: Vec<Attribute<'s>>,
     seen_root: bool,
     pending: PendingText,
     root_attrs: Vec<(String, String)>,
@@ -631,7 +627,7 @@ fn parse_attributes<'s>(
     text: &'s str,
     base: usize,
     tag_start: usize,
-    out: &mut Vec<RawAttribute<'s>>,
+    out: &mut Vec<Attribute<'s>>,
 ) -> Result<(), ReadError> {
     out.clear();
     // quick-xml's duplicate check is quadratic in the attribute count; ours
@@ -661,7 +657,7 @@ fn parse_attributes<'s>(
 }
 
 /// XML forbids an attribute repeated in one tag.
-fn check_repeated(doc: &Document, file: FileId, attrs: &[RawAttribute<'_>]) -> Result<(), ReadError> {
+fn check_repeated(doc: &Document, file: FileId, attrs: &[Attribute<'_>]) -> Result<(), ReadError> {
     if attrs.len() > 1 {
         let duplicate = if attrs.len() <= 16 {
             // Length, first and last byte tell most names apart without
@@ -841,7 +837,7 @@ fn resolve_include(
     file: FileId,
     marker: ElementId,
     scope: ElementId,
-    attrs: &[RawAttribute<'_>],
+    attrs: &[Attribute<'_>],
     at: usize,
     chain: &mut Vec<PathBuf>,
     options: &ReadOptions,
