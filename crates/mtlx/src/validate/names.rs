@@ -36,15 +36,21 @@ pub(super) fn check_document(c: &mut Checker<'_>) {
     }
 }
 
+/// The first character of `name` that names may not hold.
+fn invalid_char(name: &str) -> Option<char> {
+    // Most names are valid ASCII: checked as bytes, without decoding characters.
+    if name.bytes().all(|b| b.is_ascii_alphanumeric() || b == b'_') {
+        return None;
+    }
+    name.chars().find(|&ch| !(ch.is_ascii_alphanumeric() || ch == '_'))
+}
+
 pub(super) fn check_element(c: &mut Checker<'_>, id: ElementId) {
     let doc = c.doc;
     let name = doc.name(id);
     if name.is_empty() {
         c.report(Code::InvalidName, id, format!("the <{}> element has an empty name", doc.category(id)));
-    } else if let Some(bad) = (!name.bytes().all(|b| b.is_ascii_alphanumeric() || b == b'_'))
-        .then(|| name.chars().find(|&ch| !(ch.is_ascii_alphanumeric() || ch == '_')))
-        .flatten()
-    {
+    } else if let Some(bad) = invalid_char(name) {
         c.report(Code::InvalidName, id, format!("the name '{name}' holds {}, which names may not", describe_char(bad)));
     } else if name.starts_with(|ch: char| ch.is_ascii_digit()) {
         c.report(Code::NameLeadingDigit, id, format!("the name '{name}' starts with a digit"));
