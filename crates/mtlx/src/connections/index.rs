@@ -154,27 +154,12 @@ fn is_key(doc: &Document, entry: &Entry, hash: u64, scope: ElementId, kind: RefK
 /// The references a port makes: (kind, name) pairs, from one pass over its
 /// attributes.
 fn references(doc: &Document, port: ElementId) -> impl Iterator<Item = (RefKind, &str)> {
-    let (mut nodename, mut nodegraph, mut interfacename, mut output) = (None, None, None, None);
-    for (k, v) in doc.attributes(port) {
-        if v.is_empty() {
-            continue;
-        }
-        let slot = match k {
-            "nodename" => &mut nodename,
-            "nodegraph" => &mut nodegraph,
-            "interfacename" => &mut interfacename,
-            "output" => &mut output,
-            _ => continue,
-        };
-        // The first of a repeated attribute wins, as `Document::attribute` finds it.
-        slot.get_or_insert(v);
-    }
-    let bare_output = if nodename.is_none() && nodegraph.is_none() { output } else { None };
+    let b = super::PortBinding::of(doc, port);
     [
-        nodename.map(|n| (RefKind::Node, n)),
-        nodegraph.map(|n| (RefKind::Graph, n)),
-        interfacename.map(|n| (RefKind::Interface, n)),
-        bare_output.map(|n| (RefKind::DocumentOutput, n)),
+        b.nodename.map(|n| (RefKind::Node, n)),
+        b.nodegraph.map(|n| (RefKind::Graph, n)),
+        b.interfacename.map(|n| (RefKind::Interface, n)),
+        b.bare_output().map(|n| (RefKind::DocumentOutput, n)),
     ]
     .into_iter()
     .flatten()

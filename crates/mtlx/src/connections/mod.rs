@@ -168,13 +168,15 @@ impl<'a> PortBinding<'a> {
             if value.is_empty() {
                 continue;
             }
-            match key {
-                "nodename" => b.nodename = Some(value),
-                "nodegraph" => b.nodegraph = Some(value),
-                "interfacename" => b.interfacename = Some(value),
-                "output" => b.output = Some(value),
-                _ => {}
-            }
+            let slot = match key {
+                "nodename" => &mut b.nodename,
+                "nodegraph" => &mut b.nodegraph,
+                "interfacename" => &mut b.interfacename,
+                "output" => &mut b.output,
+                _ => continue,
+            };
+            // The first of a repeated attribute wins, as `Document::attribute` finds it.
+            slot.get_or_insert(value);
         }
         b
     }
@@ -187,8 +189,14 @@ impl<'a> PortBinding<'a> {
             nodename: self.nodename.is_some(),
             nodegraph: self.nodegraph.is_some(),
             interfacename: self.interfacename.is_some(),
-            bare_output: self.output.is_some() && self.nodename.is_none() && self.nodegraph.is_none(),
+            bare_output: self.bare_output().is_some(),
         }
+    }
+
+    /// `output` when neither `nodename` nor `nodegraph` is given: a
+    /// connection to a document-scope output.
+    pub(crate) fn bare_output(self) -> Option<&'a str> {
+        if self.nodename.is_none() && self.nodegraph.is_none() { self.output } else { None }
     }
 }
 
