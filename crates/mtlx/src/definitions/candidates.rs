@@ -68,7 +68,7 @@ impl Entry {
 /// have an empty version and target, so this was most of the cost of a
 /// look-up).
 #[inline]
-fn same(a: &str, b: &str) -> bool {
+pub(crate) fn same(a: &str, b: &str) -> bool {
     a.len() == b.len() && (a.is_empty() || a == b)
 }
 

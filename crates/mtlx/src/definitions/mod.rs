@@ -26,6 +26,7 @@ mod index;
 pub use index::DefinitionIndex;
 
 use candidates::CandidateKey;
+pub(crate) use candidates::same as same_str;
 use std::sync::Arc;
 
 use crate::document::{Document, Element, ElementId, ElementKind};

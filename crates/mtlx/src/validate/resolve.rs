@@ -13,7 +13,7 @@
 //!   inputs up in the library.
 
 use super::attrs::Attrs;
-use crate::definitions::{DefRef, Definitions, NodeDefMatch, NodeFacts};
+use crate::definitions::{DefRef, Definitions, NodeDefMatch, NodeFacts, same_str};
 use crate::document::{Document, ElementId, ElementKind};
 use rustc_hash::{FxHashMap, FxHashSet};
 
@@ -86,14 +86,6 @@ impl<'a> NodeDefFacts<'a> {
     pub(crate) fn declares_uniform(&self, name: &str) -> bool {
         self.uniform_inputs.iter().any(|n| same_str(n, name))
     }
-}
-
-/// `a == b`. An empty string may have a dangling pointer, and comparing its
-/// bytes with a vector `memcmp` costs a suppressed fault each time (see
-/// `definitions/candidates.rs`); most versions are empty.
-#[inline]
-fn same_str(a: &str, b: &str) -> bool {
-    a.len() == b.len() && (a.is_empty() || a == b)
 }
 
 /// What chooses a node's candidates, borrowed from the document.
