@@ -1,10 +1,13 @@
 //! The `mtlx` binary, driven as users and acceptance checks drive it
 //! (shared contract: exit codes, JSON shapes, atomic output).
 
+#[path = "../../mtlx/tests/support/corpus.rs"]
+mod corpus;
 mod edit_cli;
 mod graph;
 mod traverse;
 
+use corpus::{corpus, corpus_documents, golden};
 use serde_json::Value;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
@@ -23,43 +26,6 @@ fn stderr(out: &Output) -> String {
 
 fn fixture(relative: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../mtlx/tests/fixtures").join(relative)
-}
-
-/// The conformance corpus (`$MTLX_CORPUS`, else `../shared/corpus` beside the
-/// repository); skipped loudly when missing, a failure under CI.
-fn corpus() -> Option<PathBuf> {
-    let candidate = std::env::var_os("MTLX_CORPUS")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/corpus"));
-    if candidate.join("materialx-1.39.5").is_dir() {
-        return Some(candidate);
-    }
-    assert!(std::env::var_os("CI").is_none(), "the conformance corpus is missing at {}", candidate.display());
-    eprintln!("SKIPPED: conformance corpus not found at {} (set MTLX_CORPUS)", candidate.display());
-    None
-}
-
-fn corpus_documents(corpus: &Path) -> Vec<PathBuf> {
-    let mut out = Vec::new();
-    let mut pending = vec![corpus.join("materialx-1.39.5/resources")];
-    while let Some(dir) = pending.pop() {
-        for entry in std::fs::read_dir(&dir).expect("corpus folder").flatten() {
-            let path = entry.path();
-            if path.is_dir() {
-                pending.push(path);
-            } else if path.extension().is_some_and(|e| e == "mtlx") {
-                out.push(path);
-            }
-        }
-    }
-    out.sort();
-    out
-}
-
-fn golden(corpus: &Path, doc: &Path) -> Value {
-    let relative = doc.strip_prefix(corpus.join("materialx-1.39.5")).expect("a corpus document");
-    let path = corpus.join("golden").join(relative).with_extension("json");
-    serde_json::from_str(&std::fs::read_to_string(&path).expect("golden file")).expect("golden JSON")
 }
 
 #[test]

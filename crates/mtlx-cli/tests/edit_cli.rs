@@ -3,22 +3,11 @@
 //! the reason when the document refuses the edit, 2 for usage errors.
 
 use std::path::PathBuf;
-use std::process::{Command, Output};
+
+use super::{mtlx, stderr, stdout};
 
 fn fixture(name: &str) -> String {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../mtlx/tests/fixtures/group").join(name).display().to_string()
-}
-
-fn mtlx(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_mtlx")).args(args).output().expect("mtlx runs")
-}
-
-fn stdout(out: &Output) -> String {
-    String::from_utf8_lossy(&out.stdout).into_owned()
-}
-
-fn stderr(out: &Output) -> String {
-    String::from_utf8_lossy(&out.stderr).into_owned()
 }
 
 /// Whether the standard libraries are installed where the CLI finds them.

@@ -1,18 +1,16 @@
 //! `mtlx graph`, as the contract describes it.
 
 use std::path::PathBuf;
-use std::process::{Command, Output};
+use std::process::Output;
+
+use super::{mtlx, stderr, stdout};
 
 fn fixture(name: &str) -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../mtlx/tests/fixtures/export").join(name)
 }
 
 fn graph(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_mtlx")).arg("graph").args(args).output().expect("mtlx runs")
-}
-
-fn text(out: &Output) -> String {
-    String::from_utf8_lossy(&out.stdout).into_owned()
+    mtlx(&[&["graph"], args].concat())
 }
 
 #[test]
@@ -20,19 +18,19 @@ fn every_format_and_direction() {
     let file = fixture("nested.mtlx");
     let file = file.to_str().unwrap();
     let mermaid = graph(&[file]);
-    assert_eq!(mermaid.status.code(), Some(0), "{}", String::from_utf8_lossy(&mermaid.stderr));
-    let mermaid = text(&mermaid);
+    assert_eq!(mermaid.status.code(), Some(0), "{}", stderr(&mermaid));
+    let mermaid = stdout(&mermaid);
     assert!(mermaid.starts_with("graph TD;\n"), "{mermaid}");
     assert!(mermaid.contains("outer_base([outer/base]) ==.in2==> outer_sum[outer/sum]"), "{mermaid}");
     assert!(mermaid.contains("tex[tex] --.coat_color--> shader[shader]"), "{mermaid}");
     for (direction, head) in [("LR", "graph LR;"), ("bt", "graph BT;"), ("RL", "graph RL;")] {
-        assert!(text(&graph(&[file, "--direction", direction])).starts_with(head), "{direction}");
+        assert!(stdout(&graph(&[file, "--direction", direction])).starts_with(head), "{direction}");
     }
-    let dot = text(&graph(&[file, "--format", "dot", "--direction", "LR"]));
+    let dot = stdout(&graph(&[file, "--format", "dot", "--direction", "LR"]));
     assert!(dot.starts_with("digraph mtlx {\n  rankdir=LR;"), "{dot}");
-    let svg = text(&graph(&[file, "--format", "svg"]));
+    let svg = stdout(&graph(&[file, "--format", "svg"]));
     assert!(svg.starts_with("<svg xmlns=\"http://www.w3.org/2000/svg\""), "{svg}");
-    let html = text(&graph(&[file, "--format", "html"]));
+    let html = stdout(&graph(&[file, "--format", "html"]));
     assert!(html.starts_with("<!DOCTYPE html>") && html.contains("<svg") && html.contains("<script>"));
     let json: serde_json::Value = serde_json::from_slice(&graph(&[file, "--format", "json"]).stdout).expect("JSON");
     assert_eq!(json["roots"], serde_json::json!(["outer/out", "material"]));
@@ -58,9 +56,9 @@ fn bad_roots_and_cycles() {
     assert_eq!(missing.status.code(), Some(2));
     let input = graph(&[file.to_str().unwrap(), "--root", "outer/base"]);
     assert_eq!(input.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&input.stderr).contains("not an output or a node"));
+    assert!(stderr(&input).contains("not an output or a node"));
     let cycle = graph(&[fixture("cycle.mtlx").to_str().unwrap()]);
     assert_eq!(cycle.status.code(), Some(1));
-    assert!(text(&cycle).contains("b[b] --.in1--> a[a]"));
-    assert!(String::from_utf8_lossy(&cycle.stderr).contains("cycle"));
+    assert!(stdout(&cycle).contains("b[b] --.in1--> a[a]"));
+    assert!(stderr(&cycle).contains("cycle"));
 }

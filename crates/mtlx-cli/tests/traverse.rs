@@ -2,14 +2,12 @@
 
 use serde_json::{Value, json};
 use std::path::PathBuf;
-use std::process::{Command, Output};
+use std::process::Output;
+
+use super::mtlx;
 
 fn fixture(name: &str) -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../mtlx/tests/fixtures/traverse").join(name)
-}
-
-fn mtlx(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_mtlx")).args(args).output().expect("mtlx runs")
 }
 
 fn json_of(output: &Output) -> Value {

@@ -10,22 +10,20 @@
 //! definition indexes are built (as after any earlier query); "as read"
 //! includes building them.
 
+mod common;
+
 use criterion::{Criterion, criterion_group, criterion_main};
 use mtlx::edit::{flatten_all_nodegraphs, flatten_all_nodes};
 use mtlx::{Definitions, Document, ReadOptions};
 use std::fmt::Write;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::time::Duration;
 
 const GROUPS: usize = 1250;
 const SIZE: usize = 40;
 
 fn libraries() -> Option<PathBuf> {
-    let dir = std::env::var_os("MTLX_CORPUS")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/corpus"));
-    let libs = dir.join("materialx-1.39.5/libraries");
-    libs.is_dir().then_some(libs)
+    common::corpus().map(|c| c.join("materialx-1.39.5/libraries"))
 }
 
 /// One network, as the Python script's `group`.

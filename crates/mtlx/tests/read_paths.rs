@@ -7,7 +7,7 @@ use mtlx::xml::read::{read_bytes_fast, read_bytes_quick_xml};
 use mtlx::{Document, ReadOptions, WriteOptions, write_string};
 use proptest::prelude::*;
 use std::fmt::Write as _;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 /// Everything a read document holds, as text: every element in tree order
 /// (trivia included) with its kind, category, name, content, flags, origin
@@ -77,24 +77,10 @@ fn compare(bytes: &[u8], path: &Path) -> bool {
     }
 }
 
-fn mtlx_files_under(dir: &Path, out: &mut Vec<PathBuf>) {
-    let Ok(entries) = std::fs::read_dir(dir) else { return };
-    for entry in entries.flatten() {
-        let path = entry.path();
-        if path.is_dir() {
-            mtlx_files_under(&path, out);
-        } else if path.extension().is_some_and(|e| e == "mtlx") {
-            out.push(path);
-        }
-    }
-}
-
 #[test]
 fn both_paths_read_every_corpus_file_alike() {
     let Some(corpus) = support::corpus() else { return };
-    let mut files = Vec::new();
-    mtlx_files_under(&corpus.join("materialx-1.39.5"), &mut files);
-    files.sort();
+    let files = support::corpus::mtlx_files(&corpus.join("materialx-1.39.5"));
     assert!(files.len() > 200, "{} corpus files", files.len());
     let mut declined = Vec::new();
     for file in &files {
@@ -114,9 +100,7 @@ fn both_paths_read_every_corpus_file_alike() {
 
 #[test]
 fn both_paths_read_every_fixture_alike() {
-    let mut files = Vec::new();
-    mtlx_files_under(&support::repo_root().join("crates"), &mut files);
-    files.sort();
+    let files = support::corpus::mtlx_files(&support::repo_root().join("crates"));
     assert!(files.len() > 50, "{} fixtures", files.len());
     let mut read = 0;
     for file in &files {

@@ -3,7 +3,10 @@
 
 #![allow(dead_code)]
 
+pub mod corpus;
 pub mod signature;
+
+pub use corpus::corpus;
 
 use mtlx::{Document, ReadOptions};
 use std::path::{Path, PathBuf};
@@ -12,22 +15,6 @@ use std::sync::{Arc, OnceLock};
 /// The repository root.
 pub fn repo_root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
-/// The conformance corpus: `$MTLX_CORPUS`, else `../shared/corpus` beside
-/// the repository. `None` (after a loud note) when neither exists, except
-/// under CI, where a missing corpus is a failure.
-pub fn corpus() -> Option<PathBuf> {
-    let candidate =
-        std::env::var_os("MTLX_CORPUS").map(PathBuf::from).unwrap_or_else(|| repo_root().join("../shared/corpus"));
-    if candidate.join("materialx-1.39.5").is_dir() {
-        return Some(candidate);
-    }
-    if std::env::var_os("CI").is_some() {
-        panic!("the conformance corpus is missing at {} (set MTLX_CORPUS)", candidate.display());
-    }
-    eprintln!("SKIPPED: conformance corpus not found at {} (set MTLX_CORPUS to run these tests)", candidate.display());
-    None
 }
 
 /// The corpus's MaterialX 1.39.5 data libraries.
@@ -48,32 +35,12 @@ pub fn standard_library() -> Option<Arc<Document>> {
 
 /// Every corpus document (`resources/**/*.mtlx`), sorted.
 pub fn corpus_documents() -> Vec<PathBuf> {
-    let Some(corpus) = corpus() else { return Vec::new() };
-    let mut out = Vec::new();
-    let mut pending = vec![corpus.join("materialx-1.39.5/resources")];
-    while let Some(dir) = pending.pop() {
-        let Ok(entries) = std::fs::read_dir(&dir) else { continue };
-        for entry in entries.flatten() {
-            let path = entry.path();
-            if path.is_dir() {
-                pending.push(path);
-            } else if path.extension().is_some_and(|e| e == "mtlx") {
-                out.push(path);
-            }
-        }
-    }
-    out.sort();
-    out
+    corpus().map_or_else(Vec::new, |c| corpus::corpus_documents(&c))
 }
 
 /// The golden answers MaterialX 1.39.5 gives for corpus document `doc`.
 pub fn golden(doc: &Path) -> serde_json::Value {
-    let corpus = corpus().expect("corpus");
-    let resources = corpus.join("materialx-1.39.5");
-    let relative = doc.strip_prefix(&resources).expect("a corpus document");
-    let path = corpus.join("golden").join(relative).with_extension("json");
-    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-    serde_json::from_str(&text).expect("golden JSON")
+    corpus::golden(&corpus().expect("corpus"), doc)
 }
 
 /// The path of a corpus document relative to `resources/`, for messages.
