@@ -24,6 +24,17 @@ fn reread(doc: &Document) -> Document {
     back
 }
 
+/// Asserts that `doc`, written out and read back, validates without errors.
+fn assert_reads_back_valid(doc: &Document) {
+    let doc = reread(doc);
+    let errors: Vec<String> = mtlx::validate::validate(&doc)
+        .into_iter()
+        .filter(|d| d.severity == mtlx::Severity::Error)
+        .map(|d| d.to_string())
+        .collect();
+    assert!(errors.is_empty(), "{errors:#?}");
+}
+
 fn golden_signatures(path: &std::path::Path) -> BTreeMap<String, String> {
     let g = golden(path);
     g["flatten"]["signatures"]
@@ -425,13 +436,7 @@ fn a_graph_output_fed_by_nothing_leaves_its_consumer_a_zero() {
     assert_eq!(attr(&doc, "m/in1", "value"), Some("0"));
     assert_eq!(attr(&doc, "m/in1", "nodegraph"), None);
     assert_eq!(attr(&doc, "m/in1", "output"), None);
-    let doc = reread(&doc);
-    let errors: Vec<String> = mtlx::validate::validate(&doc)
-        .into_iter()
-        .filter(|d| d.severity == mtlx::Severity::Error)
-        .map(|d| d.to_string())
-        .collect();
-    assert!(errors.is_empty(), "{errors:#?}");
+    assert_reads_back_valid(&doc);
 }
 
 #[test]
@@ -451,13 +456,7 @@ fn a_document_output_left_with_nothing_hands_its_readers_a_zero() {
         .map(|e| doc.path(e))
         .collect();
     assert!(readers.is_empty(), "{readers:?}");
-    let doc = reread(&doc);
-    let errors: Vec<String> = mtlx::validate::validate(&doc)
-        .into_iter()
-        .filter(|d| d.severity == mtlx::Severity::Error)
-        .map(|d| d.to_string())
-        .collect();
-    assert!(errors.is_empty(), "{errors:#?}");
+    assert_reads_back_valid(&doc);
 }
 
 #[test]
