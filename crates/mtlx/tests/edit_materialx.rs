@@ -16,8 +16,7 @@ use crate::support::{corpus_documents, read_with_library, short, standard_librar
 use mtlx::edit::{GroupError, complete, flatten_all_nodegraphs, flatten_all_nodes, group, minimize, publish};
 use mtlx::{Document, ElementId, ElementKind, WriteOptions};
 use serde_json::Value;
-use std::path::{Path, PathBuf};
-use std::process::{Command, Stdio};
+use std::path::PathBuf;
 
 /// Edits whose output MaterialX rejects although it accepts the original:
 /// (document, edit, why). Each must still be rejected, so the list cannot go
@@ -30,11 +29,7 @@ const MATERIALX_REJECTS: &[(&str, &str, &str)] = &[];
 /// Whether MaterialX's Python package is there; `false` after a loud note,
 /// except under `CI`, where its absence is a failure.
 pub fn materialx_available() -> bool {
-    let available = Command::new("python3")
-        .args(["-c", "import MaterialX"])
-        .stderr(Stdio::null())
-        .status()
-        .is_ok_and(|s| s.success());
+    let available = crate::support::materialx::installed();
     if !available {
         if std::env::var_os("CI").is_some() {
             panic!("MaterialX's Python package is not installed (python3 -m pip install materialx==1.39.5)");
@@ -49,16 +44,8 @@ pub fn materialx_available() -> bool {
 /// What MaterialX's `validate()` says of each document: `Ok(())`, or
 /// `Err(message)` (its messages, or why the document did not read).
 pub fn materialx_validate(paths: &[PathBuf]) -> Vec<Result<(), String>> {
-    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/support/materialx_validate.py");
-    let mut child =
-        Command::new("python3").arg(script).stdin(Stdio::piped()).stdout(Stdio::piped()).spawn().expect("python3 runs");
-    let input = serde_json::to_vec(paths).unwrap();
-    let mut stdin = child.stdin.take().unwrap();
-    let writer = std::thread::spawn(move || std::io::Write::write_all(&mut stdin, &input));
-    let output = child.wait_with_output().expect("the MaterialX script finishes");
-    writer.join().unwrap().expect("the request is written");
-    assert!(output.status.success(), "the MaterialX script failed: {:?}", output.status);
-    let answers: Vec<Value> = serde_json::from_slice(&output.stdout).expect("the MaterialX script answers JSON");
+    let answer = crate::support::materialx::run_script("materialx_validate.py", serde_json::json!(paths));
+    let answers: Vec<Value> = serde_json::from_value(answer).expect("a list of answers");
     assert_eq!(answers.len(), paths.len(), "one answer per document");
     answers
         .into_iter()

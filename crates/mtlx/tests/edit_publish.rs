@@ -12,8 +12,7 @@ use mtlx::edit::{PublishError, PublishOptions, flatten_all_nodes, publish};
 use mtlx::{DefRef, Definitions, Document, ElementId, ElementKind, Position};
 use serde_json::Value;
 use std::collections::BTreeMap;
-use std::path::{Path, PathBuf};
-use std::process::{Command, Stdio};
+use std::path::PathBuf;
 
 /// MaterialX's nodedefs for every document-scope compound graph of each
 /// document, or `None` (after a loud note) without its Python bindings
@@ -23,16 +22,8 @@ fn materialx_answers(docs: &[PathBuf]) -> Option<Vec<Value>> {
         eprintln!("SKIPPED: nodedefs are not compared with MaterialX's");
         return None;
     }
-    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/support/materialx_publish.py");
-    let mut child =
-        Command::new("python3").arg(script).stdin(Stdio::piped()).stdout(Stdio::piped()).spawn().expect("python3 runs");
-    let input = serde_json::to_vec(docs).unwrap();
-    let mut stdin = child.stdin.take().unwrap();
-    let writer = std::thread::spawn(move || std::io::Write::write_all(&mut stdin, &input));
-    let output = child.wait_with_output().expect("the MaterialX script finishes");
-    writer.join().unwrap().expect("the request is written");
-    assert!(output.status.success(), "the MaterialX script failed: {:?}", output.status);
-    Some(serde_json::from_slice(&output.stdout).expect("the MaterialX script answers JSON"))
+    let answer = crate::support::materialx::run_script("materialx_publish.py", serde_json::json!(docs));
+    Some(serde_json::from_value(answer).expect("one answer per document"))
 }
 
 /// A nodedef's ports of one kind as [name, type, value|null].

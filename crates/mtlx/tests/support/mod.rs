@@ -4,6 +4,7 @@
 #![allow(dead_code)]
 
 pub mod corpus;
+pub mod materialx;
 pub mod signature;
 
 pub use corpus::corpus;

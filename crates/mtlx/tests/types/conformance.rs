@@ -15,7 +15,6 @@ use crate::support;
 use mtlx::types::{StandardType, TypeRegistry};
 use mtlx::{Document, ReadOptions};
 use std::path::{Path, PathBuf};
-use std::process::{Command, Stdio};
 
 struct Sample {
     file: PathBuf,
@@ -70,12 +69,7 @@ fn samples() -> Vec<Sample> {
 /// MaterialX's canonical strings for every sample's values, or `None` when
 /// its Python bindings are not installed.
 fn materialx_answers(samples: &[Sample]) -> Option<Vec<Vec<serde_json::Value>>> {
-    let available = Command::new("python3")
-        .args(["-c", "import MaterialX"])
-        .stderr(Stdio::null())
-        .status()
-        .is_ok_and(|s| s.success());
-    if !available {
+    if !support::materialx::installed() {
         eprintln!("SKIPPED: MaterialX's Python bindings are not installed; values are not compared with MaterialX");
         return None;
     }
@@ -88,16 +82,8 @@ fn materialx_answers(samples: &[Sample]) -> Option<Vec<Vec<serde_json::Value>>> 
             })
         })
         .collect();
-    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/support/materialx_values.py");
-    let mut child =
-        Command::new("python3").arg(script).stdin(Stdio::piped()).stdout(Stdio::piped()).spawn().expect("python3 runs");
-    let input = serde_json::to_vec(&request).unwrap();
-    let mut stdin = child.stdin.take().unwrap();
-    let writer = std::thread::spawn(move || std::io::Write::write_all(&mut stdin, &input));
-    let output = child.wait_with_output().expect("the MaterialX script finishes");
-    writer.join().unwrap().expect("the request is written");
-    assert!(output.status.success(), "the MaterialX script failed: {:?}", output.status);
-    Some(serde_json::from_slice(&output.stdout).expect("the MaterialX script answers JSON"))
+    let answer = support::materialx::run_script("materialx_values.py", serde_json::Value::from(request));
+    Some(serde_json::from_value(answer).expect("one list of answers per file"))
 }
 
 fn kept_as_text_by_materialx(ty: &str) -> bool {

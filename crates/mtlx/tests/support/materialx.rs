@@ -1,0 +1,26 @@
+//! MaterialX's Python package, for the tests that compare with it: whether
+//! it is installed, and the scripts beside this file that ask it questions.
+
+use std::path::Path;
+use std::process::{Command, Stdio};
+
+/// Whether `python3` can import MaterialX (quietly: callers say what they skip).
+pub fn installed() -> bool {
+    Command::new("python3").args(["-c", "import MaterialX"]).stderr(Stdio::null()).status().is_ok_and(|s| s.success())
+}
+
+/// Runs `tests/support/<script>` with `request` as JSON on its stdin, and
+/// returns the JSON it answers on stdout.
+pub fn run_script(script: &str, request: serde_json::Value) -> serde_json::Value {
+    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/support").join(script);
+    let mut child =
+        Command::new("python3").arg(script).stdin(Stdio::piped()).stdout(Stdio::piped()).spawn().expect("python3 runs");
+    let input = serde_json::to_vec(&request).unwrap();
+    let mut stdin = child.stdin.take().unwrap();
+    // Written from another thread so that a large answer cannot block the request.
+    let writer = std::thread::spawn(move || std::io::Write::write_all(&mut stdin, &input));
+    let output = child.wait_with_output().expect("the MaterialX script finishes");
+    writer.join().unwrap().expect("the request is written");
+    assert!(output.status.success(), "the MaterialX script failed: {:?}", output.status);
+    serde_json::from_slice(&output.stdout).expect("the MaterialX script answers JSON")
+}
