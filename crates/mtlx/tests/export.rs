@@ -288,6 +288,53 @@ fn dot_has_every_node_edge_and_cluster() {
     assert!(text.contains("[label=\".in1\", penwidth=2]"), "{text}");
 }
 
+/// The line range of the DOT subgraph opened on line `open`, up to its
+/// closing brace.
+fn dot_block(lines: &[&str], open: usize) -> std::ops::Range<usize> {
+    let mut depth = 0;
+    for (i, line) in lines.iter().enumerate().skip(open) {
+        let line = line.trim();
+        if line.starts_with("subgraph ") && line.ends_with('{') {
+            depth += 1;
+        } else if line == "}" {
+            depth -= 1;
+            if depth == 0 {
+                return open..i;
+            }
+        }
+    }
+    panic!("subgraph on line {open} never closes")
+}
+
+#[test]
+fn dot_nests_clusters_as_the_nodegraphs_nest() {
+    let doc = read_fixture("nested.mtlx");
+    let diagram = Diagram::of_document(&doc, DiagramOptions::default());
+    let text = dot::render(&diagram, Direction::TD);
+    let lines: Vec<&str> = text.lines().collect();
+    let at = |needle: &str| {
+        lines.iter().position(|l| l.trim_start().starts_with(needle)).unwrap_or_else(|| panic!("{needle}: {text}"))
+    };
+    let outer = dot_block(&lines, at("subgraph \"cluster_outer\" {"));
+    let inner = dot_block(&lines, at("subgraph \"cluster_outer_inner\" {"));
+    assert!(outer.start < inner.start && inner.end < outer.end, "{text}");
+    for node in ["\"outer_inner_scale\" [", "\"outer_inner_src\" ["] {
+        assert!(inner.contains(&at(node)), "{node} in outer/inner: {text}");
+    }
+    for node in ["\"outer_sum\" [", "\"outer_base\" [", "\"outer_out\" ["] {
+        let line = at(node);
+        assert!(outer.contains(&line) && !inner.contains(&line), "{node} directly in outer: {text}");
+    }
+    for node in ["\"tex\" [", "\"shader\" [", "\"material\" ["] {
+        assert!(at(node) > outer.end, "{node} outside every cluster: {text}");
+    }
+    // Each level is indented one step deeper than the one around it.
+    assert_eq!(lines[outer.start], "  subgraph \"cluster_outer\" {");
+    assert_eq!(lines[inner.start], "    subgraph \"cluster_outer_inner\" {");
+    assert_eq!(lines[inner.end], "    }");
+    assert_eq!(lines[outer.end], "  }");
+}
+
 #[test]
 fn json_lists_the_model() {
     let doc = read_fixture("nested.mtlx");

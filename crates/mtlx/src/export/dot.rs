@@ -7,7 +7,7 @@
 //! `edge`, `graph`, `subgraph`...) cannot clash; they are the same unique
 //! identifiers as Mermaid's ([`Diagram::identifiers`]).
 
-use super::model::{Diagram, EdgeKind, NodeKind};
+use super::model::{ClusterStep, Diagram, EdgeKind, NodeKind};
 use super::{Direction, value_lines};
 use std::fmt::Write;
 
@@ -15,7 +15,6 @@ use std::fmt::Write;
 pub fn render(diagram: &Diagram, direction: Direction) -> String {
     let ids = diagram.identifiers(&[], |_| false);
     let members = diagram.members();
-    let children = diagram.cluster_children();
     let node_line = |i: usize| {
         let n = &diagram.nodes[i];
         let mut label = quote(&n.path);
@@ -39,27 +38,25 @@ pub fn render(diagram: &Diagram, direction: Direction) -> String {
     let _ = writeln!(out, "  compound=true;");
     let _ = writeln!(out, "  node [shape=box, fontname=\"Helvetica\", fontsize=11];");
     let _ = writeln!(out, "  edge [fontname=\"Helvetica\", fontsize=9];");
-    let top = diagram.clusters.len();
-    let mut stack: Vec<(usize, bool)> = children[top].iter().rev().map(|&c| (c, false)).collect();
-    let mut depth = 0;
-    while let Some((c, closing)) = stack.pop() {
-        if closing {
-            for &n in &members[c] {
-                let _ = writeln!(out, "{}  {}", "  ".repeat(depth), node_line(n));
+    for step in diagram.cluster_walk() {
+        match step {
+            ClusterStep::Open { cluster: c, depth } => {
+                let indent = "  ".repeat(depth + 1);
+                let cluster = &diagram.clusters[c];
+                let _ = writeln!(out, "{indent}subgraph {} {{", quote(&format!("cluster_{}", ids.clusters[c])));
+                let _ = writeln!(out, "{indent}  label={};", quote(&cluster.path));
+                let _ = writeln!(out, "{indent}  style={};", if cluster.functional { "dashed" } else { "rounded" });
             }
-            let _ = writeln!(out, "{}}}", "  ".repeat(depth));
-            depth -= 1;
-            continue;
+            ClusterStep::Close { cluster: c, depth } => {
+                let indent = "  ".repeat(depth + 1);
+                for &n in &members[c] {
+                    let _ = writeln!(out, "{indent}  {}", node_line(n));
+                }
+                let _ = writeln!(out, "{indent}}}");
+            }
         }
-        depth += 1;
-        let indent = "  ".repeat(depth);
-        let cluster = &diagram.clusters[c];
-        let _ = writeln!(out, "{indent}subgraph {} {{", quote(&format!("cluster_{}", ids.clusters[c])));
-        let _ = writeln!(out, "{indent}  label={};", quote(&cluster.path));
-        let _ = writeln!(out, "{indent}  style={};", if cluster.functional { "dashed" } else { "rounded" });
-        stack.push((c, true));
-        stack.extend(children[c].iter().rev().map(|&k| (k, false)));
     }
+    let top = diagram.clusters.len();
     for &n in &members[top] {
         let _ = writeln!(out, "  {}", node_line(n));
     }

@@ -25,7 +25,7 @@
 //! Labels and edge texts outside the plain path alphabet are quoted, with
 //! Mermaid's `#...;` entities for the characters that would break them.
 
-use super::model::{Diagram, EdgeKind, Identifiers, NodeKind};
+use super::model::{ClusterStep, Diagram, EdgeKind, Identifiers, NodeKind};
 use super::{Direction, value_lines};
 use std::fmt::Write;
 
@@ -110,26 +110,25 @@ pub fn render(diagram: &Diagram, direction: Direction) -> String {
     let _ = writeln!(out, "graph {};", direction.mermaid());
     let _ = writeln!(out, "  subgraph {DOCUMENT_ID} [{DOCUMENT_ID}]");
     let members = diagram.members();
-    let children = diagram.cluster_children();
     // Clusters are written depth first, children before the loose nodes.
-    let mut stack: Vec<(usize, bool)> = children[diagram.clusters.len()].iter().rev().map(|&c| (c, false)).collect();
-    let top = diagram.clusters.len();
-    while let Some((c, closing)) = stack.pop() {
-        let depth = diagram.cluster_depth(c);
-        let indent = "  ".repeat(depth + 2);
-        if closing {
-            for &n in &members[c] {
-                let _ = writeln!(out, "{indent}  {}", shapes[n]);
+    for step in diagram.cluster_walk() {
+        match step {
+            ClusterStep::Open { cluster: c, depth } => {
+                let indent = "  ".repeat(depth + 2);
+                let path = &diagram.clusters[c].path;
+                let label = if is_plain(path) { path.clone() } else { quote(path) };
+                let _ = writeln!(out, "{indent}subgraph {} [{}]", ids.clusters[c], label);
             }
-            let _ = writeln!(out, "{indent}end");
-            continue;
+            ClusterStep::Close { cluster: c, depth } => {
+                let indent = "  ".repeat(depth + 2);
+                for &n in &members[c] {
+                    let _ = writeln!(out, "{indent}  {}", shapes[n]);
+                }
+                let _ = writeln!(out, "{indent}end");
+            }
         }
-        let path = &diagram.clusters[c].path;
-        let label = if is_plain(path) { path.clone() } else { quote(path) };
-        let _ = writeln!(out, "{indent}subgraph {} [{}]", ids.clusters[c], label);
-        stack.push((c, true));
-        stack.extend(children[c].iter().rev().map(|&k| (k, false)));
     }
+    let top = diagram.clusters.len();
     for &n in &members[top] {
         let _ = writeln!(out, "    {}", shapes[n]);
     }

@@ -241,6 +241,15 @@ impl Diagram {
         out
     }
 
+    /// The clusters depth first, as the renderers nest them: each opens,
+    /// then the clusters it holds open and close in order, then it closes.
+    pub fn cluster_walk(&self) -> ClusterWalk {
+        let mut children = self.cluster_children();
+        let top = children.pop().unwrap_or_default();
+        let stack = top.iter().rev().map(|&c| (c, 0, false)).collect();
+        ClusterWalk { children, stack }
+    }
+
     /// Identifiers for every cluster and node, unique together and free of
     /// reserved words, readable (derived from the path) where possible.
     /// `taken` are taken before any element's; `is_reserved` must not hold
@@ -253,6 +262,50 @@ impl Diagram {
         let clusters = self.clusters.iter().map(|c| ids.allocate(&c.path, is_reserved)).collect();
         let nodes = self.nodes.iter().map(|n| ids.allocate(&n.path, is_reserved)).collect();
         Identifiers { clusters, nodes }
+    }
+}
+
+/// One step of [`Diagram::cluster_walk`]; `depth` is how many clusters
+/// enclose `cluster` (as [`Diagram::cluster_depth`]).
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+pub enum ClusterStep {
+    /// The cluster begins: what it holds comes next.
+    Open {
+        /// The cluster.
+        cluster: ClusterIx,
+        /// Clusters around it.
+        depth: usize,
+    },
+    /// The cluster ends: every cluster it holds has closed.
+    Close {
+        /// The cluster.
+        cluster: ClusterIx,
+        /// Clusters around it.
+        depth: usize,
+    },
+}
+
+/// The iterator of [`Diagram::cluster_walk`].
+#[derive(Clone, Debug)]
+pub struct ClusterWalk {
+    /// The clusters directly in each cluster.
+    children: Vec<Vec<ClusterIx>>,
+    /// Clusters still to open or close, with their depth and whether they
+    /// are to close: the next on top.
+    stack: Vec<(ClusterIx, usize, bool)>,
+}
+
+impl Iterator for ClusterWalk {
+    type Item = ClusterStep;
+
+    fn next(&mut self) -> Option<ClusterStep> {
+        let (cluster, depth, closing) = self.stack.pop()?;
+        if closing {
+            return Some(ClusterStep::Close { cluster, depth });
+        }
+        self.stack.push((cluster, depth, true));
+        self.stack.extend(self.children[cluster].iter().rev().map(|&k| (k, depth + 1, false)));
+        Some(ClusterStep::Open { cluster, depth })
     }
 }
 
@@ -442,6 +495,23 @@ mod tests {
         assert_eq!(ids.allocate("1st", never), "n1st");
         assert_eq!(ids.allocate("", never), "n");
         assert_eq!(ids.allocate("x y-z", never), "x_y_z");
+    }
+
+    #[test]
+    fn cluster_walk_nests_depth_first_in_cluster_order() {
+        let cluster = |path: &str, parent| Cluster { path: path.to_owned(), parent, functional: false };
+        let diagram = Diagram {
+            clusters: vec![cluster("a", None), cluster("a/b", Some(0)), cluster("c", None), cluster("a/d", Some(0))],
+            ..Diagram::default()
+        };
+        let open = |cluster, depth| ClusterStep::Open { cluster, depth };
+        let close = |cluster, depth| ClusterStep::Close { cluster, depth };
+        let steps: Vec<ClusterStep> = diagram.cluster_walk().collect();
+        assert_eq!(
+            steps,
+            [open(0, 0), open(1, 1), close(1, 1), open(3, 1), close(3, 1), close(0, 0), open(2, 0), close(2, 0)]
+        );
+        assert_eq!(Diagram::default().cluster_walk().count(), 0);
     }
 
     #[test]
