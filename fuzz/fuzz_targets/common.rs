@@ -1,7 +1,7 @@
 //! What the targets share: the standard libraries, loaded once, so that
 //! definitions take part (from `$MTLX_LIBRARY_PATH` or the set-up script's
 //! folder; without them documents are checked on their own), and the
-//! options every target reads with.
+//! options every target reads with, and the mutator they all install.
 
 use mtlx::{Document, ReadOptions, read_bytes};
 use std::path::{Path, PathBuf};
@@ -34,3 +34,19 @@ pub fn document(data: &[u8]) -> Option<Document> {
     doc.set_library(library());
     Some(doc)
 }
+
+/// Installs the structure-aware mutator of `structure.rs` when built with
+/// `--features structured`, so that libFuzzer mutates documents, not bytes;
+/// without the feature it expands to nothing and libFuzzer's own byte
+/// mutations apply. Every target invokes it once, at the top level.
+macro_rules! structured_mutator {
+    () => {
+        #[cfg(feature = "structured")]
+        mod structure;
+        #[cfg(feature = "structured")]
+        libfuzzer_sys::fuzz_mutator!(|data: &mut [u8], size: usize, max_size: usize, seed: u32| {
+            structure::mutate(data, size, max_size, seed)
+        });
+    };
+}
+pub(crate) use structured_mutator;

@@ -6,13 +6,7 @@
 #[allow(dead_code)]
 mod common;
 
-// With `--features structured`, libFuzzer mutates documents, not bytes.
-#[cfg(feature = "structured")]
-mod structure;
-#[cfg(feature = "structured")]
-libfuzzer_sys::fuzz_mutator!(|data: &mut [u8], size: usize, max_size: usize, seed: u32| {
-    structure::mutate(data, size, max_size, seed)
-});
+common::structured_mutator!();
 
 use libfuzzer_sys::fuzz_target;
 use mtlx::xml::read::{read_bytes_fast, read_bytes_quick_xml};

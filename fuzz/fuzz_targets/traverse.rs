@@ -5,13 +5,7 @@
 
 mod common;
 
-// With `--features structured`, libFuzzer mutates documents, not bytes.
-#[cfg(feature = "structured")]
-mod structure;
-#[cfg(feature = "structured")]
-libfuzzer_sys::fuzz_mutator!(|data: &mut [u8], size: usize, max_size: usize, seed: u32| {
-    structure::mutate(data, size, max_size, seed)
-});
+common::structured_mutator!();
 
 use libfuzzer_sys::fuzz_target;
 use mtlx::ElementKind;
