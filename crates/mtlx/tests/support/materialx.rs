@@ -11,10 +11,20 @@ pub fn installed() -> bool {
 
 /// Runs `tests/support/<script>` with `request` as JSON on its stdin, and
 /// returns the JSON it answers on stdout.
+///
+/// Python puts the script's folder first on its import path, so the
+/// scripts import their shared module (`materialx_documents.py`) from
+/// beside them whatever the working directory; `-B` keeps Python from
+/// writing a bytecode cache into the source tree when they do.
 pub fn run_script(script: &str, request: serde_json::Value) -> serde_json::Value {
     let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/support").join(script);
-    let mut child =
-        Command::new("python3").arg(script).stdin(Stdio::piped()).stdout(Stdio::piped()).spawn().expect("python3 runs");
+    let mut child = Command::new("python3")
+        .arg("-B")
+        .arg(script)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .spawn()
+        .expect("python3 runs");
     let input = serde_json::to_vec(&request).unwrap();
     let mut stdin = child.stdin.take().unwrap();
     // Written from another thread so that a large answer cannot block the request.

@@ -10,10 +10,9 @@ implements no nodedef to the nodedef MaterialX makes from it:
 attribute), or {"error": MSG} when it throws. Each graph is published as
 node category "pub_<graph>", nodedef "ND_pub_<graph>", graph "NG_pub_<graph>".
 """
-import json
-import sys
-
 import MaterialX as mx
+
+from materialx_documents import answer_each_document
 
 
 def ports(elements):
@@ -33,18 +32,13 @@ def publish(doc, graph):
     }
 
 
+def publish_all(doc):
+    graphs = [g for g in doc.getNodeGraphs() if not g.hasNodeDefString()]
+    return {g.getName(): publish(doc, g) for g in graphs}
+
+
 def main():
-    out = []
-    for path in json.load(sys.stdin):
-        doc = mx.createDocument()
-        try:
-            mx.readFromXmlFile(doc, path)
-        except Exception as e:
-            out.append({"error": str(e)})
-            continue
-        graphs = [g for g in doc.getNodeGraphs() if not g.hasNodeDefString()]
-        out.append({g.getName(): publish(doc, g) for g in graphs})
-    json.dump(out, sys.stdout)
+    answer_each_document(publish_all)
 
 
 if __name__ == "__main__":

@@ -7,27 +7,21 @@ entry per document, [OK, MESSAGE] (validate()'s answer, against the
 package's standard data libraries, loaded once, as the oracle script
 mx_oracle.py loads them), or {"error": MSG} when the document does not read.
 """
-import json
-import sys
-
 import MaterialX as mx
+
+from materialx_documents import answer_each_document
 
 
 def main():
     lib = mx.createDocument()
     mx.loadLibraries(mx.getDefaultDataLibraryFolders(), mx.getDefaultDataSearchPath(), lib)
-    out = []
-    for path in json.load(sys.stdin):
-        doc = mx.createDocument()
-        try:
-            mx.readFromXmlFile(doc, path)
-        except Exception as e:
-            out.append({"error": str(e)})
-            continue
+
+    def validate(doc):
         doc.setDataLibrary(lib)
         ok, message = doc.validate()
-        out.append([bool(ok), message])
-    json.dump(out, sys.stdout)
+        return [bool(ok), message]
+
+    answer_each_document(validate)
 
 
 if __name__ == "__main__":
