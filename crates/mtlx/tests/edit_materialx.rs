@@ -26,19 +26,10 @@ use std::path::PathBuf;
 // finds the typedef; fresh names now avoid the library's names there.)
 const MATERIALX_REJECTS: &[(&str, &str, &str)] = &[];
 
-/// Whether MaterialX's Python package is there; `false` after a loud note,
-/// except under `CI`, where its absence is a failure.
-pub fn materialx_available() -> bool {
-    let available = crate::support::materialx::installed();
-    if !available {
-        if std::env::var_os("CI").is_some() {
-            panic!("MaterialX's Python package is not installed (python3 -m pip install materialx==1.39.5)");
-        }
-        eprintln!(
-            "SKIPPED: MaterialX's Python package is not installed; edited documents are not validated by MaterialX"
-        );
-    }
-    available
+/// Whether MaterialX's Python package is there (see
+/// [`crate::support::materialx::available`]).
+fn materialx_available() -> bool {
+    crate::support::materialx::available("edited documents are not validated by MaterialX")
 }
 
 /// What MaterialX's `validate()` says of each document: `Ok(())`, or

@@ -18,8 +18,7 @@ use std::path::PathBuf;
 /// document, or `None` (after a loud note) without its Python bindings
 /// (a failure under `CI`).
 fn materialx_answers(docs: &[PathBuf]) -> Option<Vec<Value>> {
-    if !crate::edit_materialx::materialx_available() {
-        eprintln!("SKIPPED: nodedefs are not compared with MaterialX's");
+    if !crate::support::materialx::available("nodedefs are not compared with MaterialX's") {
         return None;
     }
     let answer = crate::support::materialx::run_script("materialx_publish.py", serde_json::json!(docs));

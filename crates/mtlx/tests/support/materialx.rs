@@ -4,9 +4,28 @@
 use std::path::Path;
 use std::process::{Command, Stdio};
 
-/// Whether `python3` can import MaterialX (quietly: callers say what they skip).
+/// Whether `python3` can import MaterialX (quietly: see [`available`]).
 pub fn installed() -> bool {
     Command::new("python3").args(["-c", "import MaterialX"]).stderr(Stdio::null()).status().is_ok_and(|s| s.success())
+}
+
+/// Whether a test can ask MaterialX: `true` when its Python package is
+/// installed; else `false` after a loud note that `skipped` is skipped,
+/// except under `CI`, where its absence is a failure (as a missing corpus is).
+pub fn available(skipped: &str) -> bool {
+    require(installed(), std::env::var_os("CI").is_some(), skipped)
+}
+
+/// [`available`]'s decision, given whether MaterialX is installed and
+/// whether the tests run under CI.
+fn require(installed: bool, under_ci: bool, skipped: &str) -> bool {
+    if !installed {
+        if under_ci {
+            panic!("MaterialX's Python package is not installed (python3 -m pip install materialx==1.39.5)");
+        }
+        eprintln!("SKIPPED: MaterialX's Python package is not installed; {skipped}");
+    }
+    installed
 }
 
 /// Runs `tests/support/<script>` with `request` as JSON on its stdin, and
@@ -33,4 +52,21 @@ pub fn run_script(script: &str, request: serde_json::Value) -> serde_json::Value
     writer.join().unwrap().expect("the request is written");
     assert!(output.status.success(), "the MaterialX script failed: {:?}", output.status);
     serde_json::from_slice(&output.stdout).expect("the MaterialX script answers JSON")
+}
+
+mod tests {
+    use super::require;
+
+    #[test]
+    fn missing_materialx_is_skipped_outside_ci() {
+        assert!(require(true, false, "nothing"));
+        assert!(require(true, true, "nothing"));
+        assert!(!require(false, false, "nothing (this is the skip's own test)"));
+    }
+
+    #[test]
+    #[should_panic(expected = "MaterialX's Python package is not installed")]
+    fn missing_materialx_fails_under_ci() {
+        require(false, true, "nothing");
+    }
 }

@@ -4,7 +4,8 @@
 //! and read its own printing back to the same value.
 //!
 //! MaterialX's answers come from its Python bindings
-//! (`support/materialx_values.py`); without them, only mtlx's own checks run.
+//! (`support/materialx_values.py`); without them, only mtlx's own checks run
+//! (after a loud note), except under `CI`, where their absence is a failure.
 //!
 //! Known departures, not counted as disagreements:
 //! - `color3array`, `color4array` and `vector{2,3,4}array`: MaterialX keeps
@@ -67,10 +68,9 @@ fn samples() -> Vec<Sample> {
 }
 
 /// MaterialX's canonical strings for every sample's values, or `None` when
-/// its Python bindings are not installed.
+/// its Python bindings are not installed (a failure under `CI`).
 fn materialx_answers(samples: &[Sample]) -> Option<Vec<Vec<serde_json::Value>>> {
-    if !support::materialx::installed() {
-        eprintln!("SKIPPED: MaterialX's Python bindings are not installed; values are not compared with MaterialX");
+    if !support::materialx::available("values are not compared with MaterialX") {
         return None;
     }
     let request: Vec<_> = samples
@@ -110,12 +110,10 @@ fn corpus_values_read_and_print_as_materialx() {
                     failures.push(format!("{file} {path} ({ty} {text:?}): printed {value} reads as {again:?}"));
                 }
             }
-            let Some(answers) = &answers else {
-                if let Err(e) = &ours {
-                    failures.push(format!("{file} {path}: {e}"));
-                }
-                continue;
-            };
+            // Without MaterialX, whether a value is to be accepted is not
+            // known: the corpus holds defaults MaterialX rejects too
+            // (`"Nworld"` for a vector3, `""` for a float).
+            let Some(answers) = &answers else { continue };
             let theirs = answers[index][i].as_str();
             compared += 1;
             if kept_as_text_by_materialx(ty) {
