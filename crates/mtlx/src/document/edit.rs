@@ -199,8 +199,8 @@ impl Document {
     /// end of the attribute vector; [`Document::close_attrs_read`] then
     /// counts them in. Saves moving and counting per attribute.
     #[inline]
-    pub(crate) fn push_attr_of_last(&mut self, name: &str, value: TextRef, span: Span) {
-        let sym = self.symbols.intern(name);
+    pub(crate) fn push_attr_of_last(&mut self, name: &[u8], value: TextRef, span: Span) {
+        let sym = self.symbols.intern_bytes(name);
         self.attrs.push(AttrData { name: sym, value, span });
     }
 

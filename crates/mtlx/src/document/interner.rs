@@ -88,8 +88,7 @@ const WELL_KNOWN: [&str; 66] = [
 /// The symbol of a [`WELL_KNOWN`] string. Length, first and last byte
 /// single out one candidate (rarely two), so one comparison settles it.
 #[inline]
-fn well_known(s: &str) -> Option<Sym> {
-    let b = s.as_bytes();
+fn well_known(b: &[u8]) -> Option<Sym> {
     let (&first, &last) = (b.first()?, b.last()?);
     let index = match (b.len(), first, last) {
         (3, b'a', b'd') => 59,
@@ -116,9 +115,9 @@ fn well_known(s: &str) -> Option<Sym> {
         (6, b't', b't') => 24,
         (6, b'u', b'e') => 32,
         (7, b'c', b't') => {
-            if s == WELL_KNOWN[20] {
+            if b == WELL_KNOWN[20].as_bytes() {
                 20
-            } else if s == WELL_KNOWN[56] {
+            } else if b == WELL_KNOWN[56].as_bytes() {
                 56
             } else {
                 return None;
@@ -206,9 +205,20 @@ fn hash(s: &str) -> u64 {
 impl Interner {
     #[inline]
     pub(crate) fn intern(&mut self, s: &str) -> Sym {
-        match well_known(s) {
+        match well_known(s.as_bytes()) {
             Some(sym) => sym,
             None => self.intern_other(s),
+        }
+    }
+
+    /// [`Interner::intern`] of a name the reader found in UTF-8 text
+    /// (bytes that are not UTF-8, which the reader never hands over, are
+    /// interned as their lossy conversion).
+    #[inline]
+    pub(crate) fn intern_bytes(&mut self, b: &[u8]) -> Sym {
+        match well_known(b) {
+            Some(sym) => sym,
+            None => self.intern_other(&String::from_utf8_lossy(b)),
         }
     }
 
@@ -230,7 +240,7 @@ impl Interner {
 
     #[inline]
     pub(crate) fn get(&self, s: &str) -> Option<Sym> {
-        well_known(s)
+        well_known(s.as_bytes())
             .or_else(|| self.table.find(hash(s), |sym| &*self.strings[sym.0 as usize - WELL_KNOWN.len()] == s).copied())
     }
 
@@ -252,13 +262,13 @@ mod tests {
     fn well_known_strings_have_their_positions() {
         let mut interner = Interner::default();
         for (i, s) in WELL_KNOWN.iter().enumerate() {
-            assert_eq!(well_known(s), Some(Sym(i as u32)));
+            assert_eq!(well_known(s.as_bytes()), Some(Sym(i as u32)));
             assert_eq!(interner.intern(s), Sym(i as u32));
             assert_eq!(interner.resolve(Sym(i as u32)), *s);
         }
         // Same length and end bytes as well-known strings, different middles.
         for s in ["tyqe", "vaxue", "uinXme", "nodenXme", "interfacenXme", "standard_surfXce"] {
-            assert_eq!(well_known(s), None, "{s}");
+            assert_eq!(well_known(s.as_bytes()), None, "{s}");
         }
         let other = interner.intern("texcoord");
         assert_eq!(other, Sym(WELL_KNOWN.len() as u32));

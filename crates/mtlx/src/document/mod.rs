@@ -84,7 +84,7 @@ impl TextRef {
 
     /// Whether the text is empty.
     #[inline]
-    fn is_empty(self) -> bool {
+    pub(crate) fn is_empty(self) -> bool {
         self.len == 0
     }
 }
@@ -250,6 +250,12 @@ impl Document {
         }
         let (start, len) = (r.start as usize, (r.len & !IN_FILE) as usize);
         self.files.get(file as usize).and_then(|f| f.utf8()).and_then(|t| t.get(start..start + len)).unwrap_or("")
+    }
+
+    /// Text `r` of an element read from `file`, for the reader.
+    #[inline]
+    pub(crate) fn text_of(&self, file: FileId, r: TextRef) -> &str {
+        self.text_in(file.0, r)
     }
 
     /// The name (or content) of an element.

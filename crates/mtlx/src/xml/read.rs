@@ -326,7 +326,7 @@ struct Reading<'s, 'd> {
     stack: Vec<Frame<'s>>,
     /// The attributes of the current tag; reused for every element, so
     /// reading allocates per document, not per attribute.
-    attrs: Vec<Attribute<'s>>,
+    attrs: Vec<Attribute>,
     seen_root: bool,
     pending: PendingText,
     root_attrs: Vec<(String, String)>,
@@ -383,16 +383,17 @@ impl<'s> Reading<'s, '_> {
                 Token::Comment { content, span } => self.comment(content, span)?,
                 Token::Start { tag, empty, span, decode } => {
                     if decode {
-                        for (_, value, _) in &mut self.attrs {
-                            if let Cow::Borrowed(raw) = *value {
-                                *value = decode_attribute(raw).map_err(|_| Declined)?;
+                        for i in 0..self.attrs.len() {
+                            let raw = self.raw_value(&self.attrs[i]);
+                            if let Cow::Owned(decoded) = decode_attribute(raw).map_err(|_| Declined)? {
+                                self.attrs[i].value = self.doc.store_text(&decoded);
                             }
                         }
                     }
                     // The attributes of other elements are checked on their
                     // interned names once they are pushed (`add_element`).
                     if self.stack.is_empty() || tag == "xi:include" {
-                        check_repeated(self.doc, self.file, &self.attrs)?;
+                        check_repeated(self.doc, self.file, self.text, &self.attrs)?;
                     }
                     self.start_tag(tag, empty, span)?;
                 }
@@ -400,6 +401,27 @@ impl<'s> Reading<'s, '_> {
             }
         }
         Ok(())
+    }
+
+    /// The name of attribute `a` of the current tag.
+    #[inline]
+    fn key(&self, a: &Attribute) -> &'s [u8] {
+        self.text.as_bytes().get(a.key_start as usize..a.key_end as usize).unwrap_or_default()
+    }
+
+    /// The name of attribute `a` of the current tag, as text.
+    fn key_str(&self, a: &Attribute) -> &'s str {
+        key_str(self.text, a)
+    }
+
+    /// The raw text of the value of attribute `a`, before any decoding.
+    fn raw_value(&self, a: &Attribute) -> &'s str {
+        raw_value(self.text, self.base, a)
+    }
+
+    /// The value of attribute `a`, decoded.
+    fn value(&self, a: &Attribute) -> &str {
+        self.doc.text_of(self.file, a.value)
     }
 
     /// `s` for an element of this file: where it stands in the file if it
@@ -465,20 +487,19 @@ impl<'s> Reading<'s, '_> {
                 );
             }
             self.seen_root = true;
-            let version = self.attrs.iter().find(|(k, _, _)| *k == "version").map(|(_, v, _)| v.to_string());
+            let version = self.attrs.iter().find(|a| self.key(a) == b"version").map(|a| self.value(a).to_owned());
             self.doc.file_mut(file).set_version(version);
             if self.include.is_none() {
                 self.doc.set_origin(ElementId::ROOT, file, span);
                 for i in 0..self.attrs.len() {
-                    let (k, _, vspan) = &self.attrs[i];
-                    if *k != "name" {
-                        let (k, vspan) = (*k, *vspan);
-                        let v = self.value_ref(i);
-                        self.doc.push_attr_read(ElementId::ROOT, k, v, vspan);
+                    let a = self.attrs[i];
+                    if self.key(&a) != b"name" {
+                        self.doc.push_attr_read(ElementId::ROOT, self.key_str(&a), a.value, a.span);
                     }
                 }
             } else {
-                self.root_attrs = self.attrs.iter().map(|(k, v, _)| ((*k).to_owned(), v.to_string())).collect();
+                self.root_attrs =
+                    self.attrs.iter().map(|a| (self.key_str(a).to_owned(), self.value(a).to_owned())).collect();
             }
             if !is_empty {
                 let element = if self.include.is_none() { ElementId::ROOT } else { self.parent };
@@ -501,16 +522,17 @@ impl<'s> Reading<'s, '_> {
         let id = if tag == "xi:include" {
             let id = self.add_element(scope, ElementKind::Include, tag, TextRef::default(), span)?;
             let attrs = std::mem::take(&mut self.attrs);
+            let href = attrs.iter().find(|a| self.key(a) == b"href").map(|a| self.value(a).to_owned());
             let resolved =
-                resolve_include(self.doc, file, id, scope, &attrs, start, self.chain, self.options, self.tokenizer);
+                resolve_include(self.doc, file, id, scope, href, start, self.chain, self.options, self.tokenizer);
             self.attrs = attrs;
             resolved?;
             id
         } else {
             let parent_kind = self.doc.kind(scope);
             let kind = if tag == "materialx" { ElementKind::Generic } else { ElementKind::classify(tag, parent_kind) };
-            let name = match self.attrs.iter().position(|(k, _, _)| *k == "name") {
-                Some(i) if !self.attrs[i].1.is_empty() => self.value_ref(i),
+            let name = match self.attrs.iter().find(|a| self.key(a) == b"name") {
+                Some(a) if !a.value.is_empty() => a.value,
                 // MaterialX names an unnamed element after its category.
                 _ => {
                     let name = self.doc.unique_child_name(scope, &format!("{tag}1"));
@@ -528,18 +550,6 @@ impl<'s> Reading<'s, '_> {
         Ok(())
     }
 
-    /// The value of attribute `i` of the current tag in the text buffer.
-    fn value_ref(&mut self, i: usize) -> TextRef {
-        match self.attrs[i] {
-            // A value that needed no decoding is the raw text at its span.
-            (_, Cow::Borrowed(v), span) => match TextRef::in_file(span.start as usize, v.len()) {
-                Some(r) if span.range().len() == v.len() => r,
-                _ => self.doc.store_text(v),
-            },
-            (_, Cow::Owned(ref v), _) => self.doc.store_text(v),
-        }
-    }
-
     /// Adds the element and its attributes; declines an attribute repeated
     /// in the tag (the quick-xml path has checked that already, and reports it).
     fn add_element(
@@ -553,11 +563,10 @@ impl<'s> Reading<'s, '_> {
         let id = self.doc.push_read(scope, kind, tag, name, Some((self.file, span)));
         let mut names = 0;
         for i in 0..self.attrs.len() {
-            let (k, _, vspan) = &self.attrs[i];
-            if *k != "name" || kind == ElementKind::Include {
-                let (k, vspan) = (*k, *vspan);
-                let v = self.value_ref(i);
-                self.doc.push_attr_of_last(k, v, vspan);
+            let a = self.attrs[i];
+            let key = self.key(&a);
+            if key != b"name" || kind == ElementKind::Include {
+                self.doc.push_attr_of_last(key, a.value, a.span);
             } else {
                 names += 1;
             }
@@ -620,14 +629,14 @@ fn within<'s>(whole: &'s str, part: &str) -> &'s str {
     whole.get(offset..offset.wrapping_add(part.len())).unwrap_or("")
 }
 
-fn parse_attributes<'s>(
-    doc: &Document,
+fn parse_attributes(
+    doc: &mut Document,
     file: FileId,
     e: &BytesStart<'_>,
-    text: &'s str,
+    text: &str,
     base: usize,
     tag_start: usize,
-    out: &mut Vec<Attribute<'s>>,
+    out: &mut Vec<Attribute>,
 ) -> Result<(), ReadError> {
     out.clear();
     // quick-xml's duplicate check is quadratic in the attribute count; ours
@@ -645,25 +654,54 @@ fn parse_attributes<'s>(
             syntax(doc, file, tag_start + 1 + offset, format!("bad attribute: {err}"))
         })?;
         let key = within(text, attr.key.0);
+        let key_start = offset_in(text, key);
         let raw = within(text, &attr.value);
         // The value is a slice of the source: its offset there is its span.
-        let value_start = base + (raw.as_ptr() as usize).wrapping_sub(text.as_ptr() as usize);
+        let value_start = base + offset_in(text, raw);
         let span = Span::new(value_start, value_start + raw.len());
-        let value = decode_attribute(raw)
+        let decoded = decode_attribute(raw)
             .map_err(|BadReference { offset, message }| syntax(doc, file, value_start + offset, message))?;
-        out.push((key, value, span));
+        // What needed decoding, or lies beyond what a reference into the
+        // file can reach, is kept in the document's text buffer.
+        let value = match (&decoded, TextRef::in_file(value_start, raw.len())) {
+            (Cow::Borrowed(_), Some(v)) => v,
+            _ => doc.store_text(&decoded),
+        };
+        let key_end = key_start + key.len();
+        let (Ok(key_start), Ok(key_end)) = (u32::try_from(key_start), u32::try_from(key_end)) else {
+            return Err(syntax(doc, file, tag_start, "the file is too large to read"));
+        };
+        out.push(Attribute { key_start, key_end, value, span });
     }
-    check_repeated(doc, file, out)
+    check_repeated(doc, file, text, out)
+}
+
+/// Where `part`, a slice of `whole`, starts in it.
+fn offset_in(whole: &str, part: &str) -> usize {
+    (part.as_ptr() as usize).wrapping_sub(whole.as_ptr() as usize)
+}
+
+/// The name of attribute `a` of a tag in `text`.
+fn key_str<'s>(text: &'s str, a: &Attribute) -> &'s str {
+    text.get(a.key_start as usize..a.key_end as usize).unwrap_or("")
+}
+
+/// The raw value of attribute `a` of a tag in `text`, which starts at byte
+/// `base` of its file.
+fn raw_value<'s>(text: &'s str, base: usize, a: &Attribute) -> &'s str {
+    let r = a.span.range();
+    text.get(r.start.wrapping_sub(base)..r.end.wrapping_sub(base)).unwrap_or("")
 }
 
 /// XML forbids an attribute repeated in one tag.
-fn check_repeated(doc: &Document, file: FileId, attrs: &[Attribute<'_>]) -> Result<(), ReadError> {
+fn check_repeated(doc: &Document, file: FileId, text: &str, attrs: &[Attribute]) -> Result<(), ReadError> {
     if attrs.len() > 1 {
+        let attrs: Vec<(&str, Span)> = attrs.iter().map(|a| (key_str(text, a), a.span)).collect();
         let duplicate = if attrs.len() <= 16 {
             // Length, first and last byte tell most names apart without
             // comparing them.
             let mut keys = [0u32; 16];
-            for (key, (name, _, _)) in keys.iter_mut().zip(attrs) {
+            for (key, (name, _)) in keys.iter_mut().zip(&attrs) {
                 let b = name.as_bytes();
                 let ends = match (b.first(), b.last()) {
                     (Some(&f), Some(&l)) => u32::from(f) << 8 | u32::from(l),
@@ -677,7 +715,7 @@ fn check_repeated(doc: &Document, file: FileId, attrs: &[Attribute<'_>]) -> Resu
             (0..attrs.len()).find(|&i| !seen.insert(attrs[i].0))
         };
         if let Some(i) = duplicate {
-            return Err(syntax(doc, file, attrs[i].2.range().start, format!("attribute '{}' is repeated", attrs[i].0)));
+            return Err(syntax(doc, file, attrs[i].1.range().start, format!("attribute '{}' is repeated", attrs[i].0)));
         }
     }
     Ok(())
@@ -837,13 +875,13 @@ fn resolve_include(
     file: FileId,
     marker: ElementId,
     scope: ElementId,
-    attrs: &[Attribute<'_>],
+    href: Option<String>,
     at: usize,
     chain: &mut Vec<PathBuf>,
     options: &ReadOptions,
     tokenizer: Tokenizer,
 ) -> Result<(), Failure> {
-    let Some((_, href, _)) = attrs.iter().find(|(k, _, _)| *k == "href") else {
+    let Some(href) = href else {
         return Err(syntax(doc, file, at, "<xi:include> without an href").into());
     };
     if chain.len() > options.max_include_depth {
@@ -851,7 +889,7 @@ fn resolve_include(
             syntax(doc, file, at, format!("includes are nested more than {} deep", options.max_include_depth)).into()
         );
     }
-    let href_path = Path::new(&**href);
+    let href_path = Path::new(&href);
     let outside = href_path.is_absolute()
         || href_path.components().any(|c| matches!(c, Component::ParentDir | Component::Prefix(_)));
     if outside && !options.allow_outside_includes {
@@ -911,4 +949,20 @@ fn describe_xml_error(e: &quick_xml::Error) -> String {
         quick_xml::Error::IllFormed(s) => format!("malformed XML: {s}"),
         other => format!("malformed XML: {other}"),
     }
+}
+
+/// EXPERIMENT: the fast scanner alone over `text`, building nothing.
+#[doc(hidden)]
+pub fn scan_only(text: &str) -> usize {
+    let Ok(mut s) = Scanner::new(text, 0) else { return 0 };
+    let mut attrs = Vec::new();
+    let mut n = 0;
+    loop {
+        match s.next(&mut attrs) {
+            Ok(Token::Eof) | Err(_) => break,
+            Ok(Token::Start { .. }) => n += attrs.len(),
+            Ok(_) => n += 1,
+        }
+    }
+    n
 }

@@ -15,23 +15,36 @@
 //! whatever it accepts, quick-xml reads the same way (the read paths test
 //! compares the two on every corpus file and on generated documents).
 
+use crate::document::TextRef;
 use crate::source::Span;
-use std::borrow::Cow;
 
 /// The scanner met something it does not read; quick-xml reads the file.
 #[derive(Debug)]
 pub(super) struct Declined;
 
-/// One attribute of a start tag: its name, its value (the raw text between
-/// the quotes, until the reader decodes it where it must) and the span of
-/// the value.
-pub(super) type Attribute<'s> = (&'s str, Cow<'s, str>, Span);
+/// One attribute of a start tag, as positions: both read paths hand these
+/// to the builder, which never needs the attribute's text as a `&str`
+/// except to intern its name.
+#[derive(Copy, Clone, Debug)]
+pub(super) struct Attribute {
+    /// The name: bytes `key_start..key_end` of the text being read.
+    pub(super) key_start: u32,
+    pub(super) key_end: u32,
+    /// The value as the document holds it: the raw text in the file when it
+    /// needs no decoding (the scanner always gives that; the reader replaces
+    /// it by decoded text where it must).
+    pub(super) value: TextRef,
+    /// The span of the raw value in the file.
+    pub(super) span: Span,
+}
 
 /// One piece of markup or character data.
 pub(super) enum Token<'s> {
     /// Character data (no references) at `start`.
     Text { text: &'s str, start: usize },
-    /// Whitespace only, holding `breaks` line feeds.
+    /// Whitespace only, holding `breaks` line feeds: at least two (a blank
+    /// line), or the whitespace ends the text. Whitespace between two
+    /// pieces of markup that holds no blank line gives no token.
     Blank { text: &'s str, breaks: usize, start: usize },
     /// A comment, its content and the span of the whole `<!--...-->`.
     Comment { content: &'s str, span: Span },
@@ -45,10 +58,8 @@ pub(super) enum Token<'s> {
     Eof,
 }
 
-/// Bytes that may be part of a name: ASCII letters, digits, `_ : - .`.
-/// Non-ASCII names are left to quick-xml.
-const NAME: u8 = 1;
-/// Bytes that may start a name.
+/// Bytes that may start a name: ASCII letters, `_`, `:`. Names starting
+/// otherwise (non-ASCII ones included) are left to quick-xml.
 const NAME_START: u8 = 2;
 /// XML whitespace.
 const SPACE: u8 = 4;
@@ -61,9 +72,7 @@ const CLASS: [u8; 256] = {
     while b < 256 {
         let c = b as u8;
         if c.is_ascii_alphabetic() || c == b'_' || c == b':' {
-            t[b] = NAME | NAME_START;
-        } else if c.is_ascii_digit() || c == b'-' || c == b'.' {
-            t[b] = NAME;
+            t[b] = NAME_START;
         } else if c == b' ' {
             t[b] = SPACE;
         } else if c == b'\t' || c == b'\n' || c == b'\r' {
@@ -98,6 +107,21 @@ const SPACES: u64 = ONES * b' ' as u64;
 #[inline]
 fn bytes_below(x: u64, n: u8) -> u64 {
     x.wrapping_sub(ONES * n as u64) & !x & HIGHS
+}
+
+/// Whether byte `b` ends a name: control characters, space, `! " # $ % &
+/// ' ( ) * + ,`, and `/ < = >`. Every other byte, non-ASCII ones included,
+/// is part of the name, as it is for quick-xml.
+#[inline]
+fn is_name_stop(b: u8) -> bool {
+    b < b'-' || b == b'/' || (b'<'..=b'>').contains(&b)
+}
+
+/// [`is_name_stop`] on eight bytes: the lowest flagged byte is exact (each
+/// term's lowest flag is, see [`bytes_below`]).
+#[inline]
+fn name_stops(x: u64) -> u64 {
+    bytes_below(x, b'-') | bytes_below(x ^ (ONES * b'/' as u64), 1) | bytes_below(x ^ (ONES * b'<' as u64), 3)
 }
 
 /// Where the value starting at `at` ends (the index of the closing
@@ -146,6 +170,11 @@ impl<'s> Scanner<'s> {
     /// A scanner of `text`, which starts at byte `base` of its file. An XML
     /// declaration at the very start is skipped.
     pub(super) fn new(text: &'s str, base: usize) -> Result<Scanner<'s>, Declined> {
+        // Every position handed out must fit the document's 31-bit text
+        // references; quick-xml reads larger files.
+        if base.saturating_add(text.len()) >= 1 << 31 {
+            return Err(Declined);
+        }
         let mut scanner = Scanner { text, bytes: text.as_bytes(), pos: 0, base };
         if text.starts_with("<?xml") && scanner.bytes.get(5).is_some_and(|&b| class(b) & SPACE != 0) {
             let end = memchr::memmem::find(&scanner.bytes[5..], b"?>").ok_or(Declined)? + 5;
@@ -159,9 +188,9 @@ impl<'s> Scanner<'s> {
     }
 
     /// The next token; a start tag's attributes go to `attrs` (cleared first).
-    pub(super) fn next(&mut self, attrs: &mut Vec<Attribute<'s>>) -> Result<Token<'s>, Declined> {
+    pub(super) fn next(&mut self, attrs: &mut Vec<Attribute>) -> Result<Token<'s>, Declined> {
         let bytes = self.bytes;
-        let start = self.pos;
+        let mut start = self.pos;
         if start >= bytes.len() {
             return Ok(Token::Eof);
         }
@@ -188,17 +217,22 @@ impl<'s> Scanner<'s> {
                     _ => break,
                 }
             }
-            if i == bytes.len() || bytes[i] == b'<' {
+            if i < bytes.len() && bytes[i] == b'<' && breaks <= 1 {
+                // Indentation between two pieces of markup: what the reader
+                // keeps of whitespace is blank lines, and this holds none.
+                start = i;
+            } else if i == bytes.len() || bytes[i] == b'<' {
                 self.pos = i;
                 return Ok(Token::Blank { text: &self.text[start..i], breaks, start: self.base + start });
+            } else {
+                let end = memchr::memchr(b'<', &bytes[i..]).map_or(bytes.len(), |j| i + j);
+                let text = &self.text[start..end];
+                if memchr::memchr(b'&', text.as_bytes()).is_some() {
+                    return Err(Declined);
+                }
+                self.pos = end;
+                return Ok(Token::Text { text, start: self.base + start });
             }
-            let end = memchr::memchr(b'<', &bytes[i..]).map_or(bytes.len(), |j| i + j);
-            let text = &self.text[start..end];
-            if memchr::memchr(b'&', text.as_bytes()).is_some() {
-                return Err(Declined);
-            }
-            self.pos = end;
-            return Ok(Token::Text { text, start: self.base + start });
         }
         match bytes.get(start + 1) {
             Some(b'/') => self.end_tag(start),
@@ -208,15 +242,26 @@ impl<'s> Scanner<'s> {
         }
     }
 
-    /// A name starting at `at` (which must start one); returns its end.
+    /// A name starting at `at` (which must start one); returns its end: the
+    /// first byte that quick-xml, too, ends a name at (whitespace, `=`), or
+    /// that the scanner wants to see only outside names (`/ < >`, quotes,
+    /// `&`). What lies between is the name as quick-xml reads it, so names
+    /// are found eight bytes at a time and not checked byte by byte.
     #[inline]
     fn name_end(&self, at: usize) -> Result<usize, Declined> {
         let bytes = self.bytes;
         if bytes.get(at).is_none_or(|&b| class(b) & NAME_START == 0) {
             return Err(Declined);
         }
-        let rest = &bytes[at + 1..];
-        Ok(at + 1 + rest.iter().position(|&b| class(b) & NAME == 0).unwrap_or(rest.len()))
+        let mut j = at + 1;
+        while let Some(x) = chunk(bytes, j) {
+            let stops = name_stops(x);
+            if stops != 0 {
+                return Ok(j + (stops.trailing_zeros() / 8) as usize);
+            }
+            j += 8;
+        }
+        Ok(j + bytes[j..].iter().position(|&b| is_name_stop(b)).unwrap_or(bytes.len() - j))
     }
 
     fn end_tag(&mut self, start: usize) -> Result<Token<'s>, Declined> {
@@ -255,7 +300,7 @@ impl<'s> Scanner<'s> {
         Ok(Token::Comment { content, span: Span::new(self.base + start, self.base + end + 3) })
     }
 
-    fn start_tag(&mut self, start: usize, attrs: &mut Vec<Attribute<'s>>) -> Result<Token<'s>, Declined> {
+    fn start_tag(&mut self, start: usize, attrs: &mut Vec<Attribute>) -> Result<Token<'s>, Declined> {
         attrs.clear();
         let bytes = self.bytes;
         let name_end = self.name_end(start + 1)?;
@@ -289,7 +334,6 @@ impl<'s> Scanner<'s> {
                 None => return Err(Declined),
             }
             let key_end = self.name_end(i)?;
-            let key = &self.text[i..key_end];
             // `key="value"` or `key='value'`, with nothing around the `=`.
             let quote = match (bytes.get(key_end), bytes.get(key_end + 1)) {
                 (Some(b'='), Some(&q @ (b'"' | b'\''))) => q,
@@ -298,11 +342,10 @@ impl<'s> Scanner<'s> {
             let value_start = key_end + 2;
             let (j, special) = value_end(bytes, value_start, quote).ok_or(Declined)?;
             decode |= special;
-            attrs.push((
-                key,
-                Cow::Borrowed(&self.text[value_start..j]),
-                Span::new(self.base + value_start, self.base + j),
-            ));
+            // Offsets fit: `new` declines texts that could overflow them.
+            let span = Span::new(self.base + value_start, self.base + j);
+            let value = TextRef::in_file(span.start as usize, j - value_start).ok_or(Declined)?;
+            attrs.push(Attribute { key_start: i as u32, key_end: key_end as u32, value, span });
             i = j + 1;
         }
     }
@@ -335,7 +378,13 @@ mod tests {
                 Token::Blank { text, breaks, start } => format!("blank@{start}/{breaks}:{text:?}"),
                 Token::Comment { content, span } => format!("comment{:?}:{content}", span.range()),
                 Token::Start { tag, empty, span, decode } => {
-                    let attrs: Vec<String> = attrs.iter().map(|(k, v, s)| format!("{k}={v}@{}", s.start)).collect();
+                    let attrs: Vec<String> = attrs
+                        .iter()
+                        .map(|a| {
+                            let key = &text[a.key_start as usize..a.key_end as usize];
+                            format!("{key}={}@{}", &text[a.span.range()], a.span.start)
+                        })
+                        .collect();
                     format!("start{:?}:{tag} {} empty={empty} decode={decode}", span.range(), attrs.join(" "))
                 }
                 Token::End { tag, start } => format!("end@{start}:{tag}"),
@@ -352,13 +401,9 @@ mod tests {
         assert_eq!(
             got,
             [
-                "blank@21/1:\"\\n\"",
                 "start22..48:materialx version=1.39@42 empty=false decode=false",
-                "blank@48/1:\"\\n  \"",
                 "comment51..61: c ",
-                "blank@61/1:\"\\n  \"",
                 "start64..107:image file=grid.<UDIM>.png@77 a=x&amp;y@97 empty=true decode=true",
-                "blank@107/1:\"\\n\"",
                 "end@108:materialx",
             ]
         );
@@ -388,6 +433,39 @@ mod tests {
     }
 
     #[test]
+    fn names_end_where_quick_xml_ends_them_at_every_length() {
+        // Across the eight-byte steps, and names holding bytes that XML
+        // allows in names (digits, `- . : _`, non-ASCII).
+        for len in 1..20 {
+            let name: String = "n-1.b:c_déf0123456789xyz".chars().take(len).collect();
+            let text = format!("<{name} {name}=\"v\"/>\n<{name}>x</{name}>");
+            let got = tokens(&text).unwrap_or_else(|_| panic!("declined {text:?}"));
+            assert!(got[0].contains(&format!(":{name} {name}=v@")), "{got:?}");
+            assert_eq!(
+                got.last().map(String::as_str),
+                Some(format!("end@{}:{name}", text.len() - name.len() - 3).as_str())
+            );
+        }
+    }
+
+    #[test]
+    fn whitespace_between_markup_is_a_token_only_when_it_holds_a_blank_line() {
+        let got = tokens("<materialx>\n  <a/>\n\n  <b/> \t <c/>\n</materialx>\n").unwrap();
+        assert_eq!(
+            got,
+            [
+                "start0..11:materialx  empty=false decode=false",
+                "start14..18:a  empty=true decode=false",
+                "blank@18/2:\"\\n\\n  \"",
+                "start22..26:b  empty=true decode=false",
+                "start29..33:c  empty=true decode=false",
+                "end@34:materialx",
+                "blank@46/1:\"\\n\"",
+            ]
+        );
+    }
+
+    #[test]
     fn declines_what_it_does_not_read() {
         for text in [
             "<!DOCTYPE x><materialx/>",
@@ -401,7 +479,11 @@ mod tests {
             "<materialx></materialx >",
             "<materialx><!-- a -- b --></materialx>",
             "<materialx><!-- a ---></materialx>",
-            "<matérialx/>",
+            "<ématerialx/>",
+            "<materialx a\"b=\"1\"/>",
+            "<materialx a/b=\"1\"/>",
+            "<materialx a<b=\"1\"/>",
+            "<materialx a&amp;b=\"1\"/>",
             "<materialx/ >",
             "<materialx",
             "< materialx/>",
