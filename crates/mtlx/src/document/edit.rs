@@ -1,6 +1,7 @@
 //! Mutations of the arena: every change to a document goes through here, so
 //! the name index and the revision counter are always right.
 
+use super::interner::Sym;
 use super::{
     AttrData, AttrRange, ChildIndex, Document, ElementData, ElementId, ElementKind, FLAG_DUPLICATE, FLAG_REMOVED,
     NO_FILE, SCAN_LIMIT, TextRef, WIDE, name_hash,
@@ -146,7 +147,30 @@ impl Document {
         name_ref: TextRef,
         origin: Option<(FileId, Span)>,
     ) -> ElementId {
+        let attrs_start = self.attrs.len();
+        self.push_read_with_attrs(parent, kind, category, name_ref, origin, attrs_start)
+    }
+
+    /// How many attribute records the document holds: where the records
+    /// that [`Document::push_attr_of_next`] appends start.
+    pub(crate) fn attr_records(&self) -> usize {
+        self.attrs.len()
+    }
+
+    /// [`Document::push_read`] of an element whose attributes are the
+    /// records from `attrs_start` to the end, which
+    /// [`Document::push_attr_of_next`] appended.
+    pub(crate) fn push_read_with_attrs(
+        &mut self,
+        parent: ElementId,
+        kind: ElementKind,
+        category: &str,
+        name_ref: TextRef,
+        origin: Option<(FileId, Span)>,
+        attrs_start: usize,
+    ) -> ElementId {
         let category = self.symbols.intern(category);
+        let attrs = AttrRange { start: attrs_start as u32, len: (self.attrs.len() - attrs_start) as u32 };
         let (file, span) = origin.map_or((NO_FILE, Span::default()), |(f, s)| (f.0, s));
         let id = ElementId::from_index(self.elements.len());
         // Linked last under `parent` as it is made (what `link` does for
@@ -157,7 +181,7 @@ impl Document {
             flags: 0,
             category,
             name: name_ref,
-            attrs: AttrRange { start: self.attrs.len() as u32, len: 0 },
+            attrs,
             parent: Some(parent),
             first_child: None,
             last_child: None,
@@ -194,53 +218,23 @@ impl Document {
         self.data_mut(id).attrs.len += 1;
     }
 
-    /// Appends an attribute record for the element the reader pushed last,
-    /// whose records (none yet, or only those pushed this way) are at the
-    /// end of the attribute vector; [`Document::close_attrs_read`] then
-    /// counts them in. Saves moving and counting per attribute.
+    /// Appends an attribute record for the element the reader pushes next
+    /// (with [`Document::push_read_with_attrs`]), so that the records are
+    /// written once, in place. `seen` gathers the names of the element's
+    /// records; returns `false` if this one repeats a common name, which
+    /// XML forbids (repeated rare names are found by
+    /// [`Document::repeats_rare_attribute`]).
     #[inline]
-    pub(crate) fn push_attr_of_last(&mut self, name: &[u8], value: TextRef, span: Span) {
+    pub(crate) fn push_attr_of_next(&mut self, name: &[u8], value: TextRef, span: Span, seen: &mut AttrNames) -> bool {
         let sym = self.symbols.intern_bytes(name);
         self.attrs.push(AttrData { name: sym, value, span });
+        seen.add(sym)
     }
 
-    /// Gives `id`, the element pushed last, the records that
-    /// [`Document::push_attr_of_last`] appended since.
-    pub(crate) fn close_attrs_read(&mut self, id: ElementId) {
-        let end = self.attrs.len() as u32;
-        let r = &mut self.data_mut(id).attrs;
-        r.len = end - r.start;
-    }
-
-    /// Whether two attributes of `id` have one name, which XML forbids.
-    /// Compares the interned names: the common ones have symbols below 128,
-    /// so one bit each tells them apart without looking at their text.
-    pub(crate) fn has_repeated_attribute(&self, id: ElementId) -> bool {
-        let r = self.data(id).attrs;
-        let attrs = &self.attrs[r.start as usize..(r.start + r.len) as usize];
-        if attrs.len() < 2 {
-            return false;
-        }
-        let (mut low, mut high) = (0u64, 0u64);
-        let mut rare = false;
-        for a in attrs {
-            let s = a.name.0;
-            let (seen, bit) = match s {
-                0..64 => (&mut low, 1u64 << s),
-                64..128 => (&mut high, 1u64 << (s - 64)),
-                _ => {
-                    rare = true;
-                    continue;
-                }
-            };
-            if *seen & bit != 0 {
-                return true;
-            }
-            *seen |= bit;
-        }
-        if !rare {
-            return false;
-        }
+    /// Whether two of the records from `start` to the end have one name,
+    /// once [`AttrNames`] saw a rare one.
+    pub(crate) fn repeats_rare_attribute(&self, start: usize) -> bool {
+        let attrs = self.attrs.get(start..).unwrap_or_default();
         if attrs.len() <= 16 {
             return (1..attrs.len())
                 .any(|i| attrs[i].name.0 >= 128 && attrs[..i].iter().any(|a| a.name == attrs[i].name));
@@ -1055,5 +1049,35 @@ mod tests {
         let first = doc.add_element(n, "input", "", Position::Last).unwrap();
         let second = doc.add_element(n, "input", "", Position::Last).unwrap();
         assert_eq!((doc.name(first), doc.name(second)), ("input1", "input2"));
+    }
+}
+
+/// The names of one element's attribute records as the reader pushes them.
+/// The common names have symbols below 128, so one bit each tells them
+/// apart without looking at their text; rare names are only noted.
+#[derive(Default)]
+pub(crate) struct AttrNames {
+    low: u64,
+    high: u64,
+    /// A name with a symbol of 128 or more was seen.
+    pub(crate) rare: bool,
+}
+
+impl AttrNames {
+    /// Notes `sym`; `false` if it is a common name noted before.
+    #[inline]
+    fn add(&mut self, sym: Sym) -> bool {
+        let s = sym.0;
+        let (seen, bit) = match s {
+            0..64 => (&mut self.low, 1u64 << s),
+            64..128 => (&mut self.high, 1u64 << (s - 64)),
+            _ => {
+                self.rare = true;
+                return true;
+            }
+        };
+        let fresh = *seen & bit == 0;
+        *seen |= bit;
+        fresh
     }
 }

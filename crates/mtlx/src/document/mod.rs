@@ -35,7 +35,7 @@ mod kind;
 mod path;
 mod views;
 
-pub(crate) use edit::is_xml_name;
+pub(crate) use edit::{AttrNames, is_xml_name};
 pub use edit::{EditError, Position, increment_name};
 pub use id::ElementId;
 pub use kind::ElementKind;

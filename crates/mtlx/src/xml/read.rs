@@ -25,7 +25,7 @@
 
 use super::escape::{BadReference, decode_attribute, decode_text};
 use super::scan::{Attribute, Declined, Scanner, Token};
-use crate::document::{Document, ElementId, ElementKind, Position, TextRef};
+use crate::document::{AttrNames, Document, ElementId, ElementKind, Position, TextRef};
 use crate::source::{FileId, SourceFile, Span};
 use quick_xml::events::{BytesStart, Event};
 use quick_xml::reader::Reader;
@@ -520,7 +520,7 @@ impl<'s> Reading<'s, '_> {
         }
         let scope = self.stack.last().map_or(self.parent, |f| f.element);
         let id = if tag == "xi:include" {
-            let id = self.add_element(scope, ElementKind::Include, tag, TextRef::default(), span)?;
+            let id = self.add_element(scope, ElementKind::Include, tag, span)?;
             let attrs = std::mem::take(&mut self.attrs);
             let href = attrs.iter().find(|a| self.key(a) == b"href").map(|a| self.value(a).to_owned());
             let resolved =
@@ -531,15 +531,7 @@ impl<'s> Reading<'s, '_> {
         } else {
             let parent_kind = self.doc.kind(scope);
             let kind = if tag == "materialx" { ElementKind::Generic } else { ElementKind::classify(tag, parent_kind) };
-            let name = match self.attrs.iter().find(|a| self.key(a) == b"name") {
-                Some(a) if !a.value.is_empty() => a.value,
-                // MaterialX names an unnamed element after its category.
-                _ => {
-                    let name = self.doc.unique_child_name(scope, &format!("{tag}1"));
-                    self.doc.store_text(&name)
-                }
-            };
-            self.add_element(scope, kind, tag, name, span)?
+            self.add_element(scope, kind, tag, span)?
         };
         if depth == 1 {
             self.mark_included(id);
@@ -550,32 +542,43 @@ impl<'s> Reading<'s, '_> {
         Ok(())
     }
 
-    /// Adds the element and its attributes; declines an attribute repeated
-    /// in the tag (the quick-xml path has checked that already, and reports it).
+    /// Adds the element and its attributes (its `name` is the element's
+    /// name, except on an include directive); declines an attribute
+    /// repeated in the tag (the quick-xml path has checked that already,
+    /// and reports it).
     fn add_element(
         &mut self,
         scope: ElementId,
         kind: ElementKind,
         tag: &str,
-        name: TextRef,
         span: Span,
     ) -> Result<ElementId, Declined> {
-        let id = self.doc.push_read(scope, kind, tag, name, Some((self.file, span)));
-        let mut names = 0;
+        let first = self.doc.attr_records();
+        let mut seen = AttrNames::default();
+        let mut name = None;
+        let mut fresh = true;
         for i in 0..self.attrs.len() {
             let a = self.attrs[i];
             let key = self.key(&a);
-            if key != b"name" || kind == ElementKind::Include {
-                self.doc.push_attr_of_last(key, a.value, a.span);
+            if key == b"name" && kind != ElementKind::Include {
+                fresh &= name.replace(a.value).is_none();
             } else {
-                names += 1;
+                fresh &= self.doc.push_attr_of_next(key, a.value, a.span, &mut seen);
             }
         }
-        self.doc.close_attrs_read(id);
-        if names > 1 || self.doc.has_repeated_attribute(id) {
+        if !fresh || (seen.rare && self.doc.repeats_rare_attribute(first)) {
             return Err(Declined);
         }
-        Ok(id)
+        let name = match name {
+            Some(value) if !value.is_empty() => value,
+            Some(_) | None if kind == ElementKind::Include => TextRef::default(),
+            // MaterialX names an unnamed element after its category.
+            _ => {
+                let name = self.doc.unique_child_name(scope, &format!("{tag}1"));
+                self.doc.store_text(&name)
+            }
+        };
+        Ok(self.doc.push_read_with_attrs(scope, kind, tag, name, Some((self.file, span)), first))
     }
 
     fn end_tag(&mut self, tag: &str, start: usize) -> Result<(), ReadError> {
