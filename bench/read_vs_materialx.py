@@ -73,12 +73,13 @@ def main():
     size = sum(os.path.getsize(f) for f in files)
     exe = build_mtlx()
     # Interleave them so machine noise falls on all alike.
-    mx_times, rs_times, qx_times, tok_times = [], [], [], []
+    mx_times, rs_times, qx_times, tok_times, scan_times = [], [], [], [], []
     for _ in range(3):
         mx_times.append(time_materialx(files, args.repeats))
         rs_times.append(time_mtlx(exe, files, args.repeats))
         qx_times.append(time_mtlx(exe, files, args.repeats, "quick-xml"))
         tok_times.append(time_mtlx(exe, files, args.repeats, "tokenize"))
+        scan_times.append(time_mtlx(exe, files, args.repeats, "scan"))
     mx_best, rs_best = min(mx_times), min(rs_times)
     print(f"files: {len(files)}, {size / 1e6:.2f} MB")
     print(f"MaterialX readFromXmlFile: {mx_best * 1e3:8.2f} ms")
@@ -87,6 +88,7 @@ def main():
     print("for reference, in the same run:")
     print(f"  mtlx, quick-xml path only:     {min(qx_times) * 1e3:8.2f} ms")
     print(f"  quick-xml tokenizer + attributes, nothing built: {min(tok_times) * 1e3:8.2f} ms")
+    print(f"  mtlx's own scanner alone, nothing built:         {min(scan_times) * 1e3:8.2f} ms")
 
 
 if __name__ == "__main__":

@@ -1,18 +1,21 @@
 //! Times reading documents in-process, for bench/read_vs_materialx.py:
-//! `read_timing [--path fast|quick-xml|tokenize] REPEATS FILE...` prints the
+//! `read_timing [--path fast|quick-xml|tokenize|scan|clone] REPEATS FILE...` prints the
 //! best time per pass, in seconds, over REPEATS passes that each read every
 //! FILE from memory.
 //!
 //! `fast` (the default) is the reader as it is used: the fast scanner, with
 //! quick-xml for what it declines. `quick-xml` is the quick-xml path alone,
 //! and `tokenize` quick-xml's tokenizer with its attribute iterator and
-//! nothing built: the floor of a reader on quick-xml.
+//! nothing built: the floor of a reader on quick-xml. `scan` is the fast
+//! scanner alone (UTF-8 check included), building nothing, and `clone` the
+//! copy of the bytes that every `fast` and `quick-xml` pass makes, so that
+//! what building the document costs can be told apart.
 
 use mtlx::{ReadOptions, read_bytes};
 use std::path::PathBuf;
 use std::time::Instant;
 
-const USAGE: &str = "usage: read_timing [--path fast|quick-xml|tokenize] REPEATS FILE...";
+const USAGE: &str = "usage: read_timing [--path fast|quick-xml|tokenize|scan|clone] REPEATS FILE...";
 
 fn tokenize(bytes: &[u8]) {
     let mut reader = quick_xml::Reader::from_reader(bytes);
@@ -54,6 +57,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                     std::hint::black_box(mtlx::xml::read::read_bytes_quick_xml(bytes.clone(), file, &options).ok());
                 }
                 "tokenize" => tokenize(bytes),
+                "scan" => {
+                    let text = std::str::from_utf8(bytes).unwrap_or("");
+                    std::hint::black_box(mtlx::xml::read::scan_fast_only(text));
+                }
+                "clone" => {
+                    std::hint::black_box(bytes.clone());
+                }
                 _ => return Err(USAGE.into()),
             }
         }

@@ -76,6 +76,17 @@ impl TextRef {
         Some(TextRef { start, len: len | IN_FILE })
     }
 
+    /// [`TextRef::in_file`] of a range known to fit: `start + len` below
+    /// 2^31, as the fast reader guarantees for every position it hands out.
+    #[inline]
+    pub(crate) fn in_file_fitting(start: u32, len: u32) -> TextRef {
+        debug_assert!(u64::from(start) + u64::from(len) < u64::from(IN_FILE));
+        if len == 0 {
+            return TextRef::default();
+        }
+        TextRef { start, len: len | IN_FILE }
+    }
+
     /// The length of the text, in bytes.
     #[inline]
     fn byte_len(self) -> usize {

@@ -441,7 +441,13 @@ impl<'s> Reading<'s, '_> {
         self.stack.last().map(|f| f.element)
     }
 
+    #[inline]
     fn flush_text(&mut self) -> Result<(), ReadError> {
+        // Mostly nothing is pending: the fast scanner gives no token for
+        // indentation.
+        if self.pending.start.is_none() {
+            return Ok(());
+        }
         let scope = self.scope();
         flush_text(self.doc, self.file, &mut self.pending, scope, self.include, &self.stack)
     }
@@ -954,18 +960,19 @@ fn describe_xml_error(e: &quick_xml::Error) -> String {
     }
 }
 
-/// EXPERIMENT: the fast scanner alone over `text`, building nothing.
+/// The fast scanner alone over `text`, building nothing: how many tokens
+/// and attributes it finds, or `None` where it declines. For the read
+/// benchmark, which compares it with the whole reader.
 #[doc(hidden)]
-pub fn scan_only(text: &str) -> usize {
-    let Ok(mut s) = Scanner::new(text, 0) else { return 0 };
+pub fn scan_fast_only(text: &str) -> Option<usize> {
+    let mut scanner = Scanner::new(text, 0).ok()?;
     let mut attrs = Vec::new();
-    let mut n = 0;
+    let mut found = 0;
     loop {
-        match s.next(&mut attrs) {
-            Ok(Token::Eof) | Err(_) => break,
-            Ok(Token::Start { .. }) => n += attrs.len(),
-            Ok(_) => n += 1,
+        match scanner.next(&mut attrs).ok()? {
+            Token::Eof => return Some(found),
+            Token::Start { .. } => found += 1 + attrs.len(),
+            _ => found += 1,
         }
     }
-    n
 }

@@ -93,8 +93,10 @@ fn class(b: u8) -> u8 {
 /// Eight bytes at `at`, if there are eight.
 #[inline]
 fn chunk(bytes: &[u8], at: usize) -> Option<u64> {
-    let eight: [u8; 8] = bytes.get(at..at.checked_add(8)?)?.try_into().ok()?;
-    Some(u64::from_le_bytes(eight))
+    // `at` is a position in the text, so `at + 8` cannot overflow; a slice
+    // of eight bytes always converts.
+    let eight = bytes.get(at..at + 8)?;
+    Some(u64::from_le_bytes(eight.try_into().unwrap_or_default()))
 }
 
 const ONES: u64 = 0x0101_0101_0101_0101;
@@ -343,8 +345,9 @@ impl<'s> Scanner<'s> {
             let (j, special) = value_end(bytes, value_start, quote).ok_or(Declined)?;
             decode |= special;
             // Offsets fit: `new` declines texts that could overflow them.
-            let span = Span::new(self.base + value_start, self.base + j);
-            let value = TextRef::in_file(span.start as usize, j - value_start).ok_or(Declined)?;
+            // Positions fit in 31 bits (`new` declines larger texts).
+            let span = Span { start: (self.base + value_start) as u32, end: (self.base + j) as u32 };
+            let value = TextRef::in_file_fitting(span.start, span.end - span.start);
             attrs.push(Attribute { key_start: i as u32, key_end: key_end as u32, value, span });
             i = j + 1;
         }
@@ -359,7 +362,8 @@ impl<'s> Scanner<'s> {
         decode: bool,
     ) -> Result<Token<'s>, Declined> {
         self.pos = end;
-        Ok(Token::Start { tag, empty, span: Span::new(self.base + start, self.base + end), decode })
+        let span = Span { start: (self.base + start) as u32, end: (self.base + end) as u32 };
+        Ok(Token::Start { tag, empty, span, decode })
     }
 }
 
