@@ -276,6 +276,33 @@ pub fn interface_input(doc: &Document, graph: ElementId, name: &str) -> Option<D
     defs.active_input(nodedef, name)
 }
 
+/// The document-scope `<input>` that the `interfacename` of `port` names,
+/// for an input of a node at document scope: `None` for any other port, or
+/// when the document has no `<input>` of that name.
+///
+/// By our rules the document has no interface, so [`connection`] answers
+/// such a binding with [`Broken::NoSuchInterfaceInput`] and validation
+/// rejects it. MaterialX reads it otherwise: `Input::getInterfaceInput`
+/// looks the name up on the nearest enclosing graph element, and the
+/// document is one, so at document scope it finds a top-level `<input>`
+/// (the corpus's `stdlib/nodegraphs/top_level_input.mtlx` binds a node
+/// input that way, and MaterialX validates and renders it). An edit that
+/// must keep what MaterialX computes, such as grouping the node into a new
+/// graph whose interface the binding would name instead, asks this for
+/// what MaterialX reads.
+pub(crate) fn document_scope_interface_input(doc: &Document, port: ElementId) -> Option<ElementId> {
+    if doc.kind(port) != ElementKind::Input {
+        return None;
+    }
+    let owner = doc.parent(port)?;
+    let scope = doc.parent(owner)?;
+    if doc.kind(owner) != ElementKind::Node || doc.kind(scope) != ElementKind::Document {
+        return None;
+    }
+    let name = PortBinding::of(doc, port).interfacename?;
+    doc.child_of_kind(scope, name, ElementKind::Input)
+}
+
 /// The bindings authored on a port, for the one-binding rule.
 #[derive(Copy, Clone, Debug, Default, PartialEq, Eq)]
 pub struct Bindings {

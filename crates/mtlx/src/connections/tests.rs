@@ -150,3 +150,46 @@ fn bindings_count_like_materialx() {
     let b = Bindings::of(&doc, id(&doc, "a/in2"));
     assert!(b.bare_output && b.count() == 1);
 }
+
+const DOCUMENT_INPUT: &str = r#"<?xml version="1.0"?>
+<materialx version="1.39">
+  <input name="tint" type="color3" value="0.2, 0.4, 0.6" />
+  <input name="relayed" type="color3" interfacename="tint" />
+  <multiply name="top" type="color3">
+    <input name="in1" type="color3" interfacename="tint" />
+    <input name="in2" type="color3" interfacename="absent" />
+    <input name="in3" type="color3" interfacename="" />
+  </multiply>
+  <nodegraph name="g">
+    <input name="own" type="color3" value="1, 1, 1" />
+    <multiply name="inner" type="color3">
+      <input name="in1" type="color3" interfacename="tint" />
+      <input name="in2" type="color3" interfacename="own" />
+    </multiply>
+    <output name="out" type="color3" nodename="inner" />
+  </nodegraph>
+  <output name="result" type="color3" nodename="top" />
+</materialx>
+"#;
+
+#[test]
+fn an_interfacename_at_document_scope_names_a_document_input_for_materialx_only() {
+    let doc = read_str(DOCUMENT_INPUT, "document_input.mtlx", &ReadOptions::default()).unwrap();
+    let tint = id(&doc, "tint");
+    let found = |p: &str| document_scope_interface_input(&doc, id(&doc, p));
+    assert_eq!(found("top/in1"), Some(tint));
+    // By our rules the document has no interface: the binding is broken.
+    assert_eq!(
+        connection(&doc, id(&doc, "top/in1")),
+        Err(Broken::NoSuchInterfaceInput { name: "tint".to_owned(), graph: String::new() })
+    );
+    // No document input of that name, or no name.
+    assert_eq!(found("top/in2"), None);
+    assert_eq!(found("top/in3"), None);
+    // Inside a nodegraph the graph's interface answers, never the document's.
+    assert_eq!(found("g/inner/in1"), None);
+    assert_eq!(found("g/inner/in2"), None);
+    // Only inputs of nodes: not a document-scope input, not an output.
+    assert_eq!(found("relayed"), None);
+    assert_eq!(found("result"), None);
+}

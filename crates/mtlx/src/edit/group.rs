@@ -152,7 +152,7 @@ pub fn group_with(
 ) -> Result<Grouped, GroupError> {
     let (scope, members) = check(doc, nodes, name)?;
     let set: FxHashSet<ElementId> = members.iter().copied().collect();
-    let incoming = plan_incoming(doc, scope, &members, &set);
+    let incoming = plan_incoming(doc, &members, &set);
     let outgoing = plan_outgoing(doc, &members, &set);
     check_dots(doc, &outgoing)?;
 
@@ -272,7 +272,7 @@ fn check(doc: &Document, nodes: &[ElementId], name: &str) -> Result<(ElementId, 
 
 /// The connections coming into the group, one entry per source, in the
 /// order the inner inputs meet them.
-fn plan_incoming(doc: &Document, scope: ElementId, members: &[ElementId], set: &FxHashSet<ElementId>) -> Vec<Incoming> {
+fn plan_incoming(doc: &Document, members: &[ElementId], set: &FxHashSet<ElementId>) -> Vec<Incoming> {
     let mut incoming: Vec<Incoming> = Vec::new();
     let mut by_source: FxHashMap<(Upstream, String), usize> = FxHashMap::default();
     for &m in members {
@@ -280,10 +280,12 @@ fn plan_incoming(doc: &Document, scope: ElementId, members: &[ElementId], set: &
             let c = match connections::connection(doc, input) {
                 Ok(Some(c)) => c,
                 Ok(None) => continue,
-                Err(Broken::NoSuchInterfaceInput { name, .. }) if scope == ElementId::ROOT => {
-                    // Left as it is, the binding would name an input of the
-                    // new graph: carry what MaterialX reads it as instead.
-                    if let Some(source) = doc.child_of_kind(ElementId::ROOT, &name, ElementKind::Input) {
+                Err(Broken::NoSuchInterfaceInput { .. }) => {
+                    // At document scope MaterialX reads the name as a
+                    // document-scope `<input>`; left as it is, the binding
+                    // would name an input of the new graph, so carry what
+                    // MaterialX reads instead.
+                    if let Some(source) = connections::document_scope_interface_input(doc, input) {
                         let ty = doc.attribute(input, "type").unwrap_or("").to_owned();
                         push_incoming(&mut incoming, &mut by_source, Upstream::DocumentInput(source), ty, input);
                     }
