@@ -446,7 +446,7 @@ impl Flattener {
         // anything changes, so a bad request refuses the whole step.
         let mut downstream = Vec::new();
         for port in Downstream::of(doc).ports_on_node(node).collect::<Vec<_>>() {
-            let wanted = doc.attribute(port, "output").filter(|o| !o.is_empty());
+            let wanted = connections::connection(doc, port).ok().flatten().and_then(|c| c.output_name);
             let feed = match wanted {
                 Some(o) => template.feeds.get(o),
                 None => template.first_output.as_ref().and_then(|o| template.feeds.get(o)),

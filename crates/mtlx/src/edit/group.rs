@@ -356,7 +356,9 @@ fn plan_outgoing(doc: &Document, members: &[ElementId], set: &FxHashSet<ElementI
             if doc.parent(port).is_some_and(|owner| set.contains(&owner)) {
                 continue;
             }
-            let output = doc.attribute(port, "output").filter(|o| !o.is_empty()).map(str::to_owned);
+            // Which output of the node the port reads (every port found is connected to it).
+            let Ok(Some(connection)) = connections::connection(doc, port) else { continue };
+            let output = connection.output_name.map(str::to_owned);
             let key = (m, output.clone());
             match by_output.get(&key) {
                 Some(&k) => outgoing[k].ports.push(port),

@@ -23,7 +23,7 @@
 //! refused: edit the nodedef.
 
 use super::group::is_valid_name;
-use crate::connections::{Bindings, Downstream};
+use crate::connections::{self, Bindings, Downstream};
 use crate::definitions::{DefRef, Definitions};
 use crate::document::{Document, EditError, ElementId, ElementKind, Position};
 
@@ -212,8 +212,9 @@ pub fn rename_port(doc: &mut Document, port: ElementId, new_name: &str) -> Resul
         (ds.ports_on_interface_input(port).collect(), "interfacename")
     } else {
         // A port naming no output takes the graph's first: it stays as it is.
-        let named =
-            ds.ports_on_graph_output(port).filter(|&p| doc.attribute(p, "output").is_some_and(|o| !o.is_empty()));
+        let named = ds
+            .ports_on_graph_output(port)
+            .filter(|&p| matches!(connections::connection(doc, p), Ok(Some(c)) if c.output_name.is_some()));
         (named.collect(), "output")
     };
     doc.rename(port, new_name)?;

@@ -226,7 +226,7 @@ fn check_connection(c: &mut Checker<'_>, port: ElementId, attrs: &Attrs<'_>, con
             return;
         }
         Source::DocumentOutput { output } => {
-            if doc.attribute(output, "nodename").is_none_or(str::is_empty) {
+            if !Bindings::of(doc, output).nodename {
                 let d = c
                     .diagnostic(
                         Code::DanglingConnection,
