@@ -20,6 +20,12 @@
 //! `interfacename`, `nodegraph`, `nodename`, bare `output`, which is the
 //! order MaterialX's `Input::getConnectedNode` tries them.
 //!
+//! One binding is broken by our rules but read by MaterialX: an
+//! `interfacename` on an input of a node at document scope, which MaterialX
+//! takes to name a document-scope `<input>`. `connection` reports it broken;
+//! `document_scope_interface_input` says which `<input>` MaterialX reads, for
+//! the edits that must keep what it computes.
+//!
 //! [`connected_node`] follows a port through nodegraph boundaries to the
 //! node that feeds it: the relation upstream traversal walks.
 //!
