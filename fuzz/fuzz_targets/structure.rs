@@ -264,7 +264,7 @@ impl Mutation {
             }
             2 => self.move_somewhere(doc, &elements),
             3 => self.rename(doc, &elements),
-            4 | 5 | 6 => self.retarget(doc, &elements),
+            4..=6 => self.retarget(doc, &elements),
             7 => self.retype(doc, &elements),
             8 => self.revalue(doc, &elements),
             9 | 10 => self.attribute(doc, &elements),
@@ -323,12 +323,12 @@ impl Mutation {
         };
         let name = doc.unique_child_name(parent, doc.name(src));
         let pos = if doc.parent(src) == Some(parent) { Position::After(src) } else { Position::Last };
-        if let Ok(copy) = doc.copy_from(&snapshot, src, parent, &name, pos) {
-            if self.rng.chance(2) {
-                // The copy keeps the original's name: a duplicate in one scope.
-                let p = self.placeholder(snapshot.name(src).to_owned());
-                let _ = doc.rename(copy, &p);
-            }
+        if let Ok(copy) = doc.copy_from(&snapshot, src, parent, &name, pos)
+            && self.rng.chance(2)
+        {
+            // The copy keeps the original's name: a duplicate in one scope.
+            let p = self.placeholder(snapshot.name(src).to_owned());
+            let _ = doc.rename(copy, &p);
         }
     }
 
@@ -550,10 +550,10 @@ impl Mutation {
         }
         // Something downstream of it, so that traversals reach it.
         let ports = Self::of_kind(doc, elements, &[ElementKind::Input, ElementKind::Output]);
-        if let Some(p) = self.rng.pick(&ports) {
-            if self.rng.chance(2) {
-                let _ = doc.set_attribute(p, "nodename", &name);
-            }
+        if let Some(p) = self.rng.pick(&ports)
+            && self.rng.chance(2)
+        {
+            let _ = doc.set_attribute(p, "nodename", &name);
         }
     }
 
