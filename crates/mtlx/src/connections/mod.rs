@@ -20,6 +20,12 @@
 //! `interfacename`, `nodegraph`, `nodename`, bare `output`, which is the
 //! order MaterialX's `Input::getConnectedNode` tries them.
 //!
+//! One binding is broken by our rules but read by MaterialX: an
+//! `interfacename` on an input of a node at document scope, which MaterialX
+//! takes to name a document-scope `<input>`. `connection` reports it broken;
+//! `document_scope_interface_input` says which `<input>` MaterialX reads, for
+//! the edits that must keep what it computes.
+//!
 //! [`connected_node`] follows a port through nodegraph boundaries to the
 //! node that feeds it: the relation upstream traversal walks.
 //!
@@ -274,6 +280,33 @@ pub fn interface_input(doc: &Document, graph: ElementId, name: &str) -> Option<D
     let defs = Definitions::of(doc);
     let nodedef = defs.nodegraph_nodedef(DefRef::local(graph))?;
     defs.active_input(nodedef, name)
+}
+
+/// The document-scope `<input>` that the `interfacename` of `port` names,
+/// for an input of a node at document scope: `None` for any other port, or
+/// when the document has no `<input>` of that name.
+///
+/// By our rules the document has no interface, so [`connection`] answers
+/// such a binding with [`Broken::NoSuchInterfaceInput`] and validation
+/// rejects it. MaterialX reads it otherwise: `Input::getInterfaceInput`
+/// looks the name up on the nearest enclosing graph element, and the
+/// document is one, so at document scope it finds a top-level `<input>`
+/// (the corpus's `stdlib/nodegraphs/top_level_input.mtlx` binds a node
+/// input that way, and MaterialX validates and renders it). An edit that
+/// must keep what MaterialX computes, such as grouping the node into a new
+/// graph whose interface the binding would name instead, asks this for
+/// what MaterialX reads.
+pub(crate) fn document_scope_interface_input(doc: &Document, port: ElementId) -> Option<ElementId> {
+    if doc.kind(port) != ElementKind::Input {
+        return None;
+    }
+    let owner = doc.parent(port)?;
+    let scope = doc.parent(owner)?;
+    if doc.kind(owner) != ElementKind::Node || doc.kind(scope) != ElementKind::Document {
+        return None;
+    }
+    let name = PortBinding::of(doc, port).interfacename?;
+    doc.child_of_kind(scope, name, ElementKind::Input)
 }
 
 /// The bindings authored on a port, for the one-binding rule.
