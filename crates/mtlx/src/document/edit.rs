@@ -1,7 +1,7 @@
 //! Mutations of the arena: every change to a document goes through here, so
 //! the name index and the revision counter are always right.
 
-use super::interner::Sym;
+use super::interner::{NameCache, Sym};
 use super::{
     AttrData, AttrRange, ChildIndex, Document, ElementData, ElementId, ElementKind, FLAG_DUPLICATE, FLAG_REMOVED,
     NO_FILE, SCAN_LIMIT, TextRef, WIDE, name_hash,
@@ -148,7 +148,14 @@ impl Document {
         origin: Option<(FileId, Span)>,
     ) -> ElementId {
         let attrs_start = self.attrs.len();
+        let category = self.symbols.intern(category);
         self.push_read_with_attrs(parent, kind, category, name_ref, origin, attrs_start)
+    }
+
+    /// The symbol of the name `text[start..end]`, through the reader's cache.
+    #[inline]
+    pub(crate) fn intern_read(&mut self, cache: &mut NameCache, text: &[u8], start: usize, end: usize) -> Sym {
+        cache.intern(&mut self.symbols, text, start, end)
     }
 
     /// How many attribute records the document holds: where the records
@@ -164,12 +171,11 @@ impl Document {
         &mut self,
         parent: ElementId,
         kind: ElementKind,
-        category: &str,
+        category: Sym,
         name_ref: TextRef,
         origin: Option<(FileId, Span)>,
         attrs_start: usize,
     ) -> ElementId {
-        let category = self.symbols.intern(category);
         let attrs = AttrRange { start: attrs_start as u32, len: (self.attrs.len() - attrs_start) as u32 };
         let (file, span) = origin.map_or((NO_FILE, Span::default()), |(f, s)| (f.0, s));
         let id = ElementId::from_index(self.elements.len());
@@ -225,8 +231,7 @@ impl Document {
     /// XML forbids (repeated rare names are found by
     /// [`Document::repeats_rare_attribute`]).
     #[inline]
-    pub(crate) fn push_attr_of_next(&mut self, name: &[u8], value: TextRef, span: Span, seen: &mut AttrNames) -> bool {
-        let sym = self.symbols.intern_bytes(name);
+    pub(crate) fn push_attr_of_next(&mut self, sym: Sym, value: TextRef, span: Span, seen: &mut AttrNames) -> bool {
         self.attrs.push(AttrData { name: sym, value, span });
         seen.add(sym)
     }

@@ -254,9 +254,94 @@ impl Interner {
     }
 }
 
+/// A cache in front of an [`Interner`] for the names a reader meets, which
+/// are few and repeat all the time: every short name (at most 16 bytes)
+/// is known by its bytes as two words and its length, so a name seen
+/// before is found with one hash of those words and one comparison, with
+/// no look at its text and no match on the well-known strings.
+pub(crate) struct NameCache {
+    slots: Box<[CacheSlot; CACHE_SLOTS]>,
+}
+
+const CACHE_SLOTS: usize = 128;
+
+#[derive(Copy, Clone, Default)]
+struct CacheSlot {
+    words: (u64, u64),
+    /// 0: empty.
+    len: u32,
+    sym: u32,
+}
+
+impl Default for NameCache {
+    fn default() -> Self {
+        NameCache { slots: Box::new([CacheSlot::default(); CACHE_SLOTS]) }
+    }
+}
+
+/// The bytes `text[start..start + len]`, `len` at most 16, as two words
+/// padded with zeros; `None` for longer names or where eight bytes from
+/// `start` (and `start + 8`) do not fit in `text`.
+#[inline]
+fn name_words(text: &[u8], start: usize, len: usize) -> Option<(u64, u64)> {
+    let word = |at: usize| text.get(at..at + 8).map(|w| u64::from_le_bytes(w.try_into().unwrap_or_default()));
+    let low = |n: usize| if n >= 8 { u64::MAX } else { (1u64 << (8 * n)) - 1 };
+    match len {
+        1..=8 => Some((word(start)? & low(len), 0)),
+        9..=16 => Some((word(start)?, word(start + 8)? & low(len - 8))),
+        _ => None,
+    }
+}
+
+impl NameCache {
+    /// The symbol of `text[start..end]` in `interner`.
+    #[inline]
+    pub(crate) fn intern(&mut self, interner: &mut Interner, text: &[u8], start: usize, end: usize) -> Sym {
+        let name = text.get(start..end).unwrap_or_default();
+        let Some(words) = name_words(text, start, name.len()) else {
+            return interner.intern_bytes(name);
+        };
+        let hash = (words.0 ^ words.1.rotate_left(29) ^ name.len() as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15);
+        let slot = &mut self.slots[(hash >> 57) as usize % CACHE_SLOTS];
+        if slot.len == name.len() as u32 && slot.words == words {
+            return Sym(slot.sym);
+        }
+        let sym = interner.intern_bytes(name);
+        *slot = CacheSlot { words, len: name.len() as u32, sym: sym.0 };
+        sym
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_name_cache_gives_the_interners_symbols() {
+        // Names of every length around the word boundaries, some sharing
+        // their first sixteen bytes or a prefix, each read twice (the
+        // second time from the cache), at the end of the text too.
+        let names: Vec<String> = (1..24)
+            .flat_map(|n| [format!("{:a<n$}", ""), format!("{:b<n$}", "x"), format!("uimin{n}")])
+            .chain(["type", "value", "name", "nodename", "interfacename"].map(String::from))
+            .collect();
+        let text = names.join(" ");
+        let mut spans = Vec::new();
+        let mut at = 0;
+        for name in &names {
+            spans.push((at, at + name.len()));
+            at += name.len() + 1;
+        }
+        let mut plain = Interner::default();
+        let mut cached = Interner::default();
+        let mut cache = NameCache::default();
+        for _ in 0..2 {
+            for &(start, end) in &spans {
+                let expect = plain.intern(&text[start..end]);
+                assert_eq!(cache.intern(&mut cached, text.as_bytes(), start, end), expect, "{}", &text[start..end]);
+            }
+        }
+    }
 
     #[test]
     fn well_known_strings_have_their_positions() {

@@ -38,6 +38,7 @@ mod views;
 pub(crate) use edit::{AttrNames, is_xml_name};
 pub use edit::{EditError, Position, increment_name};
 pub use id::ElementId;
+pub(crate) use interner::NameCache;
 pub use kind::ElementKind;
 pub use views::*;
 

@@ -25,7 +25,7 @@
 
 use super::escape::{BadReference, decode_attribute, decode_text};
 use super::scan::{Attribute, Declined, Scanner, Token};
-use crate::document::{AttrNames, Document, ElementId, ElementKind, Position, TextRef};
+use crate::document::{AttrNames, Document, ElementId, ElementKind, NameCache, Position, TextRef};
 use crate::source::{FileId, SourceFile, Span};
 use quick_xml::events::{BytesStart, Event};
 use quick_xml::reader::Reader;
@@ -297,6 +297,7 @@ fn parse_file(
         stack: Vec::new(),
         attrs: Vec::new(),
         seen_root: false,
+        names: NameCache::default(),
         pending: PendingText::default(),
         root_attrs: Vec::new(),
         included_tops: Vec::new(),
@@ -328,6 +329,8 @@ struct Reading<'s, 'd> {
     /// reading allocates per document, not per attribute.
     attrs: Vec<Attribute>,
     seen_root: bool,
+    /// The symbols of the names met so far in this file.
+    names: NameCache,
     pending: PendingText,
     root_attrs: Vec<(String, String)>,
     included_tops: Vec<ElementId>,
@@ -565,11 +568,12 @@ impl<'s> Reading<'s, '_> {
         let mut fresh = true;
         for i in 0..self.attrs.len() {
             let a = self.attrs[i];
-            let key = self.key(&a);
-            if key == b"name" && kind != ElementKind::Include {
+            if self.key(&a) == b"name" && kind != ElementKind::Include {
                 fresh &= name.replace(a.value).is_none();
             } else {
-                fresh &= self.doc.push_attr_of_next(key, a.value, a.span, &mut seen);
+                let text = self.text.as_bytes();
+                let sym = self.doc.intern_read(&mut self.names, text, a.key_start as usize, a.key_end as usize);
+                fresh &= self.doc.push_attr_of_next(sym, a.value, a.span, &mut seen);
             }
         }
         if !fresh || (seen.rare && self.doc.repeats_rare_attribute(first)) {
@@ -584,7 +588,9 @@ impl<'s> Reading<'s, '_> {
                 self.doc.store_text(&name)
             }
         };
-        Ok(self.doc.push_read_with_attrs(scope, kind, tag, name, Some((self.file, span)), first))
+        let tag_start = offset_in(self.text, tag);
+        let category = self.doc.intern_read(&mut self.names, self.text.as_bytes(), tag_start, tag_start + tag.len());
+        Ok(self.doc.push_read_with_attrs(scope, kind, category, name, Some((self.file, span)), first))
     }
 
     fn end_tag(&mut self, tag: &str, start: usize) -> Result<(), ReadError> {
