@@ -295,7 +295,7 @@ fn name_words(text: &[u8], start: usize, len: usize) -> Option<(u64, u64)> {
 
 impl NameCache {
     /// The symbol of `text[start..end]` in `interner`.
-    #[inline]
+    #[inline(always)]
     pub(crate) fn intern(&mut self, interner: &mut Interner, text: &[u8], start: usize, end: usize) -> Sym {
         let name = text.get(start..end).unwrap_or_default();
         let Some(words) = name_words(text, start, name.len()) else {
