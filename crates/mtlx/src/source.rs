@@ -38,6 +38,9 @@ impl Span {
 pub struct FileId(pub(crate) u32);
 
 impl FileId {
+    /// The first file of a document: the one it was read from.
+    pub(crate) const FIRST: FileId = FileId(0);
+
     /// The position of the file in [`Document::files`](crate::Document::files).
     pub fn index(self) -> usize {
         self.0 as usize

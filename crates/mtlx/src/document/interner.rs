@@ -194,8 +194,11 @@ fn same_short(a: &[u8], b: &[u8]) -> bool {
 #[derive(Clone, Default)]
 pub(crate) struct Interner {
     table: hashbrown::HashTable<Sym>,
-    /// The strings after the well-known ones.
-    strings: Vec<Box<str>>,
+    /// The strings after the well-known ones, end to end (one allocation
+    /// for all, not one each)...
+    text: String,
+    /// ...and where each ends in `text`.
+    ends: Vec<usize>,
 }
 
 fn hash(s: &str) -> u64 {
@@ -222,26 +225,40 @@ impl Interner {
         }
     }
 
+    /// The `i`-th string after the well-known ones.
+    #[inline]
+    fn other(&self, i: usize) -> &str {
+        let start = match i {
+            0 => 0,
+            _ => self.ends.get(i - 1).copied().unwrap_or(0),
+        };
+        let end = self.ends.get(i).copied().unwrap_or(start);
+        self.text.get(start..end).unwrap_or("")
+    }
+
     /// [`Interner::intern`] of a string that is not well-known.
     fn intern_other(&mut self, s: &str) -> Sym {
         let h = hash(s);
-        let strings = &self.strings;
-        let eq = |sym: &Sym| &*strings[sym.0 as usize - WELL_KNOWN.len()] == s;
-        if let Some(&sym) = self.table.find(h, eq) {
+        if let Some(&sym) = self.table.find(h, |sym| self.other(sym.0 as usize - WELL_KNOWN.len()) == s) {
             return sym;
         }
-        let index = WELL_KNOWN.len() + self.strings.len();
+        let index = WELL_KNOWN.len() + self.ends.len();
         let sym = Sym(u32::try_from(index).expect("interner overflow"));
-        self.strings.push(s.into());
-        let strings = &self.strings;
-        self.table.insert_unique(h, sym, |sym| hash(&strings[sym.0 as usize - WELL_KNOWN.len()]));
+        self.text.push_str(s);
+        self.ends.push(self.text.len());
+        let (text, ends) = (&self.text, &self.ends);
+        self.table.insert_unique(h, sym, |sym| {
+            let i = sym.0 as usize - WELL_KNOWN.len();
+            let start = if i == 0 { 0 } else { ends[i - 1] };
+            hash(&text[start..ends[i]])
+        });
         sym
     }
 
     #[inline]
     pub(crate) fn get(&self, s: &str) -> Option<Sym> {
         well_known(s.as_bytes())
-            .or_else(|| self.table.find(hash(s), |sym| &*self.strings[sym.0 as usize - WELL_KNOWN.len()] == s).copied())
+            .or_else(|| self.table.find(hash(s), |sym| self.other(sym.0 as usize - WELL_KNOWN.len()) == s).copied())
     }
 
     #[inline]
@@ -249,7 +266,7 @@ impl Interner {
         let index = sym.0 as usize;
         match WELL_KNOWN.get(index) {
             Some(s) => s,
-            None => &self.strings[index - WELL_KNOWN.len()],
+            None => self.other(index - WELL_KNOWN.len()),
         }
     }
 }

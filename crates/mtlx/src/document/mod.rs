@@ -432,6 +432,12 @@ impl Document {
         self.file(origin.file).line_col(origin.span.start)
     }
 
+    /// The document's first source file, taking the document apart: what
+    /// a failed read gives back.
+    pub(crate) fn into_first_file(self) -> Option<SourceFile> {
+        self.files.into_iter().next()
+    }
+
     /// The source files the document was read from: the document's own
     /// first, then every included file.
     pub fn files(&self) -> &[SourceFile] {

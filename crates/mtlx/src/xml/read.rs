@@ -127,9 +127,11 @@ pub fn read_str(text: &str, path: impl AsRef<Path>, options: &ReadOptions) -> Re
 /// by quick-xml, which therefore gives every error message.
 pub fn read_bytes(bytes: Vec<u8>, path: &Path, options: &ReadOptions) -> Result<Document, ReadError> {
     let file = SourceFile::from_bytes(path.to_path_buf(), bytes);
-    match read_with(file.clone(), path, options, Tokenizer::Fast) {
+    match read_with(file, options, Tokenizer::Fast) {
         Ok(doc) => Ok(doc),
-        Err(_) => read_with(file, path, options, Tokenizer::QuickXml).map_err(Failure::into_error),
+        // The document's own file, given back by the failed read, is read
+        // again.
+        Err((_, file)) => read_with(file, options, Tokenizer::QuickXml).map_err(|(e, _)| e.into_error()),
     }
 }
 
@@ -138,15 +140,15 @@ pub fn read_bytes(bytes: Vec<u8>, path: &Path, options: &ReadOptions) -> Result<
 /// two read paths.
 #[doc(hidden)]
 pub fn read_bytes_fast(bytes: Vec<u8>, path: &Path, options: &ReadOptions) -> Option<Document> {
-    read_with(SourceFile::from_bytes(path.to_path_buf(), bytes), path, options, Tokenizer::Fast).ok()
+    read_with(SourceFile::from_bytes(path.to_path_buf(), bytes), options, Tokenizer::Fast).ok()
 }
 
 /// Reads a document with quick-xml only. For tests comparing the two read
 /// paths.
 #[doc(hidden)]
 pub fn read_bytes_quick_xml(bytes: Vec<u8>, path: &Path, options: &ReadOptions) -> Result<Document, ReadError> {
-    read_with(SourceFile::from_bytes(path.to_path_buf(), bytes), path, options, Tokenizer::QuickXml)
-        .map_err(Failure::into_error)
+    read_with(SourceFile::from_bytes(path.to_path_buf(), bytes), options, Tokenizer::QuickXml)
+        .map_err(|(e, _)| e.into_error())
 }
 
 /// What tokenizes the markup of a file.
@@ -194,23 +196,36 @@ impl Failure {
     }
 }
 
+/// Reads the document whose file is `source`; on failure, gives the file
+/// back with the reason, so that it can be read again without a copy.
 fn read_with(
     source: SourceFile,
-    path: &Path,
     options: &ReadOptions,
     tokenizer: Tokenizer,
-) -> Result<Document, Failure> {
+) -> Result<Document, (Failure, SourceFile)> {
     let mut doc = Document::new();
-    // The chain of files being read, for include cycles. The document's own
-    // path is made canonical only if it includes something.
-    let mut chain = vec![path.to_path_buf()];
+    // The chain of files being read, for include cycles: empty until the
+    // document includes something (`resolve_include` starts it).
+    let mut chain = Vec::new();
     let file = doc.add_file(source);
     doc.reserve_for_text(doc.file(file).text().len());
-    parse_file(&mut doc, file, ElementId::ROOT, None, &mut chain, options, tokenizer)?;
+    if let Err(failure) = parse_file(&mut doc, file, ElementId::ROOT, None, &mut chain, options, tokenizer) {
+        return match doc.into_first_file() {
+            Some(source) => Err((failure, source)),
+            None => unreachable_file(failure),
+        };
+    }
     if options.upgrade {
         crate::xml::upgrade::upgrade_document(&mut doc);
     }
     Ok(doc)
+}
+
+/// `read_with` registers the file before anything can fail, so a failed
+/// read always has it; were it ever missing, the failure is still reported
+/// (against an empty file).
+fn unreachable_file(failure: Failure) -> Result<Document, (Failure, SourceFile)> {
+    Err((failure, SourceFile::from_bytes(PathBuf::new(), Vec::new())))
 }
 
 fn read_bytes_from(path: &Path, options: &ReadOptions) -> Result<Vec<u8>, ReadError> {
@@ -899,6 +914,10 @@ fn resolve_include(
     let Some(href) = href else {
         return Err(syntax(doc, file, at, "<xi:include> without an href").into());
     };
+    if chain.is_empty() {
+        // The including document itself, which a cycle may lead back to.
+        chain.push(canonical(doc.file(FileId::FIRST).path()));
+    }
     if chain.len() > options.max_include_depth {
         return Err(
             syntax(doc, file, at, format!("includes are nested more than {} deep", options.max_include_depth)).into()
@@ -932,9 +951,6 @@ fn resolve_include(
         .into());
     };
     let key = canonical(&found);
-    if chain.len() == 1 {
-        chain[0] = canonical(&chain[0]);
-    }
     if let Some(pos) = chain.iter().position(|p| *p == key) {
         let mut cycle: Vec<PathBuf> = chain[pos..].to_vec();
         cycle.push(key);

@@ -92,6 +92,10 @@ fn upgrade_scope(doc: &mut Document, scope: Scope, from: (i32, i32)) -> bool {
 /// Every include directive with the version written in its file, nested
 /// includes before the directives that brought them in.
 fn included_files(doc: &Document) -> Vec<(ElementId, Option<String>)> {
+    // A document read from one file has no include directives to look for.
+    if doc.files().len() <= 1 {
+        return Vec::new();
+    }
     let directives: Vec<ElementId> = doc.children_of_kind(ElementId::ROOT, ElementKind::Include).collect();
     if directives.is_empty() {
         return Vec::new();
