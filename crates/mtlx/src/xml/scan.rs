@@ -38,6 +38,11 @@ pub(super) struct Attribute {
     pub(super) span: Span,
 }
 
+/// `name="` as the low six bytes of a little-endian word: most tags start
+/// with it, so the scanner looks for it first, in one comparison.
+const NAME_EQ: u64 = u64::from_le_bytes(*b"name=\"\0\0");
+const SIX_BYTES: u64 = (1 << 48) - 1;
+
 /// One piece of markup or character data.
 pub(super) enum Token<'s> {
     /// Character data (no references) at `start`.
@@ -335,16 +340,20 @@ impl<'s> Scanner<'s> {
                 Some(_) => {}
                 None => return Err(Declined),
             }
-            let key_end = self.name_end(i)?;
-            // `key="value"` or `key='value'`, with nothing around the `=`.
-            let quote = match (bytes.get(key_end), bytes.get(key_end + 1)) {
-                (Some(b'='), Some(&q @ (b'"' | b'\''))) => q,
-                _ => return Err(Declined),
+            let is_name = attrs.is_empty() && chunk(bytes, i).is_some_and(|w| w & SIX_BYTES == NAME_EQ);
+            let (key_end, quote) = if is_name {
+                (i + 4, b'"')
+            } else {
+                let key_end = self.name_end(i)?;
+                // `key="value"` or `key='value'`, with nothing around the `=`.
+                match (bytes.get(key_end), bytes.get(key_end + 1)) {
+                    (Some(b'='), Some(&q @ (b'"' | b'\''))) => (key_end, q),
+                    _ => return Err(Declined),
+                }
             };
             let value_start = key_end + 2;
             let (j, special) = value_end(bytes, value_start, quote).ok_or(Declined)?;
             decode |= special;
-            // Offsets fit: `new` declines texts that could overflow them.
             // Positions fit in 31 bits (`new` declines larger texts).
             let span = Span { start: (self.base + value_start) as u32, end: (self.base + j) as u32 };
             let value = TextRef::in_file_fitting(span.start, span.end - span.start);
