@@ -33,6 +33,7 @@ mod id;
 mod interner;
 mod kind;
 mod path;
+mod spare;
 mod views;
 
 pub(crate) use edit::{AttrNames, is_xml_name};
@@ -190,6 +191,12 @@ impl Default for Document {
     }
 }
 
+impl Drop for Document {
+    fn drop(&mut self) {
+        spare::keep(std::mem::take(&mut self.elements), std::mem::take(&mut self.attrs));
+    }
+}
+
 impl std::fmt::Debug for Document {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("Document")
@@ -216,8 +223,8 @@ impl Document {
     /// An empty document: just the `<materialx>` element, with no version.
     pub fn new() -> Document {
         let mut doc = Document {
-            elements: Vec::new(),
-            attrs: Vec::new(),
+            elements: spare::take_elements(),
+            attrs: spare::take_attrs(),
             text: String::new(),
             symbols: Interner::default(),
             name_tables: Vec::new(),
@@ -434,8 +441,8 @@ impl Document {
 
     /// The document's first source file, taking the document apart: what
     /// a failed read gives back.
-    pub(crate) fn into_first_file(self) -> Option<SourceFile> {
-        self.files.into_iter().next()
+    pub(crate) fn into_first_file(mut self) -> Option<SourceFile> {
+        std::mem::take(&mut self.files).into_iter().next()
     }
 
     /// The source files the document was read from: the document's own

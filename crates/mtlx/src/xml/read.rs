@@ -311,6 +311,7 @@ fn parse_file(
         base,
         stack: Vec::new(),
         attrs: Vec::new(),
+        decoded: Vec::new(),
         seen_root: false,
         names: NameCache::default(),
         pending: PendingText::default(),
@@ -343,6 +344,9 @@ struct Reading<'s, 'd> {
     /// The attributes of the current tag; reused for every element, so
     /// reading allocates per document, not per attribute.
     attrs: Vec<Attribute>,
+    /// The values of the current tag's attributes that were decoded (by
+    /// their positions in `attrs`): held in the document's text buffer.
+    decoded: Vec<(u32, TextRef)>,
     seen_root: bool,
     /// The symbols of the names met so far in this file.
     names: NameCache,
@@ -382,7 +386,8 @@ impl<'s> Reading<'s, '_> {
                     let tag = within(text, e.name().0);
                     // Text before the tag is checked before its attributes.
                     self.flush_text()?;
-                    parse_attributes(self.doc, self.file, &e, text, base, start, &mut self.attrs)?;
+                    let out = (&mut self.attrs, &mut self.decoded);
+                    parse_attributes(self.doc, self.file, &e, text, base, start, out)?;
                     self.start_tag(tag, is_empty, Span::new(start, end))?;
                 }
                 Event::End(e) => self.end_tag(within(text, e.name().0), start)?,
@@ -400,11 +405,13 @@ impl<'s> Reading<'s, '_> {
                 Token::Blank { text, breaks, start } => self.pending.push_blank(text, breaks, start),
                 Token::Comment { content, span } => self.comment(content, span)?,
                 Token::Start { tag, empty, span, decode } => {
+                    self.decoded.clear();
                     if decode {
                         for i in 0..self.attrs.len() {
                             let raw = self.raw_value(&self.attrs[i]);
                             if let Cow::Owned(decoded) = decode_attribute(raw).map_err(|_| Declined)? {
-                                self.attrs[i].value = self.doc.store_text(&decoded);
+                                let value = self.doc.store_text(&decoded);
+                                self.decoded.push((i as u32, value));
                             }
                         }
                     }
@@ -437,9 +444,27 @@ impl<'s> Reading<'s, '_> {
         raw_value(self.text, self.base, a)
     }
 
-    /// The value of attribute `a`, decoded.
-    fn value(&self, a: &Attribute) -> &str {
-        self.doc.text_of(self.file, a.value)
+    /// The value of attribute `i` of the current tag as the document holds
+    /// it: decoded by the reader, or else the raw text in the file.
+    #[inline]
+    fn value_ref(&self, i: usize) -> TextRef {
+        if !self.decoded.is_empty() {
+            if let Some(&(_, value)) = self.decoded.iter().find(|d| d.0 as usize == i) {
+                return value;
+            }
+        }
+        let span = self.attrs[i].span;
+        TextRef::in_file_fitting(span.start, span.end - span.start)
+    }
+
+    /// The value of attribute `i` of the current tag, decoded.
+    fn value(&self, i: usize) -> &str {
+        self.doc.text_of(self.file, self.value_ref(i))
+    }
+
+    /// The first attribute of the current tag called `key`.
+    fn find_attr(&self, key: &[u8]) -> Option<usize> {
+        self.attrs.iter().position(|a| self.key(a) == key)
     }
 
     /// `s` for an element of this file: where it stands in the file if it
@@ -511,19 +536,21 @@ impl<'s> Reading<'s, '_> {
                 );
             }
             self.seen_root = true;
-            let version = self.attrs.iter().find(|a| self.key(a) == b"version").map(|a| self.value(a).to_owned());
+            let version = self.find_attr(b"version").map(|i| self.value(i).to_owned());
             self.doc.file_mut(file).set_version(version);
             if self.include.is_none() {
                 self.doc.set_origin(ElementId::ROOT, file, span);
                 for i in 0..self.attrs.len() {
                     let a = self.attrs[i];
                     if self.key(&a) != b"name" {
-                        self.doc.push_attr_read(ElementId::ROOT, self.key_str(&a), a.value, a.span);
+                        let value = self.value_ref(i);
+                        self.doc.push_attr_read(ElementId::ROOT, self.key_str(&a), value, a.span);
                     }
                 }
             } else {
-                self.root_attrs =
-                    self.attrs.iter().map(|a| (self.key_str(a).to_owned(), self.value(a).to_owned())).collect();
+                self.root_attrs = (0..self.attrs.len())
+                    .map(|i| (self.key_str(&self.attrs[i]).to_owned(), self.value(i).to_owned()))
+                    .collect();
             }
             if !is_empty {
                 let element = if self.include.is_none() { ElementId::ROOT } else { self.parent };
@@ -545,12 +572,8 @@ impl<'s> Reading<'s, '_> {
         let scope = self.stack.last().map_or(self.parent, |f| f.element);
         let id = if tag == "xi:include" {
             let id = self.add_element(scope, ElementKind::Include, tag, span)?;
-            let attrs = std::mem::take(&mut self.attrs);
-            let href = attrs.iter().find(|a| self.key(a) == b"href").map(|a| self.value(a).to_owned());
-            let resolved =
-                resolve_include(self.doc, file, id, scope, href, start, self.chain, self.options, self.tokenizer);
-            self.attrs = attrs;
-            resolved?;
+            let href = self.find_attr(b"href").map(|i| self.value(i).to_owned());
+            resolve_include(self.doc, file, id, scope, href, start, self.chain, self.options, self.tokenizer)?;
             id
         } else {
             let parent_kind = self.doc.kind(scope);
@@ -583,12 +606,13 @@ impl<'s> Reading<'s, '_> {
         let mut fresh = true;
         for i in 0..self.attrs.len() {
             let a = self.attrs[i];
+            let value = self.value_ref(i);
             if self.key(&a) == b"name" && kind != ElementKind::Include {
-                fresh &= name.replace(a.value).is_none();
+                fresh &= name.replace(value).is_none();
             } else {
                 let text = self.text.as_bytes();
                 let sym = self.doc.intern_read(&mut self.names, text, a.key_start as usize, a.key_end as usize);
-                fresh &= self.doc.push_attr_of_next(sym, a.value, a.span, &mut seen);
+                fresh &= self.doc.push_attr_of_next(sym, value, a.span, &mut seen);
             }
         }
         if !fresh || (seen.rare && self.doc.repeats_rare_attribute(first)) {
@@ -666,9 +690,10 @@ fn parse_attributes(
     text: &str,
     base: usize,
     tag_start: usize,
-    out: &mut Vec<Attribute>,
+    (out, decoded_values): (&mut Vec<Attribute>, &mut Vec<(u32, TextRef)>),
 ) -> Result<(), ReadError> {
     out.clear();
+    decoded_values.clear();
     // quick-xml's duplicate check is quadratic in the attribute count; ours
     // below is linear.
     for attr in e.attributes().with_checks(false) {
@@ -692,16 +717,17 @@ fn parse_attributes(
         let decoded = decode_attribute(raw)
             .map_err(|BadReference { offset, message }| syntax(doc, file, value_start + offset, message))?;
         // What needed decoding, or lies beyond what a reference into the
-        // file can reach, is kept in the document's text buffer.
-        let value = match (&decoded, TextRef::in_file(value_start, raw.len())) {
-            (Cow::Borrowed(_), Some(v)) => v,
-            _ => doc.store_text(&decoded),
-        };
+        // file can reach (31 bits), is kept in the document's text buffer.
+        let fits = value_start.checked_add(raw.len()).is_some_and(|end| end < 1 << 31);
+        if matches!(decoded, Cow::Owned(_)) || !fits {
+            let value = doc.store_text(&decoded);
+            decoded_values.push((out.len() as u32, value));
+        }
         let key_end = key_start + key.len();
         let (Ok(key_start), Ok(key_end)) = (u32::try_from(key_start), u32::try_from(key_end)) else {
             return Err(syntax(doc, file, tag_start, "the file is too large to read"));
         };
-        out.push(Attribute { key_start, key_end, value, span });
+        out.push(Attribute { key_start, key_end, span });
     }
     check_repeated(doc, file, text, out)
 }

@@ -15,7 +15,6 @@
 //! whatever it accepts, quick-xml reads the same way (the read paths test
 //! compares the two on every corpus file and on generated documents).
 
-use crate::document::TextRef;
 use crate::source::Span;
 
 /// The scanner met something it does not read; quick-xml reads the file.
@@ -24,17 +23,15 @@ pub(super) struct Declined;
 
 /// One attribute of a start tag, as positions: both read paths hand these
 /// to the builder, which never needs the attribute's text as a `&str`
-/// except to intern its name.
+/// except to intern its name. Sixteen bytes: the builder copies each.
 #[derive(Copy, Clone, Debug)]
 pub(super) struct Attribute {
     /// The name: bytes `key_start..key_end` of the text being read.
     pub(super) key_start: u32,
     pub(super) key_end: u32,
-    /// The value as the document holds it: the raw text in the file when it
-    /// needs no decoding (the scanner always gives that; the reader replaces
-    /// it by decoded text where it must).
-    pub(super) value: TextRef,
-    /// The span of the raw value in the file.
+    /// The span of the raw value in the file, which is also the value as
+    /// the document holds it unless the reader decoded it (it keeps those
+    /// apart, being few).
     pub(super) span: Span,
 }
 
@@ -356,8 +353,7 @@ impl<'s> Scanner<'s> {
             decode |= special;
             // Positions fit in 31 bits (`new` declines larger texts).
             let span = Span { start: (self.base + value_start) as u32, end: (self.base + j) as u32 };
-            let value = TextRef::in_file_fitting(span.start, span.end - span.start);
-            attrs.push(Attribute { key_start: i as u32, key_end: key_end as u32, value, span });
+            attrs.push(Attribute { key_start: i as u32, key_end: key_end as u32, span });
             i = j + 1;
         }
     }
