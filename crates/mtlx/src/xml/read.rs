@@ -131,7 +131,7 @@ pub fn read_bytes(bytes: Vec<u8>, path: &Path, options: &ReadOptions) -> Result<
         Ok(doc) => Ok(doc),
         // The document's own file, given back by the failed read, is read
         // again.
-        Err((_, file)) => read_with(file, options, Tokenizer::QuickXml).map_err(|(e, _)| e.into_error()),
+        Err(failed) => read_with(failed.1, options, Tokenizer::QuickXml).map_err(|failed| failed.0.into_error()),
     }
 }
 
@@ -148,7 +148,7 @@ pub fn read_bytes_fast(bytes: Vec<u8>, path: &Path, options: &ReadOptions) -> Op
 #[doc(hidden)]
 pub fn read_bytes_quick_xml(bytes: Vec<u8>, path: &Path, options: &ReadOptions) -> Result<Document, ReadError> {
     read_with(SourceFile::from_bytes(path.to_path_buf(), bytes), options, Tokenizer::QuickXml)
-        .map_err(|(e, _)| e.into_error())
+        .map_err(|failed| failed.0.into_error())
 }
 
 /// What tokenizes the markup of a file.
@@ -202,7 +202,7 @@ fn read_with(
     source: SourceFile,
     options: &ReadOptions,
     tokenizer: Tokenizer,
-) -> Result<Document, (Failure, SourceFile)> {
+) -> Result<Document, Box<(Failure, SourceFile)>> {
     let mut doc = Document::new();
     // The chain of files being read, for include cycles: empty until the
     // document includes something (`resolve_include` starts it).
@@ -211,7 +211,7 @@ fn read_with(
     doc.reserve_for_text(doc.file(file).text().len());
     if let Err(failure) = parse_file(&mut doc, file, ElementId::ROOT, None, &mut chain, options, tokenizer) {
         return match doc.into_first_file() {
-            Some(source) => Err((failure, source)),
+            Some(source) => Err(Box::new((failure, source))),
             None => unreachable_file(failure),
         };
     }
@@ -224,8 +224,8 @@ fn read_with(
 /// `read_with` registers the file before anything can fail, so a failed
 /// read always has it; were it ever missing, the failure is still reported
 /// (against an empty file).
-fn unreachable_file(failure: Failure) -> Result<Document, (Failure, SourceFile)> {
-    Err((failure, SourceFile::from_bytes(PathBuf::new(), Vec::new())))
+fn unreachable_file(failure: Failure) -> Result<Document, Box<(Failure, SourceFile)>> {
+    Err(Box::new((failure, SourceFile::from_bytes(PathBuf::new(), Vec::new()))))
 }
 
 fn read_bytes_from(path: &Path, options: &ReadOptions) -> Result<Vec<u8>, ReadError> {
