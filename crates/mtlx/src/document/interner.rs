@@ -15,6 +15,13 @@ use std::hash::BuildHasher;
 #[derive(Copy, Clone, PartialEq, Eq, Hash, Debug, PartialOrd, Ord)]
 pub(crate) struct Sym(pub(crate) u32);
 
+impl Sym {
+    /// The symbol of `type` in every interner.
+    pub(crate) const TYPE: Sym = Sym(1);
+    /// The symbol of `value` in every interner.
+    pub(crate) const VALUE: Sym = Sym(2);
+}
+
 /// The strings every interner starts with, their symbols their positions.
 const WELL_KNOWN: [&str; 66] = [
     "materialx",
@@ -358,6 +365,13 @@ mod tests {
                 assert_eq!(cache.intern(&mut cached, text.as_bytes(), start, end), expect, "{}", &text[start..end]);
             }
         }
+    }
+
+    #[test]
+    fn the_named_symbols_are_those_of_their_strings() {
+        let mut interner = Interner::default();
+        assert_eq!(interner.intern("type"), Sym::TYPE);
+        assert_eq!(interner.intern("value"), Sym::VALUE);
     }
 
     #[test]

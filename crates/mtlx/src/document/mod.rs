@@ -39,14 +39,13 @@ mod views;
 pub(crate) use edit::{AttrNames, is_xml_name};
 pub use edit::{EditError, Position, increment_name};
 pub use id::ElementId;
-pub(crate) use interner::NameCache;
+pub(crate) use interner::{NameCache, Sym};
 pub use kind::ElementKind;
 pub use views::*;
 
 use crate::source::{FileId, LineCol, Origin, SourceFile, Span};
 use child_index::ChildIndex;
 use interner::Interner;
-pub(crate) use interner::Sym;
 use std::hash::BuildHasher;
 
 use std::path::Path;

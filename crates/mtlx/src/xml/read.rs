@@ -24,8 +24,8 @@
 //! relative to the including file, then along [`ReadOptions::search_path`].
 
 use super::escape::{BadReference, decode_attribute, decode_text};
-use super::scan::{Attribute, Declined, Scanner, Token};
-use crate::document::{AttrNames, Document, ElementId, ElementKind, NameCache, Position, TextRef};
+use super::scan::{Attribute, Declined, KnownKey, Scanner, Token};
+use crate::document::{AttrNames, Document, ElementId, ElementKind, NameCache, Position, Sym, TextRef};
 use crate::source::{FileId, SourceFile, Span};
 use quick_xml::events::{BytesStart, Event};
 use quick_xml::reader::Reader;
@@ -607,11 +607,22 @@ impl<'s> Reading<'s, '_> {
         for i in 0..self.attrs.len() {
             let a = self.attrs[i];
             let value = self.value_ref(i);
-            if self.key(&a) == b"name" && kind != ElementKind::Include {
+            let is_name = match a.known {
+                KnownKey::Name => true,
+                KnownKey::Type | KnownKey::Value => false,
+                KnownKey::Other => self.key(&a) == b"name",
+            };
+            if is_name && kind != ElementKind::Include {
                 fresh &= name.replace(value).is_none();
             } else {
-                let text = self.text.as_bytes();
-                let sym = self.doc.intern_read(&mut self.names, text, a.key_start as usize, a.key_end as usize);
+                let sym = match a.known {
+                    KnownKey::Type => Sym::TYPE,
+                    KnownKey::Value => Sym::VALUE,
+                    KnownKey::Name | KnownKey::Other => {
+                        let text = self.text.as_bytes();
+                        self.doc.intern_read(&mut self.names, text, a.key_start as usize, a.key_end as usize)
+                    }
+                };
                 fresh &= self.doc.push_attr_of_next(sym, value, a.span, &mut seen);
             }
         }
@@ -727,7 +738,7 @@ fn parse_attributes(
         let (Ok(key_start), Ok(key_end)) = (u32::try_from(key_start), u32::try_from(key_end)) else {
             return Err(syntax(doc, file, tag_start, "the file is too large to read"));
         };
-        out.push(Attribute { key_start, key_end, span });
+        out.push(Attribute { key_start, key_end, span, known: KnownKey::Other });
     }
     check_repeated(doc, file, text, out)
 }

@@ -33,12 +33,29 @@ pub(super) struct Attribute {
     /// the document holds it unless the reader decoded it (it keeps those
     /// apart, being few).
     pub(super) span: Span,
+    /// Which of the commonest names it is, when the scanner knows.
+    pub(super) known: KnownKey,
 }
 
-/// `name="` as the low six bytes of a little-endian word: most tags start
-/// with it, so the scanner looks for it first, in one comparison.
+/// The attribute names that most tags carry, which the scanner recognises
+/// as a whole (with the `="` after them) in one comparison of eight bytes,
+/// and the builder then needs not look up.
+#[derive(Copy, Clone, PartialEq, Eq, Debug)]
+pub(super) enum KnownKey {
+    /// Not recognised (it may still be one of these).
+    Other,
+    Name,
+    Type,
+    Value,
+}
+
+/// `name="`, `type="` and `value="` as the low bytes of little-endian
+/// words, and masks of six and seven bytes.
 const NAME_EQ: u64 = u64::from_le_bytes(*b"name=\"\0\0");
+const TYPE_EQ: u64 = u64::from_le_bytes(*b"type=\"\0\0");
+const VALUE_EQ: u64 = u64::from_le_bytes(*b"value=\"\0");
 const SIX_BYTES: u64 = (1 << 48) - 1;
+const SEVEN_BYTES: u64 = (1 << 56) - 1;
 
 /// One piece of markup or character data.
 pub(super) enum Token<'s> {
@@ -337,14 +354,18 @@ impl<'s> Scanner<'s> {
                 Some(_) => {}
                 None => return Err(Declined),
             }
-            let is_name = attrs.is_empty() && chunk(bytes, i).is_some_and(|w| w & SIX_BYTES == NAME_EQ);
-            let (key_end, quote) = if is_name {
-                (i + 4, b'"')
+            let word = chunk(bytes, i).unwrap_or(0);
+            let (key_end, quote, known) = if word & SIX_BYTES == NAME_EQ {
+                (i + 4, b'"', KnownKey::Name)
+            } else if word & SIX_BYTES == TYPE_EQ {
+                (i + 4, b'"', KnownKey::Type)
+            } else if word & SEVEN_BYTES == VALUE_EQ {
+                (i + 5, b'"', KnownKey::Value)
             } else {
                 let key_end = self.name_end(i)?;
                 // `key="value"` or `key='value'`, with nothing around the `=`.
                 match (bytes.get(key_end), bytes.get(key_end + 1)) {
-                    (Some(b'='), Some(&q @ (b'"' | b'\''))) => (key_end, q),
+                    (Some(b'='), Some(&q @ (b'"' | b'\''))) => (key_end, q, KnownKey::Other),
                     _ => return Err(Declined),
                 }
             };
@@ -353,7 +374,7 @@ impl<'s> Scanner<'s> {
             decode |= special;
             // Positions fit in 31 bits (`new` declines larger texts).
             let span = Span { start: (self.base + value_start) as u32, end: (self.base + j) as u32 };
-            attrs.push(Attribute { key_start: i as u32, key_end: key_end as u32, span });
+            attrs.push(Attribute { key_start: i as u32, key_end: key_end as u32, span, known });
             i = j + 1;
         }
     }
