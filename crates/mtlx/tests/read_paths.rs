@@ -246,3 +246,22 @@ proptest! {
         compare(&bytes, Path::new("mutated.mtlx"));
     }
 }
+
+/// The fast path looks for NUL only where it can meet one; wherever a NUL
+/// stands, it declines, and the error is quick-xml's path's, at the NUL.
+#[test]
+fn a_nul_anywhere_is_declined_and_reported_where_it_stands() {
+    let path = Path::new("nul.mtlx");
+    let good = "<?xml version=\"1.0\"?>\n<materialx version=\"1.39\">\n  <!-- a comment -->\n  <constant name=\"c\" type=\"float\">\n    <input name=\"value\" type=\"float\" value=\"0.5\" />\n  </constant>\n</materialx>\n";
+    assert!(compare(good.as_bytes(), path));
+    // Every byte position but the very first: a NUL in the declaration, a
+    // name, a key, between attributes, a value, a comment, indentation,
+    // after the root.
+    for at in 1..good.len() {
+        let mut bytes = good.as_bytes().to_vec();
+        bytes.insert(at, 0);
+        assert!(read_bytes_fast(bytes.clone(), path, &options()).is_none(), "NUL at {at} read by the fast path");
+        let err = mtlx::read_bytes(bytes, path, &options()).unwrap_err();
+        assert!(err.to_string().contains("NUL"), "NUL at {at}: {err}");
+    }
+}
