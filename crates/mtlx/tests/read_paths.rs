@@ -265,3 +265,63 @@ fn a_nul_anywhere_is_declined_and_reported_where_it_stands() {
         assert!(err.to_string().contains("NUL"), "NUL at {at}: {err}");
     }
 }
+
+/// Siblings of one name are found as duplicates whatever names them: a
+/// name written out, one the reader decodes, one MaterialX gives an
+/// unnamed element, and elements an include brings into the scope.
+#[test]
+fn repeated_sibling_names_are_flagged_however_they_are_named() {
+    let path = Path::new("dups.mtlx");
+    let cases = [
+        // Written out, first and later positions.
+        (
+            "<nodegraph name=\"g\"><add name=\"a\" type=\"float\"/><add name=\"b\" type=\"float\"/><add name=\"a\" type=\"float\"/></nodegraph>",
+            1,
+        ),
+        // Decoded: `a&#98;` is `ab`.
+        ("<nodegraph name=\"g\"><add name=\"ab\" type=\"float\"/><add name=\"a&#98;\" type=\"float\"/></nodegraph>", 1),
+        ("<nodegraph name=\"g\"><add name=\"a&#98;\" type=\"float\"/><add name=\"ab\" type=\"float\"/></nodegraph>", 1),
+        // Generated for an unnamed element, then written out.
+        ("<nodegraph name=\"g\"><add type=\"float\"/><add name=\"add1\" type=\"float\"/></nodegraph>", 1),
+        // Names longer than a word, alike but for the middle.
+        (
+            "<nodegraph name=\"g\"><add name=\"long_name_one_x_end_of_it\" type=\"float\"/><add name=\"long_name_one_y_end_of_it\" type=\"float\"/><add name=\"long_name_one_x_end_of_it\" type=\"float\"/></nodegraph>",
+            1,
+        ),
+        // Past the first eight children.
+        (
+            "<nodegraph name=\"g\"><add name=\"n1\"/><add name=\"n2\"/><add name=\"n3\"/><add name=\"n4\"/><add name=\"n5\"/><add name=\"n6\"/><add name=\"n7\"/><add name=\"n8\"/><add name=\"n9\"/><add name=\"n3\"/><add name=\"n9\"/></nodegraph>",
+            2,
+        ),
+    ];
+    for (body, duplicates) in cases {
+        let text = format!("<materialx version=\"1.39\">{body}</materialx>");
+        let doc = mtlx::read_str(&text, path, &options()).unwrap();
+        let g = doc.child(doc.root(), "g").unwrap();
+        let flagged = doc.child_elements(g).filter(|&c| doc.is_duplicate(c)).count();
+        assert_eq!(flagged, duplicates, "{body}");
+        compare(text.as_bytes(), path);
+    }
+}
+
+/// Elements an include brings into a scope count as its children for the
+/// names that follow.
+#[test]
+fn names_repeated_across_an_include_are_flagged() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(
+        dir.path().join("inc.mtlx"),
+        "<materialx version=\"1.39\"><nodedef name=\"X\" node=\"x\"/><nodedef name=\"Y\" node=\"y\"/></materialx>",
+    )
+    .unwrap();
+    let main = dir.path().join("main.mtlx");
+    std::fs::write(
+        &main,
+        "<materialx version=\"1.39\"><nodedef name=\"X\" node=\"x\"/><xi:include href=\"inc.mtlx\"/><nodedef name=\"Y\" node=\"y\"/></materialx>",
+    )
+    .unwrap();
+    let doc = mtlx::read_file(&main, &options()).unwrap();
+    let flagged: Vec<bool> = doc.child_elements(doc.root()).map(|c| doc.is_duplicate(c)).collect();
+    // X, X (included), Y (included), the directive, Y.
+    assert_eq!(flagged.iter().filter(|&&f| f).count(), 2, "{flagged:?}");
+}
