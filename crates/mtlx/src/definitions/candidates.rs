@@ -19,14 +19,38 @@ use std::hash::BuildHasher;
 use std::sync::{Arc, RwLock};
 
 /// What the node-independent checks depend on: everything but the inputs.
-#[derive(Copy, Clone, PartialEq, Eq, Hash, Debug)]
-pub(super) struct CandidateKey<'k> {
+///
+/// The one key of "which nodedefs can a node of this category, type and
+/// version match": [`super::Definitions::candidate_key`] builds it, this
+/// cache and validation's per-run tables are keyed by it.
+#[derive(Copy, Clone, Eq, Hash, Debug)]
+pub(crate) struct CandidateKey<'k> {
     /// The nearest `namespace` of the node or its ancestors, if any.
-    pub namespace: Option<&'k str>,
-    pub category: &'k str,
-    pub node_type: &'k str,
-    pub version: &'k str,
-    pub target: &'k str,
+    pub(crate) namespace: Option<&'k str>,
+    pub(crate) category: &'k str,
+    /// The node's `type`, "" when absent.
+    pub(crate) node_type: &'k str,
+    /// The node's `version`, "" when absent.
+    pub(crate) version: &'k str,
+    /// The target asked for, "" for any.
+    pub(crate) target: &'k str,
+}
+
+impl PartialEq for CandidateKey<'_> {
+    /// `==` field by field, through [`same`] (most versions and targets are
+    /// empty).
+    fn eq(&self, other: &Self) -> bool {
+        let namespace = match (self.namespace, other.namespace) {
+            (None, None) => true,
+            (Some(a), Some(b)) => same(a, b),
+            _ => false,
+        };
+        namespace
+            && same(self.category, other.category)
+            && same(self.node_type, other.node_type)
+            && same(self.version, other.version)
+            && same(self.target, other.target)
+    }
 }
 
 impl CandidateKey<'_> {
@@ -48,16 +72,14 @@ struct Entry {
 
 impl Entry {
     fn matches(&self, key: &CandidateKey<'_>) -> bool {
-        let namespace = match (self.namespace.as_deref(), key.namespace) {
-            (None, None) => true,
-            (Some(a), Some(b)) => same(a, b),
-            _ => false,
+        let own = CandidateKey {
+            namespace: self.namespace.as_deref(),
+            category: &self.category,
+            node_type: &self.node_type,
+            version: &self.version,
+            target: &self.target,
         };
-        namespace
-            && same(&self.category, key.category)
-            && same(&self.node_type, key.node_type)
-            && same(&self.version, key.version)
-            && same(&self.target, key.target)
+        own == *key
     }
 }
 

@@ -25,7 +25,7 @@ mod index;
 
 pub use index::DefinitionIndex;
 
-use candidates::CandidateKey;
+pub(crate) use candidates::CandidateKey;
 pub(crate) use candidates::same as same_str;
 use std::sync::Arc;
 
@@ -198,14 +198,27 @@ impl<'a> Definitions<'a> {
     /// but the exact input match, for a node of `facts` (its `nodedef`
     /// attribute aside), in resolution order; cached in the index.
     pub(crate) fn candidates(self, node: DefRef, facts: NodeFacts<'_>, target: &str) -> Arc<[DefRef]> {
-        let key = CandidateKey {
+        self.candidates_for(&self.candidate_key(node, facts, target))
+    }
+
+    /// What [`Definitions::candidates`] depends on, for a node of `facts`
+    /// (its `nodedef` attribute aside) and `target` ("" for any).
+    pub(crate) fn candidate_key<'k>(self, node: DefRef, facts: NodeFacts<'k>, target: &'k str) -> CandidateKey<'k>
+    where
+        'a: 'k,
+    {
+        CandidateKey {
             namespace: facts.namespace,
             category: node.doc(self.doc).category(node.id),
             node_type: facts.node_type,
             version: facts.version,
             target,
-        };
-        self.own.candidates.get_or_compute(self.doc, &key, || self.node_independent_candidates(&key))
+        }
+    }
+
+    /// [`Definitions::candidates`] by key.
+    pub(crate) fn candidates_for(self, key: &CandidateKey<'_>) -> Arc<[DefRef]> {
+        self.own.candidates.get_or_compute(self.doc, key, || self.node_independent_candidates(key))
     }
 
     /// The first of `candidates` whose inputs `node`'s match exactly, else

@@ -4,16 +4,16 @@
 //! The answer is [`Definitions::nodedef_match`]'s with rough matches (as
 //! MaterialX's validation asks), reached faster for the many nodes of a
 //! large document:
-//! - the candidates of a (namespace, category, type, version) come from the
-//!   definition index's cache once per run, and are found again by the
-//!   category's symbol (a document seldom uses one category with several
-//!   types) before any hashing;
+//! - the candidates of a [`CandidateKey`] (built by the definitions, with
+//!   no target) come from the definition index's cache once per run, and
+//!   are found again by the category's symbol (a document seldom uses one
+//!   category with several types) before any hashing;
 //! - each candidate's active inputs are a table of (name, type), so the
 //!   exact input match of a node compares strings and does not look the
 //!   inputs up in the library.
 
 use super::attrs::Attrs;
-use crate::definitions::{DefRef, Definitions, NodeDefMatch, NodeFacts, same_str};
+use crate::definitions::{CandidateKey, DefRef, Definitions, NodeDefMatch, NodeFacts, same_str};
 use crate::document::{Document, ElementId, ElementKind};
 use rustc_hash::{FxHashMap, FxHashSet};
 
@@ -88,29 +88,6 @@ impl<'a> NodeDefFacts<'a> {
     }
 }
 
-/// What chooses a node's candidates, borrowed from the document.
-#[derive(Copy, Clone, Eq, Hash)]
-struct CandidateKey<'a> {
-    namespace: Option<&'a str>,
-    category: &'a str,
-    node_type: &'a str,
-    version: &'a str,
-}
-
-impl PartialEq for CandidateKey<'_> {
-    fn eq(&self, other: &Self) -> bool {
-        let namespace = match (self.namespace, other.namespace) {
-            (None, None) => true,
-            (Some(a), Some(b)) => same_str(a, b),
-            _ => false,
-        };
-        namespace
-            && same_str(self.category, other.category)
-            && same_str(self.node_type, other.node_type)
-            && same_str(self.version, other.version)
-    }
-}
-
 /// The memo tables of one run.
 #[derive(Default)]
 pub(crate) struct Resolver<'a> {
@@ -118,7 +95,8 @@ pub(crate) struct Resolver<'a> {
     /// [`NO_FACTS`] until a node is matched against it (most nodes stop at
     /// the first candidate).
     sets: Vec<Box<[(DefRef, u32)]>>,
-    /// The candidate list of each key.
+    /// The candidate list of each key: the definition index's entry, with
+    /// the facts indices beside it and found without taking its lock.
     by_key: FxHashMap<CandidateKey<'a>, u32>,
     /// By category symbol: the last key of that category and its list.
     by_category: Vec<Option<(CandidateKey<'a>, u32)>>,
@@ -190,12 +168,13 @@ impl<'a> Resolver<'a> {
                 }
             }
         });
-        let key = CandidateKey {
+        let node_facts = NodeFacts {
+            nodedef: None,
             namespace,
-            category: doc.category(node),
             node_type: attrs.type_name(),
             version: attrs.version().unwrap_or(""),
         };
+        let key = defs.candidate_key(DefRef::local(node), node_facts, "");
         let set = self.candidates(doc, defs, node, key) as usize;
         let mut rough = NO_NODEDEF;
         for k in 0..self.sets[set].len() {
@@ -225,13 +204,7 @@ impl<'a> Resolver<'a> {
         let set = match self.by_key.get(&key) {
             Some(&set) => set,
             None => {
-                let facts = NodeFacts {
-                    nodedef: None,
-                    namespace: key.namespace,
-                    node_type: key.node_type,
-                    version: key.version,
-                };
-                let survivors = defs.candidates(DefRef::local(node), facts, "");
+                let survivors = defs.candidates_for(&key);
                 let list: Box<[(DefRef, u32)]> = survivors.iter().map(|&nd| (nd, NO_FACTS)).collect();
                 let set = self.sets.len() as u32;
                 self.sets.push(list);
