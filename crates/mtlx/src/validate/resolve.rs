@@ -96,7 +96,10 @@ pub(crate) struct Resolver<'a> {
     /// the first candidate).
     sets: Vec<Box<[(DefRef, u32)]>>,
     /// The candidate list of each key: the definition index's entry, with
-    /// the facts indices beside it and found without taking its lock.
+    /// the facts indices beside it. The index's cache answers the same
+    /// question, but behind a lock, a revision stamp and an `Arc` clone;
+    /// asking it on every miss of `by_category` (a document that
+    /// alternates a category's types) made validation some 6 % slower.
     by_key: FxHashMap<CandidateKey<'a>, u32>,
     /// By category symbol: the last key of that category and its list.
     by_category: Vec<Option<(CandidateKey<'a>, u32)>>,
