@@ -18,11 +18,14 @@ use rustc_hash::FxHashMap;
 use std::hash::BuildHasher;
 use std::sync::{Arc, RwLock};
 
-/// What the node-independent checks depend on: everything but the inputs.
+/// What the node-independent checks depend on, the target asked for aside:
+/// everything but the inputs.
 ///
 /// The one key of "which nodedefs can a node of this category, type and
-/// version match": [`super::Definitions::candidate_key`] builds it, this
-/// cache and validation's per-run tables are keyed by it.
+/// version match": [`super::Definitions::candidate_key`] builds it; this
+/// cache is keyed by it and a target, validation's per-run tables (which
+/// ask for no target) by it alone, so that they hash and compare nothing
+/// more than they need.
 #[derive(Copy, Clone, Eq, Hash, Debug)]
 pub(crate) struct CandidateKey<'k> {
     /// The nearest `namespace` of the node or its ancestors, if any.
@@ -32,13 +35,10 @@ pub(crate) struct CandidateKey<'k> {
     pub(crate) node_type: &'k str,
     /// The node's `version`, "" when absent.
     pub(crate) version: &'k str,
-    /// The target asked for, "" for any.
-    pub(crate) target: &'k str,
 }
 
 impl PartialEq for CandidateKey<'_> {
-    /// `==` field by field, through [`same`] (most versions and targets are
-    /// empty).
+    /// `==` field by field, through [`same`] (most versions are empty).
     fn eq(&self, other: &Self) -> bool {
         let namespace = match (self.namespace, other.namespace) {
             (None, None) => true,
@@ -49,14 +49,12 @@ impl PartialEq for CandidateKey<'_> {
             && same(self.category, other.category)
             && same(self.node_type, other.node_type)
             && same(self.version, other.version)
-            && same(self.target, other.target)
     }
 }
 
-impl CandidateKey<'_> {
-    fn hash_value(&self) -> u64 {
-        rustc_hash::FxBuildHasher.hash_one(self)
-    }
+/// The hash of a cache entry: its key and target.
+fn hash_value(key: &CandidateKey<'_>, target: &str) -> u64 {
+    rustc_hash::FxBuildHasher.hash_one((key, target))
 }
 
 /// One cached combination, with its key owned to tell hash collisions apart.
@@ -71,15 +69,14 @@ struct Entry {
 }
 
 impl Entry {
-    fn matches(&self, key: &CandidateKey<'_>) -> bool {
+    fn matches(&self, key: &CandidateKey<'_>, target: &str) -> bool {
         let own = CandidateKey {
             namespace: self.namespace.as_deref(),
             category: &self.category,
             node_type: &self.node_type,
             version: &self.version,
-            target: &self.target,
         };
-        own == *key
+        own == *key && same(&self.target, target)
     }
 }
 
@@ -118,7 +115,7 @@ struct Contents {
     entries: FxHashMap<u64, Vec<Entry>>,
 }
 
-/// Surviving candidates per [`CandidateKey`], for one document.
+/// Surviving candidates per [`CandidateKey`] and target, for one document.
 #[derive(Debug, Default)]
 pub(super) struct CandidateCache {
     contents: RwLock<Contents>,
@@ -132,18 +129,21 @@ impl Clone for CandidateCache {
 }
 
 impl CandidateCache {
-    /// The survivors for `key` in `doc`, computed by `compute` when not cached.
+    /// The survivors for `key` and `target` in `doc`, computed by `compute`
+    /// when not cached.
     pub(super) fn get_or_compute(
         &self,
         doc: &Document,
         key: &CandidateKey<'_>,
+        target: &str,
         compute: impl FnOnce() -> Vec<DefRef>,
     ) -> Arc<[DefRef]> {
         let stamp = Stamp::of(doc);
-        let hash = key.hash_value();
+        let hash = hash_value(key, target);
         if let Ok(contents) = self.contents.read() {
             if contents.stamp == stamp {
-                if let Some(entry) = contents.entries.get(&hash).and_then(|v| v.iter().find(|e| e.matches(key))) {
+                if let Some(entry) = contents.entries.get(&hash).and_then(|v| v.iter().find(|e| e.matches(key, target)))
+                {
                     return entry.survivors.clone();
                 }
             }
@@ -156,13 +156,13 @@ impl CandidateCache {
                 contents.stamp = stamp;
             }
             let bucket = contents.entries.entry(hash).or_default();
-            if !bucket.iter().any(|e| e.matches(key)) {
+            if !bucket.iter().any(|e| e.matches(key, target)) {
                 bucket.push(Entry {
                     namespace: key.namespace.map(Into::into),
                     category: key.category.into(),
                     node_type: key.node_type.into(),
                     version: key.version.into(),
-                    target: key.target.into(),
+                    target: target.into(),
                     survivors: survivors.clone(),
                 });
             }

@@ -198,12 +198,12 @@ impl<'a> Definitions<'a> {
     /// but the exact input match, for a node of `facts` (its `nodedef`
     /// attribute aside), in resolution order; cached in the index.
     pub(crate) fn candidates(self, node: DefRef, facts: NodeFacts<'_>, target: &str) -> Arc<[DefRef]> {
-        self.candidates_for(&self.candidate_key(node, facts, target))
+        self.candidates_for(&self.candidate_key(node, facts), target)
     }
 
-    /// What [`Definitions::candidates`] depends on, for a node of `facts`
-    /// (its `nodedef` attribute aside) and `target` ("" for any).
-    pub(crate) fn candidate_key<'k>(self, node: DefRef, facts: NodeFacts<'k>, target: &'k str) -> CandidateKey<'k>
+    /// What [`Definitions::candidates`] depends on besides the target, for
+    /// a node of `facts` (its `nodedef` attribute aside).
+    pub(crate) fn candidate_key<'k>(self, node: DefRef, facts: NodeFacts<'k>) -> CandidateKey<'k>
     where
         'a: 'k,
     {
@@ -212,13 +212,12 @@ impl<'a> Definitions<'a> {
             category: node.doc(self.doc).category(node.id),
             node_type: facts.node_type,
             version: facts.version,
-            target,
         }
     }
 
-    /// [`Definitions::candidates`] by key.
-    pub(crate) fn candidates_for(self, key: &CandidateKey<'_>) -> Arc<[DefRef]> {
-        self.own.candidates.get_or_compute(self.doc, key, || self.node_independent_candidates(key))
+    /// [`Definitions::candidates`] by key, for `target` ("" for any).
+    pub(crate) fn candidates_for(self, key: &CandidateKey<'_>, target: &str) -> Arc<[DefRef]> {
+        self.own.candidates.get_or_compute(self.doc, key, target, || self.node_independent_candidates(key, target))
     }
 
     /// The first of `candidates` whose inputs `node`'s match exactly, else
@@ -252,7 +251,7 @@ impl<'a> Definitions<'a> {
     /// The candidate nodedefs for `key`, in resolution order (qualified
     /// category, then plain; library first), that pass every check but the
     /// exact input match: target, version and output type.
-    fn node_independent_candidates(self, key: &CandidateKey<'_>) -> Vec<DefRef> {
+    fn node_independent_candidates(self, key: &CandidateKey<'_>, target: &str) -> Vec<DefRef> {
         let qualified = key.namespace.map(|ns| format!("{ns}:{}", key.category));
         let plain = self.nodedefs_for(key.category);
         let candidates: Box<dyn Iterator<Item = DefRef>> = match &qualified {
@@ -262,7 +261,7 @@ impl<'a> Definitions<'a> {
         candidates
             .filter(|&nd| {
                 let nd_doc = nd.doc(self.doc);
-                target_strings_match(nd_doc.attribute(nd.id, "target").unwrap_or(""), key.target)
+                target_strings_match(nd_doc.attribute(nd.id, "target").unwrap_or(""), target)
                     && self.version_compatible(nd, key.version)
                     && self.nodedef_type(nd) == key.node_type
             })

@@ -4,10 +4,10 @@
 //! The answer is [`Definitions::nodedef_match`]'s with rough matches (as
 //! MaterialX's validation asks), reached faster for the many nodes of a
 //! large document:
-//! - the candidates of a [`CandidateKey`] (built by the definitions, with
-//!   no target) come from the definition index's cache once per run, and
-//!   are found again by the category's symbol (a document seldom uses one
-//!   category with several types) before any hashing;
+//! - the candidates of a [`CandidateKey`] (built by the definitions; no
+//!   target is asked for) come from the definition index's cache once per
+//!   run, and are found again by the category's symbol (a document seldom
+//!   uses one category with several types) before any hashing;
 //! - each candidate's active inputs are a table of (name, type), so the
 //!   exact input match of a node compares strings and does not look the
 //!   inputs up in the library.
@@ -177,7 +177,7 @@ impl<'a> Resolver<'a> {
             node_type: attrs.type_name(),
             version: attrs.version().unwrap_or(""),
         };
-        let key = defs.candidate_key(DefRef::local(node), node_facts, "");
+        let key = defs.candidate_key(DefRef::local(node), node_facts);
         let set = self.candidates(doc, defs, node, key) as usize;
         let mut rough = NO_NODEDEF;
         for k in 0..self.sets[set].len() {
@@ -207,7 +207,7 @@ impl<'a> Resolver<'a> {
         let set = match self.by_key.get(&key) {
             Some(&set) => set,
             None => {
-                let survivors = defs.candidates_for(&key);
+                let survivors = defs.candidates_for(&key, "");
                 let list: Box<[(DefRef, u32)]> = survivors.iter().map(|&nd| (nd, NO_FACTS)).collect();
                 let set = self.sets.len() as u32;
                 self.sets.push(list);
