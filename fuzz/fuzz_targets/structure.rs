@@ -14,6 +14,7 @@
 //! nodes wrapped in a new nodegraph, `xi:include` directives, and older
 //! versions (so that upgrades run on odd documents).
 
+use mtlx::types::StandardType;
 use mtlx::{Document, ElementId, ElementKind, Position, WriteOptions, read_bytes, write_string};
 use std::path::Path;
 use std::sync::OnceLock;
@@ -73,36 +74,16 @@ fn catalogue() -> &'static Catalogue {
     })
 }
 
-const TYPES: &[&str] = &[
-    "float",
-    "integer",
-    "boolean",
-    "string",
-    "filename",
-    "color3",
-    "color4",
-    "vector2",
-    "vector3",
-    "vector4",
-    "matrix33",
-    "matrix44",
-    "floatarray",
-    "integerarray",
-    "color3array",
-    "surfaceshader",
-    "displacementshader",
-    "volumeshader",
-    "lightshader",
-    "material",
-    "BSDF",
-    "EDF",
-    "VDF",
-    "multioutput",
-    "none",
-    "geomname",
-    "bogustype",
-    "",
-];
+/// The types a mutation writes: every standard type, and names that no
+/// type has.
+fn type_names() -> &'static [&'static str] {
+    static NAMES: OnceLock<Vec<&'static str>> = OnceLock::new();
+    NAMES.get_or_init(|| {
+        let mut names: Vec<&'static str> = StandardType::ALL.iter().map(|t| t.name()).collect();
+        names.extend(["bogustype", ""]);
+        names
+    })
+}
 
 const VALUES: &[&str] = &[
     "",
@@ -415,7 +396,7 @@ impl Mutation {
         let typed: Vec<_> = elements.iter().copied().filter(|&e| doc.has_attribute(e, "type")).collect();
         let e = if self.rng.chance(6) { self.rng.pick(elements) } else { self.rng.pick(&typed) };
         let Some(e) = e else { return };
-        let mut names: Vec<String> = TYPES.iter().map(|t| t.to_string()).collect();
+        let mut names: Vec<String> = type_names().iter().map(|t| t.to_string()).collect();
         // Types the document itself defines.
         names.extend(doc.children_of_kind(ElementId::ROOT, ElementKind::TypeDef).map(|t| doc.name(t).to_owned()));
         let t = names[self.rng.below(names.len())].clone();
@@ -649,7 +630,7 @@ impl Mutation {
         let name = doc.unique_child_name(parent, &format!("{category}1"));
         if let Ok(e) = doc.add_element(parent, category, &name, Position::Last) {
             if self.rng.chance(2) {
-                let t = self.rng.pick(TYPES).unwrap_or("float");
+                let t = self.rng.pick(type_names()).unwrap_or("float");
                 let _ = doc.set_attribute(e, "type", t);
             }
             if category == "nodedef" {

@@ -180,7 +180,7 @@ fn well_known(b: &[u8]) -> Option<Sym> {
 /// usual), in two overlapping word loads instead of a call to `memcmp`,
 /// which costs more than the comparison itself.
 #[inline]
-fn same_short(a: &[u8], b: &[u8]) -> bool {
+pub(super) fn same_short(a: &[u8], b: &[u8]) -> bool {
     let n = a.len();
     if n != b.len() {
         return false;

@@ -206,14 +206,6 @@ impl std::fmt::Debug for Document {
     }
 }
 
-/// String equality for short strings (names), compared inline: most
-/// differ in length or in their first bytes, and a call to `memcmp` costs
-/// more than the comparison.
-#[inline]
-fn short_eq(a: &str, b: &str) -> bool {
-    a.len() == b.len() && a.bytes().zip(b.bytes()).all(|(x, y)| x == y)
-}
-
 fn name_hash(name: &str) -> u64 {
     rustc_hash::FxBuildHasher.hash_one(name)
 }
@@ -221,9 +213,10 @@ fn name_hash(name: &str) -> u64 {
 impl Document {
     /// An empty document: just the `<materialx>` element, with no version.
     pub fn new() -> Document {
+        let (elements, attrs) = spare::take();
         let mut doc = Document {
-            elements: spare::take_elements(),
-            attrs: spare::take_attrs(),
+            elements,
+            attrs,
             text: String::new(),
             symbols: Interner::default(),
             name_tables: Vec::new(),
@@ -535,7 +528,7 @@ impl Document {
                 && !d.kind.is_trivia()
                 && d.flags & FLAG_DUPLICATE == 0
                 && d.name.byte_len() == name.len()
-                && short_eq(self.name_of(d), name)
+                && interner::same_short(self.name_of(d).as_bytes(), name.as_bytes())
         })
     }
 

@@ -27,17 +27,15 @@ thread_local! {
     static SPARE: RefCell<Spare> = RefCell::new(Spare::default());
 }
 
-/// Empty element storage, with the capacity of the last dropped document's.
-pub(super) fn take_elements() -> Vec<ElementData> {
+/// Empty element and attribute storage, with the capacities of the last
+/// dropped document's (or none).
+pub(super) fn take() -> (Vec<ElementData>, Vec<AttrData>) {
     SPARE
-        .try_with(|s| s.try_borrow_mut().map(|mut s| std::mem::take(&mut s.elements)).unwrap_or_default())
-        .unwrap_or_default()
-}
-
-/// Empty attribute storage, with the capacity of the last dropped document's.
-pub(super) fn take_attrs() -> Vec<AttrData> {
-    SPARE
-        .try_with(|s| s.try_borrow_mut().map(|mut s| std::mem::take(&mut s.attrs)).unwrap_or_default())
+        .try_with(|s| {
+            s.try_borrow_mut()
+                .map(|mut s| (std::mem::take(&mut s.elements), std::mem::take(&mut s.attrs)))
+                .unwrap_or_default()
+        })
         .unwrap_or_default()
 }
 

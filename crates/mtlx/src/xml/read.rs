@@ -470,7 +470,7 @@ impl<'s> Reading<'s, '_> {
     /// `s` for an element of this file: where it stands in the file if it
     /// is a slice of it, else stored in the document's text buffer.
     fn text_ref(&mut self, s: &str) -> TextRef {
-        let offset = (s.as_ptr() as usize).wrapping_sub(self.text.as_ptr() as usize);
+        let offset = offset_in(self.text, s);
         if offset <= self.text.len() && s.len() <= self.text.len() - offset {
             if let Some(r) = TextRef::in_file(self.base + offset, s.len()) {
                 return r;
@@ -690,7 +690,7 @@ impl<'s> Reading<'s, '_> {
 /// names and values are slices of it (anything else, never seen, reads as
 /// empty).
 fn within<'s>(whole: &'s str, part: &str) -> &'s str {
-    let offset = (part.as_ptr() as usize).wrapping_sub(whole.as_ptr() as usize);
+    let offset = offset_in(whole, part);
     whole.get(offset..offset.wrapping_add(part.len())).unwrap_or("")
 }
 
@@ -743,7 +743,8 @@ fn parse_attributes(
     check_repeated(doc, file, text, out)
 }
 
-/// Where `part`, a slice of `whole`, starts in it.
+/// Where `part`, a slice of `whole`, starts in it (a wrapped, out of
+/// range offset when it is not a slice of it).
 fn offset_in(whole: &str, part: &str) -> usize {
     (part.as_ptr() as usize).wrapping_sub(whole.as_ptr() as usize)
 }
