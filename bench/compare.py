@@ -159,14 +159,29 @@ def area_read(ctx):
 
     exe = ctx.tools.example("read_timing")
 
-    def ours():
-        out = subprocess.run([exe, str(repeats), *files], check=True, capture_output=True, text=True)
+    def ours(path):
+        out = subprocess.run([exe, "--path", path, str(repeats), *files], check=True, capture_output=True, text=True)
         return float(out.stdout)
 
-    a, b, median = interleaved(ctx.rounds, theirs, ours)
+    # Reading builds no name index; the second row adds the first look-up
+    # by name, which builds it (MaterialX fills its child maps as it reads).
+    mx_times, fast_times, indexed_times = [], [], []
+    for _ in range(ctx.rounds):
+        mx_times.append(theirs())
+        fast_times.append(ours("fast"))
+        indexed_times.append(ours("indexed"))
     size = sum(os.path.getsize(f) for f in files) / 1e6
-    return [Row("read", f"corpus + libraries ({len(files)} files, {size:.1f} MB)", a, b, 10,
-                f"median of rounds {median:.1f}x")]
+    a = min(mx_times)
+
+    def median(ours_times):
+        return statistics.median(x / y for x, y in zip(mx_times, ours_times))
+
+    return [
+        Row("read", f"corpus + libraries ({len(files)} files, {size:.1f} MB)", a, min(fast_times), 10,
+            f"median of rounds {median(fast_times):.1f}x"),
+        Row("read", "the same + first look-up by name", a, min(indexed_times), None,
+            f"median of rounds {median(indexed_times):.1f}x"),
+    ]
 
 
 def area_validate(ctx):

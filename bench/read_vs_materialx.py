@@ -73,10 +73,11 @@ def main():
     size = sum(os.path.getsize(f) for f in files)
     exe = build_mtlx()
     # Interleave them so machine noise falls on all alike.
-    mx_times, rs_times, qx_times, tok_times, scan_times = [], [], [], [], []
+    mx_times, rs_times, ix_times, qx_times, tok_times, scan_times = [], [], [], [], [], []
     for _ in range(3):
         mx_times.append(time_materialx(files, args.repeats))
         rs_times.append(time_mtlx(exe, files, args.repeats))
+        ix_times.append(time_mtlx(exe, files, args.repeats, "indexed"))
         qx_times.append(time_mtlx(exe, files, args.repeats, "quick-xml"))
         tok_times.append(time_mtlx(exe, files, args.repeats, "tokenize"))
         scan_times.append(time_mtlx(exe, files, args.repeats, "scan"))
@@ -86,6 +87,8 @@ def main():
     print(f"mtlx read:                 {rs_best * 1e3:8.2f} ms")
     print(f"ratio (MaterialX / mtlx):  {mx_best / rs_best:8.1f}x")
     print("for reference, in the same run:")
+    print(f"  mtlx read + first look-up by name (builds the name index): {min(ix_times) * 1e3:8.2f} ms"
+          f" ({mx_best / min(ix_times):.1f}x)")
     print(f"  mtlx, quick-xml path only:     {min(qx_times) * 1e3:8.2f} ms")
     print(f"  quick-xml tokenizer + attributes, nothing built: {min(tok_times) * 1e3:8.2f} ms")
     print(f"  mtlx's own scanner alone, nothing built:         {min(scan_times) * 1e3:8.2f} ms")

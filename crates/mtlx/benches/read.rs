@@ -1,5 +1,6 @@
 //! Reading: the MaterialX 1.39.5 libraries and example documents, from
-//! memory: the reader (its fast scanner), its quick-xml path alone, and
+//! memory: the reader (its fast scanner), the reader and the name index
+//! that the first look-up by name builds, its quick-xml path alone, and
 //! quick-xml's raw tokenizer on the same bytes (the floor a reader built on
 //! quick-xml could approach).
 
@@ -30,6 +31,15 @@ fn bench_read(c: &mut Criterion) {
             for (path, text) in &files {
                 let doc = read_bytes(text.clone(), path, &options);
                 std::hint::black_box(doc.ok());
+            }
+        })
+    });
+    // Reading builds no name index: the first look-up by name does.
+    group.bench_function("corpus_and_libraries_then_name_index", |b| {
+        b.iter(|| {
+            for (path, text) in &files {
+                let doc = read_bytes(text.clone(), path, &options);
+                std::hint::black_box(doc.ok().map(|d| d.is_duplicate(d.root())));
             }
         })
     });

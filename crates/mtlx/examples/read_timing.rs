@@ -1,10 +1,12 @@
 //! Times reading documents in-process, for bench/read_vs_materialx.py:
-//! `read_timing [--path fast|quick-xml|tokenize|scan|clone] REPEATS FILE...` prints the
+//! `read_timing [--path fast|indexed|quick-xml|tokenize|scan|clone] REPEATS FILE...` prints the
 //! best time per pass, in seconds, over REPEATS passes that each read every
 //! FILE from memory.
 //!
 //! `fast` (the default) is the reader as it is used: the fast scanner, with
-//! quick-xml for what it declines. `quick-xml` is the quick-xml path alone,
+//! quick-xml for what it declines; `indexed` adds the first look-up by name,
+//! which builds the name index that reading leaves to it (MaterialX builds
+//! its child maps while reading). `quick-xml` is the quick-xml path alone,
 //! and `tokenize` quick-xml's tokenizer with its attribute iterator and
 //! nothing built: the floor of a reader on quick-xml. `scan` is the fast
 //! scanner alone (UTF-8 check included), building nothing, and `clone` the
@@ -15,7 +17,7 @@ use mtlx::{ReadOptions, read_bytes};
 use std::path::PathBuf;
 use std::time::Instant;
 
-const USAGE: &str = "usage: read_timing [--path fast|quick-xml|tokenize|scan|clone] REPEATS FILE...";
+const USAGE: &str = "usage: read_timing [--path fast|indexed|quick-xml|tokenize|scan|clone] REPEATS FILE...";
 
 fn tokenize(bytes: &[u8]) {
     let mut reader = quick_xml::Reader::from_reader(bytes);
@@ -52,6 +54,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             match path.as_str() {
                 "fast" => {
                     std::hint::black_box(read_bytes(bytes.clone(), file, &options).ok());
+                }
+                "indexed" => {
+                    let doc = read_bytes(bytes.clone(), file, &options).ok();
+                    std::hint::black_box(doc.as_ref().map(|d| d.is_duplicate(d.root())));
                 }
                 "quick-xml" => {
                     std::hint::black_box(mtlx::xml::read::read_bytes_quick_xml(bytes.clone(), file, &options).ok());

@@ -2,10 +2,8 @@
 //! the name index and the revision counter are always right.
 
 use super::interner::{NameCache, Sym};
-use super::{
-    AttrData, AttrRange, ChildIndex, Document, ElementData, ElementId, ElementKind, FLAG_DUPLICATE, FLAG_REMOVED,
-    NO_FILE, SCAN_LIMIT, TextRef, WIDE, name_hash,
-};
+use super::names::NameIndex;
+use super::{AttrData, AttrRange, Document, ElementData, ElementId, ElementKind, FLAG_REMOVED, NO_FILE, TextRef};
 use crate::connections::{ConnectionIndex, is_binding_attribute};
 use crate::source::{FileId, SourceFile, Span};
 
@@ -196,15 +194,16 @@ impl Document {
             file,
             span,
             include: None,
-            names: 0,
         });
         match prev {
             Some(p) => self.data_mut(p).next = Some(id),
             None => self.data_mut(parent).first_child = Some(id),
         }
         self.data_mut(parent).last_child = Some(id);
-        self.count_child(parent, id);
-        self.index_name(id);
+        self.update_names(|names, doc| {
+            names.count_child(doc, parent, id);
+            names.add(doc, id);
+        });
         id
     }
 
@@ -266,97 +265,28 @@ impl Document {
         self.data_mut(id).attrs = AttrRange { start, len: r.len };
     }
 
+    /// Adds the element to the name index (when there is one), under its
+    /// name in its parent's scope.
     fn index_name(&mut self, id: ElementId) {
-        let data = self.data(id);
-        if data.kind.is_trivia() || data.name.is_empty() {
-            return;
-        }
-        let Some(parent) = data.parent else { return };
-        let name = self.name_of(data);
-        let names = self.data(parent).names;
-        if names & WIDE == 0 {
-            if self.scan_children(parent, name, Some(id)).is_some() {
-                self.data_mut(id).flags |= FLAG_DUPLICATE;
-                self.duplicates += 1;
-            }
-            return;
-        }
-        let hash = name_hash(name);
-        let table = &self.name_tables[(names & !WIDE) as usize];
-        let existing = table.find(hash, |other| self.name_of(self.data(other)) == name);
-        match existing {
-            Some(_) => {
-                self.data_mut(id).flags |= FLAG_DUPLICATE;
-                self.duplicates += 1;
-            }
-            None => self.name_tables[(names & !WIDE) as usize].insert(hash, id),
-        }
+        self.update_names(|names, doc| names.add(doc, id));
     }
 
-    /// Counts a child linked under `parent` other than `id`; past
-    /// [`SCAN_LIMIT`], gives `parent` a name table of its indexed children
-    /// (`id` is indexed by the caller after linking, or already is when it
-    /// only moves within `parent`, which cannot cross the limit).
-    fn count_child(&mut self, parent: ElementId, id: ElementId) {
-        let names = self.data(parent).names;
-        if names & WIDE != 0 {
-            return;
-        }
-        if names < SCAN_LIMIT {
-            self.data_mut(parent).names = names + 1;
-            return;
-        }
-        let mut table = ChildIndex::default();
-        table.reserve(names as usize * 2);
-        for c in self.children(parent) {
-            let d = self.data(c);
-            if c != id && !d.kind.is_trivia() && !d.name.is_empty() && d.flags & FLAG_DUPLICATE == 0 {
-                table.insert(name_hash(self.name_of(d)), c);
-            }
-        }
-        let index = self.name_tables.len() as u32;
-        self.name_tables.push(table);
-        self.data_mut(parent).names = WIDE | index;
-    }
-
-    /// Removes the element from the name index; if a duplicate sibling of the
-    /// same name exists, the first of them takes its place.
+    /// Takes the element out of the name index; if a duplicate sibling of
+    /// the same name exists, the first of them takes its place.
     fn unindex_name(&mut self, id: ElementId) {
-        self.unindex_name_with(id, true)
+        self.update_names(|names, doc| names.remove(doc, id, true));
     }
 
-    fn unindex_name_with(&mut self, id: ElementId, promote: bool) {
-        let data = self.data(id);
-        if data.kind.is_trivia() || data.name.is_empty() {
+    /// Runs `f` on the name index, if it has been built: until the first
+    /// look-up by name there is none to keep right (reading builds none).
+    #[inline]
+    fn update_names(&mut self, f: impl FnOnce(&mut NameIndex, &Document)) {
+        if self.derived.names.get_mut().is_none() {
             return;
         }
-        let Some(parent) = data.parent else { return };
-        if data.flags & FLAG_DUPLICATE != 0 {
-            self.data_mut(id).flags &= !FLAG_DUPLICATE;
-            self.duplicates -= 1;
-            return;
-        }
-        let name = self.name_of(data).to_owned();
-        let hash = name_hash(&name);
-        let names = self.data(parent).names;
-        if names & WIDE != 0 {
-            self.name_tables[(names & !WIDE) as usize].remove(hash, id);
-        }
-        // Promote the next sibling of the same name, if any. The scan is
-        // skipped unless the document has duplicates at all, so removing
-        // many elements from one scope stays linear.
-        if !promote || self.duplicates == 0 {
-            return;
-        }
-        let successor = self
-            .children(parent)
-            .find(|&c| c != id && self.name(c) == name && self.data(c).flags & FLAG_DUPLICATE != 0);
-        if let Some(s) = successor {
-            self.data_mut(s).flags &= !FLAG_DUPLICATE;
-            self.duplicates -= 1;
-            if names & WIDE != 0 {
-                self.name_tables[(names & !WIDE) as usize].insert(hash, s);
-            }
+        if let Some(mut names) = self.derived.names.take() {
+            f(&mut names, self);
+            let _ = self.derived.names.set(names);
         }
     }
 
@@ -381,7 +311,7 @@ impl Document {
             Some(n) => self.data_mut(n).prev = Some(id),
             None => self.data_mut(parent).last_child = Some(id),
         }
-        self.count_child(parent, id);
+        self.update_names(|names, doc| names.count_child(doc, parent, id));
     }
 
     fn unlink(&mut self, id: ElementId) {
@@ -401,11 +331,7 @@ impl Document {
         let d = self.data_mut(id);
         d.prev = None;
         d.next = None;
-        // A name table, once made, stays: the count matters only below the limit.
-        let names = self.data(parent).names;
-        if names & WIDE == 0 {
-            self.data_mut(parent).names = names.saturating_sub(1);
-        }
+        self.update_names(|names, doc| names.uncount_child(doc, parent, id));
     }
 
     fn check_position(&self, parent: ElementId, pos: Position) -> Result<(), EditError> {
@@ -589,7 +515,7 @@ impl Document {
             if cur != id {
                 // Descendants' own names are keyed by their (removed) parent;
                 // take them out of the index so look-ups never see them.
-                self.unindex_name_with(cur, false);
+                self.update_names(|names, doc| names.remove(doc, cur, false));
             }
             self.data_mut(cur).flags |= FLAG_REMOVED;
         }

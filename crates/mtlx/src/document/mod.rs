@@ -14,10 +14,12 @@
 //! - Removal leaves a tombstone; slots are never reused, so ids stay stable
 //!   across every edit and a removed id is detectable with
 //!   [`Document::is_live`].
-//! - Names are looked up per scope through one hash table keyed by
-//!   (parent, name): [`Document::child`] is O(1). When two siblings share a
-//!   name (MaterialX drops the second on reading; this model keeps it), the
-//!   first is the one found by name and the others are flagged
+//! - Names are looked up per scope through the name index: a scan of a
+//!   scope's few children, or a hash table for a wide one, so
+//!   [`Document::child`] is O(1). The index is derived data, built on the
+//!   first look-up and then kept right by every edit. When two siblings
+//!   share a name (MaterialX drops the second on reading; this model keeps
+//!   it), the first is the one found by name and the others are flagged
 //!   ([`Document::is_duplicate`]) for validation to report.
 //! - Comments, blank lines, text and `xi:include` directives are children
 //!   too (their kinds are "trivia", [`ElementKind::is_trivia`]); they have no
@@ -32,6 +34,7 @@ mod edit;
 mod id;
 mod interner;
 mod kind;
+mod names;
 mod path;
 mod spare;
 mod views;
@@ -44,8 +47,8 @@ pub use kind::ElementKind;
 pub use views::*;
 
 use crate::source::{FileId, LineCol, Origin, SourceFile, Span};
-use child_index::ChildIndex;
 use interner::Interner;
+use names::NameIndex;
 use std::hash::BuildHasher;
 
 use std::path::Path;
@@ -117,7 +120,6 @@ struct AttrData {
 }
 
 const FLAG_REMOVED: u8 = 1;
-const FLAG_DUPLICATE: u8 = 2;
 /// No source file: the element was made by an edit.
 const NO_FILE: u32 = u32::MAX;
 
@@ -138,17 +140,7 @@ struct ElementData {
     span: Span,
     /// For an element brought in by an `xi:include`, the include directive.
     include: Option<ElementId>,
-    /// How its children are found by name: while it has at most
-    /// [`SCAN_LIMIT`] children, by scanning them (this holds the count);
-    /// after, through its own table (`WIDE` | index in `Document::name_tables`).
-    names: u32,
 }
-
-/// Children that are scanned for a name rather than indexed: most elements
-/// (nodes, with their few inputs) have fewer.
-const SCAN_LIMIT: u32 = 8;
-/// In `ElementData::names`: the children are indexed.
-const WIDE: u32 = 1 << 31;
 
 /// A MaterialX document: elements in an arena, with their sources.
 ///
@@ -160,23 +152,20 @@ pub struct Document {
     attrs: Vec<AttrData>,
     text: String,
     symbols: Interner,
-    /// The name tables of elements with many children (see `ElementData::names`).
-    name_tables: Vec<ChildIndex>,
     files: Vec<SourceFile>,
     library: Option<Arc<Document>>,
     revision: u64,
-    /// How many elements are flagged as duplicates.
-    duplicates: usize,
     /// Tables derived from the elements, built on first use and dropped on
     /// every edit.
     pub(crate) derived: Derived,
 }
 
 /// Tables derived from a document's elements, each built on first use. The
-/// definition index is dropped by edits of definition elements; the
-/// connection index is kept right by every edit.
+/// definition index is dropped by edits of definition elements; the name
+/// and connection indexes are kept right by every edit.
 #[derive(Clone, Default)]
 pub(crate) struct Derived {
+    names: std::sync::OnceLock<NameIndex>,
     pub(crate) definitions: std::sync::OnceLock<crate::definitions::DefinitionIndex>,
     pub(crate) connections: std::sync::OnceLock<crate::connections::ConnectionIndex>,
     /// The registry of this document's own typedefs, as a data library
@@ -206,8 +195,18 @@ impl std::fmt::Debug for Document {
     }
 }
 
-fn name_hash(name: &str) -> u64 {
+fn name_hash(name: &[u8]) -> u64 {
     rustc_hash::FxBuildHasher.hash_one(name)
+}
+
+/// The bytes of element `d`'s name, given the document's text buffer and
+/// a way to the text of its files.
+#[inline]
+fn name_bytes_in<'t>(buffer: &'t [u8], file_text: impl FnOnce(usize) -> Option<&'t str>, d: &ElementData) -> &'t [u8] {
+    let r = d.name;
+    let text = if r.len & IN_FILE == 0 { buffer } else { file_text(d.file as usize).map_or(&[][..], str::as_bytes) };
+    let start = r.start as usize;
+    text.get(start..start + r.byte_len()).unwrap_or_default()
 }
 
 impl Document {
@@ -219,11 +218,9 @@ impl Document {
             attrs,
             text: String::new(),
             symbols: Interner::default(),
-            name_tables: Vec::new(),
             files: Vec::new(),
             library: None,
             revision: 0,
-            duplicates: 0,
             derived: Derived::default(),
         };
         let category = doc.symbols.intern("materialx");
@@ -241,7 +238,6 @@ impl Document {
             file: NO_FILE,
             span: Span::default(),
             include: None,
-            names: 0,
         });
         doc
     }
@@ -273,6 +269,13 @@ impl Document {
     #[inline]
     fn name_of(&self, d: &ElementData) -> &str {
         self.text_in(d.file, d.name)
+    }
+
+    /// [`Document::name_of`] as bytes, for comparing and hashing names:
+    /// slicing bytes needs no check of character boundaries.
+    #[inline]
+    fn name_bytes(&self, d: &ElementData) -> &[u8] {
+        name_bytes_in(self.text.as_bytes(), |file| self.files.get(file).and_then(|f| f.utf8()), d)
     }
 
     /// Reserves room for a document read from `bytes` of XML, so reading
@@ -353,7 +356,13 @@ impl Document {
 
     /// Whether another sibling before this one has the same name.
     pub fn is_duplicate(&self, id: ElementId) -> bool {
-        self.data(id).flags & FLAG_DUPLICATE != 0
+        self.name_index().is_duplicate(id)
+    }
+
+    /// The name index, built on first use.
+    #[inline]
+    fn name_index(&self) -> &NameIndex {
+        self.derived.names.get_or_init(|| NameIndex::build(self))
     }
 
     /// The parent element; `None` for the document.
@@ -512,24 +521,7 @@ impl Document {
         if data.flags & FLAG_REMOVED != 0 {
             return None;
         }
-        if data.names & WIDE == 0 {
-            return self.scan_children(parent, name, None);
-        }
-        let table = &self.name_tables[(data.names & !WIDE) as usize];
-        table.find(name_hash(name), |id| self.name_of(self.data(id)) == name)
-    }
-
-    /// The indexed child of `parent` called `name` (not a duplicate, not
-    /// trivia), other than `except`, found by walking the children.
-    fn scan_children(&self, parent: ElementId, name: &str, except: Option<ElementId>) -> Option<ElementId> {
-        self.children(parent).find(|&c| {
-            let d = self.data(c);
-            Some(c) != except
-                && !d.kind.is_trivia()
-                && d.flags & FLAG_DUPLICATE == 0
-                && d.name.byte_len() == name.len()
-                && interner::same_short(self.name_of(d).as_bytes(), name.as_bytes())
-        })
+        self.name_index().find(self, parent, name)
     }
 
     /// The child of `parent` called `name`, if it is of kind `kind`.
