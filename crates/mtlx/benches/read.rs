@@ -39,7 +39,7 @@ fn bench_read(c: &mut Criterion) {
         b.iter(|| {
             for (path, text) in &files {
                 let doc = read_bytes(text.clone(), path, &options);
-                std::hint::black_box(doc.ok().map(|d| d.is_duplicate(d.root())));
+                std::hint::black_box(doc.ok().inspect(mtlx::Document::index_names));
             }
         })
     });

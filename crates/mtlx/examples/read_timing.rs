@@ -57,7 +57,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 }
                 "indexed" => {
                     let doc = read_bytes(bytes.clone(), file, &options).ok();
-                    std::hint::black_box(doc.as_ref().map(|d| d.is_duplicate(d.root())));
+                    std::hint::black_box(doc.as_ref().map(mtlx::Document::index_names));
                 }
                 "quick-xml" => {
                     std::hint::black_box(mtlx::xml::read::read_bytes_quick_xml(bytes.clone(), file, &options).ok());

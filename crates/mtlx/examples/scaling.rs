@@ -221,6 +221,9 @@ fn measure(library: &Path, file: &Path, phases: Phases) -> Result<Measurement> {
 
     let clock = Clock::start();
     let mut doc = read_file(file, &ReadOptions::default())?;
+    // The name index, which the first look-up would build, counts as
+    // reading, as MaterialX fills its child maps while it reads.
+    doc.index_names();
     let read = clock.elapsed();
     let read_peak = status_kib("VmHWM:").unwrap_or(0).saturating_sub(baseline) * 1024;
     doc.set_library(Some(library));

@@ -34,6 +34,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
 fn time(file: &str) -> Result<(), Box<dyn std::error::Error>> {
     let start = Instant::now();
     let doc = mtlx::read_file(file, &ReadOptions::default())?;
+    // The name index, which the first look-up would build, counts as
+    // reading, as MaterialX fills its child maps while it reads.
+    doc.index_names();
     let read = start.elapsed().as_secs_f64();
 
     let start = Instant::now();

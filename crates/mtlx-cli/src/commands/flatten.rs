@@ -24,6 +24,9 @@ pub fn run(args: FlattenArgs) -> CliResult {
         .collect::<CliResult<Vec<_>>>()?;
     let refused = |e: mtlx::edit::FlattenError| CliError::Refused(e.to_string());
     let mut flattener = Flattener::new();
+    // Part of reading, for the timing below: MaterialX fills its child maps
+    // as it reads.
+    doc.index_names();
     let started = std::time::Instant::now();
     let no_selector = nodes.is_empty() && graphs.is_empty() && !args.all_nodegraphs;
     if no_selector {

@@ -2,7 +2,7 @@
 //! the name index and the revision counter are always right.
 
 use super::interner::{NameCache, Sym};
-use super::names::NameIndex;
+use super::names::{NameIndex, Tree};
 use super::{AttrData, AttrRange, Document, ElementData, ElementId, ElementKind, FLAG_REMOVED, NO_FILE, TextRef};
 use crate::connections::{ConnectionIndex, is_binding_attribute};
 use crate::source::{FileId, SourceFile, Span};
@@ -194,6 +194,7 @@ impl Document {
             file,
             span,
             include: None,
+            names: Default::default(),
         });
         match prev {
             Some(p) => self.data_mut(p).next = Some(id),
@@ -280,13 +281,10 @@ impl Document {
     /// Runs `f` on the name index, if it has been built: until the first
     /// look-up by name there is none to keep right (reading builds none).
     #[inline]
-    fn update_names(&mut self, f: impl FnOnce(&mut NameIndex, &Document)) {
-        if self.derived.names.get_mut().is_none() {
-            return;
-        }
-        if let Some(mut names) = self.derived.names.take() {
-            f(&mut names, self);
-            let _ = self.derived.names.set(names);
+    fn update_names(&mut self, f: impl FnOnce(&mut NameIndex, Tree<'_>)) {
+        let Document { elements, text, files, derived, .. } = self;
+        if let Some(names) = derived.names.get_mut() {
+            f(names, Tree { elements, buffer: text.as_bytes(), files });
         }
     }
 

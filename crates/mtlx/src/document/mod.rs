@@ -48,7 +48,7 @@ pub use views::*;
 
 use crate::source::{FileId, LineCol, Origin, SourceFile, Span};
 use interner::Interner;
-use names::NameIndex;
+use names::{NameIndex, ScopeWord, Tree};
 use std::hash::BuildHasher;
 
 use std::path::Path;
@@ -140,6 +140,8 @@ struct ElementData {
     span: Span,
     /// For an element brought in by an `xi:include`, the include directive.
     include: Option<ElementId>,
+    /// How its children are found by name (see [`ScopeWord`]).
+    names: ScopeWord,
 }
 
 /// A MaterialX document: elements in an arena, with their sources.
@@ -200,7 +202,8 @@ fn name_hash(name: &[u8]) -> u64 {
 }
 
 /// The bytes of element `d`'s name, given the document's text buffer and
-/// a way to the text of its files.
+/// a way to the text of its files: slicing bytes, for comparing and hashing
+/// names, needs no check of character boundaries.
 #[inline]
 fn name_bytes_in<'t>(buffer: &'t [u8], file_text: impl FnOnce(usize) -> Option<&'t str>, d: &ElementData) -> &'t [u8] {
     let r = d.name;
@@ -238,6 +241,7 @@ impl Document {
             file: NO_FILE,
             span: Span::default(),
             include: None,
+            names: ScopeWord::default(),
         });
         doc
     }
@@ -269,13 +273,6 @@ impl Document {
     #[inline]
     fn name_of(&self, d: &ElementData) -> &str {
         self.text_in(d.file, d.name)
-    }
-
-    /// [`Document::name_of`] as bytes, for comparing and hashing names:
-    /// slicing bytes needs no check of character boundaries.
-    #[inline]
-    fn name_bytes(&self, d: &ElementData) -> &[u8] {
-        name_bytes_in(self.text.as_bytes(), |file| self.files.get(file).and_then(|f| f.utf8()), d)
     }
 
     /// Reserves room for a document read from `bytes` of XML, so reading
@@ -359,10 +356,20 @@ impl Document {
         self.name_index().is_duplicate(id)
     }
 
+    /// Builds the name index now, if it is not built yet. The first
+    /// look-up by name builds it anyway (reading builds none, for what is
+    /// only read and written); this puts that one pass over the document
+    /// where the caller wants it, as reading in MaterialX fills its child
+    /// maps: before timing an operation, or before threads share the
+    /// document.
+    pub fn index_names(&self) {
+        self.name_index();
+    }
+
     /// The name index, built on first use.
     #[inline]
     fn name_index(&self) -> &NameIndex {
-        self.derived.names.get_or_init(|| NameIndex::build(self))
+        self.derived.names.get_or_init(|| NameIndex::build(Tree::of(self)))
     }
 
     /// The parent element; `None` for the document.
@@ -521,7 +528,7 @@ impl Document {
         if data.flags & FLAG_REMOVED != 0 {
             return None;
         }
-        self.name_index().find(self, parent, name)
+        self.name_index().find(Tree::of(self), parent, name)
     }
 
     /// The child of `parent` called `name`, if it is of kind `kind`.

@@ -10,12 +10,17 @@
 //!
 //! A scope with at most [`SCAN_LIMIT`] named children is scanned (nodes,
 //! with their few inputs, are most scopes); a wider one gets a
-//! [`ChildIndex`]. Of two siblings with one name, the first is found (in
-//! sibling order when the index is built; afterwards, the one that had the
-//! name first) and the others are flagged as duplicates.
+//! [`ChildIndex`]. Which, is the scope's [`ScopeWord`], kept in the
+//! element's own record: a look-up reads that record anyway, and a word
+//! apart would cost a cache miss per look-up on large documents. Of two
+//! siblings with one name, the first is found (in sibling order when the
+//! index is built; afterwards, the one that had the name first) and the
+//! others are flagged as duplicates.
 
 use super::child_index::ChildIndex;
 use super::{Document, ElementData, ElementId, FLAG_REMOVED, interner, name_bytes_in, name_hash};
+use crate::source::SourceFile;
+use std::sync::atomic::{AtomicU32, Ordering};
 
 /// Named children that are scanned for a name rather than indexed.
 const SCAN_LIMIT: u32 = 8;
@@ -23,14 +28,73 @@ const SCAN_LIMIT: u32 = 8;
 /// the other bits hold.
 const WIDE: u32 = 1 << 31;
 
+/// How an element's children are found by name, once the name index is
+/// built: while it has at most [`SCAN_LIMIT`] named children, by scanning
+/// them (the word holds their count); after, through table `word & !WIDE`
+/// of the index. Atomic so that the index, built on first use through a
+/// shared reference, can write it: the build runs once, inside the
+/// index's `OnceLock`, and every reader reads it only after that (the
+/// lock orders the two), so relaxed ordering suffices. Edits, which hold
+/// the document exclusively, write it the same way.
+#[derive(Debug, Default)]
+pub(crate) struct ScopeWord(AtomicU32);
+
+impl Clone for ScopeWord {
+    fn clone(&self) -> Self {
+        ScopeWord(AtomicU32::new(self.get()))
+    }
+}
+
+impl ScopeWord {
+    #[inline]
+    fn get(&self) -> u32 {
+        self.0.load(Ordering::Relaxed)
+    }
+
+    #[inline]
+    fn set(&self, word: u32) {
+        self.0.store(word, Ordering::Relaxed)
+    }
+}
+
+/// What the index reads of a document: its elements and their names.
+/// Borrowed apart from the index, so that edits can update the index while
+/// they read the elements.
+#[derive(Copy, Clone)]
+pub(crate) struct Tree<'d> {
+    pub(super) elements: &'d [ElementData],
+    pub(super) buffer: &'d [u8],
+    pub(super) files: &'d [SourceFile],
+}
+
+impl<'d> Tree<'d> {
+    pub(super) fn of(doc: &'d Document) -> Tree<'d> {
+        Tree { elements: &doc.elements, buffer: doc.text.as_bytes(), files: &doc.files }
+    }
+
+    #[inline]
+    fn data(self, id: ElementId) -> &'d ElementData {
+        &self.elements[id.index()]
+    }
+
+    #[inline]
+    fn name(self, d: &ElementData) -> &'d [u8] {
+        name_bytes_in(self.buffer, |file| self.files.get(file).and_then(|f| f.utf8()), d)
+    }
+
+    /// The children of `parent`, trivia included, from `first` on.
+    fn siblings_from(self, first: Option<ElementId>) -> impl Iterator<Item = ElementId> + Clone + 'd {
+        std::iter::successors(first, move |&c| self.data(c).next)
+    }
+
+    fn children(self, parent: ElementId) -> impl Iterator<Item = ElementId> + Clone + 'd {
+        self.siblings_from(self.data(parent).first_child)
+    }
+}
+
 /// See the [module docs](self).
 #[derive(Clone, Debug, Default)]
 pub(crate) struct NameIndex {
-    /// Per element (by index; missing means 0): how its children are found
-    /// by name. While it has at most [`SCAN_LIMIT`] named children, by
-    /// scanning them (this holds their count); after, through
-    /// `tables[word & !WIDE]`.
-    scopes: Vec<u32>,
     /// Per element, a bit: an earlier sibling has its name.
     duplicate: Vec<u64>,
     tables: Vec<ChildIndex>,
@@ -46,42 +110,40 @@ fn named(d: &ElementData) -> bool {
 }
 
 impl NameIndex {
-    /// The index of the whole document, in one pass over its scopes.
-    pub(crate) fn build(doc: &Document) -> NameIndex {
-        let n = doc.elements.len();
-        let mut index = NameIndex { scopes: vec![0; n], duplicate: vec![0; n.div_ceil(64)], ..NameIndex::default() };
-        let names = NamesOf::new(doc);
+    /// The index of the whole document, in one pass over its scopes; sets
+    /// every element's scope word.
+    pub(crate) fn build(tree: Tree<'_>) -> NameIndex {
+        let n = tree.elements.len();
+        let mut index = NameIndex { duplicate: vec![0; n.div_ceil(64)], ..NameIndex::default() };
         // The distinct names of a scope while it is narrow.
         let mut seen: Vec<(ElementId, &[u8])> = Vec::with_capacity(SCAN_LIMIT as usize);
-        for (i, d) in doc.elements.iter().enumerate() {
-            let Some(first) = d.first_child else { continue };
-            if d.flags & FLAG_REMOVED != 0 {
-                continue;
-            }
-            seen.clear();
-            let mut count = 0;
-            let mut next = Some(first);
-            // One walk of the children while the scope is narrow, which
-            // most are; a wide one continues into a table.
-            while let Some(c) = next {
-                let cd = doc.data(c);
-                next = cd.next;
-                if !named(cd) {
-                    continue;
-                }
-                if count == SCAN_LIMIT {
-                    index.scopes[i] = index.table_from(&names, &seen, c);
-                    break;
-                }
-                count += 1;
-                index.scopes[i] = count;
-                let name = names.of(cd);
-                if seen.iter().any(|&(_, other)| interner::same_short(other, name)) {
-                    index.flag(c);
-                } else {
-                    seen.push((c, name));
+        for d in tree.elements {
+            let mut word = 0;
+            if d.flags & FLAG_REMOVED == 0 {
+                seen.clear();
+                let mut next = d.first_child;
+                // One walk of the children while the scope is narrow,
+                // which most are; a wide one continues into a table.
+                while let Some(c) = next {
+                    let cd = tree.data(c);
+                    next = cd.next;
+                    if !named(cd) {
+                        continue;
+                    }
+                    if word == SCAN_LIMIT {
+                        word = index.table_from(tree, &seen, c);
+                        break;
+                    }
+                    word += 1;
+                    let name = tree.name(cd);
+                    if seen.iter().any(|&(_, other)| interner::same_short(other, name)) {
+                        index.flag(c);
+                    } else {
+                        seen.push((c, name));
+                    }
                 }
             }
+            d.names.set(word);
         }
         index
     }
@@ -89,18 +151,17 @@ impl NameIndex {
     /// The table of a wide scope, while the index is built: `seen`, the
     /// distinct names of its first children, and the named children from
     /// `from` on. Returns the scope's word.
-    fn table_from(&mut self, names: &NamesOf<'_>, seen: &[(ElementId, &[u8])], from: ElementId) -> u32 {
-        let doc = names.doc;
-        let rest = std::iter::successors(Some(from), |&c| doc.data(c).next).filter(|&c| named(doc.data(c)));
+    fn table_from(&mut self, tree: Tree<'_>, seen: &[(ElementId, &[u8])], from: ElementId) -> u32 {
+        let rest = tree.siblings_from(Some(from)).filter(|&c| named(tree.data(c)));
         let mut table = ChildIndex::default();
         table.reserve(seen.len() + rest.clone().count());
         for &(c, name) in seen {
             table.insert(name_hash(name), c);
         }
         for c in rest {
-            let name = names.of(doc.data(c));
+            let name = tree.name(tree.data(c));
             let hash = name_hash(name);
-            if table.find(hash, |other| names.of(doc.data(other)) == name).is_some() {
+            if table.find(hash, |other| tree.name(tree.data(other)) == name).is_some() {
                 self.flag(c);
             } else {
                 table.insert(hash, c);
@@ -108,19 +169,6 @@ impl NameIndex {
         }
         self.tables.push(table);
         WIDE | (self.tables.len() - 1) as u32
-    }
-
-    #[inline]
-    fn scope(&self, parent: ElementId) -> u32 {
-        self.scopes.get(parent.index()).copied().unwrap_or(0)
-    }
-
-    fn set_scope(&mut self, parent: ElementId, word: u32) {
-        let i = parent.index();
-        if i >= self.scopes.len() {
-            self.scopes.resize(i + 1, 0);
-        }
-        self.scopes[i] = word;
     }
 
     /// Whether an earlier sibling of `id` has its name.
@@ -146,25 +194,26 @@ impl NameIndex {
     }
 
     /// The child of `parent` called `name` (not a duplicate).
-    pub(crate) fn find(&self, doc: &Document, parent: ElementId, name: &str) -> Option<ElementId> {
-        let scope = self.scope(parent);
-        if scope & WIDE == 0 {
-            return self.scan(doc, parent, name, None);
-        }
+    #[inline]
+    pub(crate) fn find(&self, tree: Tree<'_>, parent: ElementId, name: &str) -> Option<ElementId> {
+        let word = tree.data(parent).names.get();
         let name = name.as_bytes();
-        self.tables[(scope & !WIDE) as usize].find(name_hash(name), |id| doc.name_bytes(doc.data(id)) == name)
+        if word & WIDE == 0 {
+            return self.scan(tree, parent, name, None);
+        }
+        self.tables[(word & !WIDE) as usize].find(name_hash(name), |id| tree.name(tree.data(id)) == name)
     }
 
     /// The child of `parent` called `name`, other than `except`, found by
     /// walking the children.
-    fn scan(&self, doc: &Document, parent: ElementId, name: &str, except: Option<ElementId>) -> Option<ElementId> {
-        doc.children(parent).find(|&c| {
-            let d = doc.data(c);
+    fn scan(&self, tree: Tree<'_>, parent: ElementId, name: &[u8], except: Option<ElementId>) -> Option<ElementId> {
+        tree.children(parent).find(|&c| {
+            let d = tree.data(c);
             Some(c) != except
                 && !d.kind.is_trivia()
                 && d.name.byte_len() == name.len()
                 && !self.is_duplicate(c)
-                && interner::same_short(doc.name_bytes(d), name.as_bytes())
+                && interner::same_short(tree.name(d), name)
         })
     }
 
@@ -172,53 +221,54 @@ impl NameIndex {
     /// `parent` a table of its other named children (`id` is added by
     /// [`NameIndex::add`] after, or already is when it only moves within
     /// `parent`, which cannot cross the limit).
-    pub(crate) fn count_child(&mut self, doc: &Document, parent: ElementId, id: ElementId) {
-        if !named(doc.data(id)) {
+    pub(crate) fn count_child(&mut self, tree: Tree<'_>, parent: ElementId, id: ElementId) {
+        if !named(tree.data(id)) {
             return;
         }
-        let scope = self.scope(parent);
-        if scope & WIDE != 0 {
+        let scope = &tree.data(parent).names;
+        let word = scope.get();
+        if word & WIDE != 0 {
             return;
         }
-        if scope < SCAN_LIMIT {
-            self.set_scope(parent, scope + 1);
+        if word < SCAN_LIMIT {
+            scope.set(word + 1);
             return;
         }
         let mut table = ChildIndex::default();
-        table.reserve(scope as usize * 2);
-        for c in doc.children(parent) {
-            let d = doc.data(c);
+        table.reserve(word as usize * 2);
+        for c in tree.children(parent) {
+            let d = tree.data(c);
             if c != id && named(d) && !self.is_duplicate(c) {
-                table.insert(name_hash(doc.name_bytes(d)), c);
+                table.insert(name_hash(tree.name(d)), c);
             }
         }
-        self.set_scope(parent, WIDE | self.tables.len() as u32);
+        scope.set(WIDE | self.tables.len() as u32);
         self.tables.push(table);
     }
 
     /// Uncounts `id`, just unlinked from `parent`. A table, once made,
     /// stays: the count matters only below the limit.
-    pub(crate) fn uncount_child(&mut self, doc: &Document, parent: ElementId, id: ElementId) {
-        let scope = self.scope(parent);
-        if named(doc.data(id)) && scope & WIDE == 0 {
-            self.set_scope(parent, scope.saturating_sub(1));
+    pub(crate) fn uncount_child(&mut self, tree: Tree<'_>, parent: ElementId, id: ElementId) {
+        let scope = &tree.data(parent).names;
+        let word = scope.get();
+        if named(tree.data(id)) && word & WIDE == 0 {
+            scope.set(word.saturating_sub(1));
         }
     }
 
     /// Adds `id` under its name in its parent's scope, or flags it as a
     /// duplicate if a sibling has the name already.
-    pub(crate) fn add(&mut self, doc: &Document, id: ElementId) {
-        let d = doc.data(id);
+    pub(crate) fn add(&mut self, tree: Tree<'_>, id: ElementId) {
+        let d = tree.data(id);
         let Some(parent) = d.parent.filter(|_| named(d)) else { return };
-        let name = doc.name_of(d);
-        let scope = self.scope(parent);
-        let taken = if scope & WIDE == 0 {
-            self.scan(doc, parent, name, Some(id)).is_some()
+        let name = tree.name(d);
+        let word = tree.data(parent).names.get();
+        let taken = if word & WIDE == 0 {
+            self.scan(tree, parent, name, Some(id)).is_some()
         } else {
-            let name = name.as_bytes();
             let hash = name_hash(name);
-            let table = &mut self.tables[(scope & !WIDE) as usize];
-            let taken = table.find(hash, |other| doc.name_bytes(doc.data(other)) == name).is_some();
+            let table = &mut self.tables[(word & !WIDE) as usize];
+            let taken = table.find(hash, |other| tree.name(tree.data(other)) == name).is_some();
             if !taken {
                 table.insert(hash, id);
             }
@@ -231,18 +281,18 @@ impl NameIndex {
 
     /// Takes `id` out of its parent's scope. With `promote`, the next
     /// sibling of the same name, if any, takes its place.
-    pub(crate) fn remove(&mut self, doc: &Document, id: ElementId, promote: bool) {
-        let d = doc.data(id);
+    pub(crate) fn remove(&mut self, tree: Tree<'_>, id: ElementId, promote: bool) {
+        let d = tree.data(id);
         let Some(parent) = d.parent.filter(|_| named(d)) else { return };
         if self.is_duplicate(id) {
             self.unflag(id);
             return;
         }
-        let name = doc.name_bytes(d);
+        let name = tree.name(d);
         let hash = name_hash(name);
-        let scope = self.scope(parent);
-        if scope & WIDE != 0 {
-            self.tables[(scope & !WIDE) as usize].remove(hash, id);
+        let word = tree.data(parent).names.get();
+        if word & WIDE != 0 {
+            self.tables[(word & !WIDE) as usize].remove(hash, id);
         }
         // The scan is skipped unless the document has duplicates at all, so
         // removing many elements from one scope stays linear.
@@ -250,31 +300,13 @@ impl NameIndex {
             return;
         }
         let successor =
-            doc.children(parent).find(|&c| c != id && self.is_duplicate(c) && doc.name_bytes(doc.data(c)) == name);
+            tree.children(parent).find(|&c| c != id && self.is_duplicate(c) && tree.name(tree.data(c)) == name);
         if let Some(s) = successor {
             self.unflag(s);
-            if scope & WIDE != 0 {
-                self.tables[(scope & !WIDE) as usize].insert(hash, s);
+            if word & WIDE != 0 {
+                self.tables[(word & !WIDE) as usize].insert(hash, s);
             }
         }
-    }
-}
-
-/// The names of a document's elements as bytes, for building the index:
-/// each file's text is looked up once, not once per name.
-struct NamesOf<'d> {
-    doc: &'d Document,
-    files: Vec<&'d str>,
-}
-
-impl<'d> NamesOf<'d> {
-    fn new(doc: &'d Document) -> NamesOf<'d> {
-        NamesOf { doc, files: doc.files.iter().map(|f| f.utf8().unwrap_or("")).collect() }
-    }
-
-    #[inline]
-    fn of(&self, d: &ElementData) -> &'d [u8] {
-        name_bytes_in(self.doc.text.as_bytes(), |file| self.files.get(file).copied(), d)
     }
 }
 
@@ -367,16 +399,17 @@ mod tests {
     fn a_scope_that_grows_past_the_scan_limit_gets_a_table() {
         let (mut doc, g) = read_graph();
         let node = doc.child_elements(g).next().unwrap();
-        assert_eq!(doc.name_index().scope(node), 2);
+        doc.name_index();
+        assert_eq!(doc.data(node).names.get(), 2);
         for i in 2..12 {
             doc.add_element(node, "input", &format!("in{i}"), Position::Last).unwrap();
         }
-        assert_ne!(doc.name_index().scope(node) & super::WIDE, 0);
+        assert_ne!(doc.data(node).names.get() & super::WIDE, 0);
         for i in 1..12 {
             let input = doc.child(node, &format!("in{i}")).unwrap();
             assert_eq!(doc.name(input), format!("in{i}"));
         }
         assert_eq!(doc.child(node, "in12"), None);
-        assert_ne!(doc.name_index().scope(g) & super::WIDE, 0);
+        assert_ne!(doc.data(g).names.get() & super::WIDE, 0);
     }
 }
