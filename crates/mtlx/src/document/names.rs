@@ -341,6 +341,23 @@ mod tests {
     }
 
     #[test]
+    fn threads_that_look_up_at_once_share_one_build() {
+        let (doc, g) = read_graph();
+        let nodes: Vec<ElementId> = doc.child_elements(g).collect();
+        std::thread::scope(|s| {
+            for _ in 0..4 {
+                s.spawn(|| {
+                    for &n in &nodes {
+                        let found = doc.child(g, doc.name(n));
+                        assert_eq!(found.map(|f| doc.name(f)), Some(doc.name(n)));
+                        assert_eq!(found == Some(n), !doc.is_duplicate(n));
+                    }
+                });
+            }
+        });
+    }
+
+    #[test]
     fn duplicates_are_found_when_the_index_is_built() {
         let (doc, g) = read_graph();
         let nodes: Vec<ElementId> = doc.child_elements(g).collect();
