@@ -9,7 +9,7 @@ memory (the file bytes are loaded before timing) and MaterialX from disk
 MaterialX slightly.
 
     python3 -m pip install materialx==1.39.5
-    python3 bench/read_vs_materialx.py [CORPUS] [--repeats N]
+    python3 bench/read_vs_materialx.py [CORPUS] [--repeats N] [--rounds N]
 
 CORPUS defaults to $MTLX_CORPUS, else ../shared/corpus beside the repository.
 """
@@ -66,6 +66,7 @@ def main():
     default = os.environ.get("MTLX_CORPUS") or str(REPO.parent / "shared" / "corpus")
     parser.add_argument("corpus", nargs="?", default=default)
     parser.add_argument("--repeats", type=int, default=10)
+    parser.add_argument("--rounds", type=int, default=3, help="interleaved rounds; the best of each side counts")
     args = parser.parse_args()
     files = corpus_files(pathlib.Path(args.corpus))
     if not files:
@@ -74,7 +75,7 @@ def main():
     exe = build_mtlx()
     # Interleave them so machine noise falls on all alike.
     mx_times, rs_times, ix_times, qx_times, tok_times, scan_times = [], [], [], [], [], []
-    for _ in range(3):
+    for _ in range(max(1, args.rounds)):
         mx_times.append(time_materialx(files, args.repeats))
         rs_times.append(time_mtlx(exe, files, args.repeats))
         ix_times.append(time_mtlx(exe, files, args.repeats, "indexed"))

@@ -92,6 +92,24 @@ impl<'d> Tree<'d> {
     }
 }
 
+/// The names of a document's elements as bytes, for building the index:
+/// each file's text is found once, not once per name.
+struct FileNames<'d> {
+    tree: Tree<'d>,
+    files: Vec<&'d str>,
+}
+
+impl<'d> FileNames<'d> {
+    fn of(tree: Tree<'d>) -> FileNames<'d> {
+        FileNames { tree, files: tree.files.iter().map(|f| f.utf8().unwrap_or_default()).collect() }
+    }
+
+    #[inline]
+    fn of_element(&self, d: &ElementData) -> &'d [u8] {
+        name_bytes_in(self.tree.buffer, |file| self.files.get(file).copied(), d)
+    }
+}
+
 /// See the [module docs](self).
 #[derive(Clone, Debug, Default)]
 pub(crate) struct NameIndex {
@@ -115,8 +133,9 @@ impl NameIndex {
     pub(crate) fn build(tree: Tree<'_>) -> NameIndex {
         let n = tree.elements.len();
         let mut index = NameIndex { duplicate: vec![0; n.div_ceil(64)], ..NameIndex::default() };
+        let names = FileNames::of(tree);
         // The distinct names of a scope while it is narrow.
-        let mut seen: Vec<(ElementId, &[u8])> = Vec::with_capacity(SCAN_LIMIT as usize);
+        let mut seen: Vec<(ElementId, &ElementData)> = Vec::with_capacity(SCAN_LIMIT as usize);
         for d in tree.elements {
             let mut word = 0;
             if d.flags & FLAG_REMOVED == 0 {
@@ -131,15 +150,20 @@ impl NameIndex {
                         continue;
                     }
                     if word == SCAN_LIMIT {
-                        word = index.table_from(tree, &seen, c);
+                        word = index.table_from(&names, &seen, c);
                         break;
                     }
                     word += 1;
-                    let name = tree.name(cd);
-                    if seen.iter().any(|&(_, other)| interner::same_short(other, name)) {
+                    // Most siblings differ in length: their text is not read.
+                    let len = cd.name.byte_len();
+                    let repeated = seen.iter().any(|&(_, other)| {
+                        other.name.byte_len() == len
+                            && interner::same_short(names.of_element(other), names.of_element(cd))
+                    });
+                    if repeated {
                         index.flag(c);
                     } else {
-                        seen.push((c, name));
+                        seen.push((c, cd));
                     }
                 }
             }
@@ -151,17 +175,18 @@ impl NameIndex {
     /// The table of a wide scope, while the index is built: `seen`, the
     /// distinct names of its first children, and the named children from
     /// `from` on. Returns the scope's word.
-    fn table_from(&mut self, tree: Tree<'_>, seen: &[(ElementId, &[u8])], from: ElementId) -> u32 {
+    fn table_from(&mut self, names: &FileNames<'_>, seen: &[(ElementId, &ElementData)], from: ElementId) -> u32 {
+        let tree = names.tree;
         let rest = tree.siblings_from(Some(from)).filter(|&c| named(tree.data(c)));
         let mut table = ChildIndex::default();
         table.reserve(seen.len() + rest.clone().count());
-        for &(c, name) in seen {
-            table.insert(name_hash(name), c);
+        for &(c, d) in seen {
+            table.insert(name_hash(names.of_element(d)), c);
         }
         for c in rest {
-            let name = tree.name(tree.data(c));
+            let name = names.of_element(tree.data(c));
             let hash = name_hash(name);
-            if table.find(hash, |other| tree.name(tree.data(other)) == name).is_some() {
+            if table.find(hash, |other| names.of_element(tree.data(other)) == name).is_some() {
                 self.flag(c);
             } else {
                 table.insert(hash, c);
