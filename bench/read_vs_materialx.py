@@ -5,8 +5,11 @@ reader, on the same files, in one run, and the ratio.
 Both sides read every file of the corpus (libraries and example documents)
 in-process, repeatedly; the best pass of each counts. mtlx reads from
 memory (the file bytes are loaded before timing) and MaterialX from disk
-(it offers no in-memory reader that resolves includes), which favours
-MaterialX slightly.
+(it offers no in-memory reader that resolves includes), which spares
+mtlx the system calls; each mtlx pass copies every file's bytes, as a read
+from the page cache would. Reading builds no name index, which the first
+look-up by name does (MaterialX fills its child maps while it reads): the
+script times that too.
 
     python3 -m pip install materialx==1.39.5
     python3 bench/read_vs_materialx.py [CORPUS] [--repeats N] [--rounds N]

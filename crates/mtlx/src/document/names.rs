@@ -94,19 +94,29 @@ impl<'d> Tree<'d> {
 
 /// The names of a document's elements as bytes, for building the index:
 /// each file's text is found once, not once per name.
+/// Most documents are one file or a few: their texts are kept at hand,
+/// without allocating.
 struct FileNames<'d> {
     tree: Tree<'d>,
-    files: Vec<&'d str>,
+    first: [&'d str; 4],
 }
 
 impl<'d> FileNames<'d> {
     fn of(tree: Tree<'d>) -> FileNames<'d> {
-        FileNames { tree, files: tree.files.iter().map(|f| f.utf8().unwrap_or_default()).collect() }
+        let mut first = [""; 4];
+        for (text, file) in first.iter_mut().zip(tree.files) {
+            *text = file.utf8().unwrap_or_default();
+        }
+        FileNames { tree, first }
     }
 
     #[inline]
     fn of_element(&self, d: &ElementData) -> &'d [u8] {
-        name_bytes_in(self.tree.buffer, |file| self.files.get(file).copied(), d)
+        let file_text = |file: usize| match self.first.get(file) {
+            Some(&text) => Some(text),
+            None => self.tree.files.get(file).and_then(|f| f.utf8()),
+        };
+        name_bytes_in(self.tree.buffer, file_text, d)
     }
 }
 
@@ -131,8 +141,8 @@ impl NameIndex {
     /// The index of the whole document, in one pass over its scopes; sets
     /// every element's scope word.
     pub(crate) fn build(tree: Tree<'_>) -> NameIndex {
-        let n = tree.elements.len();
-        let mut index = NameIndex { duplicate: vec![0; n.div_ceil(64)], ..NameIndex::default() };
+        // Duplicates are rare: their bits are allocated when one is met.
+        let mut index = NameIndex::default();
         let names = FileNames::of(tree);
         // The distinct names of a scope while it is narrow.
         let mut seen: Vec<(ElementId, &ElementData)> = Vec::with_capacity(SCAN_LIMIT as usize);
