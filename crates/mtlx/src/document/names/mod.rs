@@ -17,8 +17,10 @@
 //! index is built; afterwards, the one that had the name first) and the
 //! others are flagged as duplicates.
 
+mod build;
+
 use super::child_index::ChildIndex;
-use super::{Document, ElementData, ElementId, FLAG_REMOVED, interner, name_bytes_in, name_hash};
+use super::{Document, ElementData, ElementId, interner, name_bytes_in, name_hash};
 use crate::source::SourceFile;
 use std::sync::atomic::{AtomicU32, Ordering};
 
@@ -92,34 +94,6 @@ impl<'d> Tree<'d> {
     }
 }
 
-/// The names of a document's elements as bytes, for building the index:
-/// each file's text is found once, not once per name.
-/// Most documents are one file or a few: their texts are kept at hand,
-/// without allocating.
-struct FileNames<'d> {
-    tree: Tree<'d>,
-    first: [&'d str; 4],
-}
-
-impl<'d> FileNames<'d> {
-    fn of(tree: Tree<'d>) -> FileNames<'d> {
-        let mut first = [""; 4];
-        for (text, file) in first.iter_mut().zip(tree.files) {
-            *text = file.utf8().unwrap_or_default();
-        }
-        FileNames { tree, first }
-    }
-
-    #[inline]
-    fn of_element(&self, d: &ElementData) -> &'d [u8] {
-        let file_text = |file: usize| match self.first.get(file) {
-            Some(&text) => Some(text),
-            None => self.tree.files.get(file).and_then(|f| f.utf8()),
-        };
-        name_bytes_in(self.tree.buffer, file_text, d)
-    }
-}
-
 /// See the [module docs](self).
 #[derive(Clone, Debug, Default)]
 pub(crate) struct NameIndex {
@@ -138,74 +112,6 @@ fn named(d: &ElementData) -> bool {
 }
 
 impl NameIndex {
-    /// The index of the whole document, in one pass over its scopes; sets
-    /// every element's scope word.
-    pub(crate) fn build(tree: Tree<'_>) -> NameIndex {
-        // Duplicates are rare: their bits are allocated when one is met.
-        let mut index = NameIndex::default();
-        let names = FileNames::of(tree);
-        // The distinct names of a scope while it is narrow.
-        let mut seen: Vec<(ElementId, &ElementData)> = Vec::with_capacity(SCAN_LIMIT as usize);
-        for d in tree.elements {
-            let mut word = 0;
-            if d.flags & FLAG_REMOVED == 0 {
-                seen.clear();
-                let mut next = d.first_child;
-                // One walk of the children while the scope is narrow,
-                // which most are; a wide one continues into a table.
-                while let Some(c) = next {
-                    let cd = tree.data(c);
-                    next = cd.next;
-                    if !named(cd) {
-                        continue;
-                    }
-                    if word == SCAN_LIMIT {
-                        word = index.table_from(&names, &seen, c);
-                        break;
-                    }
-                    word += 1;
-                    // Most siblings differ in length: their text is not read.
-                    let len = cd.name.byte_len();
-                    let repeated = seen.iter().any(|&(_, other)| {
-                        other.name.byte_len() == len
-                            && interner::same_short(names.of_element(other), names.of_element(cd))
-                    });
-                    if repeated {
-                        index.flag(c);
-                    } else {
-                        seen.push((c, cd));
-                    }
-                }
-            }
-            d.names.set(word);
-        }
-        index
-    }
-
-    /// The table of a wide scope, while the index is built: `seen`, the
-    /// distinct names of its first children, and the named children from
-    /// `from` on. Returns the scope's word.
-    fn table_from(&mut self, names: &FileNames<'_>, seen: &[(ElementId, &ElementData)], from: ElementId) -> u32 {
-        let tree = names.tree;
-        let rest = tree.siblings_from(Some(from)).filter(|&c| named(tree.data(c)));
-        let mut table = ChildIndex::default();
-        table.reserve(seen.len() + rest.clone().count());
-        for &(c, d) in seen {
-            table.insert(name_hash(names.of_element(d)), c);
-        }
-        for c in rest {
-            let name = names.of_element(tree.data(c));
-            let hash = name_hash(name);
-            if table.find(hash, |other| names.of_element(tree.data(other)) == name).is_some() {
-                self.flag(c);
-            } else {
-                table.insert(hash, c);
-            }
-        }
-        self.tables.push(table);
-        WIDE | (self.tables.len() - 1) as u32
-    }
-
     /// Whether an earlier sibling of `id` has its name.
     #[inline]
     pub(crate) fn is_duplicate(&self, id: ElementId) -> bool {
@@ -213,7 +119,7 @@ impl NameIndex {
         self.duplicate.get(i / 64).is_some_and(|w| w >> (i % 64) & 1 != 0)
     }
 
-    fn flag(&mut self, id: ElementId) {
+    pub(super) fn flag(&mut self, id: ElementId) {
         let i = id.index();
         if i / 64 >= self.duplicate.len() {
             self.duplicate.resize(i / 64 + 1, 0);
