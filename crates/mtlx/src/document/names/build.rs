@@ -16,12 +16,15 @@ impl NameIndex {
         // Duplicates are rare: their bits are allocated when one is met.
         let mut index = NameIndex::default();
         let names = FileNames::of(tree);
-        // The distinct names of a scope while it is narrow.
-        let mut seen: Vec<(ElementId, &ElementData)> = Vec::with_capacity(SCAN_LIMIT as usize);
+        // The distinct names of a scope while it is narrow, the first
+        // `distinct` of `seen` (the rest hold the document element, as
+        // filler: no allocation).
+        let Some(root) = tree.elements.first() else { return index };
+        let mut seen = [(ElementId::ROOT, root); SCAN_LIMIT as usize];
         for d in tree.elements {
             let mut word = 0;
             if d.flags & FLAG_REMOVED == 0 {
-                seen.clear();
+                let mut distinct = 0;
                 let mut next = d.first_child;
                 // One walk of the children while the scope is narrow,
                 // which most are; a wide one continues into a table.
@@ -32,20 +35,21 @@ impl NameIndex {
                         continue;
                     }
                     if word == SCAN_LIMIT {
-                        word = index.table_from(&names, &seen, c);
+                        word = index.table_from(&names, &seen[..distinct], c);
                         break;
                     }
                     word += 1;
                     // Most siblings differ in length: their text is not read.
                     let len = cd.name.byte_len();
-                    let repeated = seen.iter().any(|&(_, other)| {
+                    let repeated = seen[..distinct].iter().any(|&(_, other)| {
                         other.name.byte_len() == len
                             && interner::same_short(names.of_element(other), names.of_element(cd))
                     });
                     if repeated {
                         index.flag(c);
                     } else {
-                        seen.push((c, cd));
+                        seen[distinct] = (c, cd);
+                        distinct += 1;
                     }
                 }
             }
@@ -68,7 +72,7 @@ impl NameIndex {
         for c in rest {
             let name = names.of_element(tree.data(c));
             let hash = name_hash(name);
-            if table.find(hash, |other| names.of_element(tree.data(other)) == name).is_some() {
+            if table.find(hash, |other| interner::same_short(names.of_element(tree.data(other)), name)).is_some() {
                 self.flag(c);
             } else {
                 table.insert(hash, c);

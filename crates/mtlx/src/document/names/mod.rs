@@ -142,7 +142,8 @@ impl NameIndex {
         if word & WIDE == 0 {
             return self.scan(tree, parent, name, None);
         }
-        self.tables[(word & !WIDE) as usize].find(name_hash(name), |id| tree.name(tree.data(id)) == name)
+        self.tables[(word & !WIDE) as usize]
+            .find(name_hash(name), |id| interner::same_short(tree.name(tree.data(id)), name))
     }
 
     /// The child of `parent` called `name`, other than `except`, found by
@@ -209,7 +210,7 @@ impl NameIndex {
         } else {
             let hash = name_hash(name);
             let table = &mut self.tables[(word & !WIDE) as usize];
-            let taken = table.find(hash, |other| tree.name(tree.data(other)) == name).is_some();
+            let taken = table.find(hash, |other| interner::same_short(tree.name(tree.data(other)), name)).is_some();
             if !taken {
                 table.insert(hash, id);
             }
