@@ -216,9 +216,14 @@ impl<'s> Scanner<'s> {
             return Ok(Token::Eof);
         }
         if bytes[start] != b'<' {
-            // Mostly indentation: count its line breaks on the way.
+            // Mostly indentation: count its line breaks on the way. Most
+            // is one line break and spaces.
             let mut i = start;
             let mut breaks = 0;
+            if bytes[start] == b'\n' {
+                i += 1;
+                breaks = 1;
+            }
             loop {
                 // Runs of spaces eight bytes at a time: the lowest byte of
                 // `other` that is not zero is the first that is not a space.
@@ -341,12 +346,13 @@ impl<'s> Scanner<'s> {
                 }
                 return self.finish_tag(tag, start, i + 2, true, decode);
             }
-            if class(b) & SPACE == 0 {
+            // Mostly one space, and then a name: the byte compares come
+            // first, the class table only for what they leave.
+            if b != b' ' && class(b) & SPACE == 0 {
                 return Err(Declined);
             }
-            // Mostly one space.
             i += 1;
-            if bytes.get(i).is_some_and(|&b| class(b) & SPACE != 0) {
+            if bytes.get(i).is_some_and(|&b| b <= b' ' && class(b) & SPACE != 0) {
                 i += bytes[i..].iter().position(|&b| class(b) & SPACE == 0).unwrap_or(bytes.len() - i);
             }
             match bytes.get(i) {
