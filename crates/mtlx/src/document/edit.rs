@@ -606,7 +606,7 @@ impl Document {
         let mut map = Vec::with_capacity(from.files.len());
         for f in &from.files {
             let existing =
-                self.files.iter().position(|mine| mine.path() == f.path() && std::ptr::eq(mine.text(), f.text()));
+                self.files.iter().position(|mine| std::ptr::eq(mine.text(), f.text()) && mine.path() == f.path());
             let id = match existing {
                 Some(i) => FileId(i as u32),
                 None => self.add_file(f.clone()),
