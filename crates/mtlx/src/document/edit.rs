@@ -605,8 +605,12 @@ impl Document {
     ) -> Result<ElementId, EditError> {
         let mut map = Vec::with_capacity(from.files.len());
         for f in &from.files {
-            let existing =
-                self.files.iter().position(|mine| std::ptr::eq(mine.text(), f.text()) && mine.path() == f.path());
+            // The same shared text and the same path bytes: a clone of the
+            // file (comparing paths as `Path`s parses them into components,
+            // and this runs for every element copied).
+            let existing = self.files.iter().position(|mine| {
+                std::ptr::eq(mine.text(), f.text()) && mine.path().as_os_str() == f.path().as_os_str()
+            });
             let id = match existing {
                 Some(i) => FileId(i as u32),
                 None => self.add_file(f.clone()),
