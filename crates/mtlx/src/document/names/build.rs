@@ -1,18 +1,38 @@
-//! Building the name index of a whole document, on its first look-up: one
-//! walk of each scope's children, a wide scope's table sized exactly.
-//!
-//! Tried and slower (4 % of reading the corpus and building its index): a
-//! single pass over the element records in document order with a stack of
-//! open scopes, which saves walking the sibling links but pushes a frame
-//! per scope; a scope's children are near it and in cache already.
+//! Building the name index of a whole document, on its first look-up, a
+//! wide scope's table sized exactly. Two ways: walking each scope's
+//! children, which works whatever edits did to the order of the element
+//! records; and, for large documents whose records are in document order
+//! (as read), one pass over the records with a stack of the scopes still
+//! open, which reads each record once. On small documents the walk is the
+//! faster (the one pass was 4 % slower reading the corpus and building its
+//! indexes: it pushes a frame per scope, and a scope's children lie next
+//! to it, in cache).
 
 use super::{ChildIndex, NameIndex, SCAN_LIMIT, Tree, WIDE, named};
 use crate::document::{ElementData, ElementId, FLAG_REMOVED, interner, name_bytes_in, name_hash};
 
+/// Documents of at least this many elements are indexed in one pass in
+/// document order, when their records are in it: past the caches, walking
+/// each scope's children reads the records again, far apart (a document of
+/// 150 000 elements, one scope of 50 000 nodes: 10 ms walked). Below, the
+/// walk is faster: the children lie next to their scope, in cache.
+const IN_ORDER_FROM: usize = 1 << 14;
+
 impl NameIndex {
-    /// The index of the whole document, in one pass over its scopes; sets
-    /// every element's scope word.
+    /// The index of the whole document; sets every element's scope word.
     pub(crate) fn build(tree: Tree<'_>) -> NameIndex {
+        if tree.elements.len() >= IN_ORDER_FROM {
+            let names = FileNames::of(tree);
+            if let Some(index) = NameIndex::build_in_order(&names) {
+                return index;
+            }
+        }
+        NameIndex::build_by_walk(tree)
+    }
+
+    /// The index by walking each scope's children, whatever the order of
+    /// the element records.
+    fn build_by_walk(tree: Tree<'_>) -> NameIndex {
         // Duplicates are rare: their bits are allocated when one is met.
         let mut index = NameIndex::default();
         let names = FileNames::of(tree);
@@ -83,6 +103,129 @@ impl NameIndex {
     }
 }
 
+impl NameIndex {
+    /// The index in one pass over the records, if they are in document
+    /// order: every element after its parent and its earlier siblings, as
+    /// a document is read. `None` (with scope words partly set, which the
+    /// walk then sets again) if they are not, as edits can leave them (an
+    /// element moved to the front, or appended to an earlier scope).
+    fn build_in_order(names: &FileNames<'_>) -> Option<NameIndex> {
+        let tree = names.tree;
+        let mut index = NameIndex::default();
+        let mut open: Vec<OpenScope<'_>> = Vec::new();
+        for (i, d) in tree.elements.iter().enumerate() {
+            if d.flags & FLAG_REMOVED != 0 {
+                continue;
+            }
+            let id = ElementId::from_index(i);
+            if let Some(parent) = d.parent {
+                while open.last().is_some_and(|scope| scope.id != parent) {
+                    open.pop()?.close(tree)?;
+                }
+                let scope = open.last_mut()?;
+                // The children met so far must be the first of the
+                // parent's sibling list, in its order.
+                if d.prev != scope.last {
+                    return None;
+                }
+                scope.last = Some(id);
+                if named(d) {
+                    scope.add(&mut index, names, id, d);
+                }
+            } else if !open.is_empty() {
+                return None;
+            }
+            if d.first_child.is_some() {
+                open.push(OpenScope::new(id));
+            } else {
+                d.names.set(0);
+            }
+        }
+        while let Some(scope) = open.pop() {
+            scope.close(tree)?;
+        }
+        Some(index)
+    }
+}
+
+/// A scope whose children are being indexed, in the one-pass build.
+struct OpenScope<'d> {
+    id: ElementId,
+    /// The last child met.
+    last: Option<ElementId>,
+    /// Named children met, duplicates included.
+    count: u32,
+    /// The distinct names met, while the scope is narrow.
+    seen: [Option<(ElementId, &'d ElementData)>; SCAN_LIMIT as usize],
+    distinct: usize,
+    /// Once it is wide, its table in the index.
+    table: Option<usize>,
+}
+
+impl<'d> OpenScope<'d> {
+    fn new(id: ElementId) -> OpenScope<'d> {
+        OpenScope { id, last: None, count: 0, seen: [None; SCAN_LIMIT as usize], distinct: 0, table: None }
+    }
+
+    /// Adds named child `c`, its record `d`.
+    fn add(&mut self, index: &mut NameIndex, names: &FileNames<'d>, c: ElementId, d: &'d ElementData) {
+        if self.table.is_none() && self.count == SCAN_LIMIT {
+            self.widen(index, names, c);
+        }
+        if let Some(t) = self.table {
+            let name = names.of_element(d);
+            let hash = name_hash(name);
+            let table = &mut index.tables[t];
+            if table.find(hash, |other| interner::same_short(names.of_element(names.tree.data(other)), name)).is_some()
+            {
+                index.flag(c);
+            } else {
+                table.insert(hash, c);
+            }
+            return;
+        }
+        self.count += 1;
+        let len = d.name.byte_len();
+        let repeated = self.seen[..self.distinct].iter().flatten().any(|&(_, other)| {
+            other.name.byte_len() == len && interner::same_short(names.of_element(other), names.of_element(d))
+        });
+        if repeated {
+            index.flag(c);
+        } else {
+            self.seen[self.distinct] = Some((c, d));
+            self.distinct += 1;
+        }
+    }
+
+    /// Gives the scope a table, sized for its named children from `from`
+    /// on and the distinct ones met before.
+    fn widen(&mut self, index: &mut NameIndex, names: &FileNames<'d>, from: ElementId) {
+        let tree = names.tree;
+        let rest = tree.siblings_from(Some(from)).filter(|&c| named(tree.data(c))).count();
+        let mut table = ChildIndex::default();
+        table.reserve(self.distinct + rest);
+        for &(c, d) in self.seen[..self.distinct].iter().flatten() {
+            table.insert(name_hash(names.of_element(d)), c);
+        }
+        index.tables.push(table);
+        self.table = Some(index.tables.len() - 1);
+    }
+
+    /// Sets the scope's word (see `ScopeWord`), once every child was met;
+    /// `None` if the children met are not all of them.
+    fn close(self, tree: Tree<'d>) -> Option<()> {
+        let d = tree.data(self.id);
+        if self.last != d.last_child {
+            return None;
+        }
+        d.names.set(match self.table {
+            Some(t) => WIDE | t as u32,
+            None => self.count,
+        });
+        Some(())
+    }
+}
+
 /// The names of a document's elements as bytes, for building the index:
 /// each file's text is found once, not once per name.
 /// Most documents are one file or a few: their texts are kept at hand,
@@ -108,5 +251,118 @@ impl<'d> FileNames<'d> {
             None => self.tree.files.get(file).and_then(|f| f.utf8()),
         };
         name_bytes_in(self.tree.buffer, file_text, d)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::document::{Document, Position};
+    use crate::{ReadOptions, read_str};
+
+    /// Wide and narrow scopes, nested (a wide graph inside a wide one, so
+    /// that the two builds make tables in a different order), with repeated
+    /// names in both, and trivia between them.
+    fn nested() -> Document {
+        let mut text = String::from("<materialx version=\"1.39\">\n");
+        for g in 0..3 {
+            text.push_str(&format!("  <nodegraph name=\"g{g}\">\n"));
+            for n in 0..(3 + g * 5) {
+                if n == 2 {
+                    text.push_str("    <!-- a comment -->\n\n    <nodegraph name=\"inner\">\n");
+                    for m in 0..12 {
+                        text.push_str(&format!("      <add name=\"m{}\" type=\"float\"/>\n", m % 10));
+                    }
+                    text.push_str("    </nodegraph>\n");
+                }
+                text.push_str(&format!("    <add name=\"n{}\" type=\"float\">\n", n % 7));
+                text.push_str("      <input name=\"in1\" type=\"float\"/>\n");
+                text.push_str(&format!("      <input name=\"in{}\" type=\"float\"/>\n    </add>\n", 1 + n % 2));
+            }
+            text.push_str("  </nodegraph>\n");
+        }
+        text.push_str("</materialx>\n");
+        read_str(&text, "nested.mtlx", &ReadOptions::default()).unwrap()
+    }
+
+    /// What an index says of every live element (wide, or how many named
+    /// children; a duplicate or not), and what a look-up of each of its
+    /// children's names finds.
+    type Answers = Vec<(bool, u32, bool, Vec<Option<ElementId>>)>;
+
+    fn answers(doc: &Document, index: &NameIndex) -> Answers {
+        let tree = Tree::of(doc);
+        (0..doc.elements.len())
+            .map(ElementId::from_index)
+            .filter(|&e| doc.is_live(e))
+            .map(|e| {
+                let word = doc.data(e).names.get();
+                let found = tree.children(e).map(|c| index.find(tree, e, doc.name(c))).collect();
+                (word & WIDE != 0, if word & WIDE != 0 { 0 } else { word }, index.is_duplicate(e), found)
+            })
+            .collect()
+    }
+
+    /// The one-pass build's answers (if the order allows it), then the
+    /// walk's.
+    fn both(doc: &Document) -> (Option<Answers>, Answers) {
+        let tree = Tree::of(doc);
+        let in_order = NameIndex::build_in_order(&FileNames::of(tree)).map(|index| answers(doc, &index));
+        (in_order, answers(doc, &NameIndex::build_by_walk(tree)))
+    }
+
+    #[test]
+    fn a_document_as_read_is_built_in_one_pass_with_the_walks_answers() {
+        let doc = nested();
+        let (in_order, by_walk) = both(&doc);
+        assert_eq!(in_order.as_ref(), Some(&by_walk));
+        // Both kinds of scope, and duplicates, are there to compare.
+        assert!(by_walk.iter().any(|a| a.0) && by_walk.iter().any(|a| !a.0 && a.1 > 1));
+        assert!(by_walk.iter().any(|a| a.2));
+    }
+
+    #[test]
+    fn edits_that_break_document_order_leave_the_build_to_the_walk() {
+        // An element moved before its siblings; a comment appended to an
+        // earlier scope; a removal, which keeps the order. None of these
+        // edits looks a name up, so no index is built before.
+        let mut moved = nested();
+        let g0 = moved.child_elements(moved.root()).next().unwrap();
+        let last = moved.child_elements(g0).last().unwrap();
+        moved.move_element(last, g0, Position::First).unwrap();
+        let mut appended = nested();
+        let g0 = appended.child_elements(appended.root()).next().unwrap();
+        appended.add_comment(g0, "late", Position::Last).unwrap();
+        let mut removed = nested();
+        let g1 = removed.child_elements(removed.root()).nth(1).unwrap();
+        let first = removed.child_elements(g1).next().unwrap();
+        removed.remove(first).unwrap();
+
+        for (doc, in_order) in [(&moved, false), (&appended, false), (&removed, true)] {
+            assert!(doc.derived.names.get().is_none());
+            let (got, by_walk) = both(doc);
+            assert_eq!(got.is_some(), in_order);
+            if let Some(got) = got {
+                assert_eq!(got, by_walk);
+            }
+            assert_eq!(answers(doc, doc.name_index()), by_walk);
+        }
+    }
+
+    #[test]
+    fn a_large_document_as_read_is_built_in_one_pass() {
+        // Past IN_ORDER_FROM elements: the document's own index comes from
+        // the one pass, and answers as the walk does.
+        let mut text = String::from("<materialx version=\"1.39\">\n");
+        for n in 0..(IN_ORDER_FROM / 3 + 10) {
+            text.push_str(&format!("<add name=\"n{}\" type=\"float\"><input name=\"in1\" type=\"float\"/><input name=\"in1\" type=\"float\"/></add>\n", n % 5000));
+        }
+        text.push_str("</materialx>\n");
+        let doc = read_str(&text, "large.mtlx", &ReadOptions::default()).unwrap();
+        assert!(doc.elements.len() >= IN_ORDER_FROM);
+        let own = answers(&doc, doc.name_index());
+        let (in_order, by_walk) = both(&doc);
+        assert_eq!(in_order.as_ref(), Some(&by_walk));
+        assert_eq!(own, by_walk);
     }
 }
