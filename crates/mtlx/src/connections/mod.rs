@@ -41,7 +41,7 @@ pub(crate) use index::is_binding_attribute;
 pub use index::{BINDING_ATTRIBUTES, ConnectionIndex, RefKind};
 
 use crate::definitions::{DefRef, Definitions};
-use crate::document::{Document, ElementId, ElementKind};
+use crate::document::{Document, ElementId, ElementKind, Sym};
 
 /// What a port is connected to.
 #[derive(Copy, Clone, Debug, PartialEq, Eq, Hash)]
@@ -170,16 +170,18 @@ impl<'a> PortBinding<'a> {
     /// attributes (traversal asks for several of them per input).
     pub(crate) fn of(doc: &'a Document, port: ElementId) -> PortBinding<'a> {
         let mut b = PortBinding::default();
-        for (key, value) in doc.attributes(port) {
+        // The binding attributes' symbols are the same in every document:
+        // names are compared as integers, and only their values are read.
+        let binding = |s: Sym| matches!(s, Sym::NODENAME | Sym::NODEGRAPH | Sym::INTERFACENAME | Sym::OUTPUT);
+        for (key, value) in doc.attributes_among(port, binding) {
             if value.is_empty() {
                 continue;
             }
             let slot = match key {
-                "nodename" => &mut b.nodename,
-                "nodegraph" => &mut b.nodegraph,
-                "interfacename" => &mut b.interfacename,
-                "output" => &mut b.output,
-                _ => continue,
+                Sym::NODENAME => &mut b.nodename,
+                Sym::NODEGRAPH => &mut b.nodegraph,
+                Sym::INTERFACENAME => &mut b.interfacename,
+                _ => &mut b.output,
             };
             // The first of a repeated attribute wins, as `Document::attribute` finds it.
             slot.get_or_insert(value);

@@ -20,6 +20,11 @@ impl Sym {
     pub(crate) const TYPE: Sym = Sym(1);
     /// The symbol of `value` in every interner.
     pub(crate) const VALUE: Sym = Sym(2);
+    /// The symbols of the binding attributes in every interner.
+    pub(crate) const NODENAME: Sym = Sym(3);
+    pub(crate) const NODEGRAPH: Sym = Sym(4);
+    pub(crate) const OUTPUT: Sym = Sym(5);
+    pub(crate) const INTERFACENAME: Sym = Sym(6);
 }
 
 /// The strings every interner starts with, their symbols their positions.
@@ -372,6 +377,10 @@ mod tests {
         let mut interner = Interner::default();
         assert_eq!(interner.intern("type"), Sym::TYPE);
         assert_eq!(interner.intern("value"), Sym::VALUE);
+        assert_eq!(interner.intern("nodename"), Sym::NODENAME);
+        assert_eq!(interner.intern("nodegraph"), Sym::NODEGRAPH);
+        assert_eq!(interner.intern("output"), Sym::OUTPUT);
+        assert_eq!(interner.intern("interfacename"), Sym::INTERFACENAME);
     }
 
     #[test]

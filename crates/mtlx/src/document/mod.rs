@@ -399,6 +399,19 @@ impl Document {
         self.attr_slice(id).iter().map(move |a| (a.name, self.text_in(file, a.value)))
     }
 
+    /// The element's attributes whose name symbol `wanted` accepts, in
+    /// source order, as (name symbol, value): the values of the others are
+    /// never looked at.
+    #[inline]
+    pub(crate) fn attributes_among<'d>(
+        &'d self,
+        id: ElementId,
+        wanted: impl Fn(Sym) -> bool + 'd,
+    ) -> impl Iterator<Item = (Sym, &'d str)> + 'd {
+        let file = self.data(id).file;
+        self.attr_slice(id).iter().filter(move |a| wanted(a.name)).map(move |a| (a.name, self.text_in(file, a.value)))
+    }
+
     /// Whether the element has attribute `name` (possibly empty).
     pub fn has_attribute(&self, id: ElementId, name: &str) -> bool {
         self.attribute(id, name).is_some()
