@@ -2,15 +2,16 @@
 //! children repeat an earlier sibling's name.
 //!
 //! It is derived data, like the connection index: built on the first
-//! look-up by name ([`Document::child`], [`Document::is_duplicate`]) in one
-//! pass over the document, then kept right by every edit. Reading builds
+//! look-up by name ([`Document::child`], [`Document::is_duplicate`]), for
+//! the whole document at once (see [`build`]), then kept right by every
+//! edit. Reading builds
 //! none, so a document that is only read and written (`fmt`, `info`, a
 //! conversion) never pays for it, and one that is looked up in pays once,
 //! with every table sized exactly.
 //!
 //! A scope with at most [`SCAN_LIMIT`] named children is scanned (nodes,
 //! with their few inputs, are most scopes); a wider one gets a
-//! [`ChildIndex`]. Which, is the scope's [`ScopeWord`], kept in the
+//! [`ChildIndex`]. Which one is the scope's [`ScopeWord`], kept in the
 //! element's own record: a look-up reads that record anyway, and a word
 //! apart would cost a cache miss per look-up on large documents. Of two
 //! siblings with one name, the first is found (in sibling order when the
