@@ -171,9 +171,8 @@ impl<'a> PortBinding<'a> {
     pub(crate) fn of(doc: &'a Document, port: ElementId) -> PortBinding<'a> {
         let mut b = PortBinding::default();
         // The binding attributes' symbols are the same in every document:
-        // names are compared as integers, and only their values are read.
-        let binding = |s: Sym| matches!(s, Sym::NODENAME | Sym::NODEGRAPH | Sym::INTERFACENAME | Sym::OUTPUT);
-        for (key, value) in doc.attributes_among(port, binding) {
+        // names are compared as integers.
+        for (key, value) in doc.attribute_symbols(port) {
             if value.is_empty() {
                 continue;
             }
@@ -181,7 +180,8 @@ impl<'a> PortBinding<'a> {
                 Sym::NODENAME => &mut b.nodename,
                 Sym::NODEGRAPH => &mut b.nodegraph,
                 Sym::INTERFACENAME => &mut b.interfacename,
-                _ => &mut b.output,
+                Sym::OUTPUT => &mut b.output,
+                _ => continue,
             };
             // The first of a repeated attribute wins, as `Document::attribute` finds it.
             slot.get_or_insert(value);

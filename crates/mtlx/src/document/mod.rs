@@ -157,8 +157,8 @@ pub struct Document {
     files: Vec<SourceFile>,
     library: Option<Arc<Document>>,
     revision: u64,
-    /// Tables derived from the elements, built on first use and dropped on
-    /// every edit.
+    /// Tables derived from the elements, built on first use (see
+    /// [`Derived`] for how edits keep them right).
     pub(crate) derived: Derived,
 }
 
@@ -397,19 +397,6 @@ impl Document {
     pub(crate) fn attribute_symbols(&self, id: ElementId) -> impl Iterator<Item = (Sym, &str)> + '_ {
         let file = self.data(id).file;
         self.attr_slice(id).iter().map(move |a| (a.name, self.text_in(file, a.value)))
-    }
-
-    /// The element's attributes whose name symbol `wanted` accepts, in
-    /// source order, as (name symbol, value): the values of the others are
-    /// never looked at.
-    #[inline]
-    pub(crate) fn attributes_among<'d>(
-        &'d self,
-        id: ElementId,
-        wanted: impl Fn(Sym) -> bool + 'd,
-    ) -> impl Iterator<Item = (Sym, &'d str)> + 'd {
-        let file = self.data(id).file;
-        self.attr_slice(id).iter().filter(move |a| wanted(a.name)).map(move |a| (a.name, self.text_in(file, a.value)))
     }
 
     /// Whether the element has attribute `name` (possibly empty).

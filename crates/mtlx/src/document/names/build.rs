@@ -21,89 +21,38 @@ const IN_ORDER_FROM: usize = 1 << 14;
 impl NameIndex {
     /// The index of the whole document; sets every element's scope word.
     pub(crate) fn build(tree: Tree<'_>) -> NameIndex {
+        let names = FileNames::of(tree);
         if tree.elements.len() >= IN_ORDER_FROM {
-            let names = FileNames::of(tree);
             if let Some(index) = NameIndex::build_in_order(&names) {
                 return index;
             }
         }
-        NameIndex::build_by_walk(tree)
+        NameIndex::build_by_walk(&names)
     }
 
     /// The index by walking each scope's children, whatever the order of
     /// the element records.
-    fn build_by_walk(tree: Tree<'_>) -> NameIndex {
+    fn build_by_walk(names: &FileNames<'_>) -> NameIndex {
+        let tree = names.tree;
         // Duplicates are rare: their bits are allocated when one is met.
         let mut index = NameIndex::default();
-        let names = FileNames::of(tree);
-        // The distinct names of a scope while it is narrow, the first
-        // `distinct` of `seen` (the rest hold the document element, as
-        // filler: no allocation).
-        let Some(root) = tree.elements.first() else { return index };
-        let mut seen = [(ElementId::ROOT, root); SCAN_LIMIT as usize];
-        for d in tree.elements {
-            let mut word = 0;
-            if d.flags & FLAG_REMOVED == 0 {
-                let mut distinct = 0;
-                let mut next = d.first_child;
-                // One walk of the children while the scope is narrow,
-                // which most are; a wide one continues into a table.
-                while let Some(c) = next {
-                    let cd = tree.data(c);
-                    next = cd.next;
-                    if !named(cd) {
-                        continue;
-                    }
-                    if word == SCAN_LIMIT {
-                        word = index.table_from(&names, &seen[..distinct], c);
-                        break;
-                    }
-                    word += 1;
-                    // Most siblings differ in length: their text is not read.
-                    let len = cd.name.byte_len();
-                    let repeated = seen[..distinct].iter().any(|&(_, other)| {
-                        other.name.byte_len() == len
-                            && interner::same_short(names.of_element(other), names.of_element(cd))
-                    });
-                    if repeated {
-                        index.flag(c);
-                    } else {
-                        seen[distinct] = (c, cd);
-                        distinct += 1;
-                    }
+        for (i, d) in tree.elements.iter().enumerate() {
+            if d.first_child.is_none() || d.flags & FLAG_REMOVED != 0 {
+                d.names.set(0);
+                continue;
+            }
+            let mut scope = ScopeBuild::new(ElementId::from_index(i), d);
+            for c in tree.siblings_from(d.first_child) {
+                let cd = tree.data(c);
+                if named(cd) {
+                    scope.add(&mut index, names, c, cd);
                 }
             }
-            d.names.set(word);
+            d.names.set(scope.word());
         }
         index
     }
 
-    /// The table of a wide scope, while the index is built: `seen`, the
-    /// distinct names of its first children, and the named children from
-    /// `from` on. Returns the scope's word.
-    fn table_from(&mut self, names: &FileNames<'_>, seen: &[(ElementId, &ElementData)], from: ElementId) -> u32 {
-        let tree = names.tree;
-        let rest = tree.siblings_from(Some(from)).filter(|&c| named(tree.data(c)));
-        let mut table = ChildIndex::default();
-        table.reserve(seen.len() + rest.clone().count());
-        for &(c, d) in seen {
-            table.insert(name_hash(names.of_element(d)), c);
-        }
-        for c in rest {
-            let name = names.of_element(tree.data(c));
-            let hash = name_hash(name);
-            if table.find(hash, |other| interner::same_short(names.of_element(tree.data(other)), name)).is_some() {
-                self.flag(c);
-            } else {
-                table.insert(hash, c);
-            }
-        }
-        self.tables.push(table);
-        WIDE | (self.tables.len() - 1) as u32
-    }
-}
-
-impl NameIndex {
     /// The index in one pass over the records, if they are in document
     /// order: every element after its parent and its earlier siblings, as
     /// a document is read. `None` (with scope words partly set, which the
@@ -112,7 +61,7 @@ impl NameIndex {
     fn build_in_order(names: &FileNames<'_>) -> Option<NameIndex> {
         let tree = names.tree;
         let mut index = NameIndex::default();
-        let mut open: Vec<OpenScope<'_>> = Vec::new();
+        let mut open: Vec<ScopeBuild<'_>> = Vec::new();
         for (i, d) in tree.elements.iter().enumerate() {
             if d.flags & FLAG_REMOVED != 0 {
                 continue;
@@ -136,7 +85,7 @@ impl NameIndex {
                 return None;
             }
             if d.first_child.is_some() {
-                open.push(OpenScope::new(id));
+                open.push(ScopeBuild::new(id, d));
             } else {
                 d.names.set(0);
             }
@@ -148,51 +97,53 @@ impl NameIndex {
     }
 }
 
-/// A scope whose children are being indexed, in the one-pass build.
-struct OpenScope<'d> {
+/// The children of one scope as the index is built: counted, and checked
+/// for repeated names, by scanning the distinct names met while the scope
+/// is narrow, then through its table.
+struct ScopeBuild<'d> {
     id: ElementId,
-    /// The last child met.
+    /// The last child met (the one-pass build checks the order with it).
     last: Option<ElementId>,
     /// Named children met, duplicates included.
     count: u32,
-    /// The distinct names met, while the scope is narrow.
-    seen: [Option<(ElementId, &'d ElementData)>; SCAN_LIMIT as usize],
+    /// The distinct names met, while the scope is narrow: the first
+    /// `distinct` (no allocation; the others hold the scope itself, as
+    /// filler).
+    seen: [(ElementId, &'d ElementData); SCAN_LIMIT as usize],
     distinct: usize,
     /// Once it is wide, its table in the index.
     table: Option<usize>,
 }
 
-impl<'d> OpenScope<'d> {
-    fn new(id: ElementId) -> OpenScope<'d> {
-        OpenScope { id, last: None, count: 0, seen: [None; SCAN_LIMIT as usize], distinct: 0, table: None }
+impl<'d> ScopeBuild<'d> {
+    /// The scope `id`, whose record is `d`.
+    fn new(id: ElementId, d: &'d ElementData) -> ScopeBuild<'d> {
+        ScopeBuild { id, last: None, count: 0, seen: [(id, d); SCAN_LIMIT as usize], distinct: 0, table: None }
     }
 
     /// Adds named child `c`, its record `d`.
+    #[inline]
     fn add(&mut self, index: &mut NameIndex, names: &FileNames<'d>, c: ElementId, d: &'d ElementData) {
         if self.table.is_none() && self.count == SCAN_LIMIT {
             self.widen(index, names, c);
         }
         if let Some(t) = self.table {
             let name = names.of_element(d);
-            let hash = name_hash(name);
-            let table = &mut index.tables[t];
-            if table.find(hash, |other| interner::same_short(names.of_element(names.tree.data(other)), name)).is_some()
-            {
-                index.flag(c);
-            } else {
-                table.insert(hash, c);
-            }
+            index.insert_or_flag(t, name_hash(name), c, |other| {
+                interner::same_short(names.of_element(names.tree.data(other)), name)
+            });
             return;
         }
         self.count += 1;
+        // Most siblings differ in length: their text is not read.
         let len = d.name.byte_len();
-        let repeated = self.seen[..self.distinct].iter().flatten().any(|&(_, other)| {
+        let repeated = self.seen[..self.distinct].iter().any(|&(_, other)| {
             other.name.byte_len() == len && interner::same_short(names.of_element(other), names.of_element(d))
         });
         if repeated {
             index.flag(c);
         } else {
-            self.seen[self.distinct] = Some((c, d));
+            self.seen[self.distinct] = (c, d);
             self.distinct += 1;
         }
     }
@@ -204,24 +155,29 @@ impl<'d> OpenScope<'d> {
         let rest = tree.siblings_from(Some(from)).filter(|&c| named(tree.data(c))).count();
         let mut table = ChildIndex::default();
         table.reserve(self.distinct + rest);
-        for &(c, d) in self.seen[..self.distinct].iter().flatten() {
+        for &(c, d) in &self.seen[..self.distinct] {
             table.insert(name_hash(names.of_element(d)), c);
         }
         index.tables.push(table);
         self.table = Some(index.tables.len() - 1);
     }
 
-    /// Sets the scope's word (see `ScopeWord`), once every child was met;
+    /// The scope's word (see `ScopeWord`).
+    fn word(&self) -> u32 {
+        match self.table {
+            Some(t) => WIDE | t as u32,
+            None => self.count,
+        }
+    }
+
+    /// Sets the scope's word once the one-pass build has met every child;
     /// `None` if the children met are not all of them.
     fn close(self, tree: Tree<'d>) -> Option<()> {
         let d = tree.data(self.id);
         if self.last != d.last_child {
             return None;
         }
-        d.names.set(match self.table {
-            Some(t) => WIDE | t as u32,
-            None => self.count,
-        });
+        d.names.set(self.word());
         Some(())
     }
 }
@@ -308,7 +264,7 @@ mod tests {
     fn both(doc: &Document) -> (Option<Answers>, Answers) {
         let tree = Tree::of(doc);
         let in_order = NameIndex::build_in_order(&FileNames::of(tree)).map(|index| answers(doc, &index));
-        (in_order, answers(doc, &NameIndex::build_by_walk(tree)))
+        (in_order, answers(doc, &NameIndex::build_by_walk(&FileNames::of(tree))))
     }
 
     #[test]

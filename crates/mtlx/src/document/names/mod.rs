@@ -206,19 +206,21 @@ impl NameIndex {
         let Some(parent) = d.parent.filter(|_| named(d)) else { return };
         let name = tree.name(d);
         let word = tree.data(parent).names.get();
-        let taken = if word & WIDE == 0 {
-            self.scan(tree, parent, name, Some(id)).is_some()
-        } else {
-            let hash = name_hash(name);
-            let table = &mut self.tables[(word & !WIDE) as usize];
-            let taken = table.find(hash, |other| interner::same_short(tree.name(tree.data(other)), name)).is_some();
-            if !taken {
-                table.insert(hash, id);
-            }
-            taken
-        };
-        if taken {
+        if word & WIDE != 0 {
+            let same = |other| interner::same_short(tree.name(tree.data(other)), name);
+            self.insert_or_flag((word & !WIDE) as usize, name_hash(name), id, same);
+        } else if self.scan(tree, parent, name, Some(id)).is_some() {
             self.flag(id);
+        }
+    }
+
+    /// Adds `id`, whose name hashes to `hash`, to table `t`, or flags it as
+    /// a duplicate when `same` holds for an entry already there.
+    fn insert_or_flag(&mut self, t: usize, hash: u64, id: ElementId, same: impl FnMut(ElementId) -> bool) {
+        if self.tables[t].find(hash, same).is_some() {
+            self.flag(id);
+        } else {
+            self.tables[t].insert(hash, id);
         }
     }
 
