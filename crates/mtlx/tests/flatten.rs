@@ -471,3 +471,25 @@ fn dissolving_at_document_scope_avoids_the_libraries_names() {
     let doc = reread(&doc);
     assert_eq!(signatures(&doc, false).get("result"), before.get("result"));
 }
+
+#[test]
+fn a_functional_graph_nested_in_a_definition_implements_its_nodedef_everywhere() {
+    if standard_library().is_none() {
+        return;
+    }
+    // `before`, `w` and the copy of `inner` that flattening `w` makes are
+    // all flattened, as MaterialX's `flattenSubgraphs` does: two multiplies,
+    // one feeding the other.
+    let mut doc = fixture("nested_functional_graph.mtlx");
+    let summary = flatten_all_nodes(&mut doc).unwrap();
+    assert_eq!(summary.nodes_flattened, 3, "{summary:?}");
+    let doc = reread(&doc);
+    assert_eq!(graph_implemented_nodes(&doc), Vec::<String>::new());
+    let multiplies: Vec<ElementId> =
+        doc.child_elements(ElementId::ROOT).filter(|&c| doc.category(c) == "multiply").collect();
+    assert_eq!(multiplies.len(), 2);
+    let last = doc.name(multiplies[1]);
+    assert_eq!(attr(&doc, "result", "nodename"), Some(last));
+    assert_eq!(attr(&doc, &format!("{last}/in1"), "nodename"), Some(doc.name(multiplies[0])));
+    assert_eq!(attr(&doc, &format!("{}/in1", doc.name(multiplies[0])), "value"), Some("0.8"));
+}

@@ -172,10 +172,8 @@ impl<'a> PortBinding<'a> {
         let mut b = PortBinding::default();
         // The binding attributes' symbols are the same in every document:
         // names are compared as integers.
-        for (key, value) in doc.attribute_symbols(port) {
-            if value.is_empty() {
-                continue;
-            }
+        let binding = |s| matches!(s, Sym::NODENAME | Sym::NODEGRAPH | Sym::INTERFACENAME | Sym::OUTPUT);
+        for (key, value) in doc.attribute_symbols_where(port, binding) {
             let slot = match key {
                 Sym::NODENAME => &mut b.nodename,
                 Sym::NODEGRAPH => &mut b.nodegraph,

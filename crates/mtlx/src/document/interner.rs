@@ -25,6 +25,10 @@ impl Sym {
     pub(crate) const NODEGRAPH: Sym = Sym(4);
     pub(crate) const OUTPUT: Sym = Sym(5);
     pub(crate) const INTERFACENAME: Sym = Sym(6);
+    /// The symbols of `nodedef` and `namespace` in every interner (what
+    /// decides where a node's definition is looked for).
+    pub(crate) const NODEDEF: Sym = Sym(9);
+    pub(crate) const NAMESPACE: Sym = Sym(27);
 }
 
 /// The strings every interner starts with, their symbols their positions.
@@ -381,6 +385,8 @@ mod tests {
         assert_eq!(interner.intern("nodegraph"), Sym::NODEGRAPH);
         assert_eq!(interner.intern("output"), Sym::OUTPUT);
         assert_eq!(interner.intern("interfacename"), Sym::INTERFACENAME);
+        assert_eq!(interner.intern("nodedef"), Sym::NODEDEF);
+        assert_eq!(interner.intern("namespace"), Sym::NAMESPACE);
     }
 
     #[test]

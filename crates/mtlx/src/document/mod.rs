@@ -399,6 +399,23 @@ impl Document {
         self.attr_slice(id).iter().map(move |a| (a.name, self.text_in(file, a.value)))
     }
 
+    /// The element's non-empty attributes whose name symbol `wanted`
+    /// accepts, in source order. Only those values are read: finding the
+    /// text of the others would touch the source for nothing (traversal
+    /// and the connection index look at every port's few bindings).
+    #[inline]
+    pub(crate) fn attribute_symbols_where<'a>(
+        &'a self,
+        id: ElementId,
+        wanted: impl Fn(Sym) -> bool + 'a,
+    ) -> impl Iterator<Item = (Sym, &'a str)> + 'a {
+        let file = self.data(id).file;
+        self.attr_slice(id)
+            .iter()
+            .filter(move |a| !a.value.is_empty() && wanted(a.name))
+            .map(move |a| (a.name, self.text_in(file, a.value)))
+    }
+
     /// Whether the element has attribute `name` (possibly empty).
     pub fn has_attribute(&self, id: ElementId, name: &str) -> bool {
         self.attribute(id, name).is_some()

@@ -43,7 +43,7 @@ use super::group;
 use super::namer::{self, Namer};
 use crate::connections::{self, Downstream, Source};
 use crate::definitions::{DefRef, Definitions};
-use crate::document::{Document, EditError, ElementId, ElementKind, Position};
+use crate::document::{Document, EditError, ElementId, ElementKind, Position, Sym};
 use rustc_hash::{FxHashMap, FxHashSet};
 use std::rc::Rc;
 use std::sync::Arc;
@@ -239,6 +239,9 @@ pub struct Flattener {
     resolved_stale: bool,
     /// Node categories (qualified) with at least one graph-implemented nodedef.
     graph_categories: FxHashMap<String, bool>,
+    /// The same for categories without a namespace, by symbol: valid for
+    /// one document only, so cleared by every public entry point.
+    graph_category_symbols: FxHashMap<Sym, bool>,
     /// For nodes made by flattening: the expansion they came from, to stop
     /// a definition that instantiates itself.
     chain_of: FxHashMap<ElementId, usize>,
@@ -284,6 +287,7 @@ impl Flattener {
         if !doc.is_live(node) || doc.kind(node) != ElementKind::Node {
             return Err(FlattenError::NotANode(doc_path(doc, node)));
         }
+        self.graph_category_symbols.clear();
         self.expand(doc, node, Keep::Nothing)?.ok_or_else(|| FlattenError::NotGraphImplemented(doc.path(node)))
     }
 
@@ -292,6 +296,7 @@ impl Flattener {
     /// included), until none is left.
     pub fn flatten_all_nodes(&mut self, doc: &mut Document) -> Result<FlattenSummary, FlattenError> {
         let before = self.summary;
+        self.graph_category_symbols.clear();
         let done = self.flatten_scopes(doc);
         // Resolutions hold for one scan only: never carry them to a later call.
         self.resolved.clear();
@@ -499,7 +504,10 @@ impl Flattener {
         }
         self.summary.values_filled += filled;
         if template.defines {
+            // What a category may resolve to has changed too.
             self.resolved_stale = true;
+            self.graph_categories.clear();
+            self.graph_category_symbols.clear();
         }
         if !later.is_empty() {
             for (&item, &copy) in template.items.iter().zip(&made) {
@@ -560,42 +568,54 @@ impl Flattener {
     /// look-up instead of a full nodedef match each. A node naming its
     /// nodedef is always looked at.
     fn may_be_graph_implemented(&mut self, doc: &Document, node: ElementId) -> bool {
-        // One pass over the node's own attributes, and no allocation when the
-        // answer is known: this runs for every node of the document.
+        // One pass over the node's own attributes, by symbol, and no
+        // allocation when the answer is known: this runs for every node of
+        // the document.
         let mut namespace = None;
-        for (k, v) in doc.attributes(node) {
-            match k {
-                "nodedef" if !v.is_empty() => return true,
-                "namespace" if !v.is_empty() && namespace.is_none() => namespace = Some(v),
-                _ => {}
+        let wanted = |s| s == Sym::NODEDEF || s == Sym::NAMESPACE;
+        for (k, v) in doc.attribute_symbols_where(node, wanted) {
+            if k == Sym::NODEDEF {
+                return true;
             }
+            namespace.get_or_insert(v);
         }
         let namespace = namespace.or_else(|| {
             let mut cur = doc.parent(node);
             while let Some(c) = cur {
-                if let Some(ns) = doc.attribute(c, "namespace").filter(|n| !n.is_empty()) {
+                if let Some((_, ns)) = doc.attribute_symbols_where(c, |s| s == Sym::NAMESPACE).next() {
                     return Some(ns);
                 }
                 cur = doc.parent(c);
             }
             None
         });
+        // Most nodes have no namespace: their category's symbol is the key.
+        let symbol = doc.category_symbol(node);
+        if namespace.is_none() {
+            if let Some(&known) = self.graph_category_symbols.get(&symbol) {
+                return known;
+            }
+        }
         let category = doc.category(node);
         let qualified = match namespace {
             Some(ns) => std::borrow::Cow::Owned(format!("{ns}:{category}")),
             None => std::borrow::Cow::Borrowed(category),
         };
-        if let Some(&known) = self.graph_categories.get(qualified.as_ref()) {
-            return known;
+        let known = self.graph_categories.get(qualified.as_ref()).copied();
+        let any = known.unwrap_or_else(|| {
+            let defs = Definitions::of(doc);
+            let is_graph = |nd: DefRef| {
+                defs.implementation(nd, "").is_some_and(|i| i.doc(doc).kind(i.id) == ElementKind::NodeGraph)
+            };
+            defs.nodedefs_for(&qualified).any(is_graph)
+                || (qualified != category && defs.nodedefs_for(category).any(is_graph))
+        });
+        if namespace.is_none() {
+            self.graph_category_symbols.insert(symbol, any);
         }
-        let defs = Definitions::of(doc);
-        let is_graph =
-            |nd: DefRef| defs.implementation(nd, "").is_some_and(|i| i.doc(doc).kind(i.id) == ElementKind::NodeGraph);
-        let mut any = defs.nodedefs_for(&qualified).any(is_graph);
-        if !any && qualified != category {
-            any = defs.nodedefs_for(category).any(is_graph);
+        if known.is_none() {
+            self.graph_categories.insert(qualified.into_owned(), any);
         }
-        self.graph_categories.insert(qualified.into_owned(), any);
         any
     }
 
