@@ -151,18 +151,26 @@ fn is_key(doc: &Document, entry: &Entry, hash: u64, scope: ElementId, kind: RefK
     entry.tag == tag(hash) && entry.scope == scope && entry.kind == kind && name_of(doc, entry) == name
 }
 
-/// The references a port makes: (kind, name) pairs, from one pass over its
-/// attributes.
-fn references(doc: &Document, port: ElementId) -> impl Iterator<Item = (RefKind, &str)> {
+/// Calls `each` with the references `port` makes, as (kind, name), from one
+/// pass over its attributes. Inlined, and with no array of options
+/// returned: building the index calls this for every port, and handing a
+/// binding back through memory cost a store-forwarding stall per field,
+/// half the build.
+#[inline(always)]
+fn for_each_reference<'d>(doc: &'d Document, port: ElementId, mut each: impl FnMut(RefKind, &'d str)) {
     let b = super::PortBinding::of(doc, port);
-    [
-        b.nodename.map(|n| (RefKind::Node, n)),
-        b.nodegraph.map(|n| (RefKind::Graph, n)),
-        b.interfacename.map(|n| (RefKind::Interface, n)),
-        b.bare_output().map(|n| (RefKind::DocumentOutput, n)),
-    ]
-    .into_iter()
-    .flatten()
+    if let Some(n) = b.nodename {
+        each(RefKind::Node, n);
+    }
+    if let Some(n) = b.nodegraph {
+        each(RefKind::Graph, n);
+    }
+    if let Some(n) = b.interfacename {
+        each(RefKind::Interface, n);
+    }
+    if let Some(n) = b.bare_output() {
+        each(RefKind::DocumentOutput, n);
+    }
 }
 
 impl ConnectionIndex {
@@ -209,10 +217,11 @@ impl ConnectionIndex {
         // Most ports of a large document hold a value: their scope (a walk
         // to the parent) is looked up only when they refer to something.
         let mut scope = None;
-        for (kind, name) in references(doc, port) {
-            let Some(s) = *scope.get_or_insert_with(|| port_scope(doc, port)) else { return };
-            self.insert(doc, s, kind, name, port);
-        }
+        for_each_reference(doc, port, |kind, name| {
+            if let Some(s) = *scope.get_or_insert_with(|| port_scope(doc, port)) {
+                self.insert(doc, s, kind, name, port);
+            }
+        });
     }
 
     /// Unregisters the references of `port`, as the document is now (call
@@ -222,14 +231,14 @@ impl ConnectionIndex {
             return;
         }
         let Some(scope) = port_scope(doc, port) else { return };
-        for (kind, name) in references(doc, port) {
+        for_each_reference(doc, port, |kind, name| {
             let hash = key_hash(scope, kind, name);
             if let Ok(mut o) = self.entries.find_entry(hash, |e| is_key(doc, e, hash, scope, kind, name)) {
                 if o.get_mut().remove(port) {
                     o.remove();
                 }
             }
-        }
+        });
     }
 
     /// Registers every port in the subtree of `top`.

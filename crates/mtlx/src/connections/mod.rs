@@ -168,6 +168,7 @@ pub(crate) struct PortBinding<'a> {
 impl<'a> PortBinding<'a> {
     /// The binding attributes of `port`, read in one pass over its
     /// attributes (traversal asks for several of them per input).
+    #[inline(always)]
     pub(crate) fn of(doc: &'a Document, port: ElementId) -> PortBinding<'a> {
         let mut b = PortBinding::default();
         // The binding attributes' symbols are the same in every document:
