@@ -104,10 +104,14 @@ impl Document {
 
     /// Runs `f` on the connection index, if it has been built.
     fn update_connections(&mut self, f: impl FnOnce(&mut ConnectionIndex, &Document)) {
-        if let Some(mut index) = self.derived.connections.take() {
-            f(&mut index, self);
-            let _ = self.derived.connections.set(index);
+        // The cell is moved out and back whole: `OnceLock::set` goes through
+        // its `Once` (atomics, a call), which every edit of a large
+        // flattening paid.
+        let mut cell = std::mem::take(&mut self.derived.connections);
+        if let Some(index) = cell.get_mut() {
+            f(index, self);
         }
+        self.derived.connections = cell;
     }
 
     pub(crate) fn file_mut(&mut self, id: FileId) -> &mut SourceFile {
