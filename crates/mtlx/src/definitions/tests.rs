@@ -201,3 +201,66 @@ fn namespaced_nodes_try_the_qualified_category_first() {
     assert_eq!(nodedef_name(&doc, "g/plain").as_deref(), Some("ND_blend_color3"));
     assert_eq!(nodedef_name(&doc, "top").as_deref(), Some("ND_blend_float"));
 }
+
+/// The index as the tree walk builds it, to compare the one-pass build with.
+fn walked(doc: &Document) -> Vec<(String, Vec<ElementId>)> {
+    let mut index = DefinitionIndex::default();
+    doc.all_elements().for_each(|id| index.add(doc, id));
+    index.listing()
+}
+
+fn listing(index: &DefinitionIndex) -> Vec<(String, Vec<ElementId>)> {
+    index.listing()
+}
+
+#[test]
+fn the_one_pass_build_agrees_with_the_walk_in_document_order() {
+    let text = r#"<?xml version="1.0"?>
+<materialx version="1.39">
+  <nodedef name="ND_a1" node="a"><output name="out" type="float" /></nodedef>
+  <!-- a comment among the definitions -->
+  <nodegraph name="NG_a1" nodedef="ND_a1"><output name="out" type="float" /></nodegraph>
+  <nodedef name="ND_a2" node="a"><output name="out" type="color3" /></nodedef>
+  <nodegraph name="plain"><add name="n" type="float" /></nodegraph>
+  <implementation name="IM_a2" nodedef="ND_a2" nodegraph="NG_a1" />
+</materialx>"#;
+    let mut d = doc(text);
+    // As read: one pass, children of the document only.
+    assert!(index::top_level_definitions(&d).is_some());
+    assert_eq!(listing(&DefinitionIndex::build(&d)), walked(&d));
+    let a2 = d.find_path("ND_a2").unwrap();
+    assert_eq!(DefinitionIndex::build(&d).nodedefs_for("a"), &[d.find_path("ND_a1").unwrap(), a2]);
+
+    // Moved to the front: the records are out of document order, so the
+    // tree is walked, and the order is the document's.
+    d.move_element(a2, ElementId::ROOT, crate::document::Position::First).unwrap();
+    assert!(index::top_level_definitions(&d).is_none());
+    assert_eq!(DefinitionIndex::build(&d).nodedefs_for("a"), &[a2, d.find_path("ND_a1").unwrap()]);
+    assert_eq!(listing(&DefinitionIndex::build(&d)), walked(&d));
+}
+
+#[test]
+fn definitions_below_the_document_are_found_by_the_walk() {
+    let text = r#"<?xml version="1.0"?>
+<materialx version="1.39">
+  <nodedef name="ND_b" node="b"><output name="out" type="float" /></nodedef>
+  <nodegraph name="outer">
+    <nodegraph name="NG_b" nodedef="ND_b"><output name="out" type="float" /></nodegraph>
+    <nodegraph name="inner"><output name="out" type="float" /></nodegraph>
+  </nodegraph>
+</materialx>"#;
+    let d = doc(text);
+    assert!(index::top_level_definitions(&d).is_none());
+    let built = DefinitionIndex::build(&d);
+    assert_eq!(built.implementations_for("ND_b"), &[d.find_path("outer/NG_b").unwrap()]);
+    assert_eq!(listing(&built), walked(&d));
+
+    // A nested compound graph alone leaves the one pass possible.
+    let d = doc(r#"<?xml version="1.0"?>
+<materialx version="1.39">
+  <nodegraph name="outer"><nodegraph name="inner"><output name="out" type="float" /></nodegraph></nodegraph>
+  <nodedef name="ND_c" node="c"><output name="out" type="float" /></nodedef>
+</materialx>"#);
+    assert!(index::top_level_definitions(&d).is_some());
+    assert_eq!(listing(&DefinitionIndex::build(&d)), walked(&d));
+}
