@@ -9,22 +9,26 @@
 //! being rebuilt. Queries then resolve each candidate port, which filters
 //! out a name that now resolves elsewhere (or nowhere).
 //!
-//! The table stores no names. An entry holds the (scope, kind) of its key,
-//! the key's hash and its ports; the name is the one its first port's
-//! binding attribute holds, read from the document when a look-up compares
-//! keys. That is exact because a registered port's binding never changes
-//! while it is registered (the edits unregister it first, and register it
-//! again after), and an entry whose last port leaves is removed. So building
-//! the index allocates nothing per key, and most entries (one port each)
-//! nothing at all.
+//! The table stores no names, and no scopes. An entry is eight bytes: the
+//! key's hash (its upper bits), kind, and first port; the scope is that
+//! port's scope and the name the one its binding attribute holds, both
+//! read from the document when a look-up compares keys. That is exact
+//! because a registered port's binding and scope never change while it is
+//! registered (the edits unregister it first, and register it again
+//! after), and an entry whose last port leaves is removed. So building the
+//! index allocates nothing per key, and the table of a document of 150 000
+//! elements is half a megabyte: it stays in cache as it fills, where
+//! twenty-four-byte entries made every insertion a miss.
 //!
 //! Each entry's ports are kept in element-id order (document order for a
 //! document as read), whether the index was built in one pass or kept up
-//! through edits: the two agree.
+//! through edits: the two agree. A key with several ports keeps them in a
+//! side table, by its first port.
 
 use super::port_scope;
 use crate::document::{Document, ElementId, ElementKind};
 use hashbrown::HashTable;
+use rustc_hash::FxHashMap;
 use std::hash::{BuildHasher, Hash, Hasher};
 
 /// Which binding attribute a reference comes from.
@@ -52,67 +56,35 @@ impl RefKind {
     }
 }
 
-/// One key's ports, in element-id order: the first inline, and when there
-/// are several, all of them in a vector of their own. 24 bytes an entry,
-/// so the table of a large document stays small.
-#[derive(Clone, Debug)]
+/// One key: `word` holds the upper 29 bits of its hash, its kind (2 bits)
+/// and whether it has several ports (1 bit); `first` is its first port in
+/// id order, whose binding names the key.
+#[derive(Copy, Clone, Debug)]
 struct Entry {
-    /// The upper half of the key's hash, to tell keys apart without
-    /// reading the document.
-    tag: u32,
-    scope: ElementId,
-    kind: RefKind,
-    /// The first port; the key's name is its binding attribute's value.
+    word: u32,
     first: ElementId,
-    /// Every port (`first` included) when there are two or more (boxed:
-    /// 8 bytes in every entry rather than a vector's 24).
-    #[allow(clippy::box_collection)]
-    all: Option<Box<Vec<ElementId>>>,
 }
 
+const MULTI: u32 = 1;
+const KIND_SHIFT: u32 = 1;
+const TAG_MASK: u32 = !7;
+
 impl Entry {
-    fn ports(&self) -> &[ElementId] {
-        match &self.all {
-            Some(all) => all,
-            None => std::slice::from_ref(&self.first),
+    fn new(hash: u64, kind: RefKind, first: ElementId) -> Entry {
+        Entry { word: tag(hash) | (kind as u32) << KIND_SHIFT, first }
+    }
+
+    fn kind(self) -> RefKind {
+        match (self.word >> KIND_SHIFT) & 3 {
+            0 => RefKind::Node,
+            1 => RefKind::Graph,
+            2 => RefKind::Interface,
+            _ => RefKind::DocumentOutput,
         }
     }
 
-    /// Adds `port` in id order (no-op if it is there already).
-    fn insert(&mut self, port: ElementId) {
-        match &mut self.all {
-            None if self.first == port => {}
-            None => {
-                let (a, b) = if self.first < port { (self.first, port) } else { (port, self.first) };
-                self.all = Some(Box::new(vec![a, b]));
-            }
-            Some(all) => {
-                // Ports registered in id order (a build, a copy) go last.
-                if all.last().is_some_and(|&l| l < port) {
-                    all.push(port);
-                } else if let Err(at) = all.binary_search(&port) {
-                    all.insert(at, port);
-                }
-            }
-        }
-        self.first = self.ports()[0];
-    }
-
-    /// Removes `port`; returns whether none is left.
-    fn remove(&mut self, port: ElementId) -> bool {
-        let Some(all) = &mut self.all else { return self.first == port };
-        if let Ok(at) = all.binary_search(&port) {
-            all.remove(at);
-        }
-        match all.len() {
-            0 => return true,
-            1 => {
-                self.first = all[0];
-                self.all = None;
-            }
-            _ => self.first = all[0],
-        }
-        false
+    fn is_multi(self) -> bool {
+        self.word & MULTI != 0
     }
 }
 
@@ -120,6 +92,8 @@ impl Entry {
 #[derive(Clone, Debug, Default)]
 pub struct ConnectionIndex {
     entries: HashTable<Entry>,
+    /// The ports of keys with two or more, by the key's first port.
+    several: FxHashMap<ElementId, Vec<ElementId>>,
 }
 
 fn key_hash(scope: ElementId, kind: RefKind, name: &str) -> u64 {
@@ -131,24 +105,28 @@ fn key_hash(scope: ElementId, kind: RefKind, name: &str) -> u64 {
 }
 
 fn tag(hash: u64) -> u32 {
-    (hash >> 32) as u32
+    (hash >> 32) as u32 & TAG_MASK
 }
 
 /// The name of `entry`'s key: its first port's binding.
-fn name_of<'d>(doc: &'d Document, entry: &Entry) -> &'d str {
-    doc.attribute(entry.first, entry.kind.attribute()).unwrap_or("")
+fn name_of(doc: &Document, entry: Entry) -> &str {
+    doc.attribute(entry.first, entry.kind().attribute()).unwrap_or("")
 }
 
 /// The hash of `entry`'s key, recomputed (when the table grows).
-fn entry_hash(doc: &Document, entry: &Entry) -> u64 {
-    key_hash(entry.scope, entry.kind, name_of(doc, entry))
+fn entry_hash(doc: &Document, entry: Entry) -> u64 {
+    let scope = port_scope(doc, entry.first).unwrap_or(ElementId::ROOT);
+    key_hash(scope, entry.kind(), name_of(doc, entry))
 }
 
 /// Whether `entry` is the key (scope, kind, name) of `doc`, whose hash is
-/// `hash`. The tag, scope and kind are compared first, so the document is
-/// read (for the name) only when the key almost surely matches.
-fn is_key(doc: &Document, entry: &Entry, hash: u64, scope: ElementId, kind: RefKind, name: &str) -> bool {
-    entry.tag == tag(hash) && entry.scope == scope && entry.kind == kind && name_of(doc, entry) == name
+/// `hash`. The tag and kind are compared first, so the document is read
+/// (for the scope and name) only when the key almost surely matches.
+fn is_key(doc: &Document, entry: Entry, hash: u64, scope: ElementId, kind: RefKind, name: &str) -> bool {
+    entry.word & TAG_MASK == tag(hash)
+        && entry.kind() == kind
+        && port_scope(doc, entry.first) == Some(scope)
+        && name_of(doc, entry) == name
 }
 
 /// Calls `each` with the references `port` makes, as (kind, name), from one
@@ -180,7 +158,7 @@ impl ConnectionIndex {
         // Room for a reference per three elements (a node and its two
         // inputs, one of them connected), so most documents are indexed
         // without the table growing.
-        index.entries.reserve(doc.arena_len() / 3, |e| entry_hash(doc, e));
+        index.entries.reserve(doc.arena_len() / 3, |&e| entry_hash(doc, e));
         // In arena order, which is id order: each entry's ports come out
         // sorted, and the walk reads the arena front to back.
         for i in 1..doc.arena_len() {
@@ -196,15 +174,73 @@ impl ConnectionIndex {
     /// document the index belongs to), in element-id order.
     pub fn ports(&self, doc: &Document, scope: ElementId, kind: RefKind, name: &str) -> &[ElementId] {
         let hash = key_hash(scope, kind, name);
-        self.entries.find(hash, |e| is_key(doc, e, hash, scope, kind, name)).map_or(&[], Entry::ports)
+        match self.entries.find(hash, |&e| is_key(doc, e, hash, scope, kind, name)) {
+            None => &[],
+            Some(e) if e.is_multi() => self.several.get(&e.first).map_or(&[], Vec::as_slice),
+            Some(e) => std::slice::from_ref(&e.first),
+        }
     }
 
     fn insert(&mut self, doc: &Document, scope: ElementId, kind: RefKind, name: &str, port: ElementId) {
         let hash = key_hash(scope, kind, name);
-        match self.entries.entry(hash, |e| is_key(doc, e, hash, scope, kind, name), |e| entry_hash(doc, e)) {
-            hashbrown::hash_table::Entry::Occupied(mut o) => o.get_mut().insert(port),
+        let found = self.entries.entry(hash, |&e| is_key(doc, e, hash, scope, kind, name), |&e| entry_hash(doc, e));
+        let mut occupied = match found {
+            hashbrown::hash_table::Entry::Occupied(o) => o,
             hashbrown::hash_table::Entry::Vacant(v) => {
-                v.insert(Entry { tag: tag(hash), scope, kind, first: port, all: None });
+                v.insert(Entry::new(hash, kind, port));
+                return;
+            }
+        };
+        let entry = occupied.get_mut();
+        if !entry.is_multi() {
+            if entry.first == port {
+                return;
+            }
+            let (a, b) = if entry.first < port { (entry.first, port) } else { (port, entry.first) };
+            entry.word |= MULTI;
+            entry.first = a;
+            self.several.insert(a, vec![a, b]);
+            return;
+        }
+        let Some(mut all) = self.several.remove(&entry.first) else { return };
+        // Ports registered in id order (a build, a copy) go last.
+        if all.last().is_some_and(|&l| l < port) {
+            all.push(port);
+        } else if let Err(at) = all.binary_search(&port) {
+            all.insert(at, port);
+        }
+        entry.first = all[0];
+        self.several.insert(all[0], all);
+    }
+
+    /// Unregisters `port` from the key (scope, kind, name).
+    fn remove(&mut self, doc: &Document, scope: ElementId, kind: RefKind, name: &str, port: ElementId) {
+        let hash = key_hash(scope, kind, name);
+        let Ok(mut o) = self.entries.find_entry(hash, |&e| is_key(doc, e, hash, scope, kind, name)) else {
+            return;
+        };
+        let entry = o.get_mut();
+        if !entry.is_multi() {
+            if entry.first == port {
+                o.remove();
+            }
+            return;
+        }
+        let Some(mut all) = self.several.remove(&entry.first) else { return };
+        if let Ok(at) = all.binary_search(&port) {
+            all.remove(at);
+        }
+        match all.len() {
+            0 => {
+                o.remove();
+            }
+            1 => {
+                entry.first = all[0];
+                entry.word &= !MULTI;
+            }
+            _ => {
+                entry.first = all[0];
+                self.several.insert(all[0], all);
             }
         }
     }
@@ -231,14 +267,7 @@ impl ConnectionIndex {
             return;
         }
         let Some(scope) = port_scope(doc, port) else { return };
-        for_each_reference(doc, port, |kind, name| {
-            let hash = key_hash(scope, kind, name);
-            if let Ok(mut o) = self.entries.find_entry(hash, |e| is_key(doc, e, hash, scope, kind, name)) {
-                if o.get_mut().remove(port) {
-                    o.remove();
-                }
-            }
-        });
+        for_each_reference(doc, port, |kind, name| self.remove(doc, scope, kind, name, port));
     }
 
     /// Registers every port in the subtree of `top`.

@@ -193,3 +193,65 @@ fn an_interfacename_at_document_scope_names_a_document_input_for_materialx_only(
     assert_eq!(found("relayed"), None);
     assert_eq!(found("result"), None);
 }
+
+/// Asserts that the maintained index answers every key as a fresh build does.
+fn assert_index_fresh(doc: &Document) {
+    let fresh = crate::connections::ConnectionIndex::build(doc);
+    let scopes: Vec<ElementId> = std::iter::once(ElementId::ROOT).chain(doc.all_elements()).collect();
+    for &scope in &scopes {
+        for p in doc.all_elements() {
+            for kind in [RefKind::Node, RefKind::Graph, RefKind::Interface, RefKind::DocumentOutput] {
+                let name = doc.name(p);
+                assert_eq!(
+                    doc.connection_index().ports(doc, scope, kind, name),
+                    fresh.ports(doc, scope, kind, name),
+                    "{kind:?} {name} in {}",
+                    doc.path(scope)
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn a_key_with_several_ports_keeps_them_in_order_across_edits() {
+    let mut doc = read_str(
+        r#"<materialx version="1.39">
+  <constant name="src" type="float" />
+  <constant name="other" type="float" />
+  <add name="a" type="float"><input name="in1" type="float" nodename="src" /></add>
+  <add name="b" type="float"><input name="in1" type="float" nodename="src" /></add>
+  <add name="c" type="float"><input name="in1" type="float" nodename="src" /></add>
+</materialx>"#,
+        "several.mtlx",
+        &ReadOptions::default(),
+    )
+    .unwrap();
+    let src = id(&doc, "src");
+    let [a, b, c] = ["a/in1", "b/in1", "c/in1"].map(|p| id(&doc, p));
+    let on_src = |doc: &Document| Downstream::of(doc).ports_on_node(src).collect::<Vec<_>>();
+    assert_eq!(on_src(&doc), [a, b, c]);
+    // The first port leaves, and comes back in front of the others.
+    doc.set_attribute(a, "nodename", "other").unwrap();
+    assert_eq!(on_src(&doc), [b, c]);
+    assert_index_fresh(&doc);
+    doc.set_attribute(a, "nodename", "src").unwrap();
+    assert_eq!(on_src(&doc), [a, b, c]);
+    assert_index_fresh(&doc);
+    // The middle one, then the first, are removed: down to one port.
+    doc.remove(id(&doc, "b")).unwrap();
+    assert_eq!(on_src(&doc), [a, c]);
+    doc.remove_attribute(a, "nodename").unwrap();
+    assert_eq!(on_src(&doc), [c]);
+    assert_index_fresh(&doc);
+    // A new consumer makes it several again; then none is left.
+    let d = doc.add_element(ElementId::ROOT, "add", "d", Position::Last).unwrap();
+    let d_in = doc.add_element(d, "input", "in1", Position::Last).unwrap();
+    doc.set_attribute(d_in, "nodename", "src").unwrap();
+    assert_eq!(on_src(&doc), [c, d_in]);
+    assert_index_fresh(&doc);
+    doc.remove(id(&doc, "c")).unwrap();
+    doc.remove(d).unwrap();
+    assert!(on_src(&doc).is_empty());
+    assert_index_fresh(&doc);
+}
