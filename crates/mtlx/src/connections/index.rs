@@ -23,7 +23,7 @@
 //! Each entry's ports are kept in element-id order (document order for a
 //! document as read), whether the index was built in one pass or kept up
 //! through edits: the two agree. A key with several ports keeps them in a
-//! side table, by its first port.
+//! side table, by its first port and kind.
 
 use super::port_scope;
 use crate::document::{Document, ElementId, ElementKind};
@@ -92,8 +92,10 @@ impl Entry {
 #[derive(Clone, Debug, Default)]
 pub struct ConnectionIndex {
     entries: HashTable<Entry>,
-    /// The ports of keys with two or more, by the key's first port.
-    several: FxHashMap<ElementId, Vec<ElementId>>,
+    /// The ports of keys with two or more, by the key's first port and
+    /// kind (a port makes at most one reference of each kind, but may be
+    /// the first port of keys of several kinds).
+    several: FxHashMap<(ElementId, RefKind), Vec<ElementId>>,
 }
 
 fn key_hash(scope: ElementId, kind: RefKind, name: &str) -> u64 {
@@ -176,7 +178,7 @@ impl ConnectionIndex {
         let hash = key_hash(scope, kind, name);
         match self.entries.find(hash, |&e| is_key(doc, e, hash, scope, kind, name)) {
             None => &[],
-            Some(e) if e.is_multi() => self.several.get(&e.first).map_or(&[], Vec::as_slice),
+            Some(e) if e.is_multi() => self.several.get(&(e.first, kind)).map_or(&[], Vec::as_slice),
             Some(e) => std::slice::from_ref(&e.first),
         }
     }
@@ -199,10 +201,10 @@ impl ConnectionIndex {
             let (a, b) = if entry.first < port { (entry.first, port) } else { (port, entry.first) };
             entry.word |= MULTI;
             entry.first = a;
-            self.several.insert(a, vec![a, b]);
+            self.several.insert((a, kind), vec![a, b]);
             return;
         }
-        let Some(mut all) = self.several.remove(&entry.first) else { return };
+        let Some(mut all) = self.several.remove(&(entry.first, kind)) else { return };
         // Ports registered in id order (a build, a copy) go last.
         if all.last().is_some_and(|&l| l < port) {
             all.push(port);
@@ -210,7 +212,7 @@ impl ConnectionIndex {
             all.insert(at, port);
         }
         entry.first = all[0];
-        self.several.insert(all[0], all);
+        self.several.insert((all[0], kind), all);
     }
 
     /// Unregisters `port` from the key (scope, kind, name).
@@ -226,7 +228,7 @@ impl ConnectionIndex {
             }
             return;
         }
-        let Some(mut all) = self.several.remove(&entry.first) else { return };
+        let Some(mut all) = self.several.remove(&(entry.first, kind)) else { return };
         if let Ok(at) = all.binary_search(&port) {
             all.remove(at);
         }
@@ -240,7 +242,7 @@ impl ConnectionIndex {
             }
             _ => {
                 entry.first = all[0];
-                self.several.insert(all[0], all);
+                self.several.insert((all[0], kind), all);
             }
         }
     }

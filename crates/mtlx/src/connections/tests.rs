@@ -255,3 +255,34 @@ fn a_key_with_several_ports_keeps_them_in_order_across_edits() {
     assert!(on_src(&doc).is_empty());
     assert_index_fresh(&doc);
 }
+
+#[test]
+fn one_port_first_in_keys_of_two_kinds() {
+    // `a/in1` carries two bindings (an error the validator reports, kept as
+    // written): it is the first port of the `nodename` key and of the
+    // `interfacename` key, whose other ports differ.
+    let mut doc = read_str(
+        r#"<materialx version="1.39">
+  <nodegraph name="g">
+    <input name="x" type="float" value="1" />
+    <constant name="src" type="float" />
+    <add name="a" type="float"><input name="in1" type="float" nodename="src" interfacename="x" /></add>
+    <add name="b" type="float"><input name="in1" type="float" nodename="src" /></add>
+    <add name="c" type="float"><input name="in1" type="float" interfacename="x" /></add>
+    <output name="out" type="float" nodename="a" />
+  </nodegraph>
+</materialx>"#,
+        "two_kinds.mtlx",
+        &ReadOptions::default(),
+    )
+    .unwrap();
+    let g = id(&doc, "g");
+    let [a, b, c] = ["g/a/in1", "g/b/in1", "g/c/in1"].map(|p| id(&doc, p));
+    let ports = |doc: &Document, kind, name| doc.connection_index().ports(doc, g, kind, name).to_vec();
+    assert_eq!(ports(&doc, RefKind::Node, "src"), [a, b]);
+    assert_eq!(ports(&doc, RefKind::Interface, "x"), [a, c]);
+    doc.remove(id(&doc, "g/b")).unwrap();
+    assert_eq!(ports(&doc, RefKind::Node, "src"), [a]);
+    assert_eq!(ports(&doc, RefKind::Interface, "x"), [a, c]);
+    assert_index_fresh(&doc);
+}
