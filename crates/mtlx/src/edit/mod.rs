@@ -10,10 +10,10 @@
 //!
 //! - [`flatten`]: node instances into their functional nodegraphs'
 //!   contents; compound nodegraphs into their parent scope.
-//! - [`group`]: sibling nodes into a new compound nodegraph.
+//! - [`mod@group`]: sibling nodes into a new compound nodegraph.
 //! - [`interface`]: publishing, unpublishing and renaming interface ports.
-//! - [`publish`]: a compound nodegraph into a nodedef and its functional graph.
-//! - [`complete`]: every input of each node's definition, or (minimising) none
+//! - [`mod@publish`]: a compound nodegraph into a nodedef and its functional graph.
+//! - [`mod@complete`]: every input of each node's definition, or (minimising) none
 //!   that only repeats its default.
 //! - [`Namer`]: fresh names for elements that move into a scope.
 //!

@@ -12,7 +12,9 @@ use crate::document::{Document, ElementId, increment_name};
 use rustc_hash::FxHashMap;
 use std::borrow::Cow;
 
-/// Issues names that are free in a scope. See the [module docs](self).
+/// Issues names that are free in a scope: a free name is kept, a taken one
+/// bumped as MaterialX bumps it, and the search for each (scope, base)
+/// resumes where the last one stopped.
 #[derive(Debug, Default, Clone)]
 pub struct Namer {
     last: FxHashMap<(ElementId, String), String>,

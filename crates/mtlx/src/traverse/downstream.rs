@@ -44,8 +44,8 @@ struct Frame {
 }
 
 /// The downstream edges from a node or nodegraph, as an iterator of
-/// `Result<Edge, TraverseError>` (after an error, it ends). See the
-/// [module docs](self). [`Downstream::restart`] walks again from another
+/// `Result<Edge, TraverseError>` (after an error, it ends); see
+/// [`crate::traverse`]. [`Downstream::restart`] walks again from another
 /// element, reusing memory.
 pub struct Downstream<'a> {
     doc: &'a Document,

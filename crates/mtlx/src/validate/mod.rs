@@ -8,16 +8,16 @@
 //! the first problem and never panics on any input.
 //!
 //! Rule families, one module each:
-//! - [`names`]: names, duplicate siblings, document structure and version;
-//! - [`ports`]: what every input and output binds to (through
+//! - `names`: names, duplicate siblings, document structure and version;
+//! - `ports`: what every input and output binds to (through
 //!   [`crate::connections`]), types across connections, uniforms;
-//! - [`cycles`]: self-connections and every cycle, reachable or not;
-//! - [`nodes`]: node instances against their definitions;
-//! - [`graphs`]: nodegraphs, functional ones against their nodedefs;
-//! - [`defs`]: nodedefs, implementations, `defaultgeomprop`;
-//! - [`inheritance`]: `inherit` targets and chains;
-//! - [`values`]: types, values and units;
-//! - [`misc`]: collections and backdrops.
+//! - `cycles`: self-connections and every cycle, reachable or not;
+//! - `nodes`: node instances against their definitions;
+//! - `graphs`: nodegraphs, functional ones against their nodedefs;
+//! - `defs`: nodedefs, implementations, `defaultgeomprop`;
+//! - `inheritance`: `inherit` targets and chains;
+//! - `values`: types, values and units;
+//! - `misc`: collections and backdrops.
 //!
 //! Cost: linear in the size of the document. Every look-up by name goes
 //! through a hash table ([`Document::child`], the definition and connection

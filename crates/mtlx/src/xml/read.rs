@@ -1,6 +1,6 @@
 //! Reading `.mtlx` files into a [`Document`].
 //!
-//! Two tokenizers feed one builder ([`Reading`]), so both build documents
+//! Two tokenizers feed one builder (`Reading`), so both build documents
 //! the same way. The fast scanner (`scan.rs`) reads the XML subset
 //! MaterialX documents use, straight from the validated text; whenever it
 //! meets anything else, or the document has any error, the whole document
