@@ -249,7 +249,7 @@ pub struct PublishArgs {
     /// The node category the definition declares.
     #[arg(long = "node", value_name = "CATEGORY")]
     pub category: String,
-    /// The nodedef's name (default ND_<CATEGORY>).
+    /// The nodedef's name (default: ND_ and the category).
     #[arg(long, value_name = "ND")]
     pub nodedef: Option<String>,
     /// The nodedef's nodegroup.
