@@ -35,7 +35,11 @@ const GRAPHS: &str = r#"<?xml version="1.0"?>
 "#;
 
 fn doc() -> Document {
-    read_str(GRAPHS, "graphs.mtlx", &ReadOptions::default()).unwrap()
+    parse(GRAPHS)
+}
+
+fn parse(text: &str) -> Document {
+    read_str(text, "fixture.mtlx", &ReadOptions::default()).unwrap()
 }
 
 fn id(doc: &Document, path: &str) -> ElementId {
@@ -215,7 +219,7 @@ fn assert_index_fresh(doc: &Document) {
 
 #[test]
 fn a_key_with_several_ports_keeps_them_in_order_across_edits() {
-    let mut doc = read_str(
+    let mut doc = parse(
         r#"<materialx version="1.39">
   <constant name="src" type="float" />
   <constant name="other" type="float" />
@@ -223,10 +227,7 @@ fn a_key_with_several_ports_keeps_them_in_order_across_edits() {
   <add name="b" type="float"><input name="in1" type="float" nodename="src" /></add>
   <add name="c" type="float"><input name="in1" type="float" nodename="src" /></add>
 </materialx>"#,
-        "several.mtlx",
-        &ReadOptions::default(),
-    )
-    .unwrap();
+    );
     let src = id(&doc, "src");
     let [a, b, c] = ["a/in1", "b/in1", "c/in1"].map(|p| id(&doc, p));
     let on_src = |doc: &Document| Downstream::of(doc).ports_on_node(src).collect::<Vec<_>>();
@@ -261,7 +262,7 @@ fn one_port_first_in_keys_of_two_kinds() {
     // `a/in1` carries two bindings (an error the validator reports, kept as
     // written): it is the first port of the `nodename` key and of the
     // `interfacename` key, whose other ports differ.
-    let mut doc = read_str(
+    let mut doc = parse(
         r#"<materialx version="1.39">
   <nodegraph name="g">
     <input name="x" type="float" value="1" />
@@ -272,10 +273,7 @@ fn one_port_first_in_keys_of_two_kinds() {
     <output name="out" type="float" nodename="a" />
   </nodegraph>
 </materialx>"#,
-        "two_kinds.mtlx",
-        &ReadOptions::default(),
-    )
-    .unwrap();
+    );
     let g = id(&doc, "g");
     let [a, b, c] = ["g/a/in1", "g/b/in1", "g/c/in1"].map(|p| id(&doc, p));
     let ports = |doc: &Document, kind, name| doc.connection_index().ports(doc, g, kind, name).to_vec();

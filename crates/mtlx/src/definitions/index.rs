@@ -54,6 +54,7 @@ impl DefinitionIndex {
             _ => {}
         }
     }
+
     /// Every key with its elements, sorted: for tests comparing two builds.
     #[cfg(test)]
     pub(super) fn listing(&self) -> Vec<(String, Vec<ElementId>)> {

@@ -29,7 +29,7 @@ pub(crate) use candidates::CandidateKey;
 pub(crate) use candidates::same as same_str;
 use std::sync::Arc;
 
-use crate::document::{Document, Element, ElementId, ElementKind};
+use crate::document::{Document, Element, ElementId, ElementKind, Sym};
 
 /// An element of a document or of its data library.
 #[derive(Copy, Clone, PartialEq, Eq, Hash, Debug, PartialOrd, Ord)]
@@ -240,7 +240,8 @@ impl<'a> Definitions<'a> {
     pub(crate) fn namespace_of(doc: &Document, context: ElementId) -> Option<&str> {
         let mut cur = Some(context);
         while let Some(c) = cur {
-            if let Some(ns) = doc.attribute(c, "namespace").filter(|n| !n.is_empty()) {
+            // By symbol: flattening asks this of every node it scans.
+            if let Some((_, ns)) = doc.attribute_symbols_where(c, |s| s == Sym::NAMESPACE).next() {
                 return Some(ns);
             }
             cur = doc.parent(c);

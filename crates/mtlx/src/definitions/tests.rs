@@ -209,10 +209,6 @@ fn walked(doc: &Document) -> Vec<(String, Vec<ElementId>)> {
     index.listing()
 }
 
-fn listing(index: &DefinitionIndex) -> Vec<(String, Vec<ElementId>)> {
-    index.listing()
-}
-
 #[test]
 fn the_one_pass_build_agrees_with_the_walk_in_document_order() {
     let text = r#"<?xml version="1.0"?>
@@ -227,7 +223,7 @@ fn the_one_pass_build_agrees_with_the_walk_in_document_order() {
     let mut d = doc(text);
     // As read: one pass, children of the document only.
     assert!(index::top_level_definitions(&d).is_some());
-    assert_eq!(listing(&DefinitionIndex::build(&d)), walked(&d));
+    assert_eq!(DefinitionIndex::build(&d).listing(), walked(&d));
     let a2 = d.find_path("ND_a2").unwrap();
     assert_eq!(DefinitionIndex::build(&d).nodedefs_for("a"), &[d.find_path("ND_a1").unwrap(), a2]);
 
@@ -236,7 +232,7 @@ fn the_one_pass_build_agrees_with_the_walk_in_document_order() {
     d.move_element(a2, ElementId::ROOT, crate::document::Position::First).unwrap();
     assert!(index::top_level_definitions(&d).is_none());
     assert_eq!(DefinitionIndex::build(&d).nodedefs_for("a"), &[a2, d.find_path("ND_a1").unwrap()]);
-    assert_eq!(listing(&DefinitionIndex::build(&d)), walked(&d));
+    assert_eq!(DefinitionIndex::build(&d).listing(), walked(&d));
 }
 
 #[test]
@@ -253,7 +249,7 @@ fn definitions_below_the_document_are_found_by_the_walk() {
     assert!(index::top_level_definitions(&d).is_none());
     let built = DefinitionIndex::build(&d);
     assert_eq!(built.implementations_for("ND_b"), &[d.find_path("outer/NG_b").unwrap()]);
-    assert_eq!(listing(&built), walked(&d));
+    assert_eq!(built.listing(), walked(&d));
 
     // A nested compound graph alone leaves the one pass possible.
     let d = doc(r#"<?xml version="1.0"?>
@@ -262,5 +258,5 @@ fn definitions_below_the_document_are_found_by_the_walk() {
   <nodedef name="ND_c" node="c"><output name="out" type="float" /></nodedef>
 </materialx>"#);
     assert!(index::top_level_definitions(&d).is_some());
-    assert_eq!(listing(&DefinitionIndex::build(&d)), walked(&d));
+    assert_eq!(DefinitionIndex::build(&d).listing(), walked(&d));
 }

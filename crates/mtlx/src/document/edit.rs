@@ -94,7 +94,7 @@ impl Document {
     /// Whether the subtree of `top` holds an element the definition index
     /// records: a nodedef, an implementation (a nodegraph naming a nodedef
     /// included), a targetdef or a typedef.
-    fn holds_definitions(&self, top: ElementId) -> bool {
+    pub(crate) fn holds_definitions(&self, top: ElementId) -> bool {
         self.descendants(top).any(|e| match self.kind(e) {
             ElementKind::NodeDef | ElementKind::Implementation | ElementKind::TargetDef | ElementKind::TypeDef => true,
             ElementKind::NodeGraph => self.attribute(e, "nodedef").is_some_and(|n| !n.is_empty()),

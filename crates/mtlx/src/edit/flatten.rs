@@ -237,7 +237,8 @@ pub struct Flattener {
     /// Set once a copy has brought definitions into the document: from
     /// then on every node is resolved when it is expanded.
     resolved_stale: bool,
-    /// Node categories (qualified) with at least one graph-implemented nodedef.
+    /// Namespace-qualified node categories: whether one of their nodedefs
+    /// (or the plain category's) is graph-implemented.
     graph_categories: FxHashMap<String, bool>,
     /// The same for categories without a namespace, by symbol: valid for
     /// one document only, so cleared by every public entry point.
@@ -568,54 +569,28 @@ impl Flattener {
     /// look-up instead of a full nodedef match each. A node naming its
     /// nodedef is always looked at.
     fn may_be_graph_implemented(&mut self, doc: &Document, node: ElementId) -> bool {
-        // One pass over the node's own attributes, by symbol, and no
-        // allocation when the answer is known: this runs for every node of
-        // the document.
-        let mut namespace = None;
-        let wanted = |s| s == Sym::NODEDEF || s == Sym::NAMESPACE;
-        for (k, v) in doc.attribute_symbols_where(node, wanted) {
-            if k == Sym::NODEDEF {
-                return true;
-            }
-            namespace.get_or_insert(v);
+        // By symbol, and no allocation when the answer is known: this runs
+        // for every node of the document.
+        if doc.attribute_symbols_where(node, |s| s == Sym::NODEDEF).next().is_some() {
+            return true;
         }
-        let namespace = namespace.or_else(|| {
-            let mut cur = doc.parent(node);
-            while let Some(c) = cur {
-                if let Some((_, ns)) = doc.attribute_symbols_where(c, |s| s == Sym::NAMESPACE).next() {
-                    return Some(ns);
-                }
-                cur = doc.parent(c);
-            }
-            None
-        });
-        // Most nodes have no namespace: their category's symbol is the key.
-        let symbol = doc.category_symbol(node);
-        if namespace.is_none() {
+        let category = doc.category(node);
+        let Some(namespace) = Definitions::namespace_of(doc, node) else {
+            // Most nodes have no namespace: their category's symbol is the key.
+            let symbol = doc.category_symbol(node);
             if let Some(&known) = self.graph_category_symbols.get(&symbol) {
                 return known;
             }
-        }
-        let category = doc.category(node);
-        let qualified = match namespace {
-            Some(ns) => std::borrow::Cow::Owned(format!("{ns}:{category}")),
-            None => std::borrow::Cow::Borrowed(category),
-        };
-        let known = self.graph_categories.get(qualified.as_ref()).copied();
-        let any = known.unwrap_or_else(|| {
-            let defs = Definitions::of(doc);
-            let is_graph = |nd: DefRef| {
-                defs.implementation(nd, "").is_some_and(|i| i.doc(doc).kind(i.id) == ElementKind::NodeGraph)
-            };
-            defs.nodedefs_for(&qualified).any(is_graph)
-                || (qualified != category && defs.nodedefs_for(category).any(is_graph))
-        });
-        if namespace.is_none() {
+            let any = category_has_graph(doc, category);
             self.graph_category_symbols.insert(symbol, any);
+            return any;
+        };
+        let qualified = format!("{namespace}:{category}");
+        if let Some(&known) = self.graph_categories.get(&qualified) {
+            return known;
         }
-        if known.is_none() {
-            self.graph_categories.insert(qualified.into_owned(), any);
-        }
+        let any = category_has_graph(doc, &qualified) || category_has_graph(doc, category);
+        self.graph_categories.insert(qualified, any);
         any
     }
 
@@ -657,15 +632,7 @@ impl Flattener {
             first_output.get_or_insert_with(|| tdoc.name(o).to_owned());
             feeds.entry(tdoc.name(o).to_owned()).or_insert_with(|| Feed::of(&tdoc, o));
         }
-        let defines = items.iter().any(|&item| {
-            tdoc.descendants(item).any(|e| match tdoc.kind(e) {
-                ElementKind::NodeDef | ElementKind::Implementation | ElementKind::TargetDef | ElementKind::TypeDef => {
-                    true
-                }
-                ElementKind::NodeGraph => tdoc.attribute(e, "nodedef").is_some_and(|n| !n.is_empty()),
-                _ => false,
-            })
-        });
+        let defines = items.iter().any(|&item| tdoc.holds_definitions(item));
         let t = Rc::new(Template { doc: tdoc, graph: id, items, feeds, first_output, defines });
         self.templates.insert(graph, Rc::clone(&t));
         Ok(t)
@@ -927,6 +894,14 @@ fn rewired<'a>(
         }
     }
     Some(out)
+}
+
+/// Whether a nodedef for node category `category` (qualified or not) is
+/// implemented by a nodegraph.
+fn category_has_graph(doc: &Document, category: &str) -> bool {
+    let defs = Definitions::of(doc);
+    defs.nodedefs_for(category)
+        .any(|nd| defs.implementation(nd, "").is_some_and(|i| i.doc(doc).kind(i.id) == ElementKind::NodeGraph))
 }
 
 /// Reconnects `port` to what `feed` delivers, names passed through `renamed`.
