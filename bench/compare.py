@@ -341,11 +341,16 @@ def materialx_child(library_dir, path, phases):
         start = time.perf_counter()
         out["valid"] = doc.validate()[0]
         out["validate"] = time.perf_counter() - start
+        # The roots are those mtlx's `measure` walks (`traverse::roots`), by
+        # the traverse area's own rule. Not `doc.getNodeGraphs()`: with the
+        # data library attached it also lists the library's nodegraphs, and
+        # the one without a `nodedef` attribute
+        # (NG_standard_surface_surfaceshader_100, functional through its
+        # `<implementation>`s) added a root and 69 edges mtlx never walks.
+        roots_of = sibling_script("traverse_vs_materialx").materialx_roots
         start = time.perf_counter()
         edges = 0
-        for root in [e for e in doc.getChildren() if e.isA(mx.Output)] + \
-                [o for ng in doc.getNodeGraphs() if not ng.hasNodeDefString() for o in ng.getOutputs()] + \
-                [e for e in doc.getChildren() if e.isA(mx.Node) and e.getType() == "material"]:
+        for root in roots_of(doc):
             for _ in root.traverseGraph():
                 edges += 1
         out["traverse"] = time.perf_counter() - start

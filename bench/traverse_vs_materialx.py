@@ -38,10 +38,25 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 
 def materialx_roots(doc):
+    """The roots mtlx's `traverse::roots` walks from, in its order: the
+    document's own outputs, the outputs of its own compound nodegraphs, its
+    material nodes.
+
+    The document's own children, not `doc.getNodeGraphs()`: once a data
+    library is attached (`setDataLibrary`), that also lists the library's
+    nodegraphs. A nodegraph is compound unless it has a `nodedef` or an
+    `<implementation nodegraph=...>` of the document names it (functional,
+    as the project's rules define it: the library's
+    NG_standard_surface_surfaceshader_100 has no `nodedef` and is bound by
+    implementations only). Implementations are gathered once rather than
+    asked per graph through `getNodeDef()`, which scans every
+    implementation, the library's too, on each call.
+    """
     own = doc.getChildren()
+    implemented = {e.getNodeGraph() for e in own if e.isA(mx.Implementation) and e.getNodeGraph()}
     out = [e for e in own if e.isA(mx.Output)]
     for ng in own:
-        if ng.isA(mx.NodeGraph) and not ng.hasNodeDefString():
+        if ng.isA(mx.NodeGraph) and not ng.hasNodeDefString() and ng.getName() not in implemented:
             out.extend(ng.getOutputs())
     out.extend(e for e in own if e.isA(mx.Node) and e.getType() == "material")
     return out
