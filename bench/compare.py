@@ -124,11 +124,20 @@ class Row:
 def interleaved(rounds, materialx, mtlx):
     """Best MaterialX time, best mtlx time, and the median of the rounds'
     own ratios, over `rounds` rounds of (MaterialX, mtlx)."""
-    a, b = [], []
+    best, [(ours, median)] = interleaved_variants(rounds, materialx, mtlx)
+    return best, ours, median
+
+
+def interleaved_variants(rounds, materialx, *variants):
+    """Best MaterialX time, and for each mtlx variant its best time and the
+    median of the rounds' own ratios, over `rounds` rounds of (MaterialX,
+    then each variant in turn)."""
+    a, bs = [], [[] for _ in variants]
     for _ in range(rounds):
         a.append(materialx())
-        b.append(mtlx())
-    return min(a), min(b), statistics.median(x / y for x, y in zip(a, b))
+        for b, variant in zip(bs, variants):
+            b.append(variant())
+    return min(a), [(min(b), statistics.median(x / y for x, y in zip(a, b))) for b in bs]
 
 
 def corpus_paths(corpus):
@@ -165,22 +174,13 @@ def area_read(ctx):
 
     # Reading builds no name index; the second row adds the first look-up
     # by name, which builds it (MaterialX fills its child maps as it reads).
-    mx_times, fast_times, indexed_times = [], [], []
-    for _ in range(ctx.rounds):
-        mx_times.append(theirs())
-        fast_times.append(ours("fast"))
-        indexed_times.append(ours("indexed"))
+    a, [(fast, fast_median), (indexed, indexed_median)] = interleaved_variants(
+        ctx.rounds, theirs, lambda: ours("fast"), lambda: ours("indexed"))
     size = sum(os.path.getsize(f) for f in files) / 1e6
-    a = min(mx_times)
-
-    def median(ours_times):
-        return statistics.median(x / y for x, y in zip(mx_times, ours_times))
-
     return [
-        Row("read", f"corpus + libraries ({len(files)} files, {size:.1f} MB)", a, min(fast_times), 10,
-            f"median of rounds {median(fast_times):.1f}x"),
-        Row("read", "the same + first look-up by name", a, min(indexed_times), None,
-            f"median of rounds {median(indexed_times):.1f}x"),
+        Row("read", f"corpus + libraries ({len(files)} files, {size:.1f} MB)", a, fast, 10,
+            f"median of rounds {fast_median:.1f}x"),
+        Row("read", "the same + first look-up by name", a, indexed, None, f"median of rounds {indexed_median:.1f}x"),
     ]
 
 

@@ -493,3 +493,34 @@ fn a_functional_graph_nested_in_a_definition_implements_its_nodedef_everywhere()
     assert_eq!(attr(&doc, &format!("{last}/in1"), "nodename"), Some(doc.name(multiplies[0])));
     assert_eq!(attr(&doc, &format!("{}/in1", doc.name(multiplies[0])), "value"), Some("0.8"));
 }
+
+#[test]
+fn a_flattener_sees_definitions_added_between_its_calls() {
+    // A namespaced node with no definition yet: the nodedef is there, for
+    // another category, until an edit points it at `dim`.
+    let mut doc = mtlx::read_str(
+        r#"<materialx version="1.39">
+  <nodedef name="ND_dim" node="other" namespace="ns"><output name="out" type="float" /></nodedef>
+  <nodegraph name="NG_dim" nodedef="ND_dim" namespace="ns">
+    <constant name="c" type="float"><input name="value" type="float" value="0.5" /></constant>
+    <output name="out" type="float" nodename="c" />
+  </nodegraph>
+  <nodegraph name="g" namespace="ns">
+    <dim name="d" type="float" />
+    <output name="out" type="float" nodename="d" />
+  </nodegraph>
+</materialx>"#,
+        "added.mtlx",
+        &ReadOptions::default(),
+    )
+    .unwrap();
+    let d = doc.find_path("g/d").unwrap();
+    let mut flattener = Flattener::new();
+    let err = flattener.flatten_node(&mut doc, d).unwrap_err();
+    assert!(matches!(err, FlattenError::NotGraphImplemented(_)), "{err}");
+    let nodedef = doc.find_path("ND_dim").unwrap();
+    doc.set_attribute(nodedef, "node", "dim").unwrap();
+    let made = flattener.flatten_node(&mut doc, d).unwrap();
+    assert_eq!(made.iter().map(|&e| doc.category(e)).collect::<Vec<_>>(), ["constant"]);
+    assert!(!doc.is_live(d));
+}

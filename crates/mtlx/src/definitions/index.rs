@@ -90,9 +90,9 @@ impl DefinitionIndex {
     }
 }
 
-/// The elements that may be definitions (nodedefs, implementations and
-/// nodegraphs), in document order, found without walking the tree, when
-/// all of them are children of the document and its children's records
+/// The definition elements ([`Document::is_definition`]), in document
+/// order, found without walking the tree, when all of them are children
+/// of the document and its children's records
 /// are in document order (as reading leaves them); `None` otherwise, and
 /// the caller walks the tree.
 ///
@@ -109,7 +109,6 @@ pub(super) fn top_level_definitions(doc: &Document) -> Option<Vec<ElementId>> {
         if !doc.is_live(id) {
             continue;
         }
-        let kind = doc.kind(id);
         let top = doc.parent(id) == Some(ElementId::ROOT);
         if top {
             if doc.prev_sibling(id) != last_top {
@@ -117,14 +116,9 @@ pub(super) fn top_level_definitions(doc: &Document) -> Option<Vec<ElementId>> {
             }
             last_top = Some(id);
         }
-        let candidate = match kind {
-            ElementKind::NodeDef | ElementKind::Implementation => true,
-            // Nested compound graphs are common; only one naming a nodedef
-            // is a definition.
-            ElementKind::NodeGraph => top || doc.attribute(id, "nodedef").is_some_and(|n| !n.is_empty()),
-            _ => false,
-        };
-        if candidate {
+        // Nested compound graphs are common, and no definition: only the
+        // elements that are must be at the top.
+        if doc.is_definition(id) {
             if !top {
                 return None;
             }

@@ -241,7 +241,7 @@ impl<'a> Definitions<'a> {
         let mut cur = Some(context);
         while let Some(c) = cur {
             // By symbol: flattening asks this of every node it scans.
-            if let Some((_, ns)) = doc.attribute_symbols_where(c, |s| s == Sym::NAMESPACE).next() {
+            if let Some(ns) = doc.attribute_by_symbol(c, Sym::NAMESPACE).filter(|n| !n.is_empty()) {
                 return Some(ns);
             }
             cur = doc.parent(c);

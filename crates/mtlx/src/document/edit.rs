@@ -95,11 +95,17 @@ impl Document {
     /// records: a nodedef, an implementation (a nodegraph naming a nodedef
     /// included), a targetdef or a typedef.
     pub(crate) fn holds_definitions(&self, top: ElementId) -> bool {
-        self.descendants(top).any(|e| match self.kind(e) {
+        self.descendants(top).any(|e| self.is_definition(e))
+    }
+
+    /// Whether `id` is an element the definition index records (see
+    /// [`Document::holds_definitions`]).
+    pub(crate) fn is_definition(&self, id: ElementId) -> bool {
+        match self.kind(id) {
             ElementKind::NodeDef | ElementKind::Implementation | ElementKind::TargetDef | ElementKind::TypeDef => true,
-            ElementKind::NodeGraph => self.attribute(e, "nodedef").is_some_and(|n| !n.is_empty()),
+            ElementKind::NodeGraph => self.attribute_by_symbol(id, Sym::NODEDEF).is_some_and(|n| !n.is_empty()),
             _ => false,
-        })
+        }
     }
 
     /// Runs `f` on the connection index, if it has been built.

@@ -381,7 +381,12 @@ impl Document {
     /// not an attribute here: see [`Document::name`].
     pub fn attribute(&self, id: ElementId, name: &str) -> Option<&str> {
         // The symbol of a common name comes without hashing (see interner.rs).
-        let sym = self.symbols.get(name)?;
+        self.attribute_by_symbol(id, self.symbols.get(name)?)
+    }
+
+    /// [`Document::attribute`] for a name whose symbol is known: no look-up
+    /// of the name (flattening asks this of every node it scans).
+    pub(crate) fn attribute_by_symbol(&self, id: ElementId, sym: Sym) -> Option<&str> {
         let file = self.data(id).file;
         self.attr_slice(id).iter().find(|a| a.name == sym).map(|a| self.text_in(file, a.value))
     }

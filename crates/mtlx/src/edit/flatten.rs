@@ -238,10 +238,12 @@ pub struct Flattener {
     /// then on every node is resolved when it is expanded.
     resolved_stale: bool,
     /// Namespace-qualified node categories: whether one of their nodedefs
-    /// (or the plain category's) is graph-implemented.
+    /// (or the plain category's) is graph-implemented. Like the next, it
+    /// holds for one call (the document, and its definitions, may change
+    /// between calls) until a copy brings definitions.
     graph_categories: FxHashMap<String, bool>,
-    /// The same for categories without a namespace, by symbol: valid for
-    /// one document only, so cleared by every public entry point.
+    /// The same for categories without a namespace, by symbol (symbols
+    /// are the document's own).
     graph_category_symbols: FxHashMap<Sym, bool>,
     /// For nodes made by flattening: the expansion they came from, to stop
     /// a definition that instantiates itself.
@@ -288,7 +290,7 @@ impl Flattener {
         if !doc.is_live(node) || doc.kind(node) != ElementKind::Node {
             return Err(FlattenError::NotANode(doc_path(doc, node)));
         }
-        self.graph_category_symbols.clear();
+        self.forget_categories();
         self.expand(doc, node, Keep::Nothing)?.ok_or_else(|| FlattenError::NotGraphImplemented(doc.path(node)))
     }
 
@@ -297,7 +299,7 @@ impl Flattener {
     /// included), until none is left.
     pub fn flatten_all_nodes(&mut self, doc: &mut Document) -> Result<FlattenSummary, FlattenError> {
         let before = self.summary;
-        self.graph_category_symbols.clear();
+        self.forget_categories();
         let done = self.flatten_scopes(doc);
         // Resolutions hold for one scan only: never carry them to a later call.
         self.resolved.clear();
@@ -405,6 +407,12 @@ impl Flattener {
         Ok(self.since(before))
     }
 
+    /// Drops what is known of which categories are graph-implemented.
+    fn forget_categories(&mut self) {
+        self.graph_categories.clear();
+        self.graph_category_symbols.clear();
+    }
+
     fn since(&self, before: FlattenSummary) -> FlattenSummary {
         FlattenSummary {
             nodes_flattened: self.summary.nodes_flattened - before.nodes_flattened,
@@ -507,8 +515,7 @@ impl Flattener {
         if template.defines {
             // What a category may resolve to has changed too.
             self.resolved_stale = true;
-            self.graph_categories.clear();
-            self.graph_category_symbols.clear();
+            self.forget_categories();
         }
         if !later.is_empty() {
             for (&item, &copy) in template.items.iter().zip(&made) {
@@ -571,7 +578,7 @@ impl Flattener {
     fn may_be_graph_implemented(&mut self, doc: &Document, node: ElementId) -> bool {
         // By symbol, and no allocation when the answer is known: this runs
         // for every node of the document.
-        if doc.attribute_symbols_where(node, |s| s == Sym::NODEDEF).next().is_some() {
+        if doc.attribute_by_symbol(node, Sym::NODEDEF).is_some_and(|n| !n.is_empty()) {
             return true;
         }
         let category = doc.category(node);
