@@ -16,7 +16,9 @@ own work in-process, so neither side pays for process start.
 
 Areas:
   read        every .mtlx file of the corpus, libraries included, read from
-              disk (MaterialX readFromXmlFile) / from memory (mtlx)
+              disk (MaterialX readFromXmlFile) / from memory (mtlx); then a
+              --memory-nodes synthetic document read from disk on both
+              sides, mtlx's name index included
   validate    every corpus document, read against the standard libraries
               first (not timed); then a synthetic document of --nodes nodes
               (SyntheticSpec::validation, valid on both sides), which
@@ -34,7 +36,9 @@ Areas:
               in a child process whose peak comes from getrusage
               (RUSAGE_CHILDREN, in a small launcher process), less the peak
               of the same child on an empty document; and the times of the
-              three steps at that size
+              three steps at that size, once each in that fresh process (the
+              read there is cold: it pays the process's first touch of its
+              memory, which the paired rounds of the read area do not)
 
 CORPUS defaults to $MTLX_CORPUS, else ../shared/corpus beside the repository.
 """
@@ -177,11 +181,28 @@ def area_read(ctx):
     a, [(fast, fast_median), (indexed, indexed_median)] = interleaved_variants(
         ctx.rounds, theirs, lambda: ours("fast"), lambda: ours("indexed"))
     size = sum(os.path.getsize(f) for f in files) / 1e6
-    return [
+    rows = [
         Row("read", f"corpus + libraries ({len(files)} files, {size:.1f} MB)", a, fast, 10,
             f"median of rounds {fast_median:.1f}x"),
         Row("read", "the same + first look-up by name", a, indexed, None, f"median of rounds {indexed_median:.1f}x"),
     ]
+
+    # One large document, read from disk on both sides, name index included.
+    with tempfile.TemporaryDirectory() as tmp:
+        big = os.path.join(tmp, "read.mtlx")
+        subprocess.run([ctx.tools.example("scaling"), "generate", str(ctx.memory_nodes), big], check=True,
+                       capture_output=True)
+
+        def ours_big():
+            out = subprocess.run([exe, "--disk", "--path", "indexed", str(repeats), big], check=True,
+                                 capture_output=True, text=True)
+            return float(out.stdout)
+
+        a, b, median = interleaved(ctx.rounds, lambda: reader.time_materialx([big], repeats), ours_big)
+        size = os.path.getsize(big) / 1e6
+        rows.append(Row("read", f"{ctx.memory_nodes} nodes from disk + look-up", a, b, 10,
+                        f"{size:.1f} MB; median of rounds {median:.1f}x"))
+    return rows
 
 
 def area_validate(ctx):
@@ -404,7 +425,11 @@ def area_memory(ctx):
             what = "read" if phases == "read" else "read + validate + traverse"
             rows.append(MemoryRow(what, elements, a, b, ours["read_peak" if phases == "read" else "peak"] / elements))
             if phases == "all":
-                rows.append(Row("scaling", f"{ctx.memory_nodes} nodes: read", theirs["read"], ours["read"], 10))
+                # One read in a fresh process per side: first-touch page
+                # faults weigh on it (docs/performance.md); the paired,
+                # repeated read of the same document is the read area's.
+                rows.append(Row("scaling", f"{ctx.memory_nodes} nodes: read, cold", theirs["read"], ours["read"],
+                                None, "one fresh process per side"))
                 rows.append(Row("scaling", f"{ctx.memory_nodes} nodes: validate", theirs["validate"],
                                 ours["validate"], 50))
                 rows.append(Row("scaling", f"{ctx.memory_nodes} nodes: traverse", theirs["traverse"],

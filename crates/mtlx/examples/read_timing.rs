@@ -1,7 +1,9 @@
 //! Times reading documents in-process, for bench/read_vs_materialx.py:
-//! `read_timing [--path fast|indexed|quick-xml|tokenize|scan|clone] REPEATS FILE...` prints the
-//! best time per pass, in seconds, over REPEATS passes that each read every
-//! FILE from memory.
+//! `read_timing [--disk] [--path fast|indexed|quick-xml|tokenize|scan|clone] REPEATS FILE...`
+//! prints the best time per pass, in seconds, over REPEATS passes that each
+//! read every FILE from memory, or with `--disk` from disk through
+//! [`mtlx::read_file`] (as MaterialX's `readFromXmlFile` does; `fast` and
+//! `indexed` only).
 //!
 //! `fast` (the default) is the reader as it is used: the fast scanner, with
 //! quick-xml for what it declines; `indexed` adds the first look-up by name,
@@ -17,7 +19,7 @@ use mtlx::{ReadOptions, read_bytes};
 use std::path::PathBuf;
 use std::time::Instant;
 
-const USAGE: &str = "usage: read_timing [--path fast|indexed|quick-xml|tokenize|scan|clone] REPEATS FILE...";
+const USAGE: &str = "usage: read_timing [--disk] [--path fast|indexed|quick-xml|tokenize|scan|clone] REPEATS FILE...";
 
 fn tokenize(bytes: &[u8]) {
     let mut reader = quick_xml::Reader::from_reader(bytes);
@@ -39,9 +41,22 @@ fn tokenize(bytes: &[u8]) {
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut args = std::env::args().skip(1).peekable();
     let mut path = String::from("fast");
-    if args.peek().map(String::as_str) == Some("--path") {
-        args.next();
-        path = args.next().ok_or(USAGE)?;
+    let mut disk = false;
+    loop {
+        match args.peek().map(String::as_str) {
+            Some("--path") => {
+                args.next();
+                path = args.next().ok_or(USAGE)?;
+            }
+            Some("--disk") => {
+                args.next();
+                disk = true;
+            }
+            _ => break,
+        }
+    }
+    if disk && !matches!(path.as_str(), "fast" | "indexed") {
+        return Err(USAGE.into());
     }
     let repeats: usize = args.next().ok_or(USAGE)?.parse()?;
     let files: Vec<(PathBuf, Vec<u8>)> =
@@ -51,6 +66,15 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     for _ in 0..repeats.max(1) {
         let start = Instant::now();
         for (file, bytes) in &files {
+            if disk {
+                // The document is dropped inside the pass, as MaterialX's is.
+                let doc = mtlx::read_file(file, &options).ok();
+                if path == "indexed" {
+                    std::hint::black_box(doc.as_ref().map(mtlx::Document::index_names));
+                }
+                std::hint::black_box(doc);
+                continue;
+            }
             match path.as_str() {
                 "fast" => {
                     std::hint::black_box(read_bytes(bytes.clone(), file, &options).ok());

@@ -11,6 +11,7 @@ mod export;
 mod flatten;
 mod hostile;
 mod read;
+mod read_parallel;
 mod read_paths;
 mod shadergraph;
 mod traverse;

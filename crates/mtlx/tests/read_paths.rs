@@ -13,7 +13,7 @@ use std::path::Path;
 /// (trivia included) with its kind, category, name, content, flags, origin
 /// and attributes (in order, with values and spans), the files, and the
 /// document written back both ways.
-fn dump(doc: &Document) -> String {
+pub(crate) fn dump(doc: &Document) -> String {
     let mut out = String::new();
     writeln!(out, "arena {}", doc.arena_len()).unwrap();
     for file in doc.files() {
@@ -49,7 +49,7 @@ fn dump(doc: &Document) -> String {
     out
 }
 
-fn options() -> ReadOptions {
+pub(crate) fn options() -> ReadOptions {
     ReadOptions { allow_outside_includes: true, ..ReadOptions::default() }
 }
 

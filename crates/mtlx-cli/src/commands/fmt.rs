@@ -32,7 +32,8 @@ fn check(args: &FmtArgs, options: &mtlx::WriteOptions) -> CliResult {
     if args.output.is_some() {
         return Err(CliError::Usage("--check writes nothing; it cannot take -o".into()));
     }
-    let read_options = args.read.options();
+    // As for `validate`: many files keep every core busy already.
+    let read_options = mtlx::ReadOptions { parallel: args.files.len() == 1, ..args.read.options() };
     let results = batch::run(&args.files, "fmt --check", |file| {
         let bytes = match std::fs::read(file) {
             Ok(b) => b,

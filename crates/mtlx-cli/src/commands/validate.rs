@@ -45,7 +45,9 @@ impl Checked {
 
 pub fn run(args: ValidateArgs) -> CliResult {
     let library = args.read.load_library()?;
-    let options = args.read.options();
+    // Many files keep every core busy already: a second thread per large
+    // file would only take turns with them.
+    let options = mtlx::ReadOptions { parallel: args.files.len() == 1, ..args.read.options() };
     let checked = batch::run(&args.files, "validate", |path| match mtlx::read_file(path, &options) {
         Ok(mut doc) => {
             doc.set_library(library.clone());

@@ -24,6 +24,7 @@
 //! relative to the including file, then along [`ReadOptions::search_path`].
 
 use super::escape::{BadReference, decode_attribute, decode_text};
+use super::parallel;
 use super::scan::{Attribute, Declined, KnownKey, Scanner, Token};
 use crate::document::{AttrNames, Document, ElementId, ElementKind, NameCache, Position, Sym, TextRef};
 use crate::source::{FileId, SourceFile, Span};
@@ -49,6 +50,11 @@ pub struct ReadOptions {
     pub allow_outside_includes: bool,
     /// Largest file accepted, in bytes.
     pub max_file_size: u64,
+    /// Use a second thread for large files (a megabyte or more): to read
+    /// the file, and to scan its markup while this thread builds the
+    /// document. On by default; work that already keeps every core busy,
+    /// reading many files at once, may turn it off.
+    pub parallel: bool,
 }
 
 impl Default for ReadOptions {
@@ -60,6 +66,7 @@ impl Default for ReadOptions {
             upgrade: true,
             allow_outside_includes: false,
             max_file_size: 1 << 31,
+            parallel: true,
         }
     }
 }
@@ -241,6 +248,14 @@ fn read_bytes_from(path: &Path, options: &ReadOptions) -> Result<Vec<u8>, ReadEr
             options.max_file_size
         ))));
     }
+    match usize::try_from(meta.len()) {
+        Ok(len) if options.parallel && len >= parallel::PARALLEL_FROM => {
+            if let Some(read) = parallel::read_in_halves(path, len) {
+                return read.map_err(io);
+            }
+        }
+        _ => {}
+    }
     std::fs::read(path).map_err(io)
 }
 
@@ -398,32 +413,48 @@ impl<'s> Reading<'s, '_> {
 
     fn scan_fast(&mut self) -> Result<(), Failure> {
         let mut scanner = Scanner::new(self.text, self.base)?;
+        if self.options.parallel && self.text.len() >= parallel::PARALLEL_FROM {
+            return parallel::scan_ahead(scanner, |token, attrs| {
+                self.attrs.clear();
+                self.attrs.extend_from_slice(attrs);
+                self.fast_token(token)
+            });
+        }
         loop {
             match scanner.next(&mut self.attrs)? {
-                Token::Eof => break,
-                Token::Text { text, start } => self.pending.push_raw(text, start),
-                Token::Blank { text, breaks, start } => self.pending.push_blank(text, breaks, start),
-                Token::Comment { content, span } => self.comment(content, span)?,
-                Token::Start { tag, empty, span, decode } => {
-                    self.decoded.clear();
-                    if decode {
-                        for i in 0..self.attrs.len() {
-                            let raw = self.raw_value(&self.attrs[i]);
-                            if let Cow::Owned(decoded) = decode_attribute(raw).map_err(|_| Declined)? {
-                                let value = self.doc.store_text(&decoded);
-                                self.decoded.push((i as u32, value));
-                            }
+                Token::Eof => return Ok(()),
+                token => self.fast_token(token)?,
+            }
+        }
+    }
+
+    /// Builds from one token of the fast scanner (a start tag's attributes
+    /// in `self.attrs`).
+    fn fast_token(&mut self, token: Token<'s>) -> Result<(), Failure> {
+        match token {
+            Token::Eof => {}
+            Token::Text { text, start } => self.pending.push_raw(text, start),
+            Token::Blank { text, breaks, start } => self.pending.push_blank(text, breaks, start),
+            Token::Comment { content, span } => self.comment(content, span)?,
+            Token::Start { tag, empty, span, decode } => {
+                self.decoded.clear();
+                if decode {
+                    for i in 0..self.attrs.len() {
+                        let raw = self.raw_value(&self.attrs[i]);
+                        if let Cow::Owned(decoded) = decode_attribute(raw).map_err(|_| Declined)? {
+                            let value = self.doc.store_text(&decoded);
+                            self.decoded.push((i as u32, value));
                         }
                     }
-                    // The attributes of other elements are checked on their
-                    // interned names once they are pushed (`add_element`).
-                    if self.stack.is_empty() || tag == "xi:include" {
-                        check_repeated(self.doc, self.file, self.text, &self.attrs)?;
-                    }
-                    self.start_tag(tag, empty, span)?;
                 }
-                Token::End { tag, start } => self.end_tag(tag, start)?,
+                // The attributes of other elements are checked on their
+                // interned names once they are pushed (`add_element`).
+                if self.stack.is_empty() || tag == "xi:include" {
+                    check_repeated(self.doc, self.file, self.text, &self.attrs)?;
+                }
+                self.start_tag(tag, empty, span)?;
             }
+            Token::End { tag, start } => self.end_tag(tag, start)?,
         }
         Ok(())
     }

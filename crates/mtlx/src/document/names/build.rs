@@ -1,7 +1,6 @@
-//! Building the name index of a whole document, on its first look-up, a
-//! wide scope's table sized exactly. Two ways: walking each scope's
-//! children, which works whatever edits did to the order of the element
-//! records; and, for large documents whose records are in document order
+//! Building the name index of a whole document, on its first look-up. Two
+//! ways: walking each scope's children, which works whatever edits did to
+//! the order of the element records; and, for large documents whose records are in document order
 //! (as read), one pass over the records with a stack of the scopes still
 //! open, which reads each record once. On small documents the walk is the
 //! faster (the one pass was 4 % slower reading the corpus and building its
@@ -125,7 +124,7 @@ impl<'d> ScopeBuild<'d> {
     #[inline]
     fn add(&mut self, index: &mut NameIndex, names: &FileNames<'d>, c: ElementId, d: &'d ElementData) {
         if self.table.is_none() && self.count == SCAN_LIMIT {
-            self.widen(index, names, c);
+            self.widen(index, names);
         }
         if let Some(t) = self.table {
             let name = names.of_element(d);
@@ -148,13 +147,14 @@ impl<'d> ScopeBuild<'d> {
         }
     }
 
-    /// Gives the scope a table, sized for its named children from `from`
-    /// on and the distinct ones met before.
-    fn widen(&mut self, index: &mut NameIndex, names: &FileNames<'d>, from: ElementId) {
-        let tree = names.tree;
-        let rest = tree.siblings_from(Some(from)).filter(|&c| named(tree.data(c))).count();
+    /// Gives the scope a table holding the distinct names met so far. The
+    /// table grows as the rest are added: counting them first meant a walk
+    /// of the scope's remaining siblings, record by record ahead of the
+    /// build (9 % of reading and indexing 100 000 nodes), and growing ends
+    /// at the size the count gave. Growing moves slots, never re-hashes.
+    fn widen(&mut self, index: &mut NameIndex, names: &FileNames<'d>) {
         let mut table = ChildIndex::default();
-        table.reserve(self.distinct + rest);
+        table.reserve(2 * self.distinct);
         for &(c, d) in &self.seen[..self.distinct] {
             table.insert(name_hash(names.of_element(d)), c);
         }

@@ -6,8 +6,7 @@
 //! the whole document at once (see [`build`]), then kept right by every
 //! edit. Reading builds
 //! none, so a document that is only read and written (`fmt`, `info`, a
-//! conversion) never pays for it, and one that is looked up in pays once,
-//! with every table sized exactly.
+//! conversion) never pays for it, and one that is looked up in pays once.
 //!
 //! A scope with at most [`SCAN_LIMIT`] named children is scanned (nodes,
 //! with their few inputs, are most scopes); a wider one gets a
