@@ -193,12 +193,16 @@ def area_read(ctx):
         subprocess.run([ctx.tools.example("scaling"), "generate", str(ctx.memory_nodes), big], check=True,
                        capture_output=True)
 
+        # Five passes per side and round (the best counts), as one pass
+        # of either is long enough to be caught by a slow moment.
+        passes = 5
+
         def ours_big():
-            out = subprocess.run([exe, "--disk", "--path", "indexed", str(repeats), big], check=True,
+            out = subprocess.run([exe, "--disk", "--path", "indexed", str(passes), big], check=True,
                                  capture_output=True, text=True)
             return float(out.stdout)
 
-        a, b, median = interleaved(ctx.rounds, lambda: reader.time_materialx([big], repeats), ours_big)
+        a, b, median = interleaved(ctx.rounds, lambda: reader.time_materialx([big], passes), ours_big)
         size = os.path.getsize(big) / 1e6
         rows.append(Row("read", f"{ctx.memory_nodes} nodes from disk + look-up", a, b, 10,
                         f"{size:.1f} MB; median of rounds {median:.1f}x"))

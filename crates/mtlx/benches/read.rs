@@ -2,7 +2,8 @@
 //! memory: the reader (its fast scanner), the reader and the name index
 //! that the first look-up by name builds, its quick-xml path alone, and
 //! quick-xml's raw tokenizer on the same bytes (the floor a reader built on
-//! quick-xml could approach).
+//! quick-xml could approach); and a synthetic document of 100 000 nodes,
+//! read from disk on one thread and on two (`ReadOptions::parallel`).
 
 mod common;
 
@@ -89,5 +90,27 @@ fn bench_read(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, bench_read);
+fn bench_read_large(c: &mut Criterion) {
+    let dir = std::env::temp_dir().join(format!("mtlx-bench-read-{}", std::process::id()));
+    let path = dir.join("large.mtlx");
+    let spec = mtlx::synthetic::SyntheticSpec { nodes: 100_000, ..Default::default() };
+    if std::fs::create_dir_all(&dir).and_then(|()| std::fs::write(&path, mtlx::synthetic::generate(&spec))).is_err() {
+        eprintln!("SKIPPED: no temporary folder to write the large document to");
+        return;
+    }
+    let bytes = std::fs::metadata(&path).map_or(0, |m| m.len());
+    let mut group = c.benchmark_group("read_large");
+    group.throughput(Throughput::Bytes(bytes));
+    group.sample_size(20);
+    for (name, parallel) in [("100k_nodes_one_thread", false), ("100k_nodes_two_threads", true)] {
+        let options = ReadOptions { parallel, ..ReadOptions::default() };
+        group.bench_function(name, |b| {
+            b.iter(|| std::hint::black_box(mtlx::read_file(&path, &options).ok().inspect(mtlx::Document::index_names)))
+        });
+    }
+    group.finish();
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+criterion_group!(benches, bench_read, bench_read_large);
 criterion_main!(benches);

@@ -429,7 +429,9 @@ impl<'s> Reading<'s, '_> {
     }
 
     /// Builds from one token of the fast scanner (a start tag's attributes
-    /// in `self.attrs`).
+    /// in `self.attrs`). Inlined into both loops: a call per token cost
+    /// the corpus read 6 %.
+    #[inline(always)]
     fn fast_token(&mut self, token: Token<'s>) -> Result<(), Failure> {
         match token {
             Token::Eof => {}
