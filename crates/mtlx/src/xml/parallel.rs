@@ -55,15 +55,16 @@ impl Batch<'_> {
 /// for every token up to the end of the text, in order, with the
 /// attributes of start tags (empty for the others). Returns the first
 /// error of `build`, or the scanner's [`Declined`], whichever comes first
-/// in token order.
+/// in token order; `None`, having built nothing, if the system would not
+/// start a thread (the caller then scans on this one).
 pub(super) fn scan_ahead<'s, E: From<Declined>>(
     mut scanner: Scanner<'s>,
     mut build: impl FnMut(Token<'s>, &[Attribute]) -> Result<(), E>,
-) -> Result<(), E> {
+) -> Option<Result<(), E>> {
     let (full_tx, full_rx) = mpsc::sync_channel::<Batch<'s>>(IN_FLIGHT);
     let (empty_tx, empty_rx) = mpsc::channel::<Batch<'s>>();
     std::thread::scope(|scope| {
-        scope.spawn(move || {
+        let started = std::thread::Builder::new().spawn_scoped(scope, move || {
             let mut attrs = Vec::new();
             let mut size = BATCH_FIRST;
             loop {
@@ -93,26 +94,32 @@ pub(super) fn scan_ahead<'s, E: From<Declined>>(
                 }
             }
         });
+        if started.is_err() {
+            return None;
+        }
         // The builder's side: `full_rx` goes when this returns, which ends
         // a scanner still running.
         let full_rx = full_rx;
-        for mut batch in full_rx.iter() {
-            let mut from = 0;
-            for (token, to) in batch.tokens.drain(..) {
-                let attrs = batch.attrs.get(from as usize..to as usize).unwrap_or_default();
-                from = to;
-                build(token, attrs)?;
+        let mut built = || {
+            for mut batch in full_rx.iter() {
+                let mut from = 0;
+                for (token, to) in batch.tokens.drain(..) {
+                    let attrs = batch.attrs.get(from as usize..to as usize).unwrap_or_default();
+                    from = to;
+                    build(token, attrs)?;
+                }
+                if let Some(end) = batch.end.take() {
+                    return end.map_err(E::from);
+                }
+                batch.attrs.clear();
+                // The scanner may have finished, and want no more batches.
+                empty_tx.send(batch).ok();
             }
-            if let Some(end) = batch.end.take() {
-                return end.map_err(E::from);
-            }
-            batch.attrs.clear();
-            // The scanner may have finished, and want no more batches.
-            empty_tx.send(batch).ok();
-        }
-        // The scanner always sends its end; it did not, so it panicked
-        // (`scope` then re-raises that panic).
-        Err(E::from(Declined))
+            // The scanner always sends its end; it did not, so it panicked
+            // (`scope` then re-raises that panic).
+            Err(E::from(Declined))
+        };
+        Some(built())
     })
 }
 
@@ -120,8 +127,9 @@ pub(super) fn scan_ahead<'s, E: From<Declined>>(
 /// two halves at once: in a fresh process, most of the time of reading a
 /// large file goes to the kernel's first touch of the pages it is copied
 /// into, and each thread touches its own half. `None` when the file is
-/// not `len` bytes long any more (it changed since), or on a system
-/// without positioned reads: the caller then reads it whole.
+/// not `len` bytes long any more (it changed since), when no thread could
+/// be started, or on a system without positioned reads: the caller then
+/// reads it whole.
 pub(super) fn read_in_halves(path: &Path, len: usize) -> Option<std::io::Result<Vec<u8>>> {
     #[cfg(unix)]
     {
@@ -135,12 +143,14 @@ pub(super) fn read_in_halves(path: &Path, len: usize) -> Option<std::io::Result<
         let (first, second) = bytes.split_at_mut(len / 2);
         let read = std::thread::scope(|scope| {
             let file = &file;
-            let second = scope.spawn(move || file.read_exact_at(second, (len / 2) as u64));
+            let second = std::thread::Builder::new()
+                .spawn_scoped(scope, move || file.read_exact_at(second, (len / 2) as u64))
+                .ok()?;
             let first = file.read_exact_at(first, 0);
             let second = second.join().unwrap_or_else(|_| Err(std::io::Error::other("reading thread failed")));
-            first.and(second)
+            Some(first.and(second))
         });
-        match read {
+        match read? {
             Ok(()) => {}
             Err(e) if e.kind() == std::io::ErrorKind::UnexpectedEof => return None,
             Err(e) => return Some(Err(e)),

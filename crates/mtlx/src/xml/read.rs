@@ -414,11 +414,15 @@ impl<'s> Reading<'s, '_> {
     fn scan_fast(&mut self) -> Result<(), Failure> {
         let mut scanner = Scanner::new(self.text, self.base)?;
         if self.options.parallel && self.text.len() >= parallel::PARALLEL_FROM {
-            return parallel::scan_ahead(scanner, |token, attrs| {
+            let ahead = parallel::scan_ahead(scanner, |token, attrs| {
                 self.attrs.clear();
                 self.attrs.extend_from_slice(attrs);
                 self.fast_token(token)
             });
+            match ahead {
+                Some(result) => return result,
+                None => scanner = Scanner::new(self.text, self.base)?,
+            }
         }
         loop {
             match scanner.next(&mut self.attrs)? {
