@@ -16,7 +16,9 @@
 //! walks upstream from every root, writes it to a string, builds the shader
 //! graph of every renderable element and flattens every node instance (in
 //! that order: flattening edits the document), timing each phase (wall time, and
-//! CPU time, which the table shows: it is the steadier on a shared machine). Peak memory is the
+//! CPU time, which the table shows: it is the steadier on a shared machine;
+//! it is this thread's, so a file read on two threads, from a megabyte on,
+//! has the wall total beside it). Peak memory is the
 //! process's high-water mark (`VmHWM` in `/proc/self/status`) less its
 //! resident size just before reading: what the document and the work on it
 //! cost, the libraries excluded. `read_peak` is taken right after reading;
