@@ -113,3 +113,34 @@ fn an_error_early_in_a_large_file_stops_the_reading_on_both_threads() {
     assert!(two.to_string().contains("</input> closes <constant>"), "{two}");
     assert!(two.line_col().is_some_and(|(line, _)| line < 5), "{two}");
 }
+
+/// Bytes that change how markup reads, to put into a large file.
+const MUTATIONS: [&[u8]; 10] = [b"<", b">", b"\"", b"'", b"&", b"&amp;", b"</", b"/>", b"<!--", b"\xff"];
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig { cases: 24, ..Default::default() })]
+
+    /// A large file with a few bytes changed anywhere reads on two threads
+    /// as on one: the same document, or the same error at the same place.
+    #[test]
+    fn a_changed_large_file_reads_alike_on_one_thread_and_two(
+        at in proptest::collection::vec((0.0f64..1.0, 0usize..MUTATIONS.len()), 1..4),
+    ) {
+        let dir = tempfile::tempdir().unwrap();
+        let path = large(dir.path(), "");
+        let mut bytes = std::fs::read(&path).unwrap();
+        for &(where_, what) in &at {
+            let i = ((bytes.len() as f64) * where_) as usize;
+            bytes.splice(i..i, MUTATIONS[what].iter().copied());
+        }
+        std::fs::write(&path, &bytes).unwrap();
+        match both(&path) {
+            (Ok(two), Ok(one)) => proptest::prop_assert_eq!(dump(&two), dump(&one)),
+            (Err(two), Err(one)) => {
+                proptest::prop_assert_eq!(two.to_string(), one.to_string());
+                proptest::prop_assert_eq!(two.line_col(), one.line_col());
+            }
+            (two, one) => proptest::prop_assert!(false, "two threads: {:?}; one: {:?}", two.err(), one.err()),
+        }
+    }
+}
