@@ -303,3 +303,44 @@ fn malformed_input_is_an_error_at_line_and_column() {
         assert!(err.to_string().starts_with(&format!("bad.mtlx:{}:{}:", at.0, at.1)), "{what}: {err}");
     }
 }
+
+/// Where an attribute's value came from is the raw value as it stands in
+/// the file, between its quotes, on both read paths: as written, decoded,
+/// empty, single-quoted around double quotes; and it stays so in a copy
+/// that keeps origins, and goes when the value is edited.
+#[test]
+fn attribute_origins_are_the_raw_values_as_written() {
+    let text = "<materialx version=\"1.39\">\n  <constant name=\"c\" type=\"string\" doc='say \"hi\"' \
+                note=\"a &amp; b\" empty=\"\">\n    <input name=\"value\" type=\"string\" value=\"x&lt;y\" />\n  \
+                </constant>\n</materialx>\n";
+    let path = Path::new("origins.mtlx");
+    let expected =
+        [("c", "type", "string"), ("c", "doc", "say \"hi\""), ("c", "note", "a &amp; b"), ("c", "empty", "")];
+    let raw = |doc: &Document, id: ElementId, attr: &str| {
+        let origin = doc.attribute_origin(id, attr).unwrap_or_else(|| panic!("{attr}: no origin"));
+        String::from_utf8(doc.file(origin.file).text()[origin.span.range()].to_vec()).unwrap()
+    };
+    let fast = read_str(text, path, &ReadOptions::default()).unwrap();
+    let quick = mtlx::xml::read::read_bytes_quick_xml(text.as_bytes().to_vec(), path, &ReadOptions::default()).unwrap();
+    for doc in [&fast, &quick] {
+        let c = doc.child(doc.root(), "c").unwrap();
+        for (_, attr, written) in expected {
+            assert_eq!(raw(doc, c, attr), written, "{attr}");
+        }
+        assert_eq!(doc.attribute(c, "note"), Some("a & b"));
+        let input = doc.child(c, "value").unwrap();
+        assert_eq!(raw(doc, input, "value"), "x&lt;y");
+        assert_eq!(doc.attribute(input, "value"), Some("x<y"));
+    }
+
+    let mut copy = Document::new();
+    let root = copy.root();
+    let c = fast.child(fast.root(), "c").unwrap();
+    let copied = copy.copy_from_keeping_origin(&fast, c, root, "c", mtlx::Position::Last).unwrap();
+    for (_, attr, written) in expected {
+        assert_eq!(raw(&copy, copied, attr), written, "copied {attr}");
+    }
+    copy.set_attribute(copied, "note", "edited").unwrap();
+    assert!(copy.attribute_origin(copied, "note").is_none());
+    assert_eq!(raw(&copy, copied, "doc"), "say \"hi\"");
+}

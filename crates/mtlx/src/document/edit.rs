@@ -230,7 +230,7 @@ impl Document {
     pub(crate) fn push_attr_read(&mut self, id: ElementId, name: &str, value: TextRef, span: Span) {
         let sym = self.symbols.intern(name);
         self.ensure_attrs_at_end(id);
-        self.attrs.push(AttrData { name: sym, value, span });
+        self.attrs.push(AttrData::new(sym, value, span));
         self.data_mut(id).attrs.len += 1;
     }
 
@@ -242,7 +242,7 @@ impl Document {
     /// [`Document::repeats_rare_attribute`]).
     #[inline]
     pub(crate) fn push_attr_of_next(&mut self, sym: Sym, value: TextRef, span: Span, seen: &mut AttrNames) -> bool {
-        self.attrs.push(AttrData { name: sym, value, span });
+        self.attrs.push(AttrData::new(sym, value, span));
         seen.add(sym)
     }
 
@@ -446,10 +446,10 @@ impl Document {
         let slice = &mut self.attrs[r.start as usize..(r.start + r.len) as usize];
         if let Some(a) = slice.iter_mut().find(|a| a.name == sym) {
             a.value = value_ref;
-            a.span = Span::default();
+            a.value_start = 0;
         } else {
             self.ensure_attrs_at_end(id);
-            self.attrs.push(AttrData { name: sym, value: value_ref, span: Span::default() });
+            self.attrs.push(AttrData::new(sym, value_ref, Span::default()));
             self.data_mut(id).attrs.len += 1;
         }
         if binding {

@@ -115,8 +115,23 @@ struct AttrRange {
 struct AttrData {
     name: Sym,
     value: TextRef,
-    /// Span of the value's text in the element's source file (empty if edited).
-    span: Span,
+    /// Where the value's raw text starts in the element's source file; 0
+    /// when it was not read from one (a file's first byte is never inside a
+    /// value). Its end is not kept: a value cannot hold the quote that opens
+    /// it, so [`Document::attribute_origin`] finds that quote again: the
+    /// commonest record of all takes sixteen bytes instead of twenty.
+    value_start: u32,
+}
+
+const _: () = assert!(std::mem::size_of::<AttrData>() == 16);
+
+impl AttrData {
+    /// The record of attribute `name`, whose raw value in the source file
+    /// is `span` (`Span::default()`: not read from a file).
+    #[inline]
+    fn new(name: Sym, value: TextRef, span: Span) -> AttrData {
+        AttrData { name, value, value_start: span.start }
+    }
 }
 
 const FLAG_REMOVED: u8 = 1;
@@ -445,10 +460,22 @@ impl Document {
             return None;
         }
         let attr = self.attr_slice(id).iter().find(|a| a.name == sym)?;
-        if attr.span == Span::default() {
+        if attr.value_start == 0 {
             return None;
         }
-        Some(Origin { file: FileId(data.file), span: attr.span })
+        let file = FileId(data.file);
+        let start = attr.value_start as usize;
+        let end = if attr.value.len & IN_FILE != 0 && attr.value.start == attr.value_start {
+            // The value as it stands in the file.
+            start + attr.value.byte_len()
+        } else {
+            // Decoded, copied or empty: up to its closing quote.
+            let text = self.file(file).text();
+            let quote = start.checked_sub(1).and_then(|q| text.get(q)).copied().unwrap_or(b'"');
+            let rest = text.get(start..).unwrap_or_default();
+            start + memchr::memchr(quote, rest).unwrap_or(0)
+        };
+        Some(Origin { file, span: Span::new(start, end) })
     }
 
     /// Where the element's start tag is in its source, if it was read.
