@@ -40,7 +40,7 @@ impl NameIndex {
                 d.names.set(0);
                 continue;
             }
-            let mut scope = ScopeBuild::new(ElementId::from_index(i), d);
+            let mut scope = ScopeBuild::new(ElementId::from_index(i), d, true);
             for c in tree.siblings_from(d.first_child) {
                 let cd = tree.data(c);
                 if named(cd) {
@@ -84,7 +84,7 @@ impl NameIndex {
                 return None;
             }
             if d.first_child.is_some() {
-                open.push(ScopeBuild::new(id, d));
+                open.push(ScopeBuild::new(id, d, false));
             } else {
                 d.names.set(0);
             }
@@ -112,19 +112,22 @@ struct ScopeBuild<'d> {
     distinct: usize,
     /// Once it is wide, its table in the index.
     table: Option<usize>,
+    /// Whether a table is sized for all the children when it is made (see
+    /// [`ScopeBuild::widen`]).
+    sized: bool,
 }
 
 impl<'d> ScopeBuild<'d> {
-    /// The scope `id`, whose record is `d`.
-    fn new(id: ElementId, d: &'d ElementData) -> ScopeBuild<'d> {
-        ScopeBuild { id, last: None, count: 0, seen: [(id, d); SCAN_LIMIT as usize], distinct: 0, table: None }
+    /// The scope `id`, whose record is `d`; `sized`: see [`ScopeBuild::widen`].
+    fn new(id: ElementId, d: &'d ElementData, sized: bool) -> ScopeBuild<'d> {
+        ScopeBuild { id, last: None, count: 0, seen: [(id, d); SCAN_LIMIT as usize], distinct: 0, table: None, sized }
     }
 
     /// Adds named child `c`, its record `d`.
     #[inline]
     fn add(&mut self, index: &mut NameIndex, names: &FileNames<'d>, c: ElementId, d: &'d ElementData) {
         if self.table.is_none() && self.count == SCAN_LIMIT {
-            self.widen(index, names);
+            self.widen(index, names, c);
         }
         if let Some(t) = self.table {
             let name = names.of_element(d);
@@ -147,14 +150,19 @@ impl<'d> ScopeBuild<'d> {
         }
     }
 
-    /// Gives the scope a table holding the distinct names met so far. The
-    /// table grows as the rest are added: counting them first meant a walk
-    /// of the scope's remaining siblings, record by record ahead of the
-    /// build (9 % of reading and indexing 100 000 nodes), and growing ends
-    /// at the size the count gave. Growing moves slots, never re-hashes.
-    fn widen(&mut self, index: &mut NameIndex, names: &FileNames<'d>) {
+    /// Gives the scope a table holding the distinct names met so far, the
+    /// next child being `from`. Walking a scope's children, the table is
+    /// sized for them all: they are counted from `from` on, and lie next to
+    /// the scope, in cache. In the one pass over a large document, the
+    /// table grows as they are added instead: counting them there meant a
+    /// walk of the remaining siblings ahead of the pass, record by record
+    /// far apart (9 % of reading and indexing 100 000 nodes), and growing
+    /// (which moves slots, never re-hashes) ends at the same size.
+    fn widen(&mut self, index: &mut NameIndex, names: &FileNames<'d>, from: ElementId) {
+        let tree = names.tree;
+        let rest = if self.sized { tree.siblings_from(Some(from)).filter(|&c| named(tree.data(c))).count() } else { 0 };
         let mut table = ChildIndex::default();
-        table.reserve(2 * self.distinct);
+        table.reserve(self.distinct + rest);
         for &(c, d) in &self.seen[..self.distinct] {
             table.insert(name_hash(names.of_element(d)), c);
         }
