@@ -6,7 +6,7 @@
 use crate::read_paths::{dump, options};
 use mtlx::synthetic::{SyntheticSpec, generate};
 use mtlx::xml::read::read_bytes_fast;
-use mtlx::{ReadError, ReadOptions, read_file};
+use mtlx::{Document, ReadError, ReadOptions, read_file};
 use std::path::{Path, PathBuf};
 
 /// Files from this size on get the second thread.
@@ -46,24 +46,38 @@ fn one_thread() -> ReadOptions {
     ReadOptions { parallel: false, ..options() }
 }
 
-fn both(path: &Path) -> (Result<mtlx::Document, ReadError>, Result<mtlx::Document, ReadError>) {
-    (read_file(path, &options()), read_file(path, &one_thread()))
+/// Reads `path` on two threads and on one, asserts that the two agree
+/// (the same document, or the same error at the same place), and gives
+/// what the two threads read.
+fn read_alike(path: &Path) -> Result<Document, ReadError> {
+    let (two, one) = (read_file(path, &options()), read_file(path, &one_thread()));
+    match (&two, &one) {
+        (Ok(t), Ok(o)) => assert_eq!(dump(t), dump(o)),
+        (Err(t), Err(o)) => {
+            assert_eq!(t.to_string(), o.to_string());
+            assert_eq!(t.line_col(), o.line_col());
+        }
+        (t, o) => panic!("two threads: {:?}; one: {:?}", t.as_ref().err(), o.as_ref().err()),
+    }
+    two
 }
 
 #[test]
 fn a_large_file_read_on_two_threads_is_the_document_one_thread_reads() {
     let dir = tempfile::tempdir().unwrap();
-    let path = large(dir.path(), "  <!-- the end -->\n");
-    let (two, one) = both(&path);
-    let (two, one) = (two.unwrap(), one.unwrap());
-    assert_eq!(dump(&two), dump(&one));
+    let path = large(
+        dir.path(),
+        "  <!-- the end -->
+",
+    );
+    let two = read_alike(&path).unwrap();
     // The halves were put together in order.
     let bytes = std::fs::read(&path).unwrap();
     assert_eq!(two.file(two.origin(two.root()).unwrap().file).text(), &bytes[..]);
     // The fast scanner read it on both threads, without declining (which
     // would leave the file to quick-xml, on one).
     let fast = read_bytes_fast(bytes, &path, &options()).expect("the fast path reads it");
-    assert_eq!(dump(&fast), dump(&one));
+    assert_eq!(dump(&fast), dump(&two));
     assert!(two.child(two.root(), "from_include").is_some());
     assert_eq!(two.attribute(two.child(two.root(), "decoded").unwrap(), "doc"), Some("a & b < c"));
 }
@@ -74,26 +88,16 @@ fn what_the_scanner_declines_late_is_read_by_quick_xml_either_way() {
     // scanning a megabyte ahead; the whole file is then read by quick-xml.
     let dir = tempfile::tempdir().unwrap();
     let path = large(dir.path(), "  <?note ignored?>\n  <constant name=\"after\" type=\"float\"/>\n");
-    let (two, one) = both(&path);
-    let (two, one) = (two.unwrap(), one.unwrap());
-    assert_eq!(dump(&two), dump(&one));
+    let two = read_alike(&path).unwrap();
     assert!(two.child(two.root(), "after").is_some());
     assert!(read_bytes_fast(std::fs::read(&path).unwrap(), &path, &options()).is_none());
 }
 
-fn same_error(tail: &str) -> ReadError {
-    let dir = tempfile::tempdir().unwrap();
-    let path = large(dir.path(), tail);
-    let (two, one) = both(&path);
-    let (two, one) = (two.unwrap_err(), one.unwrap_err());
-    assert_eq!(two.to_string(), one.to_string());
-    assert_eq!(two.line_col(), one.line_col());
-    two
-}
-
 #[test]
 fn a_syntax_error_late_in_a_large_file_is_the_same_error_on_two_threads() {
-    let error = same_error("  <constant name=\"late\" type=\"float\">\n  </output>\n");
+    let dir = tempfile::tempdir().unwrap();
+    let path = large(dir.path(), "  <constant name=\"late\" type=\"float\">\n  </output>\n");
+    let error = read_alike(&path).unwrap_err();
     assert!(error.to_string().contains("</output> closes <constant>"), "{error}");
     assert!(error.line_col().is_some_and(|(line, _)| line > 10_000), "{error}");
 }
@@ -107,11 +111,9 @@ fn an_error_early_in_a_large_file_stops_the_reading_on_both_threads() {
     let text = std::fs::read_to_string(&path).unwrap();
     let broken = text.replacen("<!-- read apart -->", "<constant name=\"early\" type=\"float\"></input>", 1);
     std::fs::write(&path, broken).unwrap();
-    let (two, one) = both(&path);
-    let (two, one) = (two.unwrap_err(), one.unwrap_err());
-    assert_eq!(two.to_string(), one.to_string());
-    assert!(two.to_string().contains("</input> closes <constant>"), "{two}");
-    assert!(two.line_col().is_some_and(|(line, _)| line < 5), "{two}");
+    let error = read_alike(&path).unwrap_err();
+    assert!(error.to_string().contains("</input> closes <constant>"), "{error}");
+    assert!(error.line_col().is_some_and(|(line, _)| line < 5), "{error}");
 }
 
 /// Bytes that change how markup reads, to put into a large file.
@@ -134,13 +136,8 @@ proptest::proptest! {
             bytes.splice(i..i, MUTATIONS[what].iter().copied());
         }
         std::fs::write(&path, &bytes).unwrap();
-        match both(&path) {
-            (Ok(two), Ok(one)) => proptest::prop_assert_eq!(dump(&two), dump(&one)),
-            (Err(two), Err(one)) => {
-                proptest::prop_assert_eq!(two.to_string(), one.to_string());
-                proptest::prop_assert_eq!(two.line_col(), one.line_col());
-            }
-            (two, one) => proptest::prop_assert!(false, "two threads: {:?}; one: {:?}", two.err(), one.err()),
-        }
+        // Agreeing is the property; whether the result is a document or an
+        // error depends on where the bytes went.
+        let _ = read_alike(&path);
     }
 }

@@ -403,7 +403,13 @@ impl Document {
     /// of the name (flattening asks this of every node it scans).
     pub(crate) fn attribute_by_symbol(&self, id: ElementId, sym: Sym) -> Option<&str> {
         let file = self.data(id).file;
-        self.attr_slice(id).iter().find(|a| a.name == sym).map(|a| self.text_in(file, a.value))
+        self.attr_record(id, sym).map(|a| self.text_in(file, a.value))
+    }
+
+    /// The element's first attribute record named `sym`.
+    #[inline]
+    fn attr_record(&self, id: ElementId, sym: Sym) -> Option<&AttrData> {
+        self.attr_slice(id).iter().find(|a| a.name == sym)
     }
 
     /// The symbol of attribute name `name` in this document, if any element
@@ -459,7 +465,7 @@ impl Document {
         if data.file == NO_FILE {
             return None;
         }
-        let attr = self.attr_slice(id).iter().find(|a| a.name == sym)?;
+        let attr = self.attr_record(id, sym)?;
         if attr.value_start == 0 {
             return None;
         }
