@@ -7,9 +7,11 @@
 //! the hash of what it is connected to or of its value (the nodedef default
 //! when the instance leaves it out). Interface inputs and compound nodegraph
 //! outputs are followed through; a `defaultgeomprop` stands for the
-//! geometric-property node it implies. Deep, a node implemented by a
-//! nodegraph hashes as that graph's output with its interface bound to the
-//! instance: what the node computes once flattened.
+//! geometric-property node it implies; an empty numeric value hashes as its
+//! type's zero (an empty boolean as false), and a connection to a
+//! single-output node alike whether it names that output or not. Deep, a
+//! node implemented by a nodegraph hashes as that graph's output with its
+//! interface bound to the instance: what the node computes once flattened.
 //!
 //! The port answers the oracle's MaterialX calls the way MaterialX 1.39.5
 //! answers them (`Input::getConnectedOutput`, `PortElement::getConnectedNode`,
@@ -49,6 +51,26 @@ pub fn trace(doc: &Document, path: &str, deep: bool) -> (String, Vec<String>) {
 /// The oracle's `normalise`: comma-separated components, trimmed.
 fn normalise(value: &str) -> String {
     value.split(',').map(|v| v.trim()).collect::<Vec<_>>().join(",")
+}
+
+/// The oracle's `canon`: a value as the shader generators use it. An empty
+/// numeric value is its type's zero and an empty boolean false, so that
+/// `value=""` and a written zero hash alike; anything else is normalised.
+fn canon(ty: &str, value: &str) -> String {
+    if value.trim().is_empty() {
+        let arity = match ty {
+            "float" | "integer" => 1,
+            "vector2" => 2,
+            "vector3" | "color3" => 3,
+            "vector4" | "color4" => 4,
+            "boolean" => return "false".to_owned(),
+            _ => 0,
+        };
+        if arity > 0 {
+            return vec!["0"; arity].join(",");
+        }
+    }
+    normalise(value)
 }
 
 /// The roots of a document: outputs at document scope, outputs of compound
@@ -190,6 +212,8 @@ impl<'a> Signer<'a> {
 
     fn node(&mut self, node: DefRef, output: Option<&str>, ctx: usize) -> String {
         let d = self.d(node);
+        // A single-output node's one output hashes alike, named or not.
+        let output = output.filter(|_| d.attribute(node.id, "type") == Some("multioutput"));
         let nd = self.nodedef(node);
         let mut parts = vec![
             d.category(node.id).to_owned(),
@@ -223,7 +247,7 @@ impl<'a> Signer<'a> {
         if let Some(g) = self.attr(decl, "defaultgeomprop") {
             return self.geomprop(g, ty);
         }
-        format!("v:{ty}:{}", normalise(self.attr_or_empty(decl, "value")))
+        format!("v:{ty}:{}", canon(ty, self.attr_or_empty(decl, "value")))
     }
 
     fn geomprop(&self, name: &str, ty: &str) -> String {
@@ -356,6 +380,6 @@ impl<'a> Signer<'a> {
                 return digest(&self.geomprop(g, ty));
             }
         }
-        digest(&format!("v:{ty}:{}", normalise(d.attribute(port.id, "value").unwrap_or(""))))
+        digest(&format!("v:{ty}:{}", canon(ty, d.attribute(port.id, "value").unwrap_or(""))))
     }
 }
