@@ -5,7 +5,7 @@
 use crate::edit_group::{attr, errors, fixture, reread};
 use crate::support::signature::signatures;
 use crate::support::{corpus_documents, read_with_library, short, standard_library};
-use mtlx::edit::{complete, minimize};
+use mtlx::edit::{complete, complete_node, minimize};
 use mtlx::{Document, ElementKind, WriteOptions};
 
 fn text(doc: &Document) -> String {
@@ -93,6 +93,30 @@ fn completing_adds_every_default_but_geometric_properties() {
     let doc = reread(&doc);
     assert!(errors(&doc).is_empty(), "{:?}", errors(&doc));
     assert_eq!(signatures(&doc, false), before);
+}
+
+/// Completing one node adds that node's inputs and leaves the others.
+#[test]
+fn completing_one_node_leaves_the_others() {
+    if standard_library().is_none() {
+        return;
+    }
+    let mut doc = fixture("complete.mtlx");
+    let picture = doc.find_path("picture").unwrap();
+    let others: Vec<(String, usize)> = doc
+        .all_elements()
+        .filter(|&e| doc.kind(e) == ElementKind::Node && e != picture)
+        .map(|e| (doc.path(e), doc.children(e).count()))
+        .collect();
+    let summary = complete_node(&mut doc, picture).unwrap();
+    assert_eq!((summary.nodes_changed, summary.inputs_added), (1, 7), "{summary:?}");
+    assert_eq!(attr(&doc, "picture/uaddressmode", "value"), Some("periodic"));
+    for (path, children) in others {
+        let id = doc.find_path(&path).unwrap();
+        assert_eq!(doc.children(id).count(), children, "{path}");
+    }
+    let root = doc.root();
+    assert!(complete_node(&mut doc, root).is_err(), "the document is not a node");
 }
 
 #[test]

@@ -344,3 +344,30 @@ fn attribute_origins_are_the_raw_values_as_written() {
     assert!(copy.attribute_origin(copied, "note").is_none());
     assert_eq!(raw(&copy, copied, "doc"), "say \"hi\"");
 }
+
+/// Where an element's name came from is its `name` value as it stands in
+/// the file, on both read paths; an element renamed, or named by the
+/// reader (it had no name), has none.
+#[test]
+fn name_origins_are_the_names_as_written() {
+    let text = "<materialx version=\"1.39\">\n  <nodegraph name=\"g\">\n    <add type=\"float\" name='sum'>\
+                <input name=\"in1\" type=\"float\" value=\"1\" /></add>\n    <constant type=\"float\" />\n  \
+                </nodegraph>\n</materialx>\n";
+    let path = Path::new("names.mtlx");
+    let fast = read_str(text, path, &ReadOptions::default()).unwrap();
+    let quick = mtlx::xml::read::read_bytes_quick_xml(text.as_bytes().to_vec(), path, &ReadOptions::default()).unwrap();
+    for doc in [&fast, &quick] {
+        for path in ["g", "g/sum", "g/sum/in1"] {
+            let id = doc.find_path(path).unwrap();
+            let origin = doc.name_origin(id).unwrap_or_else(|| panic!("{path}: no name origin"));
+            assert_eq!(&text[origin.span.range()], doc.name(id), "{path}");
+        }
+        let unnamed = doc.find_path("g/constant1").unwrap();
+        assert_eq!(doc.name_origin(unnamed), None);
+        assert_eq!(doc.name_origin(doc.root()), None);
+    }
+    let mut renamed = fast.clone();
+    let sum = renamed.find_path("g/sum").unwrap();
+    renamed.rename(sum, "total").unwrap();
+    assert_eq!(renamed.name_origin(sum), None);
+}

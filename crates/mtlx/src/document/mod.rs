@@ -484,6 +484,19 @@ impl Document {
         Some(Origin { file, span: Span::new(start, end) })
     }
 
+    /// Where the value of the element's `name` attribute is in its source:
+    /// `None` when the element was not read from a file, was renamed, or
+    /// its name was decoded (held an entity) or made up by the reader (an
+    /// unnamed element). An editor renaming the element replaces these bytes.
+    pub fn name_origin(&self, id: ElementId) -> Option<Origin> {
+        let data = self.data(id);
+        if data.file == NO_FILE || data.name.len & IN_FILE == 0 || data.kind.is_trivia() {
+            return None;
+        }
+        let start = data.name.start as usize;
+        Some(Origin { file: FileId(data.file), span: Span::new(start, start + data.name.byte_len()) })
+    }
+
     /// Where the element's start tag is in its source, if it was read.
     pub fn origin(&self, id: ElementId) -> Option<Origin> {
         let data = self.data(id);

@@ -92,11 +92,27 @@ fn has_several_outputs(doc: &Document, defs: Definitions<'_>, node: ElementId, n
 /// default value, and to every `multioutput` node each output it leaves
 /// out; see the [module docs](self).
 pub fn complete(doc: &mut Document) -> Result<CompleteSummary, EditError> {
+    let nodes = nodes_with_definitions(doc);
+    complete_nodes(doc, nodes)
+}
+
+/// [`complete`] for one node: the inputs (and, for a `multioutput` node,
+/// the outputs) of its definition it leaves out are added. A node with no
+/// definition is left as it is.
+pub fn complete_node(doc: &mut Document, node: ElementId) -> Result<CompleteSummary, EditError> {
+    if !doc.is_live(node) || doc.kind(node) != ElementKind::Node {
+        return Err(EditError::Refused(format!("'{}' is not a node", doc.path(node))));
+    }
+    let nodes: Vec<(ElementId, DefRef)> = Definitions::of(doc).nodedef(node).map(|nd| (node, nd)).into_iter().collect();
+    complete_nodes(doc, nodes)
+}
+
+fn complete_nodes(doc: &mut Document, nodes: Vec<(ElementId, DefRef)>) -> Result<CompleteSummary, EditError> {
     let mut summary = CompleteSummary::default();
     let mut plan: Vec<(ElementId, Vec<NewPort>)> = Vec::new();
     {
         let defs = Definitions::of(doc);
-        for (node, nodedef) in nodes_with_definitions(doc) {
+        for (node, nodedef) in nodes {
             let mut missing = Vec::new();
             for decl in defs.active_inputs(nodedef) {
                 let d = decl.element(doc);

@@ -29,7 +29,7 @@ pub mod interface;
 mod namer;
 pub mod publish;
 
-pub use complete::{CompleteSummary, complete, minimize};
+pub use complete::{CompleteSummary, complete, complete_node, minimize};
 pub use flatten::{
     FlattenError, FlattenSummary, Flattener, flatten_all_nodegraphs, flatten_all_nodes, flatten_node, flatten_nodegraph,
 };
