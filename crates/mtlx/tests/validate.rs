@@ -96,6 +96,7 @@ const FIXTURES: &[(&str, Code, Option<&str>, u32)] = &[
     ("w010_warn_library_name_taken", Code::LibraryNameTaken, Some("material"), 3),
     ("e101_err_dangling_nodename", Code::DanglingConnection, Some("n/in"), 8),
     ("e102_err_no_such_output", Code::NoSuchOutput, Some("m/in"), 12),
+    ("e102_err_no_such_output_of_undefined_node", Code::NoSuchOutput, Some("m/in"), 9),
     ("e103_err_output_on_single_output", Code::OutputOnSingleOutput, Some("m/in"), 9),
     ("e104_err_missing_output_name", Code::MissingOutputName, Some("m/in"), 13),
     ("e105_err_connection_type_mismatch", Code::ConnectionTypeMismatch, Some("m/in"), 13),
@@ -109,6 +110,8 @@ const FIXTURES: &[(&str, Code, Option<&str>, u32)] = &[
     ("e113_err_interface_type_mismatch", Code::InterfaceTypeMismatch, Some("g/n/in"), 10),
     ("e114_err_output_connection_kind", Code::OutputConnectionKind, Some("top"), 11),
     ("w201_warn_no_definition", Code::NoDefinition, Some("f"), 3),
+    ("w201_warn_nodedef_for_another_category", Code::NoDefinition, Some("n"), 11),
+    ("w201_warn_no_such_nodedef_undeclared_category", Code::NoDefinition, Some("n"), 7),
     ("e202_err_no_matching_definition", Code::NoMatchingDefinition, Some("n"), 7),
     ("e203_err_undeclared_input", Code::UndeclaredInput, Some("n/extra"), 9),
     ("e204_err_input_type_mismatch", Code::InputTypeMismatch, Some("n/in"), 8),
@@ -202,6 +205,17 @@ fn a_correct_graph_has_no_errors() {
     let unexpected: Vec<String> =
         diagnostics.iter().filter(|d| d.code != Code::NoDefinition).map(|d| d.to_string()).collect();
     assert!(unexpected.is_empty(), "{unexpected:#?}");
+}
+
+#[test]
+fn an_undefined_node_is_read_by_the_outputs_it_declares() {
+    // MaterialX reports "No output found for port connection" here too (it
+    // looks the output up in the definition only); the project's rule
+    // accepts an `<output>` the node declares itself.
+    let doc = read_fixture("ok_undefined_node_outputs");
+    let diagnostics = validate(&doc);
+    let codes: Vec<Code> = diagnostics.iter().map(|d| d.code).collect();
+    assert_eq!(codes, [Code::NoDefinition], "{diagnostics:#?}");
 }
 
 // ----- mutations of corpus documents ------------------------------------

@@ -5,9 +5,12 @@
 //! Where MaterialX reports only the first input that does not match
 //! ("Node interface error: Input 'X' doesn't match declaration"), every one
 //! is reported here, as an undeclared input or a type that differs. A node
-//! whose category no nodedef defines is a warning (MaterialX says nothing);
-//! a category that has nodedefs of which none fits is an error ("Node
-//! interface doesn't support this output type").
+//! whose category is undefined is a warning (MaterialX says nothing): no
+//! nodedef declares the category, or the node's `nodedef` attribute names a
+//! nodedef of another category (which is still the one the node is checked
+//! against, as in MaterialX), or names none where no nodedef declares the
+//! category. A category that has nodedefs of which none fits is an error
+//! ("Node interface doesn't support this output type").
 
 use super::attrs::Attrs;
 use super::{Checker, OutputShape, type_of};
@@ -15,6 +18,7 @@ use crate::DefRef;
 use crate::definitions::Definitions;
 use crate::diagnostic::Code;
 use crate::document::{ElementId, ElementKind};
+use std::borrow::Cow;
 
 pub(super) fn check_node(c: &mut Checker<'_>, node: ElementId, attrs: &Attrs<'_>) {
     let doc = c.doc;
@@ -23,18 +27,18 @@ pub(super) fn check_node(c: &mut Checker<'_>, node: ElementId, attrs: &Attrs<'_>
     if node_type.is_empty() {
         c.report(Code::MissingType, node, format!("the <{category}> node '{}' has no type", doc.name(node)));
     }
+    let found = c.nodedef_of(node);
     if let Some(name) = attrs.nodedef() {
-        if c.defs.nodedef_named(DefRef::local(node), name).is_none() {
-            c.report_at(
-                Code::NoSuchNodeDef,
-                node,
-                "nodedef",
-                format!("the node '{}' names nodedef '{name}', which does not exist", doc.name(node)),
-            );
-            return;
+        // With a `nodedef` attribute, `found` is the nodedef it names.
+        match found {
+            Some(named) => check_named_category(c, node, category, name, named.nodedef),
+            None => {
+                report_no_such_nodedef(c, node, category, name);
+                return;
+            }
         }
     }
-    let Some(found) = c.nodedef_of(node) else {
+    let Some(found) = found else {
         report_no_definition(c, node, category, node_type);
         return;
     };
@@ -130,11 +134,80 @@ fn check_inputs(c: &mut Checker<'_>, node: ElementId, nodedef: DefRef, nd_name: 
     }
 }
 
+/// The nodedef `nodedef` that a node's `nodedef` attribute names defines
+/// the node's category. When it defines another, MaterialX takes it
+/// unchecked (and so do the other checks here), but by the project's rules
+/// the node's own category is then undefined: a warning.
+fn check_named_category(c: &mut Checker<'_>, node: ElementId, category: &str, name: &str, nodedef: DefRef) {
+    let doc = c.doc;
+    let nd_doc = nodedef.doc(doc);
+    let defined = nd_doc.attribute(nodedef.id, "node").unwrap_or("");
+    // The category as the definition index keys the nodedef, and the
+    // node's as resolution looks it up: plainly, then qualified.
+    let defined = match Definitions::namespace_of(nd_doc, nodedef.id) {
+        Some(_) if !defined.is_empty() => Cow::Owned(Definitions::qualified_name(nd_doc, nodedef.id, defined)),
+        _ => Cow::Borrowed(defined),
+    };
+    if !defined.is_empty() && (*defined == *category || *defined == Definitions::qualified_name(doc, node, category)) {
+        return;
+    }
+    let defines =
+        if defined.is_empty() { "defines no node category".to_owned() } else { format!("defines <{defined}>") };
+    let mut d = c
+        .diagnostic(
+            Code::NoDefinition,
+            node,
+            format!(
+                "the node '{}' is a <{category}>, but its nodedef '{name}' {defines}: no definition of <{category}> applies to it",
+                doc.name(node)
+            ),
+        )
+        .at_attribute(doc, "nodedef")
+        .with_note("MaterialX takes the named nodedef as it is; the node is checked against it");
+    if !nodedef.in_library {
+        d = d.with_label(doc, nodedef.id, "the nodedef named");
+    }
+    c.push(d);
+}
+
+/// A `nodedef` attribute that names no nodedef. Where no nodedef declares
+/// the node's category either, the category is undefined like any custom
+/// one (a warning, and MaterialX accepts it); where the category has
+/// nodedefs, the node has none of them (an error, as in MaterialX: "Node
+/// interface doesn't support this output type").
+fn report_no_such_nodedef(c: &mut Checker<'_>, node: ElementId, category: &str, name: &str) {
+    let doc = c.doc;
+    let qualified = Definitions::qualified_name(doc, node, category);
+    if category_declared(c, category, &qualified) {
+        c.report_at(
+            Code::NoSuchNodeDef,
+            node,
+            "nodedef",
+            format!("the node '{}' names nodedef '{name}', which does not exist", doc.name(node)),
+        );
+    } else {
+        c.report_at(
+            Code::NoDefinition,
+            node,
+            "nodedef",
+            format!(
+                "the node '{}' is a <{category}>, a category no definition declares, and its nodedef '{name}' does not exist",
+                doc.name(node)
+            ),
+        );
+    }
+}
+
+/// Whether any nodedef declares `category` (plain, or as `qualified` by
+/// the node's namespace).
+fn category_declared(c: &Checker<'_>, category: &str, qualified: &str) -> bool {
+    c.defs.nodedefs_for(qualified).next().is_some() || c.defs.nodedefs_for(category).next().is_some()
+}
+
 fn report_no_definition(c: &mut Checker<'_>, node: ElementId, category: &str, node_type: &str) {
     let doc = c.doc;
     let qualified = Definitions::qualified_name(doc, node, category);
-    let declared = c.defs.nodedefs_for(&qualified).next().is_some() || c.defs.nodedefs_for(category).next().is_some();
-    if declared {
+    if category_declared(c, category, &qualified) {
         let mut types: Vec<String> = c
             .defs
             .nodedefs_for(&qualified)

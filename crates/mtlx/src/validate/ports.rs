@@ -327,23 +327,23 @@ fn node_arrival<'a>(
             Some(Arrival { from, type_name: Some(type_name) })
         }
         None => {
-            // Without a definition or declared outputs nothing is known of
-            // the node's outputs (a custom node declared elsewhere).
-            let knows_outputs = nodedef.is_some() || doc.children_of_kind(node, ElementKind::Output).next().is_some();
-            if knows_outputs {
-                let d = c
-                    .diagnostic(
-                        Code::NoSuchOutput,
-                        port,
-                        format!(
-                            "'{port_name}' connects to output '{name}' of node '{}', which has no such output",
-                            doc.path(node)
-                        ),
-                    )
-                    .at_attribute(doc, "output")
-                    .with_label(doc, node, "this node");
-                c.push(d);
-            }
+            // A node without a definition has the outputs it declares
+            // itself, and no others (MaterialX, which looks only in the
+            // definition, finds none at all).
+            let which = if nodedef.is_some() {
+                "which has no such output"
+            } else {
+                "which has no definition and declares no such <output>"
+            };
+            let d = c
+                .diagnostic(
+                    Code::NoSuchOutput,
+                    port,
+                    format!("'{port_name}' connects to output '{name}' of node '{}', {which}", doc.path(node)),
+                )
+                .at_attribute(doc, "output")
+                .with_label(doc, node, "this node");
+            c.push(d);
             None
         }
     }

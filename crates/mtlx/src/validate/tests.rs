@@ -104,3 +104,135 @@ fn a_node_later_in_the_document_is_resolved_when_a_connection_needs_it() {
     let found = codes(text);
     assert!(found.contains(&(Code::NoSuchOutput, Some("b/in1".to_owned()))), "{found:?}");
 }
+
+/// Every diagnostic of `text`: code, path and message.
+fn diagnostics(text: &str) -> Vec<(Code, Option<String>, String)> {
+    let doc = read_str(text, "test.mtlx", &ReadOptions::default()).expect("reads");
+    validate(&doc).into_iter().map(|d| (d.code, d.path, d.message)).collect()
+}
+
+const TWO_CATEGORIES: &str = r#"
+  <nodedef name="ND_one" node="one">
+    <input name="in" type="float" value="0" />
+    <output name="out" type="float" />
+  </nodedef>
+  <nodedef name="ND_two" node="two">
+    <input name="a" type="float" value="0" />
+    <output name="out" type="float" />
+  </nodedef>"#;
+
+#[test]
+fn a_nodedef_of_another_category_leaves_the_node_s_category_undefined() {
+    let text = format!(
+        r#"<materialx version="1.39">{TWO_CATEGORIES}
+  <one name="n" type="float" nodedef="ND_two"><input name="a" type="float" value="1" /></one>
+</materialx>"#
+    );
+    let found = diagnostics(&text);
+    let [(code, path, message)] = found.as_slice() else { panic!("{found:?}") };
+    assert_eq!((*code, path.as_deref()), (Code::NoDefinition, Some("n")));
+    assert!(message.contains("ND_two") && message.contains("<two>") && message.contains("<one>"), "{message}");
+}
+
+#[test]
+fn a_nodedef_of_another_category_is_still_the_one_the_inputs_are_checked_against() {
+    // MaterialX takes the named nodedef unchecked and reports the input it
+    // does not declare: so does this, beside the warning.
+    let text = format!(
+        r#"<materialx version="1.39">{TWO_CATEGORIES}
+  <one name="n" type="float" nodedef="ND_two"><input name="in" type="float" value="1" /></one>
+</materialx>"#
+    );
+    let found: Vec<(Code, Option<String>)> = diagnostics(&text).into_iter().map(|(c, p, _)| (c, p)).collect();
+    assert_eq!(found, [(Code::NoDefinition, Some("n".to_owned())), (Code::UndeclaredInput, Some("n/in".to_owned()))]);
+}
+
+#[test]
+fn a_nodedef_of_the_node_s_own_category_draws_no_warning() {
+    // Plain, and qualified by the document's namespace on both sides.
+    for namespace in ["", r#" namespace="ns""#] {
+        let text = format!(
+            r#"<materialx version="1.39"{namespace}>{TWO_CATEGORIES}
+  <one name="n" type="float" nodedef="ND_one"><input name="in" type="float" value="1" /></one>
+</materialx>"#
+        );
+        assert_eq!(diagnostics(&text), [], "{namespace}");
+    }
+    // The nodedef's own namespace, and the node's from its nodegraph: both
+    // `ns:one`. The same node outside the nodegraph is a plain `one`.
+    let graph = |inside: bool| {
+        let node = r#"<one name="n" type="float" nodedef="ND_one"><input name="in" type="float" value="1" /></one>"#;
+        let (in_graph, outside) = if inside { (node, "") } else { ("", node) };
+        format!(
+            r#"<materialx version="1.39">
+  <nodedef name="ND_one" node="one" namespace="ns"><input name="in" type="float" value="0" /><output name="out" type="float" /></nodedef>
+  <nodegraph name="g" namespace="ns">{in_graph}<output name="o" type="float" nodename="d" /><dot name="d" type="float" /></nodegraph>
+  {outside}
+</materialx>"#
+        )
+    };
+    let warned = |text: &str, path: &str| {
+        diagnostics(text).iter().any(|(c, p, _)| *c == Code::NoDefinition && p.as_deref() == Some(path))
+    };
+    assert!(!warned(&graph(true), "g/n"), "{:?}", diagnostics(&graph(true)));
+    assert!(warned(&graph(false), "n"), "{:?}", diagnostics(&graph(false)));
+}
+
+#[test]
+fn a_nodedef_for_no_category_is_said_so() {
+    let text = r#"<materialx version="1.39">
+  <nodedef name="ND_none"><output name="out" type="float" /></nodedef>
+  <one name="n" type="float" nodedef="ND_none" />
+</materialx>"#;
+    let found = diagnostics(text);
+    let [(Code::NoDefinition, Some(path), message)] = found.as_slice() else { panic!("{found:?}") };
+    assert_eq!(path, "n");
+    assert!(message.contains("ND_none") && message.contains("no node category"), "{message}");
+}
+
+#[test]
+fn a_nodedef_naming_nothing_is_an_error_only_where_the_category_is_declared() {
+    // As MaterialX: an undeclared category is accepted ("custom nodes may be
+    // declared elsewhere"), a declared one with no definition found is not
+    // ("Node interface doesn't support this output type").
+    let undeclared = format!(
+        r#"<materialx version="1.39">{TWO_CATEGORIES}
+  <custom name="n" type="float" nodedef="ND_missing" />
+</materialx>"#
+    );
+    let found = diagnostics(&undeclared);
+    let [(Code::NoDefinition, Some(path), message)] = found.as_slice() else { panic!("{found:?}") };
+    assert_eq!(path, "n");
+    assert!(message.contains("ND_missing") && message.contains("<custom>"), "{message}");
+
+    let declared = format!(
+        r#"<materialx version="1.39">{TWO_CATEGORIES}
+  <one name="n" type="float" nodedef="ND_missing" />
+</materialx>"#
+    );
+    let found: Vec<(Code, Option<String>)> = diagnostics(&declared).into_iter().map(|(c, p, _)| (c, p)).collect();
+    assert_eq!(found, [(Code::NoSuchNodeDef, Some("n".to_owned()))]);
+}
+
+#[test]
+fn an_output_of_an_undefined_node_must_be_one_it_declares() {
+    let text = |outputs: &str, name: &str| {
+        format!(
+            r#"<materialx version="1.39">{TWO_CATEGORIES}
+  <custom name="c" type="multioutput">{outputs}</custom>
+  <one name="m" type="float"><input name="in" type="float" nodename="c" output="{name}" /></one>
+</materialx>"#
+        )
+    };
+    let declared = r#"<output name="x" type="float" />"#;
+    let cases = [("", "x", true), (declared, "y", true), (declared, "x", false)];
+    for (outputs, name, error) in cases {
+        let found = diagnostics(&text(outputs, name));
+        let reported = found.iter().find(|(c, p, _)| *c == Code::NoSuchOutput && p.as_deref() == Some("m/in"));
+        assert_eq!(reported.is_some(), error, "{outputs} {name}: {found:?}");
+        if let Some((_, _, message)) = reported {
+            assert!(message.contains(&format!("'{name}'")) && message.contains("no definition"), "{message}");
+        }
+        assert!(found.iter().all(|(c, _, _)| *c == Code::NoSuchOutput || *c == Code::NoDefinition), "{found:?}");
+    }
+}
