@@ -24,7 +24,8 @@ pub struct ReadArgs {
     /// Folders searched for `xi:include` files not found beside the document.
     #[arg(long = "search-path", value_name = "DIR", global = true)]
     pub search_path: Vec<PathBuf>,
-    /// Allow includes that are absolute or climb out with `..`.
+    /// Allow includes to read any file, not only those inside the document's
+    /// folder, a search-path folder or a library folder.
     #[arg(long, global = true)]
     pub allow_outside_includes: bool,
 }

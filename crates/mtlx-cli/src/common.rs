@@ -78,6 +78,8 @@ impl ReadArgs {
     pub fn options(&self) -> ReadOptions {
         ReadOptions {
             search_path: self.search_path.clone(),
+            // Includes may read the library files too.
+            include_roots: self.library_dirs(),
             upgrade: !self.no_upgrade,
             allow_outside_includes: self.allow_outside_includes,
             ..ReadOptions::default()

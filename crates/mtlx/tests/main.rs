@@ -10,6 +10,7 @@ mod edit_publish;
 mod export;
 mod flatten;
 mod hostile;
+mod includes;
 mod read;
 mod read_parallel;
 mod read_paths;

@@ -1,6 +1,7 @@
 //! Reading and writing `.mtlx` XML, and bringing old documents up to date.
 
 pub mod escape;
+mod include;
 mod parallel;
 pub mod read;
 mod scan;

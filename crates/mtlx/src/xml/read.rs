@@ -21,9 +21,12 @@
 //! as included ([`Document::included_by`]), and receive the included root's
 //! `fileprefix`, `geomprefix`, `colorspace` and `namespace` when they lack
 //! their own, as MaterialX's `importLibrary` gives them. An href is looked up
-//! relative to the including file, then along [`ReadOptions::search_path`].
+//! relative to the including file, then along [`ReadOptions::search_path`];
+//! what it may reach, and how a file reached twice is read once, is in
+//! `include.rs`.
 
 use super::escape::{BadReference, decode_attribute, decode_text};
+use super::include::{Includes, Unreachable, Visit};
 use super::parallel;
 use super::scan::{Attribute, Declined, KnownKey, Scanner, Token};
 use crate::document::{AttrNames, Document, ElementId, ElementKind, NameCache, Position, Sym, TextRef};
@@ -31,22 +34,28 @@ use crate::source::{FileId, SourceFile, Span};
 use quick_xml::events::{BytesStart, Event};
 use quick_xml::reader::Reader;
 use std::borrow::Cow;
-use std::path::{Component, Path, PathBuf};
+use std::path::{Path, PathBuf};
 
 /// How documents are read.
 #[derive(Clone, Debug)]
 pub struct ReadOptions {
-    /// Folders searched for `xi:include` hrefs not found beside the including file.
+    /// Folders searched for `xi:include` hrefs not found beside the including
+    /// file. Includes may read the files inside them.
     pub search_path: Vec<PathBuf>,
+    /// Folders, besides the document's own and the search path, whose files
+    /// includes may read (the data-library folders, say); they are not
+    /// searched.
+    pub include_roots: Vec<PathBuf>,
     /// Deepest element nesting accepted (MaterialX's limit is 256).
     pub max_depth: usize,
     /// Deepest chain of nested includes accepted (MaterialX's limit is 256).
     pub max_include_depth: usize,
     /// Bring documents older than 1.39 up to 1.39, as MaterialX does on reading.
     pub upgrade: bool,
-    /// Allow an include href that is absolute or climbs out of the including
-    /// file's folder with `..`. Off by default: a document should not be able
-    /// to read arbitrary files.
+    /// Allow an include to read any file. Off by default, an include may
+    /// read only files inside the top-level document's folder (at any
+    /// depth), a search-path folder or one of `include_roots`: a document
+    /// should not be able to read arbitrary files.
     pub allow_outside_includes: bool,
     /// Largest file accepted, in bytes.
     pub max_file_size: u64,
@@ -61,6 +70,7 @@ impl Default for ReadOptions {
     fn default() -> Self {
         ReadOptions {
             search_path: Vec::new(),
+            include_roots: Vec::new(),
             max_depth: 256,
             max_include_depth: 256,
             upgrade: true,
@@ -211,12 +221,12 @@ fn read_with(
     tokenizer: Tokenizer,
 ) -> Result<Document, Box<(Failure, SourceFile)>> {
     let mut doc = Document::new();
-    // The chain of files being read, for include cycles: empty until the
-    // document includes something (`resolve_include` starts it).
-    let mut chain = Vec::new();
+    // The files being read and read so far: nothing until the document
+    // includes something (`resolve_include` starts it).
+    let mut includes = Includes::default();
     let file = doc.add_file(source);
     doc.reserve_for_text(doc.file(file).text().len());
-    if let Err(failure) = parse_file(&mut doc, file, ElementId::ROOT, None, &mut chain, options, tokenizer) {
+    if let Err(failure) = parse_file(&mut doc, file, ElementId::ROOT, None, &mut includes, options, tokenizer) {
         return match doc.into_first_file() {
             Some(source) => Err(Box::new((failure, source))),
             None => unreachable_file(failure),
@@ -259,10 +269,6 @@ fn read_bytes_from(path: &Path, options: &ReadOptions) -> Result<Vec<u8>, ReadEr
     std::fs::read(path).map_err(io)
 }
 
-fn canonical(path: &Path) -> PathBuf {
-    std::fs::canonicalize(path).unwrap_or_else(|_| path.to_path_buf())
-}
-
 /// A syntax error at byte `offset` of `file`.
 fn syntax(doc: &Document, file: FileId, offset: usize, message: impl Into<String>) -> ReadError {
     let source = doc.file(file);
@@ -288,7 +294,7 @@ fn parse_file(
     file: FileId,
     parent: ElementId,
     include: Option<ElementId>,
-    chain: &mut Vec<PathBuf>,
+    includes: &mut Includes,
     options: &ReadOptions,
     tokenizer: Tokenizer,
 ) -> Result<(), Failure> {
@@ -319,7 +325,7 @@ fn parse_file(
         file,
         parent,
         include,
-        chain,
+        includes,
         options,
         tokenizer,
         text,
@@ -348,7 +354,7 @@ struct Reading<'s, 'd> {
     file: FileId,
     parent: ElementId,
     include: Option<ElementId>,
-    chain: &'d mut Vec<PathBuf>,
+    includes: &'d mut Includes,
     options: &'d ReadOptions,
     tokenizer: Tokenizer,
     /// The text of the file (after any byte-order mark).
@@ -610,7 +616,7 @@ impl<'s> Reading<'s, '_> {
         let id = if tag == "xi:include" {
             let id = self.add_element(scope, ElementKind::Include, tag, span)?;
             let href = self.find_attr(b"href").map(|i| self.value(i).to_owned());
-            resolve_include(self.doc, file, id, scope, href, start, self.chain, self.options, self.tokenizer)?;
+            resolve_include(self.doc, file, id, scope, href, start, self.includes, self.options, self.tokenizer)?;
             id
         } else {
             let parent_kind = self.doc.kind(scope);
@@ -974,6 +980,9 @@ fn flush_text(
     Ok(())
 }
 
+/// Resolves include directive `marker`, in `scope` of file `file`: the
+/// included file's top-level elements go before it, unless the file was
+/// read already (MaterialX would import nothing new from it).
 #[allow(clippy::too_many_arguments)]
 fn resolve_include(
     doc: &mut Document,
@@ -982,61 +991,47 @@ fn resolve_include(
     scope: ElementId,
     href: Option<String>,
     at: usize,
-    chain: &mut Vec<PathBuf>,
+    includes: &mut Includes,
     options: &ReadOptions,
     tokenizer: Tokenizer,
 ) -> Result<(), Failure> {
     let Some(href) = href else {
         return Err(syntax(doc, file, at, "<xi:include> without an href").into());
     };
-    if chain.is_empty() {
-        // The including document itself, which a cycle may lead back to.
-        chain.push(canonical(doc.file(FileId::FIRST).path()));
-    }
-    if chain.len() > options.max_include_depth {
+    includes.start(doc.file(FileId::FIRST).path(), options);
+    if includes.depth() > options.max_include_depth {
         return Err(
             syntax(doc, file, at, format!("includes are nested more than {} deep", options.max_include_depth)).into()
         );
     }
-    let href_path = Path::new(&href);
-    let outside = href_path.is_absolute()
-        || href_path.components().any(|c| matches!(c, Component::ParentDir | Component::Prefix(_)));
-    if outside && !options.allow_outside_includes {
-        return Err(syntax(
-            doc,
-            file,
-            at,
-            format!(
-                "include '{href}' reaches outside the including file's folder (absolute or '..'); allow it explicitly to read it"
-            ),
-        )
-        .into());
-    }
     let including = doc.file(file).path().to_path_buf();
-    let beside = including.parent().map(|d| d.join(href_path)).unwrap_or_else(|| href_path.to_path_buf());
-    let found =
-        std::iter::once(beside).chain(options.search_path.iter().map(|d| d.join(href_path))).find(|p| p.is_file());
-    let Some(found) = found else {
-        return Err(syntax(
-            doc,
-            file,
-            at,
-            format!("included file '{href}' not found beside {} or on the search path", including.display()),
-        )
-        .into());
+    let found = match includes.locate(&href, &including, options) {
+        Ok(found) => found,
+        Err(Unreachable::Outside) => {
+            let message = format!(
+                "include '{href}' reaches outside the document's folder ({}) and the search path (absolute, or \
+                 '..' climbing above them); allow it explicitly to read it (--allow-outside-includes)",
+                includes.top_folder().display()
+            );
+            return Err(syntax(doc, file, at, message).into());
+        }
+        Err(Unreachable::NotFound) => {
+            let message =
+                format!("included file '{href}' not found beside {} or on the search path", including.display());
+            return Err(syntax(doc, file, at, message).into());
+        }
     };
-    let key = canonical(&found);
-    if let Some(pos) = chain.iter().position(|p| *p == key) {
-        let mut cycle: Vec<PathBuf> = chain[pos..].to_vec();
-        cycle.push(key);
-        return Err(ReadError::IncludeCycle { chain: cycle }.into());
+    match includes.visit(&found) {
+        Visit::Read => {}
+        Visit::ReadAlready => return Ok(()),
+        Visit::Cycle(chain) => return Err(ReadError::IncludeCycle { chain }.into()),
     }
-    let bytes = read_bytes_from(&found, options)?;
+    let bytes = read_bytes_from(&found.path, options)?;
+    includes.enter(&found);
     // Register the included file under the path as it was reached.
-    let included = doc.add_file(SourceFile::from_bytes(found, bytes));
-    chain.push(key);
-    let result = parse_file(doc, included, scope, Some(marker), chain, options, tokenizer);
-    chain.pop();
+    let included = doc.add_file(SourceFile::from_bytes(found.path, bytes));
+    let result = parse_file(doc, included, scope, Some(marker), includes, options, tokenizer);
+    includes.leave();
     result?;
     // parse_file appended the included elements after the directive; move
     // the directive after them so the document reads as the file did.
