@@ -27,6 +27,15 @@ def missing(what):
     pytest.skip(f"SKIPPED: {what} is missing")
 
 
+def require_materialx():
+    """MaterialX's Python package (1.39.5), or a loud skip."""
+    try:
+        import MaterialX
+    except ImportError:
+        missing("MaterialX's Python package (pip install materialx==1.39.5)")
+    return MaterialX
+
+
 def corpus_root():
     """$MTLX_CORPUS, else ../shared/corpus beside the repository."""
     env = os.environ.get("MTLX_CORPUS")
@@ -82,7 +91,8 @@ class Cli:
         return done
 
     def json(self, *args):
-        return json.loads(self.run(*args, "--format", "json").stdout)
+        # exit 2 too: `validate` reports unreadable files in its JSON
+        return json.loads(self.run(*args, "--format", "json", check=False).stdout)
 
     def text(self, *args):
         return self.run(*args).stdout
