@@ -5,6 +5,7 @@
 mod corpus;
 mod edit_cli;
 mod graph;
+mod includes;
 mod traverse;
 
 use corpus::{corpus, corpus_documents, golden};
