@@ -8,7 +8,7 @@ mod graph;
 mod includes;
 mod traverse;
 
-use corpus::{corpus, corpus_documents, golden};
+use corpus::{corpus, corpus_documents, golden, standard_libraries};
 use serde_json::Value;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
@@ -142,8 +142,7 @@ fn usage_errors_and_missing_files_exit_2() {
 
 #[test]
 fn info_reports_definitions_and_graphs() {
-    let Some(corpus) = corpus() else { return };
-    let library = corpus.join("materialx-1.39.5/libraries");
+    let Some(library) = standard_libraries() else { return };
     let out = mtlx(&[
         "info",
         "--format",
@@ -315,7 +314,7 @@ fn no_subcommand_panics_on_a_regression_case() {
         .collect();
     cases.sort();
     assert!(cases.len() >= 7);
-    let library = corpus().map(|c| c.join("materialx-1.39.5/libraries"));
+    let library = standard_libraries();
     for case in &cases {
         let file = case.to_str().unwrap();
         let doc = std::fs::read_to_string(case).unwrap_or_default();
@@ -360,8 +359,7 @@ fn no_subcommand_panics_on_a_regression_case() {
 
 #[test]
 fn flatten_writes_a_flattened_document_and_refuses_bad_selectors() {
-    let Some(corpus) = corpus() else { return };
-    let library = corpus.join("materialx-1.39.5/libraries");
+    let Some(library) = standard_libraries() else { return };
     let lib = library.to_str().unwrap();
     let dir = tempfile::tempdir().unwrap();
     let out_path = dir.path().join("flat.mtlx");
@@ -410,8 +408,7 @@ fn flatten_writes_a_flattened_document_and_refuses_bad_selectors() {
 
 #[test]
 fn shadergraph_json_is_the_contract() {
-    let Some(corpus) = corpus() else { return };
-    let library = corpus.join("materialx-1.39.5/libraries");
+    let Some(library) = standard_libraries() else { return };
     let example = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/tiled_brass.mtlx");
     let out = mtlx(&[
         "shadergraph",

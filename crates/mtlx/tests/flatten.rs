@@ -461,6 +461,9 @@ fn a_document_output_left_with_nothing_hands_its_readers_a_zero() {
 
 #[test]
 fn dissolving_at_document_scope_avoids_the_libraries_names() {
+    if standard_library().is_none() {
+        return;
+    }
     let mut doc = fixture("library_names.mtlx");
     let before = signatures(&doc, false);
     flatten_all_nodegraphs(&mut doc).unwrap();

@@ -1,6 +1,6 @@
-//! Where the conformance corpus is, and its `.mtlx` files. Small and free of
-//! other dependencies so that the benches and the CLI tests can include it
-//! with `#[path]`.
+//! Where the conformance corpus and the standard libraries are, and the
+//! corpus's `.mtlx` files. Small, and using nothing but `mtlx` itself, so
+//! that the benches and the CLI tests can include it with `#[path]`.
 
 #![allow(dead_code)]
 
@@ -22,12 +22,44 @@ pub fn corpus() -> Option<PathBuf> {
         if std::env::var_os("CI").is_some() {
             panic!("the conformance corpus is missing at {} (set MTLX_CORPUS)", candidate.display());
         }
-        eprintln!(
-            "SKIPPED: conformance corpus not found at {} (set MTLX_CORPUS to run these tests)",
+        note_skipped(&format!(
+            "SKIPPED: conformance tests: no corpus at {} (set MTLX_CORPUS; the README says how to make one)",
             candidate.display()
-        );
+        ));
     }
     found
+}
+
+/// The standard data libraries for a test that needs them but is no
+/// conformance test: the corpus's MaterialX 1.39.5 libraries when the corpus
+/// is there, else those `scripts/setup` installed where `mtlx` finds them by
+/// default. `None` only after a loud note (and a failure under CI, which
+/// always has the corpus), so a newcomer sees what was skipped and why.
+pub fn standard_libraries() -> Option<PathBuf> {
+    if let Some(corpus) = locate() {
+        return Some(corpus.join("materialx-1.39.5/libraries"));
+    }
+    let installed = mtlx::library::default_library_dirs().into_iter().find(|d| d.join("stdlib").is_dir());
+    if installed.is_none() {
+        if std::env::var_os("CI").is_some() {
+            panic!("no standard libraries: neither the corpus nor an installed copy was found");
+        }
+        note_skipped("SKIPPED: tests that need the standard libraries: none installed (run scripts/setup)");
+    }
+    installed
+}
+
+/// Says once per test binary, on the terminal, why tests skipped. Written
+/// to stderr itself rather than through `eprintln!`, which the test harness
+/// captures and shows only for failing tests, so a newcomer sees the note.
+fn note_skipped(note: &str) {
+    use std::io::Write;
+    static SAID: std::sync::Mutex<Vec<String>> = std::sync::Mutex::new(Vec::new());
+    let mut said = SAID.lock().unwrap_or_else(|e| e.into_inner());
+    if !said.iter().any(|s| s == note) {
+        said.push(note.to_owned());
+        let _ = writeln!(std::io::stderr(), "{note}");
+    }
 }
 
 fn candidate() -> PathBuf {

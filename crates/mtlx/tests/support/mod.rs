@@ -23,12 +23,13 @@ pub fn corpus_libraries() -> Option<PathBuf> {
     corpus().map(|c| c.join("materialx-1.39.5/libraries"))
 }
 
-/// The standard libraries, loaded once per test binary.
+/// The standard libraries (the corpus's, else the installed ones: see
+/// [`corpus::standard_libraries`]), loaded once per test binary.
 pub fn standard_library() -> Option<Arc<Document>> {
     static LIBRARY: OnceLock<Option<Arc<Document>>> = OnceLock::new();
     LIBRARY
         .get_or_init(|| {
-            let dir = corpus_libraries()?;
+            let dir = corpus::standard_libraries()?;
             Some(mtlx::library::load_shared(&[dir]).expect("the standard libraries read"))
         })
         .clone()
