@@ -47,6 +47,11 @@ impl State {
     }
 }
 
+/// A MaterialX document, read by `mtlx.read` or `mtlx.read_string` with its
+/// data libraries attached. `doc[path]` is the element at a name path; the
+/// methods answer as the `mtlx` subcommands do (validate, upstream,
+/// downstream, flatten, group, publish, complete, shader_graph, graph...).
+/// In Jupyter it shows the diagram of its graph.
 #[pyclass(module = "mtlx", name = "Document", frozen)]
 pub struct PyDocument {
     state: RwLock<State>,

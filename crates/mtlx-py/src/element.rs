@@ -24,6 +24,11 @@ pub enum Owner {
     Library(Arc<Document>),
 }
 
+/// An element of a document (or of its data library): a node, a nodegraph,
+/// an input, a nodedef... Iterating gives its child elements, `element[name]`
+/// one of them, `attributes` its attributes in order. Once the document is
+/// edited in a way that can move elements (flatten, group...), it raises
+/// `StaleElementError`: look the element up again by path.
 #[pyclass(module = "mtlx", name = "Element", frozen)]
 pub struct PyElement {
     pub owner: Owner,
@@ -68,13 +73,12 @@ impl PyElement {
 
     /// Runs `f` on the element's document and id, after checking that the
     /// handle still stands for the element it was made for.
-    pub fn with<R>(&self, py: Python<'_>, f: impl FnOnce(&Document, ElementId) -> R) -> PyResult<R> {
+    pub fn with<R>(&self, f: impl FnOnce(&Document, ElementId) -> R) -> PyResult<R> {
         match &self.owner {
             Owner::Library(library) => Ok(f(library, self.id)),
             Owner::Document(doc) => {
                 let state = doc.get().read();
                 self.check(&state)?;
-                let _ = py;
                 Ok(f(&state.doc, self.id))
             }
         }
@@ -93,11 +97,7 @@ impl PyElement {
     }
 
     /// Handles on `ids` of the same owner.
-    fn siblings(
-        &self,
-        py: Python<'_>,
-        ids: impl FnOnce(&Document, ElementId) -> Vec<ElementId>,
-    ) -> PyResult<Vec<PyElement>> {
+    fn siblings(&self, ids: impl FnOnce(&Document, ElementId) -> Vec<ElementId>) -> PyResult<Vec<PyElement>> {
         match &self.owner {
             Owner::Library(library) => Ok(ids(library, self.id)
                 .into_iter()
@@ -106,14 +106,13 @@ impl PyElement {
             Owner::Document(doc) => {
                 let state = doc.get().read();
                 self.check(&state)?;
-                let _ = py;
                 Ok(ids(&state.doc, self.id).into_iter().map(|id| PyElement::local(doc, &state, id)).collect())
             }
         }
     }
 
     /// A handle on a definition element `element`, seen from this one.
-    fn of_def(&self, py: Python<'_>, element: DefRef) -> PyResult<PyElement> {
+    fn of_def(&self, element: DefRef) -> PyResult<PyElement> {
         match &self.owner {
             Owner::Library(library) => Ok(PyElement {
                 owner: self.owner.clone_ref(),
@@ -123,7 +122,6 @@ impl PyElement {
             }),
             Owner::Document(doc) => {
                 let state = doc.get().read();
-                let _ = py;
                 Ok(PyElement::of_ref(doc, &state, element))
             }
         }
@@ -162,40 +160,40 @@ fn children_of(doc: &Document, id: ElementId, kind: Option<ElementKind>) -> Vec<
 impl PyElement {
     /// The name path (`graph/node/input`).
     #[getter]
-    fn path(&self, py: Python<'_>) -> PyResult<String> {
-        self.with(py, |doc, id| doc.path(id))
+    fn path(&self) -> PyResult<String> {
+        self.with(|doc, id| doc.path(id))
     }
 
     /// The name.
     #[getter]
-    fn name(&self, py: Python<'_>) -> PyResult<String> {
-        self.with(py, |doc, id| doc.name(id).to_owned())
+    fn name(&self) -> PyResult<String> {
+        self.with(|doc, id| doc.name(id).to_owned())
     }
 
     /// The category: the XML tag (`image`, `input`, `nodegraph`...).
     #[getter]
-    fn category(&self, py: Python<'_>) -> PyResult<String> {
-        self.with(py, |doc, id| doc.category(id).to_owned())
+    fn category(&self) -> PyResult<String> {
+        self.with(|doc, id| doc.category(id).to_owned())
     }
 
     /// The `type` attribute, "" if there is none.
     #[getter]
     #[pyo3(name = "type")]
-    fn type_name(&self, py: Python<'_>) -> PyResult<String> {
-        self.with(py, |doc, id| doc.attribute(id, "type").unwrap_or("").to_owned())
+    fn type_name(&self) -> PyResult<String> {
+        self.with(|doc, id| doc.attribute(id, "type").unwrap_or("").to_owned())
     }
 
     /// The `value` attribute, or None.
     #[getter]
-    fn value(&self, py: Python<'_>) -> PyResult<Option<String>> {
-        self.with(py, |doc, id| doc.attribute(id, "value").map(str::to_owned))
+    fn value(&self) -> PyResult<Option<String>> {
+        self.with(|doc, id| doc.attribute(id, "value").map(str::to_owned))
     }
 
     /// The nodedef this node (or nodegraph) resolves to, as MaterialX's
     /// `getNodeDef` picks it; None when none matches, or for other elements.
     #[getter]
-    fn nodedef(&self, py: Python<'_>) -> PyResult<Option<PyElement>> {
-        let found = self.with(py, |doc, id| {
+    fn nodedef(&self) -> PyResult<Option<PyElement>> {
+        let found = self.with(|doc, id| {
             let defs = Definitions::of(doc);
             match doc.kind(id) {
                 ElementKind::Node => defs.nodedef(id),
@@ -203,36 +201,36 @@ impl PyElement {
                 _ => None,
             }
         })?;
-        found.map(|nd| self.of_def(py, nd)).transpose()
+        found.map(|nd| self.of_def(nd)).transpose()
     }
 
     /// The parent element; None for an element at document scope.
     #[getter]
-    fn parent(&self, py: Python<'_>) -> PyResult<Option<PyElement>> {
-        Ok(self.siblings(py, |doc, id| doc.parent(id).filter(|&p| p != ElementId::ROOT).into_iter().collect())?.pop())
+    fn parent(&self) -> PyResult<Option<PyElement>> {
+        Ok(self.siblings(|doc, id| doc.parent(id).filter(|&p| p != ElementId::ROOT).into_iter().collect())?.pop())
     }
 
     /// The child elements, in document order (comments left out).
     #[getter]
-    fn children(&self, py: Python<'_>) -> PyResult<Vec<PyElement>> {
-        self.siblings(py, |doc, id| children_of(doc, id, None))
+    fn children(&self) -> PyResult<Vec<PyElement>> {
+        self.siblings(|doc, id| children_of(doc, id, None))
     }
 
     /// The `<input>` children.
     #[getter]
-    fn inputs(&self, py: Python<'_>) -> PyResult<Vec<PyElement>> {
-        self.siblings(py, |doc, id| children_of(doc, id, Some(ElementKind::Input)))
+    fn inputs(&self) -> PyResult<Vec<PyElement>> {
+        self.siblings(|doc, id| children_of(doc, id, Some(ElementKind::Input)))
     }
 
     /// The `<output>` children.
     #[getter]
-    fn outputs(&self, py: Python<'_>) -> PyResult<Vec<PyElement>> {
-        self.siblings(py, |doc, id| children_of(doc, id, Some(ElementKind::Output)))
+    fn outputs(&self) -> PyResult<Vec<PyElement>> {
+        self.siblings(|doc, id| children_of(doc, id, Some(ElementKind::Output)))
     }
 
     /// The node children (of a nodegraph).
-    fn nodes(&self, py: Python<'_>) -> PyResult<Vec<PyElement>> {
-        self.siblings(py, |doc, id| children_of(doc, id, Some(ElementKind::Node)))
+    fn nodes(&self) -> PyResult<Vec<PyElement>> {
+        self.siblings(|doc, id| children_of(doc, id, Some(ElementKind::Node)))
     }
 
     /// The attributes, in the order they were written, as a mapping that
@@ -240,7 +238,7 @@ impl PyElement {
     #[getter]
     fn attributes(slf: &Bound<'_, Self>) -> PyResult<Attributes> {
         let this = slf.get();
-        this.with(slf.py(), |_, _| ())?;
+        this.with(|_, _| ())?;
         Ok(Attributes { element: slf.clone().unbind() })
     }
 
@@ -249,8 +247,8 @@ impl PyElement {
     /// names; None when it has none. A binding that names nothing raises
     /// `ConnectionError`.
     #[getter]
-    fn connection(&self, py: Python<'_>) -> PyResult<Option<PyElement>> {
-        let found = self.with(py, |doc, id| {
+    fn connection(&self) -> PyResult<Option<PyElement>> {
+        let found = self.with(|doc, id| {
             if !matches!(doc.kind(id), ElementKind::Input | ElementKind::Output) {
                 return Ok(None);
             }
@@ -266,19 +264,19 @@ impl PyElement {
             }
         })??;
         // Seen from an element of the library, "local" is the library.
-        found.map(|r| self.of_def(py, r)).transpose()
+        found.map(|r| self.of_def(r)).transpose()
     }
 
     /// The line (1-based) of the element's start tag, or None if it was not read from a file.
     #[getter]
-    fn line(&self, py: Python<'_>) -> PyResult<Option<u32>> {
-        self.with(py, |doc, id| doc.location(id).map(|(_, lc)| lc.line))
+    fn line(&self) -> PyResult<Option<u32>> {
+        self.with(|doc, id| doc.location(id).map(|(_, lc)| lc.line))
     }
 
     /// The column (1-based, in characters) of the element's start tag, or None.
     #[getter]
-    fn column(&self, py: Python<'_>) -> PyResult<Option<u32>> {
-        self.with(py, |doc, id| doc.location(id).map(|(_, lc)| lc.column))
+    fn column(&self) -> PyResult<Option<u32>> {
+        self.with(|doc, id| doc.location(id).map(|(_, lc)| lc.column))
     }
 
     /// The document the element belongs to (None for an element of the data library).
@@ -299,14 +297,14 @@ impl PyElement {
     /// Whether the handle still stands for its element (the document was not
     /// edited in a way that could move or remove elements since).
     #[getter]
-    fn is_current(&self, py: Python<'_>) -> bool {
-        self.with(py, |_, _| ()).is_ok()
+    fn is_current(&self) -> bool {
+        self.with(|_, _| ()).is_ok()
     }
 
     /// The value of attribute `name`, or `default`.
     #[pyo3(signature = (name, default=None))]
     fn get(&self, py: Python<'_>, name: &str, default: Option<Py<PyAny>>) -> PyResult<Py<PyAny>> {
-        match self.with(py, |doc, id| doc.attribute(id, name).map(str::to_owned))? {
+        match self.with(|doc, id| doc.attribute(id, name).map(str::to_owned))? {
             Some(v) => Ok(PyString::new(py, &v).into_any().unbind()),
             None => Ok(default.unwrap_or_else(|| py.None())),
         }
@@ -323,21 +321,21 @@ impl PyElement {
     }
 
     /// The child named `name` (`KeyError` if none).
-    fn __getitem__(&self, py: Python<'_>, name: &str) -> PyResult<PyElement> {
-        let mut found = self.siblings(py, |doc, id| doc.child(id, name).into_iter().collect())?;
+    fn __getitem__(&self, name: &str) -> PyResult<PyElement> {
+        let mut found = self.siblings(|doc, id| doc.child(id, name).into_iter().collect())?;
         found.pop().ok_or_else(|| PyKeyError::new_err(format!("no child '{name}' in '{}'", self.path)))
     }
 
-    fn __contains__(&self, py: Python<'_>, name: &str) -> PyResult<bool> {
-        self.with(py, |doc, id| doc.child(id, name).is_some())
+    fn __contains__(&self, name: &str) -> PyResult<bool> {
+        self.with(|doc, id| doc.child(id, name).is_some())
     }
 
-    fn __iter__(&self, py: Python<'_>) -> PyResult<ElementIter> {
-        Ok(ElementIter { items: self.children(py)?.into_iter() })
+    fn __iter__(&self) -> PyResult<ElementIter> {
+        Ok(ElementIter { items: self.children()?.into_iter() })
     }
 
-    fn __len__(&self, py: Python<'_>) -> PyResult<usize> {
-        self.with(py, |doc, id| doc.child_elements(id).count())
+    fn __len__(&self) -> PyResult<usize> {
+        self.with(|doc, id| doc.child_elements(id).count())
     }
 
     fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
@@ -355,8 +353,8 @@ impl PyElement {
         owner ^ ((self.id.index() as u64) << 20) ^ self.generation.rotate_left(40)
     }
 
-    fn __repr__(&self, py: Python<'_>) -> String {
-        match self.with(py, |doc, id| (doc.path(id), doc.category(id).to_owned())) {
+    fn __repr__(&self) -> String {
+        match self.with(|doc, id| (doc.path(id), doc.category(id).to_owned())) {
             Ok((path, category)) => format!("<mtlx.Element {category} '{path}'>"),
             Err(_) => format!("<mtlx.Element '{}' (stale)>", self.path),
         }
@@ -389,17 +387,17 @@ pub struct Attributes {
 }
 
 impl Attributes {
-    fn pairs(&self, py: Python<'_>) -> PyResult<Vec<(String, String)>> {
-        self.element.get().with(py, |doc, id| doc.attributes(id).map(|(k, v)| (k.to_owned(), v.to_owned())).collect())
+    fn pairs(&self) -> PyResult<Vec<(String, String)>> {
+        self.element.get().with(|doc, id| doc.attributes(id).map(|(k, v)| (k.to_owned(), v.to_owned())).collect())
     }
 }
 
 #[pymethods]
 impl Attributes {
-    fn __getitem__(&self, py: Python<'_>, name: &str) -> PyResult<String> {
+    fn __getitem__(&self, name: &str) -> PyResult<String> {
         self.element
             .get()
-            .with(py, |doc, id| doc.attribute(id, name).map(str::to_owned))?
+            .with(|doc, id| doc.attribute(id, name).map(str::to_owned))?
             .ok_or_else(|| PyKeyError::new_err(name.to_owned()))
     }
 
@@ -413,37 +411,36 @@ impl Attributes {
         self.element.get().set_attribute(name, &value.to_cow()?)
     }
 
-    fn __delitem__(&self, py: Python<'_>, name: &str) -> PyResult<()> {
-        let _ = py;
+    fn __delitem__(&self, name: &str) -> PyResult<()> {
         if self.element.get().remove_attribute(name)? { Ok(()) } else { Err(PyKeyError::new_err(name.to_owned())) }
     }
 
-    fn __contains__(&self, py: Python<'_>, name: &str) -> PyResult<bool> {
-        self.element.get().with(py, |doc, id| doc.has_attribute(id, name))
+    fn __contains__(&self, name: &str) -> PyResult<bool> {
+        self.element.get().with(|doc, id| doc.has_attribute(id, name))
     }
 
-    fn __len__(&self, py: Python<'_>) -> PyResult<usize> {
-        self.element.get().with(py, |doc, id| doc.attributes(id).len())
+    fn __len__(&self) -> PyResult<usize> {
+        self.element.get().with(|doc, id| doc.attributes(id).len())
     }
 
     fn __iter__(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
-        let keys = self.keys(py)?;
+        let keys = self.keys()?;
         Ok(pyo3::types::PyList::new(py, keys)?.try_iter()?.into_any().unbind())
     }
 
     /// The names, in order.
-    fn keys(&self, py: Python<'_>) -> PyResult<Vec<String>> {
-        Ok(self.pairs(py)?.into_iter().map(|(k, _)| k).collect())
+    fn keys(&self) -> PyResult<Vec<String>> {
+        Ok(self.pairs()?.into_iter().map(|(k, _)| k).collect())
     }
 
     /// The values, in order.
-    fn values(&self, py: Python<'_>) -> PyResult<Vec<String>> {
-        Ok(self.pairs(py)?.into_iter().map(|(_, v)| v).collect())
+    fn values(&self) -> PyResult<Vec<String>> {
+        Ok(self.pairs()?.into_iter().map(|(_, v)| v).collect())
     }
 
     /// The (name, value) pairs, in order.
-    fn items(&self, py: Python<'_>) -> PyResult<Vec<(String, String)>> {
-        self.pairs(py)
+    fn items(&self) -> PyResult<Vec<(String, String)>> {
+        self.pairs()
     }
 
     /// The value of `name`, or `default`.
@@ -454,18 +451,18 @@ impl Attributes {
 
     fn __eq__(&self, py: Python<'_>, other: &Bound<'_, PyAny>) -> PyResult<bool> {
         let mine = pyo3::types::PyDict::new(py);
-        for (k, v) in self.pairs(py)? {
+        for (k, v) in self.pairs()? {
             mine.set_item(k, v)?;
         }
         if let Ok(o) = other.cast::<Attributes>() {
-            return Ok(self.pairs(py)? == o.get().pairs(py)?);
+            return Ok(self.pairs()? == o.get().pairs()?);
         }
         mine.as_any().eq(other)
     }
 
     fn __repr__(&self, py: Python<'_>) -> PyResult<String> {
         let items: Vec<String> =
-            self.pairs(py)?.iter().map(|(k, v)| format!("{}: {}", py_repr(py, k), py_repr(py, v))).collect();
+            self.pairs()?.iter().map(|(k, v)| format!("{}: {}", py_repr(py, k), py_repr(py, v))).collect();
         Ok(format!("Attributes({{{}}})", items.join(", ")))
     }
 }

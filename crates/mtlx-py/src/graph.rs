@@ -6,6 +6,8 @@ use mtlx::export::{Diagram, Direction, dot, html, json, mermaid, svg};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
+/// A diagram of a document's graph upstream of some roots (`Document.graph`),
+/// drawn as `mtlx graph` draws it: Mermaid, DOT, SVG, HTML; Jupyter shows it.
 #[pyclass(module = "mtlx", name = "Graph", frozen)]
 pub struct PyGraph {
     diagram: Diagram,
