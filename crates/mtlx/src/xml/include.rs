@@ -75,12 +75,12 @@ impl Includes {
         let key = canonical(document);
         self.read.insert(key.clone());
         self.chain.push(key);
-        self.top_folder = folder_of(document).to_path_buf();
+        self.top_folder = or_current(folder_of(document)).to_path_buf();
         if !options.allow_outside_includes {
             let folders = std::iter::once(self.top_folder.as_path())
                 .chain(options.search_path.iter().map(PathBuf::as_path))
                 .chain(options.include_roots.iter().map(PathBuf::as_path));
-            self.roots = folders.map(absolute).collect();
+            self.roots = folders.map(|folder| absolute(or_current(folder))).collect();
         }
     }
 
@@ -101,7 +101,8 @@ impl Includes {
         let folders = std::iter::once(beside).chain(options.search_path.iter().map(PathBuf::as_path));
         let mut outside = false;
         for folder in folders {
-            if !options.allow_outside_includes && !self.may_reach(&lexical(&absolute(folder).join(href))) {
+            let spelled = lexical(&absolute(or_current(folder)).join(href));
+            if !options.allow_outside_includes && !self.may_reach(&spelled) {
                 outside = true;
                 continue;
             }
@@ -144,12 +145,15 @@ impl Includes {
     }
 }
 
-/// The folder of the file at `path` (`.` for a bare file name).
+/// The folder of the file at `path` (empty for a bare file name, so that
+/// what is joined to it reads as written).
 fn folder_of(path: &Path) -> &Path {
-    match path.parent() {
-        Some(folder) if !folder.as_os_str().is_empty() => folder,
-        _ => Path::new("."),
-    }
+    path.parent().unwrap_or(Path::new(""))
+}
+
+/// `folder`, or `.` for the empty path, which names no folder of its own.
+fn or_current(folder: &Path) -> &Path {
+    if folder.as_os_str().is_empty() { Path::new(".") } else { folder }
 }
 
 /// `path` with its symbolic links, `.` and `..` resolved; as it stands if
@@ -198,7 +202,8 @@ mod tests {
 
     #[test]
     fn a_bare_file_name_is_in_the_current_folder() {
-        assert_eq!(folder_of(Path::new("doc.mtlx")), Path::new("."));
-        assert_eq!(folder_of(Path::new("sub/doc.mtlx")), Path::new("sub"));
+        assert_eq!(or_current(folder_of(Path::new("doc.mtlx"))), Path::new("."));
+        assert_eq!(folder_of(Path::new("doc.mtlx")).join("d.mtlx"), Path::new("d.mtlx"));
+        assert_eq!(or_current(folder_of(Path::new("sub/doc.mtlx"))), Path::new("sub"));
     }
 }

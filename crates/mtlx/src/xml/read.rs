@@ -1009,8 +1009,8 @@ fn resolve_include(
         Ok(found) => found,
         Err(Unreachable::Outside) => {
             let message = format!(
-                "include '{href}' reaches outside the document's folder ({}) and the search path (absolute, or \
-                 '..' climbing above them); allow it explicitly to read it (--allow-outside-includes)",
+                "include '{href}' reaches outside the folders includes may read (the document's folder, {}, and \
+                 the search path); allow it explicitly to read it (--allow-outside-includes)",
                 includes.top_folder().display()
             );
             return Err(syntax(doc, file, at, message).into());
