@@ -61,6 +61,14 @@ pub enum Command {
     Complete(CompleteArgs),
     /// Publish, unpublish or rename a compound nodegraph's interface ports.
     Interface(InterfaceArgs),
+    /// Serve the Language Server Protocol over standard input and output.
+    Lsp(LspArgs),
+}
+
+#[derive(Args, Debug)]
+pub struct LspArgs {
+    #[command(flatten)]
+    pub read: ReadArgs,
 }
 
 #[derive(Args, Debug)]

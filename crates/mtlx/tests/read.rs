@@ -366,6 +366,17 @@ fn name_origins_are_the_names_as_written() {
         assert_eq!(doc.name_origin(unnamed), None);
         assert_eq!(doc.name_origin(doc.root()), None);
     }
+    // Copied with its origin, or decoded: found again in the start tag.
+    let mut copy = Document::new();
+    let root = copy.root();
+    let g = fast.find_path("g").unwrap();
+    let copied = copy.copy_from_keeping_origin(&fast, g, root, "g", mtlx::Position::Last).unwrap();
+    let sum = copy.child(copied, "sum").unwrap();
+    assert_eq!(&text[copy.name_origin(sum).unwrap().span.range()], "sum");
+    let decoded = "<materialx version=\"1.39\">\n  <constant name=\"a&#95;b\" type=\"float\" />\n</materialx>\n";
+    let doc = read_str(decoded, path, &ReadOptions::default()).unwrap();
+    let c = doc.find_path("a_b").unwrap();
+    assert_eq!(&decoded[doc.name_origin(c).unwrap().span.range()], "a&#95;b");
     let mut renamed = fast.clone();
     let sum = renamed.find_path("g/sum").unwrap();
     renamed.rename(sum, "total").unwrap();

@@ -7,6 +7,7 @@ mod graph;
 mod group;
 mod info;
 mod interface;
+mod lsp;
 mod publish;
 mod shadergraph;
 mod traverse;
@@ -24,6 +25,7 @@ pub fn run(cli: Cli) -> CliResult {
         Command::Group(a) => group::run(a),
         Command::Info(a) => info::run(a),
         Command::Interface(a) => interface::run(a),
+        Command::Lsp(a) => lsp::run(a),
         Command::Publish(a) => publish::run(a),
         Command::Shadergraph(a) => shadergraph::run(a),
         Command::Traverse(a) => traverse::run(a),

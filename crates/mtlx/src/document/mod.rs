@@ -486,15 +486,45 @@ impl Document {
 
     /// Where the value of the element's `name` attribute is in its source:
     /// `None` when the element was not read from a file, was renamed, or
-    /// its name was decoded (held an entity) or made up by the reader (an
-    /// unnamed element). An editor renaming the element replaces these bytes.
+    /// its name was made up by the reader (an unnamed element). An editor
+    /// renaming the element replaces these bytes.
     pub fn name_origin(&self, id: ElementId) -> Option<Origin> {
         let data = self.data(id);
-        if data.file == NO_FILE || data.name.len & IN_FILE == 0 || data.kind.is_trivia() {
+        if data.file == NO_FILE || data.kind.is_trivia() || data.name.is_empty() {
             return None;
         }
-        let start = data.name.start as usize;
-        Some(Origin { file: FileId(data.file), span: Span::new(start, start + data.name.byte_len()) })
+        let file = FileId(data.file);
+        if data.name.len & IN_FILE != 0 {
+            let start = data.name.start as usize;
+            return Some(Origin { file, span: Span::new(start, start + data.name.byte_len()) });
+        }
+        // A name decoded, or copied with its origin (as the data library's
+        // elements are): found again in the start tag, if it still reads so.
+        let text = self.file(file).text();
+        let tag = text.get(data.span.range())?;
+        let mut from = 0;
+        while let Some(at) = memchr::memmem::find(&tag[from..], b"name").map(|i| from + i) {
+            from = at + 4;
+            if !tag.get(at.wrapping_sub(1)).is_some_and(u8::is_ascii_whitespace) {
+                continue;
+            }
+            let rest = &tag[from..];
+            let eq = rest.iter().position(|b| !b.is_ascii_whitespace())?;
+            if rest[eq] != b'=' {
+                continue;
+            }
+            let open = eq + 1 + rest[eq + 1..].iter().position(|b| !b.is_ascii_whitespace())?;
+            let quote = rest[open];
+            let len = memchr::memchr(quote, &rest[open + 1..])?;
+            let raw = std::str::from_utf8(&rest[open + 1..open + 1 + len]).ok()?;
+            let decoded = crate::xml::escape::decode_attribute(raw).ok()?;
+            if decoded != self.name_of(data) {
+                return None;
+            }
+            let start = data.span.start as usize + from + open + 1;
+            return Some(Origin { file, span: Span::new(start, start + len) });
+        }
+        None
     }
 
     /// Where the element's start tag is in its source, if it was read.
