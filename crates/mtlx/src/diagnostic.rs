@@ -239,6 +239,39 @@ impl Location {
     }
 }
 
+/// The longest message, label message or note a diagnostic keeps, in
+/// bytes. Messages quote names and values from the document, and a 50 MB
+/// value quoted whole would make a 50 MB message; past this length the
+/// middle of the text gives way to a note of how much was cut.
+pub const MAX_MESSAGE_LEN: usize = 1024;
+
+/// `text` itself when it is at most `max` bytes long (`max` at least 64);
+/// otherwise its start and end around `…(N bytes cut)…`, about `max` bytes
+/// in all, cut at character boundaries.
+pub fn shorten(text: &str, max: usize) -> std::borrow::Cow<'_, str> {
+    if text.len() <= max.max(64) {
+        return text.into();
+    }
+    let max = max.max(64);
+    let floor = |mut i: usize| {
+        while !text.is_char_boundary(i) {
+            i -= 1;
+        }
+        i
+    };
+    let head = floor(max * 2 / 3);
+    let tail = floor(text.len() - max / 4);
+    format!("{}…({} bytes cut)…{}", &text[..head], tail - head, &text[tail..]).into()
+}
+
+/// `text`, shortened to [`MAX_MESSAGE_LEN`].
+fn bounded(text: String) -> String {
+    match shorten(&text, MAX_MESSAGE_LEN) {
+        std::borrow::Cow::Borrowed(_) => text,
+        std::borrow::Cow::Owned(short) => short,
+    }
+}
+
 /// A secondary place a diagnostic points at.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Label {
@@ -279,7 +312,7 @@ impl Diagnostic {
         Diagnostic {
             severity: code.severity(),
             code,
-            message: message.into(),
+            message: bounded(message.into()),
             element: (!is_root).then_some(element),
             path: (!is_root).then(|| doc.path(element)),
             location: doc.origin(element).map(|o| Location::of(doc, o)),
@@ -304,14 +337,14 @@ impl Diagnostic {
         self.labels.push(Label {
             element,
             location: doc.origin(element).map(|o| Location::of(doc, o)),
-            message: message.into(),
+            message: bounded(message.into()),
         });
         self
     }
 
     /// Adds a note.
     pub fn with_note(mut self, note: impl Into<String>) -> Diagnostic {
-        self.notes.push(note.into());
+        self.notes.push(bounded(note.into()));
         self
     }
 
@@ -360,5 +393,17 @@ mod tests {
             assert_eq!(code.as_str().len(), 9, "{code}");
         }
         assert_eq!(Code::parse("MTLX-E999"), None);
+    }
+
+    #[test]
+    fn long_texts_keep_their_start_and_end() {
+        assert_eq!(shorten("short", 100), "short");
+        let long = format!("start {} end", "é".repeat(1000));
+        let short = shorten(&long, 200);
+        assert!(short.starts_with("start é") && short.ends_with("é end"), "{short}");
+        assert!(short.contains("bytes cut)…"), "{short}");
+        assert!(short.len() < 240, "{}", short.len());
+        let cut: usize = short.split("…(").nth(1).and_then(|s| s.split(' ').next()).unwrap().parse().unwrap();
+        assert_eq!(short.len() - "…( bytes cut)…".len() - cut.to_string().len() + cut, long.len());
     }
 }

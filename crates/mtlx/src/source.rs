@@ -58,9 +58,29 @@ pub struct LineCol {
 
 /// The byte offset of the start of each line, computed once per file, when
 /// first needed.
+///
+/// A column counts the characters between its line's start and its offset.
+/// Counted from the line's start each time, a column far into a long line
+/// would cost the line's length, and a line of 300 000 elements reported
+/// one by one would cost its length squared; so past [`CHUNK`] bytes the
+/// count starts from the nearest of the characters counted once before every
+/// `CHUNK`-byte boundary of the file (made when first needed).
 #[derive(Clone, Debug, Default)]
 pub struct LineIndex {
     starts: Vec<u32>,
+    /// Characters before each `CHUNK`-byte boundary; `None` when the text
+    /// is not UTF-8 (columns then count as lossy decoding does, from the
+    /// line's start).
+    chunk_chars: std::sync::OnceLock<Option<Vec<u32>>>,
+}
+
+/// The distance, in bytes, between two character counts kept by a
+/// [`LineIndex`], and the longest stretch it counts byte by byte.
+const CHUNK: usize = 256;
+
+/// The characters of UTF-8 `bytes`: the bytes that do not continue one.
+fn utf8_chars(bytes: &[u8]) -> usize {
+    bytes.iter().filter(|&&b| (b as i8) >= -0x40).count()
 }
 
 impl LineIndex {
@@ -69,7 +89,7 @@ impl LineIndex {
         let mut starts = Vec::with_capacity(text.len() / 40 + 1);
         starts.push(0);
         starts.extend(memchr::memchr_iter(b'\n', text).map(|i| (i + 1) as u32));
-        LineIndex { starts }
+        LineIndex { starts, chunk_chars: std::sync::OnceLock::new() }
     }
 
     /// The line and column of byte `offset` of `text` (the text this index was built from).
@@ -79,9 +99,39 @@ impl LineIndex {
             Ok(i) => i,
             Err(i) => i - 1,
         };
-        let start = self.starts[line] as usize;
-        let column = String::from_utf8_lossy(&text[start..offset]).chars().count();
+        let start = (self.starts[line] as usize).min(offset);
+        let column = match self.chunk_chars(text) {
+            Some(counts) if offset - start > CHUNK => {
+                let before = |at: usize| {
+                    let chunk = at / CHUNK;
+                    let base = counts.get(chunk).map_or(0, |&n| n as usize);
+                    let ascii = counts.get(chunk + 1).is_some_and(|&next| next as usize - base == CHUNK);
+                    let within = &text[chunk * CHUNK..at];
+                    base + if ascii { within.len() } else { utf8_chars(within) }
+                };
+                before(offset) - before(start)
+            }
+            Some(_) => utf8_chars(&text[start..offset]),
+            None => String::from_utf8_lossy(&text[start..offset]).chars().count(),
+        };
         LineCol { line: line as u32 + 1, column: column as u32 + 1 }
+    }
+
+    /// The characters before each `CHUNK`-byte boundary of `text`, if it
+    /// is UTF-8.
+    fn chunk_chars(&self, text: &[u8]) -> Option<&[u32]> {
+        self.chunk_chars
+            .get_or_init(|| {
+                std::str::from_utf8(text).ok()?;
+                let mut total = 0u32;
+                let mut counts = Vec::with_capacity(text.len() / CHUNK + 1);
+                for chunk in text.chunks(CHUNK) {
+                    counts.push(total);
+                    total = total.saturating_add(utf8_chars(chunk) as u32);
+                }
+                Some(counts)
+            })
+            .as_deref()
     }
 
     /// The byte range of 1-based line `line`, without its line break.
@@ -227,5 +277,28 @@ mod tests {
         assert_eq!(index.line_col(text, 8), LineCol { line: 4, column: 1 });
         assert_eq!(index.line_range(text, 2), Some(3..6));
         assert_eq!(index.line_range(text, 9), None);
+    }
+
+    #[test]
+    fn columns_far_into_a_long_line_count_characters() {
+        // A long line after a short one: ASCII chunks (counted by their
+        // length), chunks of two- and three-byte characters, ASCII again;
+        // then a file that is not UTF-8.
+        let mixed: String = (0..3 * CHUNK).map(|i| ['a', 'ç', '€'][i % 3]).collect();
+        let line = format!("{}{mixed}{}", "a".repeat(2 * CHUNK + 5), "b".repeat(2 * CHUNK));
+        let text = format!("x\n{line}\nend");
+        let index = LineIndex::new(text.as_bytes());
+        let mut offsets: Vec<usize> = text.char_indices().map(|(i, _)| i).step_by(97).collect();
+        let mixed_from = 2 + 2 * CHUNK + 5;
+        offsets.extend((mixed_from + CHUNK..mixed_from + CHUNK + 4).filter(|&i| text.is_char_boundary(i)));
+        offsets.push(text.len());
+        for offset in offsets {
+            let start = text[..offset].rfind('\n').map_or(0, |i| i + 1);
+            let expected = text[start..offset].chars().count() as u32 + 1;
+            assert_eq!(index.line_col(text.as_bytes(), offset).column, expected, "byte {offset}");
+        }
+        let bytes = [b"a".repeat(2 * CHUNK), vec![0xff, b'b']].concat();
+        let index = LineIndex::new(&bytes);
+        assert_eq!(index.line_col(&bytes, bytes.len()), LineCol { line: 1, column: 2 * CHUNK as u32 + 3 });
     }
 }
