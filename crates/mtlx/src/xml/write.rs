@@ -28,6 +28,7 @@ pub fn write_string(doc: &Document, options: &WriteOptions) -> String {
     out.push_str("<?xml version=\"1.0\"?>\n");
     // (element, depth, whether its children are done)
     let mut stack: Vec<(ElementId, usize, bool)> = vec![(ElementId::ROOT, 0, false)];
+    let mut children: Vec<ElementId> = Vec::new();
     while let Some((id, depth, closing)) = stack.pop() {
         if closing {
             indent(&mut out, depth);
@@ -72,16 +73,18 @@ pub fn write_string(doc: &Document, options: &WriteOptions) -> String {
             escape_attribute_into(&mut out, value);
             out.push('"');
         }
-        let children: Vec<ElementId> = doc.children(id).filter(|&c| written(doc, c, options)).collect();
+        // The children go on the stack in reverse, through one scratch
+        // vector for the whole document (a vector per element was a tenth
+        // of writing a large document, in allocation alone).
+        children.clear();
+        children.extend(doc.children(id).filter(|&c| written(doc, c, options)));
         if children.is_empty() {
             out.push_str(" />\n");
             continue;
         }
         out.push_str(">\n");
         stack.push((id, depth, true));
-        for &c in children.iter().rev() {
-            stack.push((c, depth + 1, false));
-        }
+        stack.extend(children.iter().rev().map(|&c| (c, depth + 1, false)));
     }
     out
 }
@@ -99,7 +102,11 @@ fn written(doc: &Document, id: ElementId, options: &WriteOptions) -> bool {
 }
 
 fn indent(out: &mut String, depth: usize) {
-    for _ in 0..depth {
-        out.push_str("  ");
+    const SPACES: &str = "                                ";
+    let mut width = depth * 2;
+    while width > 0 {
+        let step = width.min(SPACES.len());
+        out.push_str(&SPACES[..step]);
+        width -= step;
     }
 }
