@@ -27,7 +27,9 @@ Areas:
               (traverseGraph / mtlx::traverse::Upstream), edge counts checked
   write       every corpus document written to a string
   flatten     bench/flatten_vs_materialx.py's document, when that script and
-              `mtlx flatten` exist
+              `mtlx flatten` exist; and the whole process (libraries, read,
+              flatten the document and each compound nodegraph, write) on
+              50 000 nodes in 25 chained compound nodegraphs
   shadergraph every renderable element of every corpus document, read and
               built in-process (bench/shadergraph_vs_materialx.py: MaterialX
               generates GLSL, which includes building its shader graph)
@@ -327,7 +329,20 @@ def area_flatten(ctx):
         for _ in range(max(1, ctx.rounds // 2)):
             theirs.append(script.materialx(path, os.path.join(tmp, "mx_out.mtlx"))[1])
             ours.append(script.ours(ctx.tools.cli(), path, os.path.join(tmp, "out.mtlx"))[1])
-    return [Row("flatten", "50 000 nodes, every node instance", min(theirs), min(ours), 50)]
+        # The whole process on nested graphs: 12 500 contrast instances in
+        # 25 chained compound nodegraphs, paired round by round.
+        chained = os.path.join(tmp, "chained.mtlx")
+        with open(chained, "w") as f:
+            f.write(script.chained_document(50000, 25))
+        out = os.path.join(tmp, "chained_out.mtlx")
+        whole, whole_ours, median = interleaved(
+            max(1, ctx.rounds // 2), lambda: script.materialx_whole(chained),
+            lambda: script.ours_whole(ctx.tools.cli(), chained, out))
+    return [
+        Row("flatten", "50 000 nodes, every node instance", min(theirs), min(ours), 50),
+        Row("flatten", "whole process, 25 chained nodegraphs", whole, whole_ours, 50,
+            f"median of rounds {median:.1f}x"),
+    ]
 
 
 def area_shadergraph(ctx):

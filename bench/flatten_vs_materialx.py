@@ -53,6 +53,79 @@ def document(groups, size):
     return '<?xml version="1.0"?>\n<materialx version="1.39">\n' + body + "</materialx>\n"
 
 
+def chained_document(nodes, graphs, seed=7):
+    """NODES nodes spread over GRAPHS compound nodegraphs, each fed by the
+    one before it through its interface and feeding the next; inside each, a
+    web of multiply, add, mix and contrast nodes (a quarter contrast, which
+    is implemented by a nodegraph), each reading the node before it and one
+    chosen at random; the last graph feeds a standard_surface material.
+    Flattening has an instance to expand in every fourth node, at every
+    nesting level MaterialX walks (the document and each compound graph)."""
+    import random
+    rng = random.Random(seed)
+    per = max(4, nodes // graphs)
+    lines = ['<?xml version="1.0"?>', '<materialx version="1.39">']
+    for g in range(graphs):
+        feed = f'nodegraph="ng{g - 1}" output="out"' if g else 'value="0.5, 0.5, 0.5"'
+        lines.append(f'  <nodegraph name="ng{g}">')
+        lines.append(f'    <input name="inp" type="color3" {feed} />')
+        for i in range(per):
+            category = rng.choice(["multiply", "add", "mix", "contrast"])
+            def source(name):
+                return f'nodename="{name}"' if name else 'interfacename="inp"'
+            before = f"n{i - 1}" if i else None
+            other = f"n{rng.randrange(i)}" if i else None
+            if category == "mix":
+                ports = (f'<input name="fg" type="color3" {source(before)} />'
+                         f'<input name="bg" type="color3" {source(other)} />'
+                         f'<input name="mix" type="float" value="0.3" />')
+            elif category == "contrast":
+                ports = (f'<input name="in" type="color3" {source(before)} />'
+                         f'<input name="amount" type="color3" value="1.2, 1.2, 1.2" />')
+            else:
+                second = source(other) if rng.random() < 0.7 else 'value="0.9, 0.8, 0.7"'
+                ports = (f'<input name="in1" type="color3" {source(before)} />'
+                         f'<input name="in2" type="color3" {second} />')
+            lines.append(f'    <{category} name="n{i}" type="color3">{ports}</{category}>')
+        lines.append(f'    <output name="out" type="color3" nodename="n{per - 1}" />')
+        lines.append('  </nodegraph>')
+    lines.append('  <standard_surface name="surface" type="surfaceshader">')
+    lines.append(f'    <input name="base_color" type="color3" nodegraph="ng{graphs - 1}" output="out" />')
+    lines.append('  </standard_surface>')
+    lines.append('  <surfacematerial name="material" type="material">')
+    lines.append('    <input name="surfaceshader" type="surfaceshader" nodename="surface" />')
+    lines.append('  </surfacematerial>')
+    lines.append('</materialx>')
+    return "\n".join(lines) + "\n"
+
+
+def materialx_whole(path):
+    """MaterialX as `mtlx flatten` works, as a whole: load the libraries,
+    read, flatten the document and every compound nodegraph, write the
+    result to a string. Seconds."""
+    t0 = time.perf_counter()
+    lib = mx.createDocument()
+    mx.loadLibraries(mx.getDefaultDataLibraryFolders(), mx.getDefaultDataSearchPath(), lib)
+    doc = mx.createDocument()
+    mx.readFromXmlFile(doc, path)
+    doc.setDataLibrary(lib)
+    doc.flattenSubgraphs()
+    # The document's own children: with the library attached,
+    # getNodeGraphs() lists the library's graphs too.
+    for graph in doc.getChildren():
+        if graph.isA(mx.NodeGraph) and not graph.hasNodeDefString():
+            graph.flattenSubgraphs()
+    mx.writeToXmlString(doc)
+    return time.perf_counter() - t0
+
+
+def ours_whole(exe, path, out):
+    """`mtlx flatten FILE -o OUT` as a whole process. Seconds."""
+    t0 = time.perf_counter()
+    subprocess.run([exe, "flatten", path, "-o", out], check=True, capture_output=True)
+    return time.perf_counter() - t0
+
+
 def materialx(path, out):
     t0 = time.perf_counter()
     lib = mx.createDocument()

@@ -6,6 +6,12 @@ use std::path::Path;
 /// Writes `text` to `path` through a temporary file in the same folder and
 /// a rename, so the target is either untouched or complete. Writing over the
 /// input file is therefore safe.
+///
+/// The file is not synced to disk before the rename: atomicity is what
+/// readers and a failed run need, and waiting for the disk cost more than
+/// all the work (8 MB written: about 0.3 s of a 0.5 s flatten). Surviving
+/// a power cut is left to the file system, as MaterialX's own writing
+/// leaves it (ext4 and XFS flush a file that replaces another by rename).
 pub fn write_atomically(path: &Path, text: &str) -> std::io::Result<()> {
     let dir = match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d,
@@ -13,7 +19,6 @@ pub fn write_atomically(path: &Path, text: &str) -> std::io::Result<()> {
     };
     let mut tmp = tempfile::Builder::new().prefix(".mtlx-").suffix(".tmp").tempfile_in(dir)?;
     tmp.write_all(text.as_bytes())?;
-    tmp.as_file().sync_all()?;
     tmp.persist(path).map_err(|e| e.error)?;
     Ok(())
 }
