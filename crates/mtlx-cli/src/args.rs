@@ -40,6 +40,13 @@ pub enum TextOrJson {
 #[derive(Subcommand, Debug)]
 pub enum Command {
     /// Check documents against the rules of MaterialX and of graph handling.
+    ///
+    /// Text output goes to standard error: each diagnostic with the part of
+    /// its source line around the column (cut with an ellipsis where the line
+    /// is long), at most --max-diagnostics per file, then a line counting the
+    /// rest by code. JSON goes to standard output and lists every diagnostic
+    /// of every file, each file as soon as it is checked. Exit status: 0 when
+    /// every file is ok, 1 when one is not, 2 when one cannot be read.
     Validate(ValidateArgs),
     /// Write a document back as MaterialX writes it.
     Fmt(FmtArgs),
@@ -97,6 +104,10 @@ pub struct ValidateArgs {
     /// Treat warnings as failures.
     #[arg(long)]
     pub strict: bool,
+    /// In text output, show at most N diagnostics per file, then one line
+    /// counting the rest by code (0: show all). JSON holds every one.
+    #[arg(long, value_name = "N", default_value_t = 100)]
+    pub max_diagnostics: usize,
     /// Documents to check.
     #[arg(required = true)]
     pub files: Vec<PathBuf>,

@@ -3,6 +3,7 @@
 
 #[path = "../../mtlx/tests/support/corpus.rs"]
 mod corpus;
+mod bounded;
 mod edit_cli;
 mod graph;
 mod includes;

@@ -1,26 +1,36 @@
-//! `mtlx validate [--format text|json] [--strict] FILE...`: check documents.
+//! `mtlx validate [--format text|json] [--strict] [--max-diagnostics N] FILE...`:
+//! check documents.
 //!
 //! Every file is read against the same data libraries (loaded once) and
 //! validated; files are checked in parallel (with a progress bar on a
-//! terminal) and reported in the order given. Text output renders each
-//! diagnostic like a compiler does, with the source line and a caret, on
-//! standard error; JSON goes to standard output as the contract lays out.
-//! A file that cannot be read or is not well-formed gets one `MTLX-E000`
-//! diagnostic and makes the exit status 2; otherwise the status is 1 when
-//! any file is not ok, else 0.
+//! terminal) and reported in the order given, each as soon as it and those
+//! before it are checked. Text output renders each diagnostic like a
+//! compiler does, with the source line (a window of it, when it is long) and
+//! a caret, on standard error, at most `--max-diagnostics` per file and then
+//! a line counting the rest by code; JSON goes to standard output as the
+//! contract lays out, with every diagnostic. A file that cannot be read or
+//! is not well-formed gets one `MTLX-E000` diagnostic and makes the exit
+//! status 2; otherwise the status is 1 when any file is not ok, else 0.
+
+mod excerpt;
+mod json;
 
 use crate::args::{TextOrJson, ValidateArgs};
 use crate::batch;
 use crate::common::{CliError, CliResult, Outcome};
-use crate::output::print_json;
 use codespan_reporting::diagnostic as cs;
 use codespan_reporting::files::SimpleFiles;
 use codespan_reporting::term::{self, termcolor};
-use mtlx::diagnostic::{Code, Diagnostic, Location, Severity};
+use excerpt::Excerpts;
+use mtlx::diagnostic::{Code, Diagnostic, Location, Severity, shorten};
 use mtlx::{Document, ReadError};
-use serde_json::{Value, json};
-use std::io::IsTerminal;
-use std::path::{Path, PathBuf};
+use std::collections::BTreeMap;
+use std::io::{IsTerminal, Write};
+use std::path::Path;
+
+/// The longest element path a rendered label shows, in bytes (JSON has it
+/// whole).
+const MAX_LABEL_LEN: usize = 200;
 
 /// The result of checking one file.
 enum Checked {
@@ -43,94 +53,130 @@ impl Checked {
     }
 }
 
+/// What the files checked so far come to.
+#[derive(Default)]
+struct Tally {
+    files: usize,
+    unreadable: usize,
+    not_ok: usize,
+}
+
 pub fn run(args: ValidateArgs) -> CliResult {
     let library = args.read.load_library()?;
     // Many files keep every core busy already: a second thread per large
     // file would only take turns with them.
     let options = mtlx::ReadOptions { parallel: args.files.len() == 1, ..args.read.options() };
-    let checked = batch::run(&args.files, "validate", |path| match mtlx::read_file(path, &options) {
+    let check = |path: &_| match mtlx::read_file(path, &options) {
         Ok(mut doc) => {
             doc.set_library(library.clone());
             let diagnostics = mtlx::validate(&doc);
             Checked::Read { doc: Box::new(doc), diagnostics }
         }
         Err(e) => Checked::Unreadable(e),
-    });
-    let results: Vec<(PathBuf, Checked)> = args.files.iter().cloned().zip(checked).collect();
+    };
+    let mut tally = Tally::default();
+    let mut count = |checked: &Checked| {
+        tally.files += 1;
+        tally.unreadable += usize::from(matches!(checked, Checked::Unreadable(_)));
+        tally.not_ok += usize::from(!checked.ok(args.strict));
+    };
 
     match args.format {
         TextOrJson::Json => {
-            print_json(&Value::Array(results.iter().map(|(p, c)| file_json(p, c, args.strict)).collect()))?
+            let mut report = json::Report::new(std::io::BufWriter::with_capacity(1 << 16, std::io::stdout()));
+            batch::for_each_in_order(&args.files, "validate", check, |path, checked| {
+                count(&checked);
+                report.entry(&file_json(path, &checked, args.strict))
+            })?;
+            report.finish()?;
         }
-        TextOrJson::Text => print_text(&results, args.strict).map_err(CliError::Output)?,
+        TextOrJson::Text => {
+            let text = Text::new(args.strict, args.max_diagnostics);
+            batch::for_each_in_order(&args.files, "validate", check, |path, checked| {
+                count(&checked);
+                text.print(path, &checked)
+            })
+            .map_err(CliError::Output)?;
+        }
     }
 
-    if results.iter().any(|(_, c)| matches!(c, Checked::Unreadable(_))) {
-        return Err(CliError::Input(format!(
-            "{} of {} files could not be read",
-            results.iter().filter(|(_, c)| matches!(c, Checked::Unreadable(_))).count(),
-            results.len()
-        )));
+    if tally.unreadable > 0 {
+        return Err(CliError::Input(format!("{} of {} files could not be read", tally.unreadable, tally.files)));
     }
-    Ok(if results.iter().all(|(_, c)| c.ok(args.strict)) { Outcome::Done } else { Outcome::Refused })
+    Ok(if tally.not_ok == 0 { Outcome::Done } else { Outcome::Refused })
 }
 
-fn file_json(path: &Path, checked: &Checked, strict: bool) -> Value {
-    let diagnostics: Vec<Value> = match checked {
-        Checked::Read { diagnostics, .. } => diagnostics
-            .iter()
-            .map(|d| {
-                json!({
-                    "severity": d.severity.as_str(),
-                    "code": d.code.as_str(),
-                    "message": d.message,
-                    "element": d.path,
-                    "line": d.line(),
-                    "column": d.column(),
-                })
-            })
-            .collect(),
+fn file_json<'a>(path: &Path, checked: &'a Checked, strict: bool) -> json::FileEntry<'a> {
+    let diagnostics = match checked {
+        Checked::Read { diagnostics, .. } => json::Diagnostics::Found(diagnostics),
         Checked::Unreadable(e) => {
             let (line, column) = e.line_col().map_or((None, None), |(l, c)| (Some(l), Some(c)));
-            vec![json!({
-                "severity": "error",
-                "code": Code::Unreadable.as_str(),
-                "message": e.to_string(),
-                "element": null,
-                "line": line,
-                "column": column,
-            })]
+            json::Diagnostics::Unreadable(json::DiagnosticEntry {
+                code: Code::Unreadable.as_str(),
+                column,
+                element: None,
+                line,
+                message: e.to_string().into(),
+                severity: "error",
+            })
         }
     };
-    json!({"file": path.display().to_string(), "ok": checked.ok(strict), "diagnostics": diagnostics})
+    json::FileEntry { diagnostics, file: path.display().to_string(), ok: checked.ok(strict) }
 }
 
-fn print_text(results: &[(PathBuf, Checked)], strict: bool) -> std::io::Result<()> {
-    let choice =
-        if std::io::stderr().is_terminal() { termcolor::ColorChoice::Auto } else { termcolor::ColorChoice::Never };
-    let stream = termcolor::StandardStream::stderr(choice);
-    let mut out = stream.lock();
-    let config = term::Config::default();
-    for (path, checked) in results {
+/// The text report's settings.
+struct Text {
+    strict: bool,
+    /// Diagnostics rendered per file; `usize::MAX` for all.
+    shown: usize,
+    color: termcolor::ColorChoice,
+    config: term::Config,
+}
+
+impl Text {
+    fn new(strict: bool, max_diagnostics: usize) -> Text {
+        let color =
+            if std::io::stderr().is_terminal() { termcolor::ColorChoice::Auto } else { termcolor::ColorChoice::Never };
+        let shown = if max_diagnostics == 0 { usize::MAX } else { max_diagnostics };
+        Text { strict, shown, color, config: term::Config::default() }
+    }
+
+    /// Renders one file's diagnostics (the first `shown`), the line
+    /// counting the others, and the file's verdict.
+    fn print(&self, path: &Path, checked: &Checked) -> std::io::Result<()> {
+        let mut out = termcolor::BufferedStandardStream::stderr(self.color);
         match checked {
             Checked::Unreadable(e) => {
                 let rendered =
                     cs::Diagnostic::<usize>::error().with_code(Code::Unreadable.as_str()).with_message(e.to_string());
-                let files: SimpleFiles<String, String> = SimpleFiles::new();
-                term::emit_to_write_style(&mut out, &config, &files, &rendered).map_err(std::io::Error::other)?;
+                let files = SimpleFiles::<String, String>::new();
+                term::emit_to_write_style(&mut out, &self.config, &files, &rendered).map_err(std::io::Error::other)?;
             }
             Checked::Read { doc, diagnostics } => {
-                let files = source_files(doc, diagnostics);
-                for d in diagnostics {
-                    term::emit_to_write_style(&mut out, &config, &files, &render(doc, d))
+                for d in diagnostics.iter().take(self.shown) {
+                    let (rendered, excerpts) = render(doc, d);
+                    term::emit_to_write_style(&mut out, &self.config, &excerpts, &rendered)
                         .map_err(std::io::Error::other)?;
                 }
-                use std::io::Write;
-                writeln!(out, "{}: {}", path.display(), summary(diagnostics, checked.ok(strict)))?;
+                if let Some(rest) = diagnostics.get(self.shown..).filter(|rest| !rest.is_empty()) {
+                    writeln!(out, "{}: {}", path.display(), not_shown(rest))?;
+                }
+                writeln!(out, "{}: {}", path.display(), summary(diagnostics, checked.ok(self.strict)))?;
             }
         }
+        out.flush()
     }
-    Ok(())
+}
+
+/// "299900 more diagnostics not shown (MTLX-E203: 299899, MTLX-W201: 1); --max-diagnostics 0 shows all".
+fn not_shown(rest: &[Diagnostic]) -> String {
+    let mut by_code: BTreeMap<&str, usize> = BTreeMap::new();
+    for d in rest {
+        *by_code.entry(d.code.as_str()).or_default() += 1;
+    }
+    let counts: Vec<String> = by_code.iter().map(|(code, n)| format!("{code}: {n}")).collect();
+    let noun = if rest.len() == 1 { "diagnostic" } else { "diagnostics" };
+    format!("{} more {noun} not shown ({}); --max-diagnostics 0 shows all", rest.len(), counts.join(", "))
 }
 
 /// "ok", or "2 errors, 1 warning".
@@ -147,54 +193,31 @@ fn summary(diagnostics: &[Diagnostic], ok: bool) -> String {
     }
 }
 
-/// The document's source files, as codespan sees them (only when a
-/// diagnostic will show a source line).
-fn source_files(doc: &Document, diagnostics: &[Diagnostic]) -> SimpleFiles<String, String> {
-    let mut files = SimpleFiles::new();
-    if diagnostics.iter().any(|d| d.location.is_some()) {
-        for file in doc.files() {
-            files.add(file.path().display().to_string(), String::from_utf8_lossy(file.text()).into_owned());
-        }
-    }
-    files
-}
-
-/// The span of a location, cut at its first line break so that a start
-/// tag over several lines is underlined on its first line only.
-fn range(doc: &Document, location: Location) -> std::ops::Range<usize> {
-    let text = doc.file(location.file()).text();
-    let span = location.origin.span.range();
-    let start = span.start.min(text.len());
-    let end = span.end.clamp(start, text.len());
-    let end = text[start..end].iter().position(|&b| b == b'\n').map_or(end, |i| start + i);
-    start..end.max(start)
-}
-
-fn render(doc: &Document, d: &Diagnostic) -> cs::Diagnostic<usize> {
+/// `d` as codespan renders it, and the excerpts of the source it shows.
+fn render(doc: &Document, d: &Diagnostic) -> (cs::Diagnostic<usize>, Excerpts) {
     let base = match d.severity {
         Severity::Error => cs::Diagnostic::error(),
         Severity::Warning => cs::Diagnostic::warning(),
     };
-    let mut rendered = base.with_code(d.code.as_str()).with_message(&d.message);
-    if let Some(location) = d.location {
-        let label = cs::Label::primary(location.file().index(), range(doc, location));
-        rendered = rendered.with_label(match &d.path {
-            Some(path) => label.with_message(path),
-            None => label,
-        });
+    // The element, named by its path, then the related places.
+    let mut places: Vec<(Location, cs::LabelStyle, String)> = Vec::new();
+    if let Some(at) = d.location {
+        let path = d.path.as_deref().map_or_else(String::new, |p| shorten(p, MAX_LABEL_LEN).into_owned());
+        places.push((at, cs::LabelStyle::Primary, path));
     }
-    for label in &d.labels {
-        if let Some(location) = label.location {
-            rendered = rendered.with_label(
-                cs::Label::secondary(location.file().index(), range(doc, location)).with_message(&label.message),
-            );
-        }
-    }
+    places.extend(d.labels.iter().filter_map(|l| Some((l.location?, cs::LabelStyle::Secondary, l.message.clone()))));
+    let locations: Vec<Location> = places.iter().map(|&(at, _, _)| at).collect();
+    let (excerpts, ranges) = Excerpts::of(doc, &locations);
+    let labels = places
+        .into_iter()
+        .zip(ranges)
+        .map(|((_, style, message), (id, range))| cs::Label::new(style, id, range).with_message(message))
+        .collect();
     let mut notes = d.notes.clone();
     if d.location.is_none() {
         if let Some(path) = &d.path {
-            notes.insert(0, format!("element: {path}"));
+            notes.insert(0, format!("element: {}", shorten(path, MAX_LABEL_LEN)));
         }
     }
-    rendered.with_notes(notes)
+    (base.with_code(d.code.as_str()).with_message(&d.message).with_labels(labels).with_notes(notes), excerpts)
 }

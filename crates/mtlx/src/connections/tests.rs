@@ -284,3 +284,34 @@ fn one_port_first_in_keys_of_two_kinds() {
     assert_eq!(ports(&doc, RefKind::Interface, "x"), [a, c]);
     assert_index_fresh(&doc);
 }
+
+#[test]
+fn a_rebinding_is_the_sequence_of_edits_it_stands_for() {
+    // The same port moved from an interface input to a node output, to a
+    // graph output and to a value, once by rebinding and once attribute by
+    // attribute: the same attributes in the same order, the same index.
+    let steps: [&[(&str, &str)]; 3] =
+        [&[("nodename", "img")], &[("nodegraph", "inner"), ("output", "out")], &[("value", "0.5")]];
+    let port = "outer/mul/in2";
+    let remove = ["value", "nodename", "nodegraph", "output", "interfacename"];
+    let mut rebound = doc();
+    let mut stepwise = doc();
+    let _ = (rebound.connection_index(), stepwise.connection_index());
+    for set in steps {
+        let p = id(&rebound, port);
+        rebound.rebind(p, &remove, set).unwrap();
+        let q = id(&stepwise, port);
+        for k in remove {
+            stepwise.remove_attribute(q, k).unwrap();
+        }
+        for (k, v) in set {
+            stepwise.set_attribute(q, k, v).unwrap();
+        }
+        assert_eq!(rebound.attributes(p).collect::<Vec<_>>(), stepwise.attributes(q).collect::<Vec<_>>());
+        assert_index_fresh(&rebound);
+    }
+    let img = id(&rebound, "outer/img");
+    assert_eq!(Downstream::of(&rebound).ports_on_node(img).count(), 1, "only mul/in1 reads img once in2 holds a value");
+    let p = id(&rebound, port);
+    assert!(rebound.rebind(p, &[], &[("name", "other")]).is_err(), "a rebinding never renames");
+}

@@ -459,6 +459,53 @@ impl Document {
         Ok(())
     }
 
+    /// Removes the attributes `remove` names, then sets each of `set`, as
+    /// that sequence of [`remove_attribute`](Self::remove_attribute) and
+    /// [`set_attribute`](Self::set_attribute) calls would (a removed and
+    /// re-set attribute goes to the end), with the port unregistered from
+    /// the connection index once and registered again once, however many
+    /// binding attributes change: reconnecting a port is one index update,
+    /// not one per attribute. `name` cannot be set this way.
+    pub(crate) fn rebind(&mut self, id: ElementId, remove: &[&str], set: &[(&str, &str)]) -> Result<(), EditError> {
+        self.check_live(id)?;
+        if set.iter().any(|(k, _)| *k == "name") {
+            return Err(EditError::Refused("a rebinding does not rename: use rename".into()));
+        }
+        let binding = remove.iter().chain(set.iter().map(|(k, _)| k)).any(|k| is_binding_attribute(k));
+        if binding {
+            self.update_connections(|ix, doc| ix.remove_port(doc, id));
+        }
+        for name in remove {
+            let Some(sym) = self.symbols.get(name) else { continue };
+            let r = self.data(id).attrs;
+            let slice = &mut self.attrs[r.start as usize..(r.start + r.len) as usize];
+            if let Some(pos) = slice.iter().position(|a| a.name == sym) {
+                slice[pos..].rotate_left(1);
+                self.data_mut(id).attrs.len -= 1;
+                self.touched(id, Some(name));
+            }
+        }
+        for (name, value) in set {
+            let sym = self.symbols.intern(name);
+            let value_ref = self.store_text(value);
+            let r = self.data(id).attrs;
+            let slice = &mut self.attrs[r.start as usize..(r.start + r.len) as usize];
+            if let Some(a) = slice.iter_mut().find(|a| a.name == sym) {
+                a.value = value_ref;
+                a.value_start = 0;
+            } else {
+                self.ensure_attrs_at_end(id);
+                self.attrs.push(AttrData::new(sym, value_ref, Span::default()));
+                self.data_mut(id).attrs.len += 1;
+            }
+            self.touched(id, Some(name));
+        }
+        if binding {
+            self.update_connections(|ix, doc| ix.add_port(doc, id));
+        }
+        Ok(())
+    }
+
     /// Removes attribute `name`; returns whether it was there.
     pub fn remove_attribute(&mut self, id: ElementId, name: &str) -> Result<bool, EditError> {
         self.check_live(id)?;

@@ -918,25 +918,22 @@ fn connect_to_feed(
     feed: &Feed,
     renamed: &FxHashMap<String, String>,
 ) -> Result<(), FlattenError> {
-    for k in VALUE_OR_CONNECTION {
-        doc.remove_attribute(port, k)?;
-    }
+    // One rebinding per port: what fed it goes, what the feed delivers
+    // comes, and the connection index is updated once.
     let mapped = |n: &String| renamed.get(n).unwrap_or(n).clone();
     match feed {
         Feed::Node { name, output } => {
-            doc.set_attribute(port, "nodename", &mapped(name))?;
-            if let Some(o) = output {
-                doc.set_attribute(port, "output", o)?;
-            }
+            let name = mapped(name);
+            let set = [("nodename", name.as_str()), ("output", output.as_deref().unwrap_or(""))];
+            doc.rebind(port, &VALUE_OR_CONNECTION, &set[..if output.is_some() { 2 } else { 1 }])?;
         }
         Feed::Graph { name, output } => {
-            doc.set_attribute(port, "nodegraph", &mapped(name))?;
-            doc.set_attribute(port, "output", output)?;
+            let name = mapped(name);
+            doc.rebind(port, &VALUE_OR_CONNECTION, &[("nodegraph", name.as_str()), ("output", output.as_str())])?;
         }
         Feed::Value(binding) => {
-            for (k, v) in &binding.attrs {
-                doc.set_attribute(port, k, v)?;
-            }
+            let set: Vec<(&str, &str)> = binding.attrs.iter().map(|(k, v)| (*k, v.as_str())).collect();
+            doc.rebind(port, &VALUE_OR_CONNECTION, &set)?;
             // A graph output fed by nothing delivers its type's zero (as
             // shader generation reads it); a node input must still bind
             // something, so it gets that zero.
