@@ -136,16 +136,21 @@ struct Binding {
 
 impl Binding {
     fn of(doc: &Document, port: ElementId) -> Binding {
-        let mut attrs = Vec::new();
-        for k in VALUE_OR_CONNECTION.into_iter().chain(QUALIFIERS) {
-            if let Some(v) = doc.attribute(port, k) {
-                // An empty reference binds nothing: never carry it along.
-                if v.is_empty() && k != "value" {
-                    continue;
-                }
-                attrs.push((k, v.to_owned()));
+        // One pass over the port's few attributes, each matched against the
+        // fixed list, rather than a look-up of every name on the list.
+        let carried = || VALUE_OR_CONNECTION.iter().chain(&QUALIFIERS);
+        let mut found: Vec<(usize, &'static str, String)> = Vec::new();
+        for (k, v) in doc.attributes(port) {
+            let Some((at, &fixed)) = carried().enumerate().find(|&(_, &fixed)| fixed == k) else { continue };
+            // An empty reference binds nothing: never carry it along. A
+            // repeated attribute counts once, as a look-up finds the first.
+            if (v.is_empty() && k != "value") || found.iter().any(|f| f.0 == at) {
+                continue;
             }
+            found.push((at, fixed, v.to_owned()));
         }
+        found.sort_by_key(|&(at, _, _)| at);
+        let mut attrs: Vec<(&'static str, String)> = found.into_iter().map(|(_, k, v)| (k, v)).collect();
         // A connection wins; then a geometric property (a nodedef input may
         // carry both `value` and `defaultgeomprop`: the property is what
         // MaterialX uses); then the value.
