@@ -3,6 +3,7 @@ API: every answer against MaterialX's (corpus/golden), where mtlx parts
 ways on purpose only as the library's own conformance tests list."""
 
 import json
+import pathlib
 import sys
 
 import pytest
@@ -114,18 +115,17 @@ def test_public_shader_ports_are_materialxs(corpus_docs):
 
 def test_flatten_keeps_every_roots_meaning(corpus, corpus_docs, libraries):
     """Each root of each flattened document computes what MaterialX says
-    it must: the oracle's signer (the corpus's sibling tools folder) on the
-    flattened document, against the golden deep signatures."""
-    tools = corpus.parent / "tools"
-    if not (tools / "mx_oracle.py").is_file():
-        missing(f"the signer {tools / 'mx_oracle.py'}")
+    it must: the project's own signer (scripts/conformance, the one that
+    writes the golden answers) on the flattened document, read by
+    MaterialX, against the golden deep signatures."""
     mx = require_materialx()
-    sys.path.insert(0, str(tools))
+    scripts = pathlib.Path(__file__).resolve().parents[3] / "scripts"
+    sys.path.insert(0, str(scripts))
     try:
-        import mx_oracle
+        from conformance import reference, signature
     finally:
-        sys.path.remove(str(tools))
-    library = mx_oracle.load_libraries()
+        sys.path.remove(str(scripts))
+    library = reference.load_libraries()
     checked, failures = 0, []
     for path, short, golden, _ in corpus_docs:
         want = (golden.get("flatten") or {}).get("signatures")
@@ -136,7 +136,7 @@ def test_flatten_keeps_every_roots_meaning(corpus, corpus_docs, libraries):
         flat = mx.createDocument()
         mx.readFromXmlString(flat, doc.to_string())
         flat.setDataLibrary(library)
-        got = mx_oracle.signatures(flat)
+        got = signature.root_signatures(flat)
         checked += len(want)
         failures += [f"{short}: {root}" for root, sig in want.items() if got.get(root) != sig]
     assert checked > 900
