@@ -37,6 +37,7 @@ import threading
 import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+GNU_TIME = "/usr/bin/time"
 HEADER = '<?xml version="1.0"?>\n'
 
 
@@ -92,20 +93,31 @@ def documents(folder):
 def run(cli, args, give_up):
     """Exit status, wall seconds, CPU seconds, peak resident MiB, stdout and
     stderr sizes, stderr head. A run still going after `give_up` seconds is
-    killed."""
-    with tempfile.TemporaryFile() as out, tempfile.TemporaryFile() as err:
+    killed.
+
+    The figures come from GNU time (`/usr/bin/time`) where it is installed:
+    a child forked from this process would count the pages of the documents
+    this process made among its own peak until it execs. Without it, from
+    this process's wait4."""
+    timed = os.path.exists(GNU_TIME)
+    with tempfile.TemporaryFile() as out, tempfile.TemporaryFile() as err, tempfile.NamedTemporaryFile("r") as stats:
+        command = [GNU_TIME, "-q", "-o", stats.name, "-f", "%x %e %U %S %M", cli, *args] if timed else [cli, *args]
         start = time.perf_counter()
-        child = subprocess.Popen([cli, *args], stdout=out, stderr=err)
+        child = subprocess.Popen(command, stdout=out, stderr=err)
         killer = threading.Timer(give_up, child.kill)
         killer.start()
         _, status, usage = os.wait4(child.pid, 0)
         killer.cancel()
         seconds = time.perf_counter() - start
         code = os.waitstatus_to_exitcode(status)
+        cpu, mib = usage.ru_utime + usage.ru_stime, usage.ru_maxrss / 1024
+        figures = stats.read().split() if timed else []
+        if len(figures) == 5:
+            code, seconds, cpu, mib = int(figures[0]), float(figures[1]), float(figures[2]) + float(figures[3]), int(figures[4]) / 1024
         out_size, err_size = out.tell(), err.tell()
         err.seek(0)
         head = err.read(1 << 16).decode("utf-8", "replace")
-    return code, seconds, usage.ru_utime + usage.ru_stime, usage.ru_maxrss / 1024, out_size, err_size, head
+    return code, seconds, cpu, mib, out_size, err_size, head
 
 
 def main():

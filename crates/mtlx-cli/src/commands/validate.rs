@@ -31,6 +31,8 @@ use std::path::Path;
 /// The longest element path a rendered label shows, in bytes (JSON has it
 /// whole).
 const MAX_LABEL_LEN: usize = 200;
+/// The most related places (secondary labels) one rendered diagnostic shows.
+const MAX_RELATED: usize = 16;
 
 /// The result of checking one file.
 enum Checked {
@@ -205,7 +207,8 @@ fn render(doc: &Document, d: &Diagnostic) -> (cs::Diagnostic<usize>, Excerpts) {
         let path = d.path.as_deref().map_or_else(String::new, |p| shorten(p, MAX_LABEL_LEN).into_owned());
         places.push((at, cs::LabelStyle::Primary, path));
     }
-    places.extend(d.labels.iter().filter_map(|l| Some((l.location?, cs::LabelStyle::Secondary, l.message.clone()))));
+    let related: Vec<_> = d.labels.iter().filter_map(|l| Some((l.location?, l.message.as_str()))).collect();
+    places.extend(related.iter().take(MAX_RELATED).map(|&(at, m)| (at, cs::LabelStyle::Secondary, m.to_owned())));
     let locations: Vec<Location> = places.iter().map(|&(at, _, _)| at).collect();
     let (excerpts, ranges) = Excerpts::of(doc, &locations);
     let labels = places
@@ -219,5 +222,40 @@ fn render(doc: &Document, d: &Diagnostic) -> (cs::Diagnostic<usize>, Excerpts) {
             notes.insert(0, format!("element: {}", shorten(path, MAX_LABEL_LEN)));
         }
     }
+    if let Some(more) = related.len().checked_sub(MAX_RELATED).filter(|&n| n > 0) {
+        notes.push(format!("{more} more related places not shown"));
+    }
     (base.with_code(d.code.as_str()).with_message(&d.message).with_labels(labels).with_notes(notes), excerpts)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_diagnostic_shows_a_bounded_number_of_related_places() {
+        let text = format!(
+            "<materialx version=\"1.39\">\n{}</materialx>\n",
+            (0..20).map(|i| format!("  <nodegraph name=\"g{i}\" />\n")).collect::<String>()
+        );
+        let doc = mtlx::read_str(&text, "related.mtlx", &mtlx::ReadOptions::default()).unwrap();
+        let graphs: Vec<_> = doc.children(doc.root()).collect();
+        let mut d = Diagnostic::new(&doc, Code::Cycle, graphs[0], "a cycle");
+        for &g in &graphs[1..] {
+            d = d.with_label(&doc, g, "on the cycle");
+        }
+        let (rendered, _) = render(&doc, &d);
+        assert_eq!(rendered.labels.len(), 1 + MAX_RELATED);
+        assert_eq!(rendered.notes, [format!("{} more related places not shown", 19 - MAX_RELATED)]);
+        // Each label is on its own line of the excerpt, numbered as in the file.
+        let mut out = termcolor::NoColor::new(Vec::new());
+        let (rendered, excerpts) = render(&doc, &d);
+        term::emit_to_write_style(&mut out, &term::Config::default(), &excerpts, &rendered).unwrap();
+        let out = String::from_utf8(out.into_inner()).unwrap();
+        assert!(
+            out.contains("2 │   <nodegraph name=\"g0\" />") && out.contains("18 │   <nodegraph name=\"g16\" />"),
+            "{out}"
+        );
+        assert!(!out.contains("g17"), "{out}");
+    }
 }
