@@ -7,6 +7,7 @@ mod bounded;
 mod edit_cli;
 mod graph;
 mod includes;
+mod lsp;
 mod traverse;
 
 use corpus::{corpus, corpus_documents, golden, standard_libraries};

@@ -127,7 +127,7 @@ fn tags(doc: &Document, scope: ElementId, snippets: bool, range: Range) -> Vec<C
         }
         ElementKind::Node => {
             let defs = Definitions::of(doc);
-            if let Some(nd) = defs.nodedef(scope) {
+            if let Some(nd) = crate::definition::nodedef_of(doc, scope) {
                 for decl in defs.active_inputs(nd) {
                     let d = decl.element(doc);
                     if doc.child(scope, d.name()).is_some() {

@@ -11,6 +11,13 @@ use lsp_types::{GotoDefinitionParams, GotoDefinitionResponse, Location};
 use mtlx::connections::{Source, connection};
 use mtlx::{DefRef, Definitions, ElementId, ElementKind};
 
+/// The nodedef of a node, as validation finds it: an exact match, or else
+/// the rough one (every check but the inputs), so that a node with a
+/// mistake in its inputs still shows and leads to its definition.
+pub fn nodedef_of(doc: &mtlx::Document, node: ElementId) -> Option<DefRef> {
+    Definitions::of(doc).nodedef_match(DefRef::local(node), "", true).map(|m| m.nodedef)
+}
+
 /// The element an attribute of `element` names, through the connections
 /// module for bindings and the definitions module for definitions.
 pub fn referenced(model: &Model, element: ElementId, attribute: &str) -> Option<DefRef> {
@@ -18,7 +25,7 @@ pub fn referenced(model: &Model, element: ElementId, attribute: &str) -> Option<
     let defs = Definitions::of(doc);
     match attribute {
         "nodedef" => match doc.kind(element) {
-            ElementKind::Node => defs.nodedef(element),
+            ElementKind::Node => nodedef_of(doc, element),
             ElementKind::NodeGraph => defs.nodegraph_nodedef(DefRef::local(element)),
             _ => defs.nodedef_named(DefRef::local(element), doc.attribute(element, "nodedef")?),
         },
@@ -51,7 +58,7 @@ pub fn targets(model: &Model, spot: &Spot) -> Vec<DefRef> {
     let element = spot.element;
     match (&spot.part, doc.kind(element)) {
         (Part::Attribute(attr), _) => referenced(model, element, attr).into_iter().collect(),
-        (Part::Tag | Part::Name, ElementKind::Node) => defs.nodedef(element).into_iter().collect(),
+        (Part::Tag | Part::Name, ElementKind::Node) => nodedef_of(doc, element).into_iter().collect(),
         (Part::Tag | Part::Name, ElementKind::NodeGraph) => {
             defs.nodegraph_nodedef(DefRef::local(element)).into_iter().collect()
         }

@@ -3,7 +3,7 @@
 //! default, `uniform`, and what it connects to or holds; on a `nodename`,
 //! `nodegraph`, `output`, `interfacename` or `nodedef` value, what it names.
 
-use crate::definition::referenced;
+use crate::definition::{nodedef_of, referenced};
 use crate::locate::{Part, spot_at};
 use crate::model::Model;
 use crate::requests::{Context, Failure};
@@ -73,7 +73,7 @@ pub fn describe(model: &Model, target: DefRef) -> String {
     match e.kind() {
         ElementKind::Node => {
             let _ = writeln!(out, "**{}** `{}` : `{}`", e.category(), e.path(), e.type_name().unwrap_or(""));
-            let nodedef = if target.in_library { None } else { defs.nodedef(target.id) };
+            let nodedef = if target.in_library { None } else { nodedef_of(doc, target.id) };
             match nodedef {
                 Some(nd) => {
                     out.push('\n');
@@ -166,7 +166,7 @@ fn port_text(model: &Model, target: DefRef, out: &mut String) {
     let _ = writeln!(out, "**{}** `{}` : `{}`", e.category(), e.path(), e.type_name().unwrap_or(""));
     let owner = e.parent().map(|o| o.id());
     let declaration = owner.filter(|_| !target.in_library).and_then(|o| match doc.kind(o) {
-        ElementKind::Node => defs.nodedef(o).and_then(|nd| match e.kind() {
+        ElementKind::Node => nodedef_of(doc, o).and_then(|nd| match e.kind() {
             ElementKind::Output => defs.active_output(nd, e.name()),
             _ => defs.active_input(nd, e.name()),
         }),
