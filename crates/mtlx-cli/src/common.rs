@@ -61,8 +61,10 @@ impl fmt::Display for CliError {
 }
 
 impl From<mtlx::ReadError> for CliError {
+    /// The error's message, kept to a diagnostic message's length: it may
+    /// quote a name or reference from the file, megabytes long.
     fn from(e: mtlx::ReadError) -> Self {
-        CliError::Input(e.to_string())
+        CliError::Input(mtlx::diagnostic::shorten(&e.to_string(), mtlx::diagnostic::MAX_MESSAGE_LEN).into_owned())
     }
 }
 

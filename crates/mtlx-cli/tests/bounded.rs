@@ -99,6 +99,10 @@ fn hostile_documents_that_do_not_read_exit_2_in_text_and_json() {
             (state >> 24) as u8
         })
         .collect();
+    let huge_reference = format!(
+        "<materialx version=\"1.39\">\n  <constant name=\"c\" type=\"string\" value=\"&{};\" />\n</materialx>\n",
+        "x".repeat(50 << 20)
+    );
     let include =
         |href: &str| format!("<materialx version=\"1.39\">\n  <xi:include href=\"{href}\" />\n</materialx>\n");
     write(dir, "cycle_b.mtlx", include("cycle_a.mtlx"));
@@ -118,6 +122,8 @@ fn hostile_documents_that_do_not_read_exit_2_in_text_and_json() {
         ("include cycle", write(dir, "cycle_a.mtlx", include("cycle_b.mtlx")), "cycle_b.mtlx"),
         ("include escape", write(dir, "tree/escape.mtlx", include(&outside)), "outside.mtlx"),
         ("absolute include", write(dir, "tree/absolute.mtlx", include("/etc/passwd")), "/etc/passwd"),
+        // The error quotes the reference: cut, in text and JSON.
+        ("a 50 MB entity reference", write(dir, "entity.mtlx", &huge_reference), "bytes cut"),
     ];
     for (what, file, says) in &cases {
         let text = validate(dir, &[], file);

@@ -118,12 +118,18 @@ fn file_json<'a>(path: &Path, checked: &'a Checked, strict: bool) -> json::FileE
                 column,
                 element: None,
                 line,
-                message: e.to_string().into(),
+                message: read_error_message(e).into(),
                 severity: "error",
             })
         }
     };
     json::FileEntry { diagnostics, file: path.display().to_string(), ok: checked.ok(strict) }
+}
+
+/// What a read error says, kept to a diagnostic message's length: it may
+/// quote a name or reference from the file, which may be megabytes long.
+fn read_error_message(e: &ReadError) -> String {
+    shorten(&e.to_string(), mtlx::diagnostic::MAX_MESSAGE_LEN).into_owned()
 }
 
 /// The text report's settings.
@@ -149,8 +155,9 @@ impl Text {
         let mut out = termcolor::BufferedStandardStream::stderr(self.color);
         match checked {
             Checked::Unreadable(e) => {
-                let rendered =
-                    cs::Diagnostic::<usize>::error().with_code(Code::Unreadable.as_str()).with_message(e.to_string());
+                let rendered = cs::Diagnostic::<usize>::error()
+                    .with_code(Code::Unreadable.as_str())
+                    .with_message(read_error_message(e));
                 let files = SimpleFiles::<String, String>::new();
                 term::emit_to_write_style(&mut out, &self.config, &files, &rendered).map_err(std::io::Error::other)?;
             }
