@@ -43,7 +43,10 @@ pub fn spawn(
                 }
             }
             for uri in queue {
-                analyse(&shared, &out, &config, library.clone(), &uri);
+                // A fault in one read leaves the thread serving the others
+                // (the buffer keeps its last good model).
+                let run = || analyse(&shared, &out, &config, library.clone(), &uri);
+                let _ = std::panic::catch_unwind(std::panic::AssertUnwindSafe(run));
             }
         }
     })
