@@ -148,7 +148,6 @@ pub fn locate(doc: &Document, path: &str, kind: ElementKind, what: &str) -> CliR
 /// with included content in place of `xi:include` directives: an edit may
 /// have changed or moved what they brought in.
 pub fn write_edited(doc: &Document, output: Option<&Path>) -> CliResult {
-    let text = mtlx::write_string(doc, &mtlx::WriteOptions { inline_includes: true });
-    crate::output::emit(output, &text)?;
+    crate::output::emit_document(output, doc, &mtlx::WriteOptions { inline_includes: true })?;
     Ok(Outcome::Done)
 }

@@ -1,9 +1,9 @@
 //! The `mtlx` binary, driven as users and acceptance checks drive it
 //! (shared contract: exit codes, JSON shapes, atomic output).
 
+mod bounded;
 #[path = "../../mtlx/tests/support/corpus.rs"]
 mod corpus;
-mod bounded;
 mod edit_cli;
 mod graph;
 mod includes;
@@ -455,4 +455,31 @@ fn shadergraph_json_is_the_contract() {
     ]);
     assert!(matches!(out.status.code(), Some(1 | 2)), "{}", stderr(&out));
     assert!(!stderr(&out).is_empty());
+}
+
+#[test]
+fn output_files_are_whole_in_pieces_and_keep_their_permissions() {
+    use std::os::unix::fs::PermissionsExt;
+    let dir = tempfile::tempdir().unwrap();
+    // Large enough to be written in many pieces on the writing thread.
+    let mut text = String::from("<?xml version=\"1.0\"?>\n<materialx version=\"1.39\">\n");
+    for i in 0..4000 {
+        text.push_str(&format!("  <constant name=\"c{i}\" type=\"float\">\n    <input name=\"value\" type=\"float\" value=\"{i}\" />\n  </constant>\n"));
+    }
+    text.push_str("</materialx>\n");
+    let input = dir.path().join("many.mtlx");
+    std::fs::write(&input, &text).unwrap();
+    let out_path = dir.path().join("out.mtlx");
+    let out = mtlx(&["fmt", input.to_str().unwrap(), "-o", out_path.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    assert_eq!(std::fs::read_to_string(&out_path).unwrap(), text, "every piece, in order");
+    let to_stdout = mtlx(&["fmt", input.to_str().unwrap()]);
+    assert_eq!(stdout(&to_stdout), text);
+    // A new file is readable by others as any file made with the umask
+    // (not a temporary file's 0600); a replaced one keeps its mode.
+    assert_ne!(std::fs::metadata(&out_path).unwrap().permissions().mode() & 0o044, 0);
+    std::fs::set_permissions(&out_path, std::fs::Permissions::from_mode(0o640)).unwrap();
+    let out = mtlx(&["fmt", input.to_str().unwrap(), "-o", out_path.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    assert_eq!(std::fs::metadata(&out_path).unwrap().permissions().mode() & 0o7777, 0o640);
 }

@@ -2,7 +2,9 @@
 //! fixtures for each element kind, writing rule and include case.
 
 use crate::support;
-use mtlx::{Document, ElementId, ElementKind, ReadError, ReadOptions, WriteOptions, read_file, read_str, write_string};
+use mtlx::{
+    Document, ElementId, ElementKind, ReadError, ReadOptions, WriteOptions, read_file, read_str, write_string, write_to,
+};
 use serde_json::{Value, json};
 use std::path::{Path, PathBuf};
 
@@ -381,4 +383,31 @@ fn name_origins_are_the_names_as_written() {
     let sum = renamed.find_path("g/sum").unwrap();
     renamed.rename(sum, "total").unwrap();
     assert_eq!(renamed.name_origin(sum), None);
+}
+
+#[test]
+fn writing_to_a_writer_is_writing_a_string() {
+    // Over 64 KiB, so the text reaches the writer in several pieces.
+    let mut text = String::from("<?xml version=\"1.0\"?>\n<materialx version=\"1.39\">\n  <!-- a comment -->\n\n");
+    for i in 0..3000 {
+        text.push_str(&format!("  <add name=\"a{i}\" type=\"float\">\n    <input name=\"in1\" type=\"float\" value=\"&amp;{i}\" />\n  </add>\n"));
+    }
+    text.push_str("</materialx>\n");
+    let doc = read_str(&text, "many.mtlx", &ReadOptions::default()).unwrap();
+    let mut pieces: Vec<usize> = Vec::new();
+    let mut bytes = Vec::new();
+    struct Counting<'a>(&'a mut Vec<u8>, &'a mut Vec<usize>);
+    impl std::io::Write for Counting<'_> {
+        fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+            self.0.extend_from_slice(buf);
+            self.1.push(buf.len());
+            Ok(buf.len())
+        }
+        fn flush(&mut self) -> std::io::Result<()> {
+            Ok(())
+        }
+    }
+    write_to(&doc, &WriteOptions::default(), Counting(&mut bytes, &mut pieces)).unwrap();
+    assert_eq!(String::from_utf8(bytes).unwrap(), write_string(&doc, &WriteOptions::default()));
+    assert!(pieces.len() > 2, "{pieces:?}");
 }

@@ -4,7 +4,7 @@
 use crate::args::FmtArgs;
 use crate::batch;
 use crate::common::{CliError, CliResult, Outcome};
-use crate::output::{emit, print};
+use crate::output::{emit_document, print};
 
 pub fn run(args: FmtArgs) -> CliResult {
     let options = mtlx::WriteOptions { inline_includes: args.inline_includes };
@@ -15,8 +15,7 @@ pub fn run(args: FmtArgs) -> CliResult {
         return Err(CliError::Usage("mtlx fmt writes one document; give one FILE, or use --check for many".into()));
     };
     let doc = args.read.read(file)?;
-    let text = mtlx::write_string(&doc, &options);
-    emit(args.output.as_deref(), &text)?;
+    emit_document(args.output.as_deref(), &doc, &options)?;
     Ok(Outcome::Done)
 }
 

@@ -9,4 +9,4 @@ pub mod upgrade;
 pub mod write;
 
 pub use read::{ReadError, ReadOptions, read_bytes, read_file, read_str};
-pub use write::{WriteOptions, write_string};
+pub use write::{WriteOptions, write_string, write_to};

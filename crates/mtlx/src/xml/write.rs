@@ -25,13 +25,48 @@ pub struct WriteOptions {
 /// The document as `.mtlx` text.
 pub fn write_string(doc: &Document, options: &WriteOptions) -> String {
     let mut out = String::with_capacity(doc.files().first().map_or(4096, |f| f.text().len() + 256));
+    // The one sink that never fails: nothing is handed on, the text grows.
+    let never: Result<(), std::convert::Infallible> = write_into(doc, options, &mut out, |_| Ok(()));
+    let Ok(()) = never;
+    out
+}
+
+/// How much text [`write_to`] gathers before handing it to the writer.
+const CHUNK: usize = 64 * 1024;
+
+/// Writes the document, as [`write_string`] lays it out, to `writer`, in
+/// pieces of about 64 KiB as they are made: the whole text is never held,
+/// and a writer that hands its pieces to another thread (or a pipe) works
+/// while the rest is being made.
+pub fn write_to<W: std::io::Write>(doc: &Document, options: &WriteOptions, mut writer: W) -> std::io::Result<()> {
+    let mut buffer = String::with_capacity(CHUNK + 4096);
+    write_into(doc, options, &mut buffer, |text| {
+        if text.len() >= CHUNK {
+            writer.write_all(text.as_bytes())?;
+            text.clear();
+        }
+        Ok::<(), std::io::Error>(())
+    })?;
+    writer.write_all(buffer.as_bytes())?;
+    writer.flush()
+}
+
+/// The writer itself: appends to `out`, and offers it to `hand_on` after
+/// each element, which may take the text and clear it.
+fn write_into<E>(
+    doc: &Document,
+    options: &WriteOptions,
+    out: &mut String,
+    mut hand_on: impl FnMut(&mut String) -> Result<(), E>,
+) -> Result<(), E> {
     out.push_str("<?xml version=\"1.0\"?>\n");
     // (element, depth, whether its children are done)
     let mut stack: Vec<(ElementId, usize, bool)> = vec![(ElementId::ROOT, 0, false)];
     let mut children: Vec<ElementId> = Vec::new();
     while let Some((id, depth, closing)) = stack.pop() {
+        hand_on(out)?;
         if closing {
-            indent(&mut out, depth);
+            indent(out, depth);
             out.push_str("</");
             out.push_str(doc.category(id));
             out.push_str(">\n");
@@ -43,34 +78,34 @@ pub fn write_string(doc: &Document, options: &WriteOptions) -> String {
                 continue;
             }
             ElementKind::Comment => {
-                indent(&mut out, depth);
+                indent(out, depth);
                 out.push_str("<!--");
                 out.push_str(doc.content(id));
                 out.push_str("-->\n");
                 continue;
             }
             ElementKind::Text => {
-                indent(&mut out, depth);
-                escape_text_into(&mut out, doc.content(id));
+                indent(out, depth);
+                escape_text_into(out, doc.content(id));
                 out.push('\n');
                 continue;
             }
             _ => {}
         }
-        indent(&mut out, depth);
+        indent(out, depth);
         out.push('<');
         out.push_str(doc.category(id));
         let name = doc.name(id);
         if !name.is_empty() {
             out.push_str(" name=\"");
-            escape_attribute_into(&mut out, name);
+            escape_attribute_into(out, name);
             out.push('"');
         }
         for (key, value) in doc.attributes(id) {
             out.push(' ');
             out.push_str(key);
             out.push_str("=\"");
-            escape_attribute_into(&mut out, value);
+            escape_attribute_into(out, value);
             out.push('"');
         }
         // The children go on the stack in reverse, through one scratch
@@ -86,7 +121,7 @@ pub fn write_string(doc: &Document, options: &WriteOptions) -> String {
         stack.push((id, depth, true));
         stack.extend(children.iter().rev().map(|&c| (c, depth + 1, false)));
     }
-    out
+    Ok(())
 }
 
 /// Whether child `id` appears in the output.
