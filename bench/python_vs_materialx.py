@@ -13,8 +13,9 @@ time / mtlx time (above 1: mtlx is faster). Both sides read against the
 corpus's standard libraries, loaded once beforehand (not timed).
 
 Areas, on the corpus (every .mtlx document of its resources) and on one
-large document (gen_big.py NODES GRAPHS, from the corpus's sibling tools
-folder):
+large document (NODES nodes in GRAPHS chained compound nodegraphs, a
+quarter of them contrast, which a nodegraph implements: the document of
+bench/flatten_vs_materialx.py's whole-process row):
   read       readFromXmlFile + setDataLibrary / mtlx.read
   validate   read and validate / mtlx.read + Document.validate
   traverse   upstream from every material node, each edge's three elements
@@ -25,7 +26,6 @@ folder):
 """
 import argparse
 import os
-import subprocess
 import sys
 import tempfile
 import time
@@ -132,15 +132,14 @@ def main():
     mtlx.read(files[0], library=libs)  # loads the library once, as MaterialX's is
 
     rows = measure(f"corpus ({len(files)} documents)", files, args.rounds, mx_lib, libs)
-    generator = os.path.join(args.corpus, "..", "tools", "gen_big.py")
-    if os.path.exists(generator):
-        with tempfile.TemporaryDirectory() as tmp:
-            big = os.path.join(tmp, "big.mtlx")
-            with open(big, "w") as out:
-                subprocess.run([sys.executable, generator, str(args.nodes), str(args.graphs)], stdout=out, check=True)
-            rows += measure(f"gen_big.py {args.nodes} {args.graphs}", [big], max(1, args.rounds // 2), mx_lib, libs)
-    else:
-        print(f"note: {generator} is missing: no large document", file=sys.stderr)
+    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+    from flatten_vs_materialx import chained_document
+    with tempfile.TemporaryDirectory() as tmp:
+        big = os.path.join(tmp, "chained.mtlx")
+        with open(big, "w") as out:
+            out.write(chained_document(args.nodes, args.graphs))
+        workload = f"{args.nodes} nodes, {args.graphs} chained nodegraphs"
+        rows += measure(workload, [big], max(1, args.rounds // 2), mx_lib, libs)
 
     print(f"MaterialX {mx.getVersionString()} and mtlx, best of {args.rounds} paired rounds "
           f"(large document: {max(1, args.rounds // 2)})")
