@@ -104,11 +104,7 @@ def materialx_whole(path):
     read, flatten the document and every compound nodegraph, write the
     result to a string. Seconds."""
     t0 = time.perf_counter()
-    lib = mx.createDocument()
-    mx.loadLibraries(mx.getDefaultDataLibraryFolders(), mx.getDefaultDataSearchPath(), lib)
-    doc = mx.createDocument()
-    mx.readFromXmlFile(doc, path)
-    doc.setDataLibrary(lib)
+    doc = materialx_read(path)
     doc.flattenSubgraphs()
     # The document's own children: with the library attached,
     # getNodeGraphs() lists the library's graphs too.
@@ -126,13 +122,19 @@ def ours_whole(exe, path, out):
     return time.perf_counter() - t0
 
 
-def materialx(path, out):
-    t0 = time.perf_counter()
+def materialx_read(path):
+    """The standard libraries loaded, the document read against them."""
     lib = mx.createDocument()
     mx.loadLibraries(mx.getDefaultDataLibraryFolders(), mx.getDefaultDataSearchPath(), lib)
     doc = mx.createDocument()
     mx.readFromXmlFile(doc, path)
     doc.setDataLibrary(lib)
+    return doc
+
+
+def materialx(path, out):
+    t0 = time.perf_counter()
+    doc = materialx_read(path)
     t1 = time.perf_counter()
     doc.flattenSubgraphs()
     t2 = time.perf_counter()

@@ -440,6 +440,17 @@ impl Document {
         if binding {
             self.update_connections(|ix, doc| ix.remove_port(doc, id));
         }
+        self.put_attribute(id, name, value);
+        if binding {
+            self.update_connections(|ix, doc| ix.add_port(doc, id));
+        }
+        self.touched(id, Some(name));
+        Ok(())
+    }
+
+    /// Stores attribute `name` in its place, or at the end when it is new;
+    /// the indexes are the caller's to keep.
+    fn put_attribute(&mut self, id: ElementId, name: &str, value: &str) {
         let sym = self.symbols.intern(name);
         let value_ref = self.store_text(value);
         let r = self.data(id).attrs;
@@ -452,11 +463,18 @@ impl Document {
             self.attrs.push(AttrData::new(sym, value_ref, Span::default()));
             self.data_mut(id).attrs.len += 1;
         }
-        if binding {
-            self.update_connections(|ix, doc| ix.add_port(doc, id));
-        }
-        self.touched(id, Some(name));
-        Ok(())
+    }
+
+    /// Drops attribute `name`, keeping the others' order; whether it was
+    /// there. The indexes are the caller's to keep.
+    fn drop_attribute(&mut self, id: ElementId, name: &str) -> bool {
+        let Some(sym) = self.symbols.get(name) else { return false };
+        let r = self.data(id).attrs;
+        let slice = &mut self.attrs[r.start as usize..(r.start + r.len) as usize];
+        let Some(pos) = slice.iter().position(|a| a.name == sym) else { return false };
+        slice[pos..].rotate_left(1);
+        self.data_mut(id).attrs.len -= 1;
+        true
     }
 
     /// Removes the attributes `remove` names, then sets each of `set`, as
@@ -476,28 +494,12 @@ impl Document {
             self.update_connections(|ix, doc| ix.remove_port(doc, id));
         }
         for name in remove {
-            let Some(sym) = self.symbols.get(name) else { continue };
-            let r = self.data(id).attrs;
-            let slice = &mut self.attrs[r.start as usize..(r.start + r.len) as usize];
-            if let Some(pos) = slice.iter().position(|a| a.name == sym) {
-                slice[pos..].rotate_left(1);
-                self.data_mut(id).attrs.len -= 1;
+            if self.drop_attribute(id, name) {
                 self.touched(id, Some(name));
             }
         }
         for (name, value) in set {
-            let sym = self.symbols.intern(name);
-            let value_ref = self.store_text(value);
-            let r = self.data(id).attrs;
-            let slice = &mut self.attrs[r.start as usize..(r.start + r.len) as usize];
-            if let Some(a) = slice.iter_mut().find(|a| a.name == sym) {
-                a.value = value_ref;
-                a.value_start = 0;
-            } else {
-                self.ensure_attrs_at_end(id);
-                self.attrs.push(AttrData::new(sym, value_ref, Span::default()));
-                self.data_mut(id).attrs.len += 1;
-            }
+            self.put_attribute(id, name, value);
             self.touched(id, Some(name));
         }
         if binding {
@@ -509,19 +511,14 @@ impl Document {
     /// Removes attribute `name`; returns whether it was there.
     pub fn remove_attribute(&mut self, id: ElementId, name: &str) -> Result<bool, EditError> {
         self.check_live(id)?;
-        let Some(sym) = self.symbols.get(name) else { return Ok(false) };
-        let r = self.data(id).attrs;
-        let slice = &mut self.attrs[r.start as usize..(r.start + r.len) as usize];
-        let Some(pos) = slice.iter().position(|a| a.name == sym) else { return Ok(false) };
+        if !self.has_attribute(id, name) {
+            return Ok(false);
+        }
         let binding = is_binding_attribute(name);
         if binding {
             self.update_connections(|ix, doc| ix.remove_port(doc, id));
         }
-        let r = self.data(id).attrs;
-        let slice = &mut self.attrs[r.start as usize..(r.start + r.len) as usize];
-        // Keep source order: shift the rest down by one.
-        slice[pos..].rotate_left(1);
-        self.data_mut(id).attrs.len -= 1;
+        self.drop_attribute(id, name);
         if binding {
             self.update_connections(|ix, doc| ix.add_port(doc, id));
         }
