@@ -3,43 +3,9 @@
 use std::io::Write;
 use std::path::Path;
 
-/// Writes `text` to `path` atomically (see [`write_atomically_with`]).
+/// Writes `text` to `path` atomically (see [`mtlx::xml::replace_file`]).
 pub fn write_atomically(path: &Path, text: &str) -> std::io::Result<()> {
-    write_atomically_with(path, |file| file.write_all(text.as_bytes()))
-}
-
-/// Writes to `path` through a temporary file in the same folder, filled by
-/// `fill`, and a rename, so the target is either untouched or complete.
-/// Writing over the input file is therefore safe. The new file keeps the
-/// permissions of the file it replaces; a new one gets the usual `0666`
-/// less the umask (a temporary file's own `0600` would hide the result from
-/// everyone else).
-///
-/// The file is not synced to disk before the rename: atomicity is what
-/// readers and a failed run need, and waiting for the disk on every write
-/// of a large result can cost more than the work. Surviving a power cut is
-/// left to the file system, as MaterialX's own writing leaves it (ext4 and
-/// XFS flush a file that replaces another by rename).
-pub fn write_atomically_with(
-    path: &Path,
-    fill: impl FnOnce(&mut std::fs::File) -> std::io::Result<()>,
-) -> std::io::Result<()> {
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d,
-        _ => Path::new("."),
-    };
-    let mut builder = tempfile::Builder::new();
-    builder.prefix(".mtlx-").suffix(".tmp");
-    #[cfg(unix)]
-    {
-        use std::os::unix::fs::PermissionsExt;
-        let mode = std::fs::metadata(path).map_or(0o666, |m| m.permissions().mode() & 0o7777);
-        builder.permissions(std::fs::Permissions::from_mode(mode));
-    }
-    let mut tmp = builder.tempfile_in(dir)?;
-    fill(tmp.as_file_mut())?;
-    tmp.persist(path).map_err(|e| e.error)?;
-    Ok(())
+    mtlx::xml::replace_file(path, |file| file.write_all(text.as_bytes()))
 }
 
 /// Writes `doc` to `-o OUT` (atomically) if given, else to standard
@@ -50,7 +16,7 @@ pub fn emit_document(output: Option<&Path>, doc: &mtlx::Document, options: &mtlx
     let Some(path) = output else {
         return mtlx::write_to(doc, options, std::io::stdout().lock());
     };
-    write_atomically_with(path, |file| {
+    mtlx::xml::replace_file(path, |file| {
         let threaded = std::thread::scope(|scope| {
             let (send, receive) = std::sync::mpsc::sync_channel::<Vec<u8>>(4);
             let target = &mut *file;

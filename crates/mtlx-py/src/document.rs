@@ -16,7 +16,7 @@ use mtlx::traverse::{Downstream, Edge, TraverseError, Upstream, UpstreamOptions}
 use mtlx::{Document, ElementId, ElementKind, WriteOptions};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::sync::{RwLock, RwLockReadGuard, RwLockWriteGuard};
 
 /// An edge as paths: (upstream, connecting input or None, downstream).
@@ -142,21 +142,6 @@ fn walk(
         }
     }
     Ok(edges)
-}
-
-/// Writes `text` to `path` through a temporary file in the same folder and
-/// a rename, so the target is either untouched or complete.
-pub fn write_atomically(path: &Path, text: &str) -> std::io::Result<()> {
-    use std::io::Write;
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d,
-        _ => Path::new("."),
-    };
-    let mut tmp = tempfile::Builder::new().prefix(".mtlx-").suffix(".tmp").tempfile_in(dir)?;
-    tmp.write_all(text.as_bytes())?;
-    tmp.as_file().sync_all()?;
-    tmp.persist(path).map_err(|e| e.error)?;
-    Ok(())
 }
 
 fn summary<'py>(py: Python<'py>, fields: &[(&str, usize)]) -> PyResult<Bound<'py, PyDict>> {
@@ -481,7 +466,10 @@ impl PyDocument {
     /// folder, then a rename).
     #[pyo3(signature = (path, *, inline_includes=None))]
     fn write(&self, py: Python<'_>, path: PathBuf, inline_includes: Option<bool>) -> PyResult<()> {
-        self.reading(py, |state| Ok(write_atomically(&path, &Self::text(state, inline_includes))?))
+        self.reading(py, |state| {
+            let inline_includes = inline_includes.unwrap_or(state.edited);
+            Ok(mtlx::write_file(&state.doc, &WriteOptions { inline_includes }, &path)?)
+        })
     }
 
     /// The shader-generation graph of the renderable element `element` (a

@@ -53,4 +53,6 @@ pub use document::{
 };
 pub use source::{FileId, LineCol, Origin, SourceFile, Span};
 pub use validate::validate;
-pub use xml::{ReadError, ReadOptions, WriteOptions, read_bytes, read_file, read_str, write_string, write_to};
+pub use xml::{
+    ReadError, ReadOptions, WriteOptions, read_bytes, read_file, read_str, write_file, write_string, write_to,
+};

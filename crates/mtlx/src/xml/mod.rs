@@ -4,9 +4,11 @@ pub mod escape;
 mod include;
 mod parallel;
 pub mod read;
+mod replace;
 mod scan;
 pub mod upgrade;
 pub mod write;
 
 pub use read::{ReadError, ReadOptions, read_bytes, read_file, read_str};
-pub use write::{WriteOptions, write_string, write_to};
+pub use replace::replace_file;
+pub use write::{WriteOptions, write_file, write_string, write_to};

@@ -51,6 +51,13 @@ pub fn write_to<W: std::io::Write>(doc: &Document, options: &WriteOptions, mut w
     writer.flush()
 }
 
+/// Writes the document to the file `path`, replacing it atomically (see
+/// [`replace_file`](super::replace_file)): the file is either as it was or
+/// the whole document.
+pub fn write_file(doc: &Document, options: &WriteOptions, path: &std::path::Path) -> std::io::Result<()> {
+    super::replace_file(path, |file| write_to(doc, options, std::io::BufWriter::new(file)))
+}
+
 /// The writer itself: appends to `out`, and offers it to `hand_on` after
 /// each element, which may take the text and clear it.
 fn write_into<E>(
