@@ -14,6 +14,7 @@ use lsp_types::{
     CompletionItem, CompletionItemKind, CompletionParams, CompletionResponse, CompletionTextEdit, Documentation,
     InsertTextFormat, Range, TextEdit,
 };
+use mtlx::connections::{self, Source};
 use mtlx::types::{StandardType, can_connect};
 use mtlx::{DefRef, Definitions, Document, ElementId, ElementKind};
 use std::collections::BTreeMap;
@@ -199,18 +200,18 @@ fn port_type(doc: &Document, parent: Option<ElementId>, context: &CursorContext)
 }
 
 /// Where a port written in `parent` looks up its `nodename`: the scope the
-/// connections module gives a port of the model, and for a port not yet
-/// in the model the same rule by its parent's kind.
+/// connections module gives a port of the model, or the one it gives a port
+/// of that tag not yet in the model.
 fn port_scope(doc: &Document, parent: ElementId, tag: &str, port: Option<ElementId>) -> Option<ElementId> {
-    if let Some(port) = port {
-        return mtlx::connections::port_scope(doc, port);
+    match port {
+        Some(port) => connections::port_scope(doc, port),
+        None => connections::scope_in(doc, parent, port_kind(tag)),
     }
-    match (tag, doc.kind(parent)) {
-        (_, ElementKind::Document) => Some(parent),
-        ("output", ElementKind::NodeGraph) => Some(parent),
-        (_, ElementKind::NodeGraph | ElementKind::Node) => doc.parent(parent),
-        _ => None,
-    }
+}
+
+/// The kind of port a tag makes: an `<output>` or, for any other, an input.
+fn port_kind(tag: &str) -> ElementKind {
+    if tag == "output" { ElementKind::Output } else { ElementKind::Input }
 }
 
 /// Values for attribute `attribute` of a `tag` being written in `parent`,
@@ -278,16 +279,27 @@ fn values(
                 .collect()
         }
         "output" => {
-            let Some(scope) = parent.and_then(|p| port_scope(doc, p, tag, port)) else { return Vec::new() };
-            let outputs: Vec<DefRef> = if let Some(n) = context.attr("nodename").and_then(|n| doc.child(scope, n)) {
-                match defs.nodedef(n) {
+            let Some(parent) = parent else { return Vec::new() };
+            // What the port's node or graph is, as the connections module
+            // resolves it from what is written so far (the output being
+            // completed left out).
+            let binding = connections::PortBinding {
+                nodename: context.attr("nodename").filter(|n| !n.is_empty()),
+                nodegraph: context.attr("nodegraph").filter(|g| !g.is_empty()),
+                ..Default::default()
+            };
+            let kind = port.map_or_else(|| port_kind(tag), |p| doc.kind(p));
+            let source = connections::written_connection(doc, parent, kind, binding).ok().flatten().map(|c| c.source);
+            let outputs: Vec<DefRef> = match source {
+                Some(Source::Node { node, .. }) => match defs.nodedef(node) {
                     Some(nd) => defs.active_outputs(nd),
-                    None => doc.children_of_kind(n, ElementKind::Output).map(DefRef::local).collect(),
+                    None => doc.children_of_kind(node, ElementKind::Output).map(DefRef::local).collect(),
+                },
+                Some(Source::GraphOutput { graph, .. }) => {
+                    doc.children_of_kind(graph, ElementKind::Output).map(DefRef::local).collect()
                 }
-            } else if let Some(g) = context.attr("nodegraph").and_then(|g| doc.child(scope, g)) {
-                doc.children_of_kind(g, ElementKind::Output).map(DefRef::local).collect()
-            } else {
-                doc.children_of_kind(doc.root(), ElementKind::Output).map(DefRef::local).collect()
+                _ if binding.nodename.is_some() || binding.nodegraph.is_some() => Vec::new(),
+                _ => doc.children_of_kind(doc.root(), ElementKind::Output).map(DefRef::local).collect(),
             };
             outputs
                 .into_iter()

@@ -81,6 +81,14 @@ fn completion_offers_what_fits_where_the_cursor_is() {
     let items =
         offer(&mut client, "    </add>", "      <input name=\"in3\" type=\"float\" nodename=\"split\" output=\"");
     assert_eq!(labels(&items), ["outx", "outy"]);
+    // Output names of a nodegraph, found as the connections module finds
+    // it (at document scope, for a node there); a nodename that names
+    // nothing offers none, not the document's outputs.
+    let items = offer(&mut client, "  </double>", "    <input name=\"x\" type=\"float\" nodegraph=\"g\" output=\"");
+    assert_eq!(labels(&items), ["out"]);
+    let items =
+        offer(&mut client, "  </double>", "    <input name=\"x\" type=\"float\" nodename=\"missing\" output=\"");
+    assert!(items.is_empty(), "{:?}", labels(&items));
     // enum values of a declared input.
     let items = offer(
         &mut client,

@@ -62,9 +62,9 @@ pub struct LineCol {
 /// A column counts the characters between its line's start and its offset.
 /// Counted from the line's start each time, a column far into a long line
 /// would cost the line's length, and a line of 300 000 elements reported
-/// one by one would cost its length squared; so past [`CHUNK`] bytes the
+/// one by one would cost its length squared; so past 256 bytes the
 /// count starts from the nearest of the characters counted once before every
-/// `CHUNK`-byte boundary of the file (made when first needed).
+/// 256-byte boundary of the file (made when first needed).
 #[derive(Clone, Debug, Default)]
 pub struct LineIndex {
     starts: Vec<u32>,

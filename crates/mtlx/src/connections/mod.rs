@@ -138,8 +138,14 @@ pub enum Broken {
 /// Where the references of `port` are looked up (see the module docs), or
 /// `None` for a port that takes no connections (on a nodedef, say).
 pub fn port_scope(doc: &Document, port: ElementId) -> Option<ElementId> {
-    let owner = doc.parent(port)?;
-    match (doc.kind(port), doc.kind(owner)) {
+    scope_in(doc, doc.parent(port)?, doc.kind(port))
+}
+
+/// Where a port of `kind` (an input or an output) that `owner` holds, or
+/// would hold, looks its references up: the rule of [`port_scope`], for a
+/// port not (yet) in the document, such as one an editor is completing.
+pub fn scope_in(doc: &Document, owner: ElementId, kind: ElementKind) -> Option<ElementId> {
+    match (kind, doc.kind(owner)) {
         (_, ElementKind::Document) => Some(owner),
         (ElementKind::Output, ElementKind::NodeGraph) => Some(owner),
         (_, ElementKind::NodeGraph | ElementKind::Node) => doc.parent(owner),
@@ -151,18 +157,37 @@ pub fn port_scope(doc: &Document, port: ElementId) -> Option<ElementId> {
 /// (a value, or nothing), `Err` when its binding refers to nothing.
 pub fn connection(doc: &Document, port: ElementId) -> Result<Option<Connection<'_>>, Broken> {
     let Some(scope) = port_scope(doc, port) else { return Ok(None) };
-    connection_in(doc, port, scope, PortBinding::of(doc, port))
+    connection_in(doc, doc.kind(port), scope, PortBinding::of(doc, port))
 }
 
-/// The non-empty binding attributes of a port, for [`connection_in`]: a
-/// caller that has read them already (validation reads every attribute of
-/// a port in one pass) does not look them up again.
+/// What a port of `kind` that `owner` would hold, with the binding
+/// attributes `binding`, would connect to: [`connection`] for a port not
+/// (yet) in the document, such as one an editor is completing as it is
+/// typed.
+pub fn written_connection<'a>(
+    doc: &'a Document,
+    owner: ElementId,
+    kind: ElementKind,
+    binding: PortBinding<'a>,
+) -> Result<Option<Connection<'a>>, Broken> {
+    let Some(scope) = scope_in(doc, owner, kind) else { return Ok(None) };
+    connection_in(doc, kind, scope, binding)
+}
+
+/// The non-empty binding attributes of a port: what [`written_connection`]
+/// resolves for a port not yet in the document, and what validation, which
+/// reads every attribute of a port in one pass, hands on without looking
+/// them up again.
 #[derive(Copy, Clone, Debug, Default)]
-pub(crate) struct PortBinding<'a> {
-    pub(crate) interfacename: Option<&'a str>,
-    pub(crate) nodegraph: Option<&'a str>,
-    pub(crate) nodename: Option<&'a str>,
-    pub(crate) output: Option<&'a str>,
+pub struct PortBinding<'a> {
+    /// `interfacename`.
+    pub interfacename: Option<&'a str>,
+    /// `nodegraph`.
+    pub nodegraph: Option<&'a str>,
+    /// `nodename`.
+    pub nodename: Option<&'a str>,
+    /// `output`.
+    pub output: Option<&'a str>,
 }
 
 impl<'a> PortBinding<'a> {
@@ -207,11 +232,11 @@ impl<'a> PortBinding<'a> {
     }
 }
 
-/// [`connection`] of `port`, whose scope is `scope` (its [`port_scope`])
-/// and whose binding attributes are `binding`.
+/// [`connection`] of a port of `kind`, whose scope is `scope` (its
+/// [`port_scope`]) and whose binding attributes are `binding`.
 pub(crate) fn connection_in<'a>(
     doc: &'a Document,
-    port: ElementId,
+    kind: ElementKind,
     scope: ElementId,
     binding: PortBinding<'a>,
 ) -> Result<Option<Connection<'a>>, Broken> {
@@ -219,7 +244,7 @@ pub(crate) fn connection_in<'a>(
     let scope_path = || doc.path(scope);
 
     if let Some(name) = binding.interfacename {
-        if doc.kind(port) == ElementKind::Input {
+        if kind == ElementKind::Input {
             let input = interface_input(doc, scope, name)
                 .ok_or_else(|| Broken::NoSuchInterfaceInput { name: name.to_owned(), graph: scope_path() })?;
             return Ok(Some(Connection {

@@ -41,7 +41,7 @@ pub(super) fn check_port(c: &mut Checker<'_>, port: ElementId, attrs: &Attrs<'_>
     let binding = attrs.binding();
     let bindings = binding.bindings(attrs.value().is_some());
     // Resolved once, for these checks and the cycle check's graph.
-    let resolved = connection_in(doc, port, scope, binding);
+    let resolved = connection_in(doc, doc.kind(port), scope, binding);
     if let Ok(Some(conn)) = &resolved {
         cycles::record(c, port, owner, owner_kind, conn.source);
     }
