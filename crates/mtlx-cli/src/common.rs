@@ -90,7 +90,7 @@ impl ReadArgs {
 
     /// The library folders: `--library` if given, else the defaults.
     pub fn library_dirs(&self) -> Vec<PathBuf> {
-        if self.library.is_empty() { mtlx::library::default_library_dirs() } else { self.library.clone() }
+        mtlx::library::dirs_or_default(&self.library)
     }
 
     /// Loads the data libraries. A missing default folder is a warning (the

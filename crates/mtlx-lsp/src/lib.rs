@@ -70,9 +70,14 @@ impl Default for Config {
 }
 
 impl Config {
-    /// The options documents are read with.
+    /// The options documents are read with: includes may also read the
+    /// library folders, as the command line lets them.
     pub fn read_options(&self) -> mtlx::ReadOptions {
-        mtlx::ReadOptions { search_path: self.search_path.clone(), ..mtlx::ReadOptions::default() }
+        mtlx::ReadOptions {
+            search_path: self.search_path.clone(),
+            include_roots: mtlx::library::dirs_or_default(&self.library),
+            ..mtlx::ReadOptions::default()
+        }
     }
 }
 

@@ -68,8 +68,7 @@ fn take_waiting(jobs: &Receiver<Url>, queue: &mut Vec<Url>) {
 /// A folder that cannot be read is reported to the user; documents are
 /// then read without definitions.
 pub fn load_library(config: &Config, out: &Sender<Message>) -> Option<Arc<Document>> {
-    let dirs: Vec<PathBuf> =
-        if config.library.is_empty() { mtlx::library::default_library_dirs() } else { config.library.clone() };
+    let dirs = mtlx::library::dirs_or_default(&config.library);
     let existing: Vec<PathBuf> = dirs.iter().filter(|d| d.is_dir()).cloned().collect();
     let warn = |message: String| {
         let params = ShowMessageParams { typ: MessageType::WARNING, message };

@@ -3,7 +3,7 @@
 
 use crate::support::*;
 use lsp_types::notification::{DidCloseTextDocument, DidSaveTextDocument};
-use lsp_types::{DiagnosticSeverity, NumberOrString, Position, TextDocumentIdentifier};
+use lsp_types::{DiagnosticSeverity, NumberOrString, Position, PublishDiagnosticsParams, TextDocumentIdentifier, Url};
 
 fn code(d: &lsp_types::Diagnostic) -> &str {
     match &d.code {
@@ -160,4 +160,29 @@ fn shutdown_then_exit() {
     conn.sender.send(lsp_server::Notification::new("initialized".into(), serde_json::json!({})).into()).unwrap();
     conn.sender.send(lsp_server::Notification::new("exit".into(), serde_json::Value::Null).into()).unwrap();
     assert!(!handle.join().unwrap().unwrap(), "exit without shutdown is not clean");
+}
+
+#[test]
+fn includes_may_read_the_library_folders_as_the_command_line_lets_them() {
+    // A document in a folder of its own including a file of the library
+    // folder by its absolute path: outside the document's tree, inside a
+    // library folder, so read; a file elsewhere stays refused.
+    let dir = tempfile::tempdir().unwrap();
+    let uri = Url::from_file_path(dir.path().join("uses_library.mtlx")).unwrap();
+    let library_file = fixtures().join("library/stdlib/defs.mtlx");
+    let elsewhere = dir.path().parent().unwrap().join("elsewhere.mtlx");
+    let text = |href: &std::path::Path| {
+        format!(
+            "<?xml version=\"1.0\"?>\n<materialx version=\"1.39\">\n  <xi:include href=\"{}\" />\n</materialx>\n",
+            href.display()
+        )
+    };
+    let outside = |p: &PublishDiagnosticsParams| p.diagnostics.iter().any(|d| d.message.contains("reaches outside"));
+    let mut client = Client::start();
+    let published = client.open_and_wait(&uri, &text(&library_file));
+    assert!(!outside(&published), "{:?}", published.diagnostics);
+    client.change(&uri, 2, &text(&elsewhere));
+    let published = client.diagnostics(&uri, Some(2));
+    assert!(outside(&published), "{:?}", published.diagnostics);
+    client.shutdown();
 }

@@ -36,7 +36,9 @@ fn read_file(
 ) -> PyResult<PyDocument> {
     let doc = py.detach(|| -> Outcome<mtlx::Document> {
         let library = library_of(&library_dirs)?;
-        let options = mtlx::ReadOptions { search_path, ..mtlx::ReadOptions::default() };
+        // Includes may read the library folders, as the command line lets them.
+        let options =
+            mtlx::ReadOptions { search_path, include_roots: library_dirs.clone(), ..mtlx::ReadOptions::default() };
         let mut doc = mtlx::read_file(&path, &options)?;
         doc.set_library(library);
         Ok(doc)

@@ -19,6 +19,12 @@ use std::sync::Arc;
 /// (separated like `PATH`).
 pub const LIBRARY_PATH_VAR: &str = "MTLX_LIBRARY_PATH";
 
+/// The data-library folders to use: `given` (as `--library` gives them,
+/// replacing the defaults), else [`default_library_dirs`].
+pub fn dirs_or_default(given: &[PathBuf]) -> Vec<PathBuf> {
+    if given.is_empty() { default_library_dirs() } else { given.to_vec() }
+}
+
 /// The folders searched for the standard libraries when none is given:
 /// `$MTLX_LIBRARY_PATH` if set, else `$XDG_DATA_HOME/mtlx/libraries`
 /// (`~/.local/share/mtlx/libraries`), where the set-up script installs
