@@ -14,7 +14,7 @@ use std::path::Path;
 
 fuzz_target!(|data: &[u8]| {
     let Some(mut doc) = common::document(data) else { return };
-    let was_valid = mtlx::validate::is_valid(&mtlx::validate::validate(&doc));
+    let was_valid = mtlx::is_valid(&mtlx::validate(&doc));
     if flatten_all_nodes(&mut doc).is_err() {
         return;
     }
@@ -27,7 +27,7 @@ fuzz_target!(|data: &[u8]| {
     let mut again = again;
     again.set_library(common::library());
     if was_valid {
-        let errors: Vec<_> = mtlx::validate::validate(&again)
+        let errors: Vec<_> = mtlx::validate(&again)
             .into_iter()
             .filter(|d| d.severity == mtlx::diagnostic::Severity::Error)
             .map(|d| d.to_string())

@@ -9,7 +9,7 @@ mod common;
 common::structured_mutator!();
 
 use libfuzzer_sys::fuzz_target;
-use mtlx::xml::read::{read_bytes_fast, read_bytes_quick_xml};
+use mtlx::internals::{read_bytes_fast, read_bytes_quick_xml};
 use mtlx::{Document, ReadOptions, WriteOptions, write_string};
 use std::fmt::Write as _;
 use std::path::Path;

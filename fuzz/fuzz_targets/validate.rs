@@ -10,7 +10,7 @@ use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {
     let Some(doc) = common::document(data) else { return };
-    for diagnostic in mtlx::validate::validate(&doc) {
+    for diagnostic in mtlx::validate(&doc) {
         let _ = diagnostic.to_string();
     }
 });

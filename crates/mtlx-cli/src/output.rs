@@ -3,9 +3,9 @@
 use std::io::Write;
 use std::path::Path;
 
-/// Writes `text` to `path` atomically (see [`mtlx::xml::replace_file`]).
+/// Writes `text` to `path` atomically (see [`mtlx::replace_file`]).
 pub fn write_atomically(path: &Path, text: &str) -> std::io::Result<()> {
-    mtlx::xml::replace_file(path, |file| file.write_all(text.as_bytes()))
+    mtlx::replace_file(path, |file| file.write_all(text.as_bytes()))
 }
 
 /// Writes `doc` to `-o OUT` (atomically) if given, else to standard
@@ -16,7 +16,7 @@ pub fn emit_document(output: Option<&Path>, doc: &mtlx::Document, options: &mtlx
     let Some(path) = output else {
         return mtlx::write_to(doc, options, std::io::stdout().lock());
     };
-    mtlx::xml::replace_file(path, |file| {
+    mtlx::replace_file(path, |file| {
         let threaded = std::thread::scope(|scope| {
             let (send, receive) = std::sync::mpsc::sync_channel::<Vec<u8>>(4);
             let target = &mut *file;

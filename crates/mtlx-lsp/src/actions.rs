@@ -121,7 +121,7 @@ pub fn graph_edits(model: &Model, range: Range) -> Vec<(String, GraphEdit)> {
                 out.push((format!("Complete '{name}' from its definition"), edit("complete", &nodes)));
             }
         }
-        if defs.node_graph_implementation(mtlx::DefRef::local(*node)).is_some() {
+        if defs.node_graph_implementation(mtlx::ElementRef::local(*node)).is_some() {
             out.push((format!("Flatten '{name}' into its nodegraph's nodes"), edit("flatten", &nodes)));
         }
     }
@@ -177,7 +177,7 @@ pub fn quick_fixes(model: &Model, d: &Diagnostic) -> Vec<(String, Vec<TextEdit>)
     let defs = Definitions::of(doc);
     // The definition validation compared the node with: a rough match
     // too, since the node's own mistakes may keep it from matching exactly.
-    let nodedef_of = |node: ElementId| defs.nodedef_match(mtlx::DefRef::local(node), "", true).map(|m| m.nodedef);
+    let nodedef_of = |node: ElementId| defs.nodedef_match(mtlx::ElementRef::local(node), "", true).map(|m| m.nodedef);
     let declaration = || {
         let owner = doc.parent(id)?;
         defs.active_input(nodedef_of(owner)?, doc.name(id))

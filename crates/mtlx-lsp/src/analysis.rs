@@ -45,7 +45,7 @@ pub fn analyze(uri: &Url, version: i32, text: &str, options: &ReadOptions, libra
 
 /// Every diagnostic of a model, converted, grouped by file; each file of
 /// the document has an entry.
-pub fn convert_all(model: &Model, found: &[mtlx::Diagnostic]) -> Vec<(Url, Vec<Diagnostic>)> {
+pub fn convert_all(model: &Model, found: &[mtlx::diagnostic::Diagnostic]) -> Vec<(Url, Vec<Diagnostic>)> {
     let mut by_file: Vec<Vec<Diagnostic>> = model.doc.files().iter().map(|_| Vec::new()).collect();
     for d in found {
         let index = d.location.map_or(0, |l| l.file().index());
@@ -59,7 +59,7 @@ pub fn convert_all(model: &Model, found: &[mtlx::Diagnostic]) -> Vec<(Url, Vec<D
 /// One diagnostic as LSP shows it. The range is the element's start tag
 /// (or the attribute value at fault) up to its first line break, as the
 /// command line underlines it; notes follow the message.
-pub fn convert(model: &Model, d: &mtlx::Diagnostic) -> Diagnostic {
+pub fn convert(model: &Model, d: &mtlx::diagnostic::Diagnostic) -> Diagnostic {
     let range = d.location.map_or_else(Range::default, |l| {
         let mut range = model.range(l.origin);
         if range.end.line != range.start.line {

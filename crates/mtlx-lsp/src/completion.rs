@@ -16,7 +16,7 @@ use lsp_types::{
 };
 use mtlx::connections::{self, Source};
 use mtlx::types::{StandardType, can_connect};
-use mtlx::{DefRef, Definitions, Document, ElementId, ElementKind};
+use mtlx::{ElementRef, Definitions, Document, ElementId, ElementKind};
 use std::collections::BTreeMap;
 
 /// `textDocument/completion`.
@@ -76,7 +76,7 @@ fn categories(doc: &Document) -> BTreeMap<String, Vec<String>> {
         let Some(d) = source else { continue };
         for nd in d.children_of_kind(d.root(), ElementKind::NodeDef) {
             let Some(category) = d.attribute(nd, "node").filter(|c| !c.is_empty()) else { continue };
-            let r = DefRef { in_library, id: nd };
+            let r = ElementRef { in_library, id: nd };
             let ty = defs.nodedef_type(r).to_owned();
             let types = out.entry(category.to_owned()).or_default();
             if !types.contains(&ty) {
@@ -173,12 +173,12 @@ fn port_element(doc: &Document, parent: Option<ElementId>, context: &CursorConte
 /// The declaration of an input being written on a node: its nodedef's.
 /// For a node being typed, not yet in the model, its category's first
 /// definition of the type written on it.
-fn declaration(doc: &Document, owner: Option<ElementId>, context: &CursorContext, name: &str) -> Option<DefRef> {
+fn declaration(doc: &Document, owner: Option<ElementId>, context: &CursorContext, name: &str) -> Option<ElementRef> {
     let defs = Definitions::of(doc);
     let nodedef = match owner {
         Some(owner) if doc.kind(owner) == ElementKind::Node => {
             // A rough match too: the node's own mistakes may keep it from matching exactly.
-            defs.nodedef_match(DefRef::local(owner), "", true)?.nodedef
+            defs.nodedef_match(ElementRef::local(owner), "", true)?.nodedef
         }
         Some(_) => return None,
         None => {
@@ -267,9 +267,9 @@ fn values(
             if doc.kind(graph) != ElementKind::NodeGraph {
                 return Vec::new();
             }
-            let inputs: Vec<DefRef> = match defs.nodegraph_nodedef(DefRef::local(graph)) {
+            let inputs: Vec<ElementRef> = match defs.nodegraph_nodedef(ElementRef::local(graph)) {
                 Some(nd) => defs.active_inputs(nd),
-                None => doc.children_of_kind(graph, ElementKind::Input).map(DefRef::local).collect(),
+                None => doc.children_of_kind(graph, ElementKind::Input).map(ElementRef::local).collect(),
             };
             inputs
                 .into_iter()
@@ -290,16 +290,16 @@ fn values(
             };
             let kind = port.map_or_else(|| port_kind(tag), |p| doc.kind(p));
             let source = connections::written_connection(doc, parent, kind, binding).ok().flatten().map(|c| c.source);
-            let outputs: Vec<DefRef> = match source {
+            let outputs: Vec<ElementRef> = match source {
                 Some(Source::Node { node, .. }) => match defs.nodedef(node) {
                     Some(nd) => defs.active_outputs(nd),
-                    None => doc.children_of_kind(node, ElementKind::Output).map(DefRef::local).collect(),
+                    None => doc.children_of_kind(node, ElementKind::Output).map(ElementRef::local).collect(),
                 },
                 Some(Source::GraphOutput { graph, .. }) => {
-                    doc.children_of_kind(graph, ElementKind::Output).map(DefRef::local).collect()
+                    doc.children_of_kind(graph, ElementKind::Output).map(ElementRef::local).collect()
                 }
                 _ if binding.nodename.is_some() || binding.nodegraph.is_some() => Vec::new(),
-                _ => doc.children_of_kind(doc.root(), ElementKind::Output).map(DefRef::local).collect(),
+                _ => doc.children_of_kind(doc.root(), ElementKind::Output).map(ElementRef::local).collect(),
             };
             outputs
                 .into_iter()

@@ -9,41 +9,41 @@ use crate::model::{Model, foreign_location};
 use crate::requests::{Context, Failure};
 use lsp_types::{GotoDefinitionParams, GotoDefinitionResponse, Location};
 use mtlx::connections::{Source, connection};
-use mtlx::{DefRef, Definitions, ElementId, ElementKind};
+use mtlx::{ElementRef, Definitions, ElementId, ElementKind};
 
 /// The nodedef of a node, as validation finds it: an exact match, or else
 /// the rough one (every check but the inputs), so that a node with a
 /// mistake in its inputs still shows and leads to its definition.
-pub fn nodedef_of(doc: &mtlx::Document, node: ElementId) -> Option<DefRef> {
-    Definitions::of(doc).nodedef_match(DefRef::local(node), "", true).map(|m| m.nodedef)
+pub fn nodedef_of(doc: &mtlx::Document, node: ElementId) -> Option<ElementRef> {
+    Definitions::of(doc).nodedef_match(ElementRef::local(node), "", true).map(|m| m.nodedef)
 }
 
 /// The element an attribute of `element` names, through the connections
 /// module for bindings and the definitions module for definitions.
-pub fn referenced(model: &Model, element: ElementId, attribute: &str) -> Option<DefRef> {
+pub fn referenced(model: &Model, element: ElementId, attribute: &str) -> Option<ElementRef> {
     let doc = &model.doc;
     let defs = Definitions::of(doc);
     match attribute {
         "nodedef" => match doc.kind(element) {
             ElementKind::Node => nodedef_of(doc, element),
-            ElementKind::NodeGraph => defs.nodegraph_nodedef(DefRef::local(element)),
-            _ => defs.nodedef_named(DefRef::local(element), doc.attribute(element, "nodedef")?),
+            ElementKind::NodeGraph => defs.nodegraph_nodedef(ElementRef::local(element)),
+            _ => defs.nodedef_named(ElementRef::local(element), doc.attribute(element, "nodedef")?),
         },
         "nodegraph" if doc.kind(element) == ElementKind::Implementation => {
-            defs.resolve_top_level(DefRef::local(element), doc.attribute(element, "nodegraph")?, ElementKind::NodeGraph)
+            defs.resolve_top_level(ElementRef::local(element), doc.attribute(element, "nodegraph")?, ElementKind::NodeGraph)
         }
         "nodename" | "nodegraph" | "output" | "interfacename" => {
             let c = connection(doc, element).ok()??;
             match (attribute, c.source) {
-                ("nodename", Source::Node { node, .. }) => Some(DefRef::local(node)),
-                ("output", Source::Node { node, output }) => output.map(DefRef::local).or_else(|| {
+                ("nodename", Source::Node { node, .. }) => Some(ElementRef::local(node)),
+                ("output", Source::Node { node, output }) => output.map(ElementRef::local).or_else(|| {
                     let nodedef = defs.nodedef(node)?;
                     defs.active_output(nodedef, c.output_name?)
                 }),
-                ("nodegraph", Source::GraphOutput { graph, .. }) => Some(DefRef::local(graph)),
-                ("output", Source::GraphOutput { output, .. }) => Some(DefRef::local(output)),
+                ("nodegraph", Source::GraphOutput { graph, .. }) => Some(ElementRef::local(graph)),
+                ("output", Source::GraphOutput { output, .. }) => Some(ElementRef::local(output)),
                 ("interfacename", Source::Interface { input, .. }) => Some(input),
-                ("output", Source::DocumentOutput { output }) => Some(DefRef::local(output)),
+                ("output", Source::DocumentOutput { output }) => Some(ElementRef::local(output)),
                 _ => None,
             }
         }
@@ -52,7 +52,7 @@ pub fn referenced(model: &Model, element: ElementId, attribute: &str) -> Option<
 }
 
 /// Where the definitions of what is under the cursor are.
-pub fn targets(model: &Model, spot: &Spot) -> Vec<DefRef> {
+pub fn targets(model: &Model, spot: &Spot) -> Vec<ElementRef> {
     let doc = &model.doc;
     let defs = Definitions::of(doc);
     let element = spot.element;
@@ -60,10 +60,10 @@ pub fn targets(model: &Model, spot: &Spot) -> Vec<DefRef> {
         (Part::Attribute(attr), _) => referenced(model, element, attr).into_iter().collect(),
         (Part::Tag | Part::Name, ElementKind::Node) => nodedef_of(doc, element).into_iter().collect(),
         (Part::Tag | Part::Name, ElementKind::NodeGraph) => {
-            defs.nodegraph_nodedef(DefRef::local(element)).into_iter().collect()
+            defs.nodegraph_nodedef(ElementRef::local(element)).into_iter().collect()
         }
         (Part::Tag | Part::Name, ElementKind::NodeDef) => defs
-            .implementations_of(DefRef::local(element))
+            .implementations_of(ElementRef::local(element))
             .into_iter()
             .map(|i| match i.doc(doc).kind(i.id) {
                 // An <implementation nodegraph="..."> stands for its graph.
@@ -78,7 +78,7 @@ pub fn targets(model: &Model, spot: &Spot) -> Vec<DefRef> {
 }
 
 /// The location of an element of the document or of its library.
-pub fn location_of(model: &Model, target: DefRef) -> Option<Location> {
+pub fn location_of(model: &Model, target: ElementRef) -> Option<Location> {
     if target.in_library {
         let library = model.doc.library()?;
         foreign_location(library, target.id)

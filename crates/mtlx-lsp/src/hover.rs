@@ -9,7 +9,7 @@ use crate::model::Model;
 use crate::requests::{Context, Failure};
 use lsp_types::{Hover, HoverContents, HoverParams, MarkupContent, MarkupKind};
 use mtlx::connections::{Source, connection};
-use mtlx::{DefRef, Definitions, Document, ElementId, ElementKind};
+use mtlx::{ElementRef, Definitions, Document, ElementId, ElementKind};
 use std::fmt::Write;
 
 /// `textDocument/hover`.
@@ -24,7 +24,7 @@ pub fn hover(cx: &Context, p: HoverParams) -> Result<Option<Hover>, Failure> {
             }
             None => attribute_note(&model, spot.element, attr),
         },
-        _ => Some(describe(&model, DefRef::local(spot.element))),
+        _ => Some(describe(&model, ElementRef::local(spot.element))),
     };
     let range = spot_range(&model, &spot);
     Ok(text.filter(|t| !t.is_empty()).map(|value| Hover {
@@ -55,7 +55,7 @@ fn attribute_note(model: &Model, element: ElementId, attr: &str) -> Option<Strin
 }
 
 /// "node `g/n` (add, float)", for a line that names an element.
-fn what(doc: &Document, target: DefRef) -> String {
+fn what(doc: &Document, target: ElementRef) -> String {
     let e = target.element(doc);
     let place = if target.in_library { " in the data library" } else { "" };
     match e.type_name() {
@@ -65,7 +65,7 @@ fn what(doc: &Document, target: DefRef) -> String {
 }
 
 /// The Markdown text for an element.
-pub fn describe(model: &Model, target: DefRef) -> String {
+pub fn describe(model: &Model, target: ElementRef) -> String {
     let doc = &model.doc;
     let defs = Definitions::of(doc);
     let e = target.element(doc);
@@ -98,7 +98,7 @@ pub fn describe(model: &Model, target: DefRef) -> String {
     out
 }
 
-fn nodedef_text(doc: &Document, nodedef: DefRef) -> String {
+fn nodedef_text(doc: &Document, nodedef: ElementRef) -> String {
     let d = nodedef.element(doc);
     let mut out = format!("nodedef **{}**", d.name());
     for (label, attr) in [("version", "version"), ("nodegroup", "nodegroup")] {
@@ -159,7 +159,7 @@ fn ports_table(out: &mut String, doc: &Document, graph: ElementId) {
 
 /// An input, output or token: its type, its declaration's default, whether
 /// it is uniform, and what it connects to or holds.
-fn port_text(model: &Model, target: DefRef, out: &mut String) {
+fn port_text(model: &Model, target: ElementRef, out: &mut String) {
     let doc = &model.doc;
     let defs = Definitions::of(doc);
     let e = target.element(doc);

@@ -7,7 +7,7 @@ use crate::locate::{Part, spot_at};
 use crate::model::Model;
 use crate::requests::{Context, Failure};
 use lsp_types::{Location, ReferenceParams};
-use mtlx::connections::{Downstream, connection};
+use mtlx::connections::{Referrers, connection};
 use mtlx::{Document, ElementId, ElementKind};
 
 /// The element whose references are asked for at a spot: the element
@@ -23,7 +23,7 @@ pub fn subject(model: &Model, element: ElementId, part: &Part) -> Option<Element
 /// The ports that read `target`, each with the attribute holding the name
 /// (the one a rename rewrites).
 pub fn readers(doc: &Document, target: ElementId) -> Vec<(ElementId, &'static str)> {
-    let ds = Downstream::of(doc);
+    let ds = Referrers::of(doc);
     let parent_kind = doc.parent(target).map(|p| doc.kind(p));
     match (doc.kind(target), parent_kind) {
         (ElementKind::Node, _) => ds.ports_on_node(target).map(|p| (p, "nodename")).collect(),

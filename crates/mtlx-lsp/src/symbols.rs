@@ -16,7 +16,7 @@ pub fn document_symbols(cx: &Context, p: DocumentSymbolParams) -> Result<Option<
 /// The symbols of the children of `parent`.
 pub fn outline(model: &Model, parent: ElementId) -> Vec<DocumentSymbol> {
     let doc = &model.doc;
-    doc.child_elements(parent)
+    doc.children(parent)
         .filter_map(|id| {
             let kind = match doc.kind(id) {
                 ElementKind::NodeGraph => SymbolKind::NAMESPACE,

@@ -204,11 +204,11 @@ impl PyDocument {
 
     /// The elements at document scope, in order (comments left out).
     fn __iter__(slf: &Bound<'_, Self>) -> ElementIter {
-        ElementIter { items: Self::handles(slf, |d| d.child_elements(ElementId::ROOT).collect()).into_iter() }
+        ElementIter { items: Self::handles(slf, |d| d.children(ElementId::ROOT).collect()).into_iter() }
     }
 
     fn __len__(&self) -> usize {
-        self.read().doc.child_elements(ElementId::ROOT).count()
+        self.read().doc.children(ElementId::ROOT).count()
     }
 
     /// Every element of the document in document order, as MaterialX's

@@ -10,7 +10,7 @@
 use crate::document::{PyDocument, State};
 use crate::errors::{Failure, Outcome};
 use mtlx::connections::{self, Source};
-use mtlx::{DefRef, Definitions, Document, ElementId, ElementKind};
+use mtlx::{ElementRef, Definitions, Document, ElementId, ElementKind};
 use pyo3::exceptions::{PyKeyError, PyTypeError};
 use pyo3::prelude::*;
 use pyo3::types::PyString;
@@ -59,7 +59,7 @@ impl PyElement {
     }
 
     /// A handle on `element`, of `doc` or of its data library.
-    pub fn of_ref(doc: &Py<PyDocument>, state: &State, element: DefRef) -> PyElement {
+    pub fn of_ref(doc: &Py<PyDocument>, state: &State, element: ElementRef) -> PyElement {
         match (element.in_library, state.doc.library_arc()) {
             (true, Some(library)) => PyElement {
                 owner: Owner::Library(library.clone()),
@@ -112,7 +112,7 @@ impl PyElement {
     }
 
     /// A handle on a definition element `element`, seen from this one.
-    fn of_def(&self, element: DefRef) -> PyResult<PyElement> {
+    fn of_def(&self, element: ElementRef) -> PyResult<PyElement> {
         match &self.owner {
             Owner::Library(library) => Ok(PyElement {
                 owner: self.owner.clone_ref(),
@@ -153,7 +153,7 @@ impl PyElement {
 
 /// Child elements that are MaterialX elements (no comments or blank lines).
 fn children_of(doc: &Document, id: ElementId, kind: Option<ElementKind>) -> Vec<ElementId> {
-    doc.child_elements(id).filter(|&c| kind.is_none_or(|k| doc.kind(c) == k)).collect()
+    doc.children(id).filter(|&c| kind.is_none_or(|k| doc.kind(c) == k)).collect()
 }
 
 #[pymethods]
@@ -197,7 +197,7 @@ impl PyElement {
             let defs = Definitions::of(doc);
             match doc.kind(id) {
                 ElementKind::Node => defs.nodedef(id),
-                ElementKind::NodeGraph => defs.nodegraph_nodedef(DefRef::local(id)),
+                ElementKind::NodeGraph => defs.nodegraph_nodedef(ElementRef::local(id)),
                 _ => None,
             }
         })?;
@@ -255,10 +255,10 @@ impl PyElement {
             match connections::connection(doc, id) {
                 Ok(None) => Ok(None),
                 Ok(Some(c)) => Ok(Some(match c.source {
-                    Source::Node { node, .. } => DefRef::local(node),
-                    Source::GraphOutput { output, .. } => DefRef::local(output),
+                    Source::Node { node, .. } => ElementRef::local(node),
+                    Source::GraphOutput { output, .. } => ElementRef::local(output),
                     Source::Interface { input, .. } => input,
-                    Source::DocumentOutput { output } => DefRef::local(output),
+                    Source::DocumentOutput { output } => ElementRef::local(output),
                 })),
                 Err(broken) => Err(Failure::Connection(format!("'{}': {broken}", doc.path(id)))),
             }
@@ -335,7 +335,7 @@ impl PyElement {
     }
 
     fn __len__(&self) -> PyResult<usize> {
-        self.with(|doc, id| doc.child_elements(id).count())
+        self.with(|doc, id| doc.children(id).count())
     }
 
     fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {

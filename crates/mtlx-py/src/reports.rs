@@ -26,7 +26,7 @@ pub struct PyDiagnostic {
 }
 
 impl PyDiagnostic {
-    pub fn from_library(d: &mtlx::Diagnostic) -> PyDiagnostic {
+    pub fn from_library(d: &mtlx::diagnostic::Diagnostic) -> PyDiagnostic {
         PyDiagnostic {
             severity: d.severity.as_str().to_owned(),
             code: d.code.as_str().to_owned(),

@@ -78,7 +78,7 @@ fn bench_flatten(c: &mut Criterion) {
     let flat = read(&document(GROUPS, SIZE, false));
     let mut indexed = flat.clone();
     let _ = Definitions::of(&indexed);
-    let _ = indexed.connection_index();
+    indexed.index_connections();
     let _ = &mut indexed;
     let graphs = read(&document(GROUPS, SIZE, true));
 

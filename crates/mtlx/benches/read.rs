@@ -48,7 +48,7 @@ fn bench_read(c: &mut Criterion) {
     group.bench_function("corpus_and_libraries_quick_xml_path", |b| {
         b.iter(|| {
             for (path, text) in &files {
-                let doc = mtlx::xml::read::read_bytes_quick_xml(text.clone(), path, &options);
+                let doc = mtlx::internals::read_bytes_quick_xml(text.clone(), path, &options);
                 std::hint::black_box(doc.ok());
             }
         })

@@ -84,12 +84,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                     std::hint::black_box(doc.as_ref().map(mtlx::Document::index_names));
                 }
                 "quick-xml" => {
-                    std::hint::black_box(mtlx::xml::read::read_bytes_quick_xml(bytes.clone(), file, &options).ok());
+                    std::hint::black_box(mtlx::internals::read_bytes_quick_xml(bytes.clone(), file, &options).ok());
                 }
                 "tokenize" => tokenize(bytes),
                 "scan" => {
                     let text = std::str::from_utf8(bytes).unwrap_or("");
-                    std::hint::black_box(mtlx::xml::read::scan_fast_only(text));
+                    std::hint::black_box(mtlx::internals::scan_fast_only(text));
                 }
                 "clone" => {
                     std::hint::black_box(bytes.clone());

@@ -29,30 +29,53 @@
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 #![cfg_attr(not(test), deny(clippy::print_stdout, clippy::print_stderr, clippy::exit))]
+#![cfg_attr(not(test), deny(clippy::unwrap_used, clippy::expect_used, clippy::panic))]
+
+// The document model, reading and writing, definitions and validation are
+// the crate root's (every task starts there); each other capability is a
+// module whose items have that one path. See docs/architecture.md.
+mod definitions;
+mod document;
+mod source;
+mod validate;
+mod xml;
 
 pub mod connections;
-pub mod definitions;
 pub mod diagnostic;
-pub mod document;
 pub mod edit;
 pub mod export;
 pub mod library;
 pub mod shadergraph;
-pub mod source;
-pub mod synthetic;
 pub mod traverse;
 pub mod types;
-pub mod validate;
-pub mod xml;
 
-pub use definitions::{DefRef, Definitions};
-pub use diagnostic::{Code, Diagnostic, Severity};
+#[cfg(feature = "internals")]
+#[doc(hidden)]
+pub mod synthetic;
+
+pub use definitions::{Definitions, NodeDefMatch};
 pub use document::{
-    Document, EditError, Element, ElementId, ElementKind, GeomPropDef, Implementation, Input, Interface, Node, NodeDef,
-    NodeGraph, Output, Port, Position, Token, TypeDef,
+    Children, Descendants, Document, EditError, Element, ElementId, ElementKind, ElementRef, GeomPropDef,
+    Implementation, Input, Interface, Node, NodeDef, NodeGraph, Output, Port, Position, Token, TypeDef,
+    increment_name, parse_version,
 };
-pub use source::{FileId, LineCol, Origin, SourceFile, Span};
-pub use validate::validate;
+pub use source::{FileId, LineCol, LineIndex, Origin, SourceFile, Span};
+pub use validate::{is_valid, validate};
 pub use xml::{
-    ReadError, ReadOptions, WriteOptions, read_bytes, read_file, read_str, write_file, write_string, write_to,
+    ReadError, ReadOptions, WriteOptions, read_bytes, read_file, read_str, replace_file, write_file, write_string,
+    write_to,
 };
+
+/// Not part of the API: what the crate's own tests, benchmarks and
+/// examples reach inside it (behind the `internals` feature).
+#[cfg(feature = "internals")]
+#[doc(hidden)]
+pub mod internals {
+    pub use crate::export::layout::{Layout, Point, Rect};
+    pub use crate::xml::read::{read_bytes_fast, read_bytes_quick_xml, scan_fast_only};
+
+    /// The layout an SVG diagram is drawn from.
+    pub fn layout_of(diagram: &crate::export::Diagram, direction: crate::export::Direction) -> Layout {
+        crate::export::svg::layout_of(diagram, direction)
+    }
+}

@@ -102,7 +102,7 @@ pub fn import_library(library: &mut Document, part: &Document) {
         .iter()
         .filter_map(|k| part.attribute(ElementId::ROOT, k).map(|v| ((*k).to_owned(), v.to_owned())))
         .collect();
-    for child in part.child_elements(ElementId::ROOT).collect::<Vec<_>>() {
+    for child in part.children(ElementId::ROOT).collect::<Vec<_>>() {
         let name = part.name(child);
         let namespace = part.attribute(child, "namespace").or_else(|| part.attribute(ElementId::ROOT, "namespace"));
         let qualified = match namespace {

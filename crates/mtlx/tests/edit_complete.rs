@@ -106,14 +106,14 @@ fn completing_one_node_leaves_the_others() {
     let others: Vec<(String, usize)> = doc
         .all_elements()
         .filter(|&e| doc.kind(e) == ElementKind::Node && e != picture)
-        .map(|e| (doc.path(e), doc.children(e).count()))
+        .map(|e| (doc.path(e), doc.children_with_trivia(e).count()))
         .collect();
     let summary = complete_node(&mut doc, picture).unwrap();
     assert_eq!((summary.nodes_changed, summary.inputs_added), (1, 7), "{summary:?}");
     assert_eq!(attr(&doc, "picture/uaddressmode", "value"), Some("periodic"));
     for (path, children) in others {
         let id = doc.find_path(&path).unwrap();
-        assert_eq!(doc.children(id).count(), children, "{path}");
+        assert_eq!(doc.children_with_trivia(id).count(), children, "{path}");
     }
     let root = doc.root();
     assert!(complete_node(&mut doc, root).is_err(), "the document is not a node");

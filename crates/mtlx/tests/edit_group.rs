@@ -5,11 +5,11 @@
 
 use crate::support::signature::signatures;
 use crate::support::{corpus_documents, parse_with_library, read_with_library, short, standard_library};
-use mtlx::connections::Downstream;
+use mtlx::connections::Referrers;
 use mtlx::diagnostic::Code;
 use mtlx::edit::{GroupError, Grouped, flatten_all_nodegraphs, group};
-use mtlx::validate::{is_valid, validate};
-use mtlx::{DefRef, Definitions, Document, ElementId, ElementKind, ReadOptions, WriteOptions};
+use mtlx::{is_valid, validate};
+use mtlx::{ElementRef, Definitions, Document, ElementId, ElementKind, ReadOptions, WriteOptions};
 use std::collections::BTreeMap;
 
 pub const FIXTURES: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/group");
@@ -72,7 +72,7 @@ pub fn bypass_dots(doc: &mut Document, dots: &[ElementId]) {
             .iter()
             .filter_map(|&k| doc.attribute(input, k).map(|v| (k.to_owned(), v.to_owned())))
             .collect();
-        let consumers: Vec<ElementId> = Downstream::of(doc).ports_on_node(dot).collect();
+        let consumers: Vec<ElementId> = Referrers::of(doc).ports_on_node(dot).collect();
         for port in consumers {
             for k in ["nodename", "nodegraph", "output"] {
                 doc.remove_attribute(port, k).unwrap();
@@ -93,7 +93,7 @@ fn is_material(doc: &Document, n: ElementId) -> bool {
 /// of the others in document order (materials are roots and stay out).
 pub(crate) fn document_scope_sets(doc: &Document) -> Vec<(&'static str, Vec<ElementId>)> {
     let nodes: Vec<ElementId> = doc
-        .child_elements(ElementId::ROOT)
+        .children(ElementId::ROOT)
         .filter(|&e| doc.kind(e) == ElementKind::Node && !is_material(doc, e))
         .collect();
     let shaders: Vec<ElementId> =
@@ -174,7 +174,7 @@ fn grouping_inside_a_nodegraph_then_dissolving_gives_back_every_document_root() 
             let defs = Definitions::of(&original);
             original
                 .all_elements()
-                .filter(|&e| original.kind(e) == ElementKind::NodeGraph && !defs.is_functional(DefRef::local(e)))
+                .filter(|&e| original.kind(e) == ElementKind::NodeGraph && !defs.is_functional(ElementRef::local(e)))
                 .collect()
         };
         let mut reference = original.clone();
@@ -182,7 +182,7 @@ fn grouping_inside_a_nodegraph_then_dissolving_gives_back_every_document_root() 
         let want: BTreeMap<String, String> = signatures(&reread(&reference), false);
         for g in graphs {
             let nodes: Vec<ElementId> =
-                original.child_elements(g).filter(|&e| original.kind(e) == ElementKind::Node).collect();
+                original.children(g).filter(|&e| original.kind(e) == ElementKind::Node).collect();
             if nodes.is_empty() {
                 continue;
             }
@@ -269,7 +269,7 @@ fn crossing_connections_become_shared_interface_ports() {
     assert_eq!(doc.category(dots[0]), "dot");
     assert_eq!(attr(&doc, "mid_tinted_out/in", "nodegraph"), Some("mid"));
     // Interface inputs first, then nodes, then outputs.
-    let order: Vec<&str> = doc.child_elements(graph).map(|c| doc.category(c)).collect();
+    let order: Vec<&str> = doc.children(graph).map(|c| doc.category(c)).collect();
     assert_eq!(order, ["input", "multiply", "add", "separate3", "output", "output", "output", "output"]);
     assert!(errors(&reread(&doc)).is_empty(), "{:?}", errors(&reread(&doc)));
     assert!(residue(&doc).is_empty());

@@ -8,13 +8,13 @@ use crate::support::signature::signatures;
 use crate::support::{corpus_documents, read_with_library, short, standard_library};
 use mtlx::connections::Bindings;
 use mtlx::edit::{InterfaceError, publish_input, rename_port, unpublish_input};
-use mtlx::{DefRef, Definitions, Document, ElementId, ElementKind};
+use mtlx::{ElementRef, Definitions, Document, ElementId, ElementKind};
 use std::collections::BTreeMap;
 
 fn compound_graphs(doc: &Document) -> Vec<ElementId> {
     let defs = Definitions::of(doc);
     doc.all_elements()
-        .filter(|&e| doc.kind(e) == ElementKind::NodeGraph && !defs.is_functional(DefRef::local(e)))
+        .filter(|&e| doc.kind(e) == ElementKind::NodeGraph && !defs.is_functional(ElementRef::local(e)))
         .collect()
 }
 
@@ -64,7 +64,7 @@ fn interface_edits_over_the_corpus_keep_every_root() {
                     failures.extend(check(&doc, format!("publish {}", original.path(input)), &before));
                 }
             }
-            for port in original.child_elements(g) {
+            for port in original.children(g) {
                 let kind = original.kind(port);
                 let unconnected = !Bindings::of(&original, port).is_connected();
                 if kind == ElementKind::Input && unconnected && original.has_attribute(port, "value") {

@@ -100,7 +100,7 @@ fn edit_all(outputs: &mut Outputs, k: usize, original: &Document) {
     let reference = outputs.add(k, "flatten --all-nodegraphs".to_owned(), &dissolved);
     for g in compound_graphs(original) {
         let nodes: Vec<ElementId> =
-            original.child_elements(g).filter(|&e| original.kind(e) == ElementKind::Node).collect();
+            original.children(g).filter(|&e| original.kind(e) == ElementKind::Node).collect();
         if nodes.is_empty() {
             continue;
         }

@@ -9,7 +9,7 @@ use crate::edit_group::{attr, errors, fixture, reread, residue};
 use crate::support::signature::signatures;
 use crate::support::{corpus_documents, read_with_library, short, standard_library};
 use mtlx::edit::{PublishError, PublishOptions, flatten_all_nodes, publish};
-use mtlx::{DefRef, Definitions, Document, ElementId, ElementKind, Position};
+use mtlx::{ElementRef, Definitions, Document, ElementId, ElementKind, Position};
 use serde_json::Value;
 use std::collections::BTreeMap;
 use std::path::PathBuf;
@@ -37,7 +37,7 @@ fn ports(doc: &Document, nodedef: ElementId, kind: ElementKind) -> Value {
 pub(crate) fn compound_graphs(doc: &Document) -> Vec<ElementId> {
     let defs = Definitions::of(doc);
     doc.all_elements()
-        .filter(|&e| doc.kind(e) == ElementKind::NodeGraph && !defs.is_functional(DefRef::local(e)))
+        .filter(|&e| doc.kind(e) == ElementKind::NodeGraph && !defs.is_functional(ElementRef::local(e)))
         .collect()
 }
 
@@ -88,7 +88,7 @@ fn publishing_every_corpus_nodegraph_makes_materialx_interfaces_valid_and_implem
             }
             // The functional graph implements the nodedef.
             let defs = Definitions::of(&doc);
-            if defs.implementation(DefRef::local(result.nodedef), "") != Some(DefRef::local(result.graph)) {
+            if defs.implementation(ElementRef::local(result.nodedef), "") != Some(ElementRef::local(result.graph)) {
                 failures.push(format!("{} ({name}): the new graph is not the nodedef's implementation", short(path)));
             }
             let doc = reread(&doc);
@@ -234,7 +234,7 @@ fn a_graph_becomes_a_nodedef_and_a_functional_graph() {
     // Outputs: no connection left on the definition.
     assert_eq!(attr(&doc, "ND_dimmer/out", "type"), Some("color3"));
     assert_eq!(attr(&doc, "ND_dimmer/out", "nodename"), None);
-    let order: Vec<&str> = doc.child_elements(result.nodedef).map(|c| doc.name(c)).collect();
+    let order: Vec<&str> = doc.children(result.nodedef).map(|c| doc.name(c)).collect();
     assert_eq!(order, ["gain", "tone", "out", "dimmed"]);
     // The functional graph: a copy without interface inputs, naming the nodedef.
     assert_eq!(doc.path(result.graph), "NG_dimmer");
@@ -269,7 +269,7 @@ fn replacing_puts_an_instance_in_the_graphs_place() {
     assert_eq!(attr(&doc, "user/in1", "output"), Some("out"));
     assert_eq!(attr(&doc, "user/in1", "nodegraph"), None);
     assert_eq!(attr(&doc, "user/in2", "output"), Some("dimmed"));
-    assert_eq!(Definitions::of(&doc).nodedef(instance), Some(DefRef::local(result.nodedef)));
+    assert_eq!(Definitions::of(&doc).nodedef(instance), Some(ElementRef::local(result.nodedef)));
     let reread_doc = reread(&doc);
     assert!(errors(&reread_doc).is_empty(), "{:?}", errors(&reread_doc));
     // Flattened, the instance computes what the graph did.

@@ -3,7 +3,7 @@
 //! browser (Mermaid's own renderer, and the HTML page).
 
 use crate::support;
-use mtlx::export::layout::Rect;
+use mtlx::internals::Rect;
 use mtlx::export::{Diagram, DiagramOptions, Direction, EdgeKind, NodeKind, dot, html, json, mermaid, svg};
 use mtlx::{Document, ElementId};
 use quick_xml::events::Event;
@@ -265,7 +265,7 @@ fn a_cycle_is_reported_and_drawn_up_to_it() {
     let text = mermaid::render(&diagram, Direction::TD);
     assert_eq!(mermaid_edges(&text), edges(&[("[a]", "-->", "[out]"), ("[b]", "--.in1-->", "[a]")]),);
     // The layout still places everything.
-    let lay = svg::layout_of(&diagram, Direction::TD);
+    let lay = mtlx::internals::layout_of(&diagram, Direction::TD);
     assert!(lay.nodes.iter().all(|r| r.w > 0.0 && r.x.is_finite() && r.y.is_finite()));
 }
 
@@ -437,7 +437,7 @@ fn inside(inner: &Rect, outer: &Rect) -> bool {
 /// everything is inside the drawing. Checks by sweeping along x, so that
 /// large diagrams stay cheap.
 fn check_geometry(diagram: &Diagram, direction: Direction, what: &str) {
-    let lay = svg::layout_of(diagram, direction);
+    let lay = mtlx::internals::layout_of(diagram, direction);
     let mut boxes: Vec<(Rect, Option<usize>, bool)> = Vec::new();
     for (i, r) in lay.nodes.iter().enumerate() {
         assert!(r.x >= 0.0 && r.y >= 0.0 && r.x + r.w <= lay.width + 0.01 && r.y + r.h <= lay.height + 0.01, "{what}");
@@ -517,7 +517,7 @@ fn svg_layers_run_downstream() {
     let doc = read_fixture("nested.mtlx");
     let diagram = Diagram::of_document(&doc, DiagramOptions::default());
     for direction in DIRECTIONS {
-        let lay = svg::layout_of(&diagram, direction);
+        let lay = mtlx::internals::layout_of(&diagram, direction);
         for e in &diagram.edges {
             let (a, b) = (lay.nodes[e.from], lay.nodes[e.to]);
             let ok = match direction {
@@ -540,7 +540,7 @@ fn svg_of_the_interior_example_has_ports_and_no_crossings_in_a_chain() {
         assert!(text.contains(&format!(">{port}</text>")), "port {port}");
     }
     // Edges into one node arrive at distinct ports, ordered like their sources.
-    let lay = svg::layout_of(&diagram, Direction::TD);
+    let lay = mtlx::internals::layout_of(&diagram, Direction::TD);
     let target = diagram.nodes.iter().position(|n| n.path == "upstream2/multiply_by_image").unwrap();
     let mut arrivals: Vec<(f64, f64)> = diagram
         .edges

@@ -5,7 +5,7 @@
 use crate::support::signature::{digest, roots, signatures};
 use crate::support::{corpus_documents, golden, parse_with_library, read_with_library, short, standard_library};
 use mtlx::edit::{FlattenError, Flattener, flatten_all_nodegraphs, flatten_all_nodes, flatten_node, flatten_nodegraph};
-use mtlx::{DefRef, Definitions, Document, ElementId, ElementKind, ReadOptions, WriteOptions};
+use mtlx::{ElementRef, Definitions, Document, ElementId, ElementKind, ReadOptions, WriteOptions};
 use std::collections::BTreeMap;
 
 const FIXTURES: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/flatten");
@@ -27,9 +27,9 @@ fn reread(doc: &Document) -> Document {
 /// Asserts that `doc`, written out and read back, validates without errors.
 fn assert_reads_back_valid(doc: &Document) {
     let doc = reread(doc);
-    let errors: Vec<String> = mtlx::validate::validate(&doc)
+    let errors: Vec<String> = mtlx::validate(&doc)
         .into_iter()
-        .filter(|d| d.severity == mtlx::Severity::Error)
+        .filter(|d| d.severity == mtlx::diagnostic::Severity::Error)
         .map(|d| d.to_string())
         .collect();
     assert!(errors.is_empty(), "{errors:#?}");
@@ -49,12 +49,12 @@ fn graph_implemented_nodes(doc: &Document) -> Vec<String> {
     let mut out = Vec::new();
     let mut stack = vec![ElementId::ROOT];
     while let Some(scope) = stack.pop() {
-        for c in doc.child_elements(scope) {
+        for c in doc.children(scope) {
             match doc.kind(c) {
-                ElementKind::NodeGraph if !defs.is_functional(DefRef::local(c)) => stack.push(c),
+                ElementKind::NodeGraph if !defs.is_functional(ElementRef::local(c)) => stack.push(c),
                 // Material nodes at document scope are roots, kept as they are.
                 ElementKind::Node if scope == ElementId::ROOT && doc.attribute(c, "type") == Some("material") => {}
-                ElementKind::Node if defs.node_graph_implementation(DefRef::local(c)).is_some() => {
+                ElementKind::Node if defs.node_graph_implementation(ElementRef::local(c)).is_some() => {
                     out.push(doc.path(c))
                 }
                 _ => {}
@@ -80,7 +80,7 @@ fn residue(doc: &Document) -> Vec<String> {
 fn compound_graphs(doc: &Document) -> Vec<String> {
     let defs = Definitions::of(doc);
     doc.all_elements()
-        .filter(|&e| doc.kind(e) == ElementKind::NodeGraph && !defs.is_functional(DefRef::local(e)))
+        .filter(|&e| doc.kind(e) == ElementKind::NodeGraph && !defs.is_functional(ElementRef::local(e)))
         .map(|e| doc.path(e))
         .collect()
 }
@@ -489,7 +489,7 @@ fn a_functional_graph_nested_in_a_definition_implements_its_nodedef_everywhere()
     let doc = reread(&doc);
     assert_eq!(graph_implemented_nodes(&doc), Vec::<String>::new());
     let multiplies: Vec<ElementId> =
-        doc.child_elements(ElementId::ROOT).filter(|&c| doc.category(c) == "multiply").collect();
+        doc.children(ElementId::ROOT).filter(|&c| doc.category(c) == "multiply").collect();
     assert_eq!(multiplies.len(), 2);
     let last = doc.name(multiplies[1]);
     assert_eq!(attr(&doc, "result", "nodename"), Some(last));

@@ -69,7 +69,7 @@ fn many_inputs_on_one_node_stay_fast_to_find() {
     for i in (0..n).step_by(997) {
         assert!(doc.child(node, &format!("in{i}")).is_some());
     }
-    assert_eq!(doc.child_elements(node).count(), n);
+    assert_eq!(doc.children(node).count(), n);
 }
 
 #[test]

@@ -43,7 +43,7 @@ fn directives(doc: &Document) -> Vec<ElementId> {
 /// The top-level elements brought in through `directive`, directly or
 /// through the directives it brought.
 fn brought_by(doc: &Document, directive: ElementId) -> Vec<String> {
-    doc.children(ElementId::ROOT)
+    doc.children_with_trivia(ElementId::ROOT)
         .filter(|&c| c != directive && !doc.kind(c).is_trivia())
         .filter(|&c| std::iter::successors(doc.included_by(c), |&d| doc.included_by(d)).any(|d| d == directive))
         .map(|c| doc.name(c).to_owned())
@@ -145,7 +145,7 @@ fn both_readers_read_a_file_once() {
     for relative in ["diamond/a.mtlx", "spellings/main.mtlx"] {
         let path = fixture(relative);
         let bytes = std::fs::read(&path).unwrap();
-        let quick = mtlx::xml::read::read_bytes_quick_xml(bytes, &path, &ReadOptions::default())
+        let quick = mtlx::internals::read_bytes_quick_xml(bytes, &path, &ReadOptions::default())
             .unwrap_or_else(|e| panic!("{relative}: {e}"));
         assert_eq!(paths(&quick), paths(&read_ok(relative)), "{relative}");
     }

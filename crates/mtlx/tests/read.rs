@@ -185,7 +185,7 @@ fn writing_follows_materialx_layout() {
     assert_eq!(doc.attribute(file, "value"), Some("grid.<UDIM>.png"));
     let graph = doc.find_path("graph").unwrap();
     assert_eq!(doc.attribute(graph, "doc"), Some("single 'quoted' <b>"));
-    let kinds: Vec<ElementKind> = doc.children(ElementId::ROOT).map(|c| doc.kind(c)).collect();
+    let kinds: Vec<ElementKind> = doc.children_with_trivia(ElementId::ROOT).map(|c| doc.kind(c)).collect();
     assert_eq!(
         kinds,
         [
@@ -203,7 +203,7 @@ fn writing_follows_materialx_layout() {
 fn duplicate_names_are_kept_and_flagged() {
     let text = "<materialx version=\"1.39\">\n  <constant name=\"c\" type=\"float\" value=\"1\" />\n  <constant name=\"c\" type=\"float\" value=\"2\" />\n</materialx>\n";
     let doc = read_str(text, "dup.mtlx", &ReadOptions::default()).unwrap();
-    let both: Vec<ElementId> = doc.child_elements(ElementId::ROOT).collect();
+    let both: Vec<ElementId> = doc.children(ElementId::ROOT).collect();
     assert_eq!(both.len(), 2);
     assert!(!doc.is_duplicate(both[0]));
     assert!(doc.is_duplicate(both[1]));
@@ -224,7 +224,7 @@ fn includes_relative_and_nested() {
     // The included root's colorspace passes to what it brings in.
     assert_eq!(doc.attribute(nodedef, "colorspace"), Some("acescg"));
     // Elements sit where their directive was: before it, in document order.
-    let order: Vec<String> = doc.child_elements(ElementId::ROOT).map(|c| doc.name(c).to_owned()).collect();
+    let order: Vec<String> = doc.children(ElementId::ROOT).map(|c| doc.name(c).to_owned()).collect();
     assert_eq!(order, ["ND_tint_color3", "tinted", "from_outer", "from_inner", "out"]);
     let (file, at) = doc.location(inner).unwrap();
     assert!(file.ends_with("nested/inner.mtlx"));
@@ -323,7 +323,7 @@ fn attribute_origins_are_the_raw_values_as_written() {
         String::from_utf8(doc.file(origin.file).text()[origin.span.range()].to_vec()).unwrap()
     };
     let fast = read_str(text, path, &ReadOptions::default()).unwrap();
-    let quick = mtlx::xml::read::read_bytes_quick_xml(text.as_bytes().to_vec(), path, &ReadOptions::default()).unwrap();
+    let quick = mtlx::internals::read_bytes_quick_xml(text.as_bytes().to_vec(), path, &ReadOptions::default()).unwrap();
     for doc in [&fast, &quick] {
         let c = doc.child(doc.root(), "c").unwrap();
         for (_, attr, written) in expected {
@@ -357,7 +357,7 @@ fn name_origins_are_the_names_as_written() {
                 </nodegraph>\n</materialx>\n";
     let path = Path::new("names.mtlx");
     let fast = read_str(text, path, &ReadOptions::default()).unwrap();
-    let quick = mtlx::xml::read::read_bytes_quick_xml(text.as_bytes().to_vec(), path, &ReadOptions::default()).unwrap();
+    let quick = mtlx::internals::read_bytes_quick_xml(text.as_bytes().to_vec(), path, &ReadOptions::default()).unwrap();
     for doc in [&fast, &quick] {
         for path in ["g", "g/sum", "g/sum/in1"] {
             let id = doc.find_path(path).unwrap();

@@ -5,7 +5,7 @@
 
 use crate::read_paths::{dump, options};
 use mtlx::synthetic::{SyntheticSpec, generate};
-use mtlx::xml::read::read_bytes_fast;
+use mtlx::internals::read_bytes_fast;
 use mtlx::{Document, ReadError, ReadOptions, read_file};
 use std::path::{Path, PathBuf};
 

@@ -3,7 +3,7 @@
 //! documents, where the fast path may only decline or agree.
 
 use crate::support;
-use mtlx::xml::read::{read_bytes_fast, read_bytes_quick_xml};
+use mtlx::internals::{read_bytes_fast, read_bytes_quick_xml};
 use mtlx::{Document, ReadOptions, WriteOptions, write_string};
 use proptest::prelude::*;
 use std::fmt::Write as _;
@@ -39,7 +39,7 @@ pub(crate) fn dump(doc: &Document) -> String {
             let span = doc.attribute_origin(id, k).map(|o| (o.file.index(), o.span.range()));
             writeln!(out, "{:depth$}  @{k}={v:?} {span:?}", "").unwrap();
         }
-        let children: Vec<_> = doc.children(id).collect();
+        let children: Vec<_> = doc.children_with_trivia(id).collect();
         for &c in children.iter().rev() {
             stack.push((c, depth + 1));
         }
@@ -298,7 +298,7 @@ fn repeated_sibling_names_are_flagged_however_they_are_named() {
         let text = format!("<materialx version=\"1.39\">{body}</materialx>");
         let doc = mtlx::read_str(&text, path, &options()).unwrap();
         let g = doc.child(doc.root(), "g").unwrap();
-        let flagged = doc.child_elements(g).filter(|&c| doc.is_duplicate(c)).count();
+        let flagged = doc.children(g).filter(|&c| doc.is_duplicate(c)).count();
         assert_eq!(flagged, duplicates, "{body}");
         compare(text.as_bytes(), path);
     }
@@ -321,7 +321,7 @@ fn names_repeated_across_an_include_are_flagged() {
     )
     .unwrap();
     let doc = mtlx::read_file(&main, &options()).unwrap();
-    let flagged: Vec<bool> = doc.child_elements(doc.root()).map(|c| doc.is_duplicate(c)).collect();
+    let flagged: Vec<bool> = doc.children(doc.root()).map(|c| doc.is_duplicate(c)).collect();
     // X, X (included), Y (included), the directive, Y.
     assert_eq!(flagged.iter().filter(|&&f| f).count(), 2, "{flagged:?}");
 }

@@ -3,7 +3,7 @@
 
 use crate::support::{corpus_documents, golden, read_with_library, short, standard_library};
 use mtlx::shadergraph::{PublicKind, ShaderGraph, TARGET, renderable_elements, shader_graph};
-use mtlx::{DefRef, Definitions, ElementKind};
+use mtlx::{ElementRef, Definitions, ElementKind};
 use std::collections::BTreeSet;
 
 fn materialx_view(graph: &ShaderGraph) -> BTreeSet<String> {
@@ -109,7 +109,7 @@ fn corpus_graphs_are_flat_and_ordered() {
                     }
                 }
                 let Some(nd) = node.nodedef.as_deref() else { continue };
-                let nd = defs.nodedef_named(DefRef::local(doc.root()), nd).expect("the nodedef named exists");
+                let nd = defs.nodedef_named(ElementRef::local(doc.root()), nd).expect("the nodedef named exists");
                 let implementation = defs.implementation(nd, TARGET);
                 assert!(
                     implementation.is_none_or(|i| i.element(&doc).kind() != ElementKind::NodeGraph),

@@ -3,7 +3,7 @@
 
 use crate::support;
 use mtlx::diagnostic::Code;
-use mtlx::validate::{is_valid, validate};
+use mtlx::{is_valid, validate};
 use std::collections::BTreeSet;
 
 /// Corpus documents MaterialX 1.39.5 accepts that break a stricter rule of
@@ -178,7 +178,7 @@ fn every_fixture_reports_its_rule_where_it_is_broken() {
             let all: Vec<String> = diagnostics.iter().map(|d| format!("  {d} (line {:?})", d.line())).collect();
             failures.push(format!("{name}: expected {code} on {element:?} at line {line}; got\n{}", all.join("\n")));
         }
-        assert_eq!(is_valid(&diagnostics), code.severity() == mtlx::Severity::Warning, "{name}");
+        assert_eq!(is_valid(&diagnostics), code.severity() == mtlx::diagnostic::Severity::Warning, "{name}");
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
@@ -252,7 +252,7 @@ struct Mutation {
 }
 
 use mtlx::connections::{Source, connection};
-use mtlx::document::{ElementId, ElementKind, Position};
+use mtlx::{ElementId, ElementKind, Position};
 
 fn written(doc: &mtlx::Document) -> String {
     mtlx::write_string(doc, &mtlx::WriteOptions { inline_includes: true })
@@ -372,7 +372,7 @@ const MUTATIONS: &[Mutation] = &[
     Mutation {
         name: "duplicate sibling name",
         apply: |doc| {
-            let node = doc.child_elements(doc.root()).find(|&e| doc.kind(e) == ElementKind::Node)?;
+            let node = doc.children(doc.root()).find(|&e| doc.kind(e) == ElementKind::Node)?;
             let name = doc.name(node).to_owned();
             let mut doc = doc.clone();
             let root = doc.root();
@@ -510,7 +510,7 @@ fn mutated_corpus_documents_are_rejected() {
                     errors.join("\n")
                 ));
             }
-            if mutation.materialx != MaterialX::Silent || mutation.expect.severity() == mtlx::Severity::Error {
+            if mutation.materialx != MaterialX::Silent || mutation.expect.severity() == mtlx::diagnostic::Severity::Error {
                 // Every mutation breaks a rule that is an error, whatever MaterialX says.
                 assert!(!is_valid(&diagnostics), "{} on {} validates", mutation.name, support::short(path));
             }

@@ -3,7 +3,7 @@
 use crate::args::{InfoArgs, TextOrJson};
 use crate::common::{CliResult, Outcome};
 use crate::output::{print, print_json};
-use mtlx::{DefRef, Definitions, Document, ElementKind};
+use mtlx::{ElementRef, Definitions, Document, ElementKind};
 use serde_json::{Value, json};
 
 pub fn run(args: InfoArgs) -> CliResult {
@@ -53,11 +53,11 @@ fn summarise(doc: &Document) -> Value {
     }
     let mut nodegraphs = Vec::new();
     for g in doc.all_elements().filter(|&e| doc.kind(e) == ElementKind::NodeGraph) {
-        let functional = defs.is_functional(DefRef::local(g));
+        let functional = defs.is_functional(ElementRef::local(g));
         nodegraphs.push(json!({
             "path": doc.path(g),
             "kind": if functional { "functional" } else { "compound" },
-            "nodedef": defs.nodegraph_nodedef(DefRef::local(g)).map(|nd| nd.element(doc).name()),
+            "nodedef": defs.nodegraph_nodedef(ElementRef::local(g)).map(|nd| nd.element(doc).name()),
         }));
     }
     json!({

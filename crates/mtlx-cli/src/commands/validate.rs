@@ -246,7 +246,7 @@ mod tests {
             (0..20).map(|i| format!("  <nodegraph name=\"g{i}\" />\n")).collect::<String>()
         );
         let doc = mtlx::read_str(&text, "related.mtlx", &mtlx::ReadOptions::default()).unwrap();
-        let graphs: Vec<_> = doc.children(doc.root()).collect();
+        let graphs: Vec<_> = doc.children_with_trivia(doc.root()).collect();
         let mut d = Diagnostic::new(&doc, Code::Cycle, graphs[0], "a cycle");
         for &g in &graphs[1..] {
             d = d.with_label(&doc, g, "on the cycle");

@@ -23,10 +23,10 @@
 //! same way as top-level ones (MaterialX looks some names up at document
 //! scope only; for graphs at document scope the two agree).
 //!
-//! [`Downstream::ports_fed_by_node`] is the inverse: every port whose
+//! [`Referrers::ports_fed_by_node`] is the inverse: every port whose
 //! connected node is a given node, found through the connection index.
 
-use super::{Downstream, PortBinding, RefKind, port_scope};
+use super::{Referrers, PortBinding, RefKind, port_scope};
 use crate::document::{Document, ElementId, ElementKind};
 
 fn nonempty<'a>(doc: &'a Document, id: ElementId, key: &str) -> Option<&'a str> {
@@ -110,7 +110,7 @@ fn connected_output(doc: &Document, binding: &PortBinding<'_>, scope: ElementId)
     found.or_else(|| doc.child_of_kind(ElementId::ROOT, output_name?, ElementKind::Output))
 }
 
-impl<'a> Downstream<'a> {
+impl<'a> Referrers<'a> {
     /// Every port whose [`connected_node`] is `node`, ordered by element id
     /// (document order for a document as read): the ports naming it by
     /// `nodename` (node inputs, nodegraph outputs and interface inputs, and
@@ -275,7 +275,7 @@ mod tests {
     #[test]
     fn ports_fed_by_node_invert_connected_node() {
         let doc = doc();
-        let index = Downstream::of(&doc);
+        let index = Referrers::of(&doc);
         let paths = |node: &str| -> Vec<String> {
             let id = doc.find_path(node).unwrap();
             index.ports_fed_by_node(id).into_iter().map(|p| doc.path(p)).collect()

@@ -29,7 +29,7 @@
 //! [`connected_node`] follows a port through nodegraph boundaries to the
 //! node that feeds it: the relation upstream traversal walks.
 //!
-//! [`Downstream`] is the reverse: the ports that refer to an element. Its
+//! [`Referrers`] is the reverse: the ports that refer to an element. Its
 //! index is built once per document and kept right by every edit (see
 //! `index`).
 
@@ -38,9 +38,10 @@ mod index;
 
 pub use feed::connected_node;
 pub(crate) use index::is_binding_attribute;
-pub use index::{BINDING_ATTRIBUTES, ConnectionIndex, RefKind};
+pub(crate) use index::{BINDING_ATTRIBUTES, ConnectionIndex};
+pub use index::RefKind;
 
-use crate::definitions::{DefRef, Definitions};
+use crate::definitions::{ElementRef, Definitions};
 use crate::document::{Document, ElementId, ElementKind, Sym};
 
 /// What a port is connected to.
@@ -70,7 +71,7 @@ pub enum Source {
         /// The enclosing nodegraph.
         graph: ElementId,
         /// The interface input.
-        input: DefRef,
+        input: ElementRef,
     },
     /// A document-scope `<output>` named by a bare `output` attribute.
     DocumentOutput {
@@ -296,15 +297,15 @@ pub(crate) fn connection_in<'a>(
 /// The interface input `name` of graph element `graph`: its own `<input>`,
 /// or for a functional graph the active input of its nodedef. The document
 /// has no interface.
-pub fn interface_input(doc: &Document, graph: ElementId, name: &str) -> Option<DefRef> {
+pub fn interface_input(doc: &Document, graph: ElementId, name: &str) -> Option<ElementRef> {
     if doc.kind(graph) != ElementKind::NodeGraph {
         return None;
     }
     if let Some(own) = doc.child_of_kind(graph, name, ElementKind::Input) {
-        return Some(DefRef::local(own));
+        return Some(ElementRef::local(own));
     }
     let defs = Definitions::of(doc);
-    let nodedef = defs.nodegraph_nodedef(DefRef::local(graph))?;
+    let nodedef = defs.nodegraph_nodedef(ElementRef::local(graph))?;
     defs.active_input(nodedef, name)
 }
 
@@ -374,15 +375,15 @@ impl Bindings {
 /// The ports that refer to elements of one document, through its
 /// [`ConnectionIndex`].
 #[derive(Copy, Clone)]
-pub struct Downstream<'a> {
+pub struct Referrers<'a> {
     doc: &'a Document,
     index: &'a ConnectionIndex,
 }
 
-impl<'a> Downstream<'a> {
+impl<'a> Referrers<'a> {
     /// The downstream view of `doc` (its index is built on first use).
-    pub fn of(doc: &'a Document) -> Downstream<'a> {
-        Downstream { doc, index: doc.connection_index() }
+    pub fn of(doc: &'a Document) -> Referrers<'a> {
+        Referrers { doc, index: doc.connection_index() }
     }
 
     /// The ports whose binding of kind `kind` names `name` in `scope`, in
@@ -428,7 +429,7 @@ impl<'a> Downstream<'a> {
         let doc = self.doc;
         let graph = doc.parent(input).unwrap_or(ElementId::ROOT);
         self.referring(graph, RefKind::Interface, doc.name(input)).iter().copied().filter(move |&p| {
-            resolves_to(doc, p, |s| matches!(s, Source::Interface { input: i, .. } if i == DefRef::local(input)))
+            resolves_to(doc, p, |s| matches!(s, Source::Interface { input: i, .. } if i == ElementRef::local(input)))
         })
     }
 

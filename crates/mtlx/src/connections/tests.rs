@@ -63,7 +63,7 @@ fn every_kind_of_binding_resolves() {
     assert_eq!(c("outer/mul/in1"), Some(Source::Node { node: id(&doc, "outer/img"), output: None }));
     assert_eq!(
         c("outer/mul/in2"),
-        Some(Source::Interface { graph: id(&doc, "outer"), input: DefRef::local(id(&doc, "outer/scale")) })
+        Some(Source::Interface { graph: id(&doc, "outer"), input: ElementRef::local(id(&doc, "outer/scale")) })
     );
     // An interface input of a nested graph is fed from the enclosing scope.
     assert_eq!(c("outer/inner/src"), Some(Source::Node { node: id(&doc, "outer/mul"), output: None }));
@@ -89,7 +89,7 @@ fn dangling_bindings_say_what_is_missing() {
 #[test]
 fn downstream_queries_find_every_kind_of_link() {
     let doc = doc();
-    let down = Downstream::of(&doc);
+    let down = Referrers::of(&doc);
     let paths = |ids: Vec<ElementId>| ids.into_iter().map(|i| doc.path(i)).collect::<Vec<_>>();
     assert_eq!(paths(down.ports_on_node(id(&doc, "outer/img")).collect()), ["outer/mul/in1"]);
     assert_eq!(paths(down.ports_on_node(id(&doc, "outer/mul")).collect()), ["outer/inner/src"]);
@@ -109,28 +109,28 @@ fn the_index_stays_right_across_edits() {
     let in1 = id(&doc, "outer/mul/in1");
     // Re-point a binding.
     doc.set_attribute(in1, "nodename", "inner").unwrap();
-    assert_eq!(Downstream::of(&doc).ports_on_node(img).count(), 0);
+    assert_eq!(Referrers::of(&doc).ports_on_node(img).count(), 0);
     doc.set_attribute(in1, "nodename", "img").unwrap();
-    assert_eq!(Downstream::of(&doc).ports_on_node(img).collect::<Vec<_>>(), vec![in1]);
+    assert_eq!(Referrers::of(&doc).ports_on_node(img).collect::<Vec<_>>(), vec![in1]);
     // A renamed target no longer matches; renaming back restores it.
     doc.rename(img, "picture").unwrap();
-    assert_eq!(Downstream::of(&doc).ports_on_node(img).count(), 0);
+    assert_eq!(Referrers::of(&doc).ports_on_node(img).count(), 0);
     doc.rename(img, "img").unwrap();
-    assert_eq!(Downstream::of(&doc).ports_on_node(img).count(), 1);
+    assert_eq!(Referrers::of(&doc).ports_on_node(img).count(), 1);
     // A new port is found once it has a binding.
     let outer = id(&doc, "outer");
     let n = doc.add_element(outer, "add", "extra", Position::Last).unwrap();
     let i = doc.add_element(n, "input", "in1", Position::Last).unwrap();
     doc.set_attribute(i, "type", "color3").unwrap();
     doc.set_attribute(i, "nodename", "img").unwrap();
-    assert_eq!(Downstream::of(&doc).ports_on_node(img).count(), 2);
+    assert_eq!(Referrers::of(&doc).ports_on_node(img).count(), 2);
     // Removing the consumer removes its port.
     doc.remove(n).unwrap();
-    assert_eq!(Downstream::of(&doc).ports_on_node(img).count(), 1);
+    assert_eq!(Referrers::of(&doc).ports_on_node(img).count(), 1);
     // Moving the consumer out of scope: its nodename now names nothing there.
     let mul = id(&doc, "outer/mul");
     doc.move_element(mul, ElementId::ROOT, Position::Last).unwrap();
-    assert_eq!(Downstream::of(&doc).ports_on_node(img).count(), 0);
+    assert_eq!(Referrers::of(&doc).ports_on_node(img).count(), 0);
     // The index equals a fresh build.
     let fresh = crate::connections::ConnectionIndex::build(&doc);
     for p in doc.all_elements() {
@@ -230,7 +230,7 @@ fn a_key_with_several_ports_keeps_them_in_order_across_edits() {
     );
     let src = id(&doc, "src");
     let [a, b, c] = ["a/in1", "b/in1", "c/in1"].map(|p| id(&doc, p));
-    let on_src = |doc: &Document| Downstream::of(doc).ports_on_node(src).collect::<Vec<_>>();
+    let on_src = |doc: &Document| Referrers::of(doc).ports_on_node(src).collect::<Vec<_>>();
     assert_eq!(on_src(&doc), [a, b, c]);
     // The first port leaves, and comes back in front of the others.
     doc.set_attribute(a, "nodename", "other").unwrap();
@@ -311,7 +311,7 @@ fn a_rebinding_is_the_sequence_of_edits_it_stands_for() {
         assert_index_fresh(&rebound);
     }
     let img = id(&rebound, "outer/img");
-    assert_eq!(Downstream::of(&rebound).ports_on_node(img).count(), 1, "only mul/in1 reads img once in2 holds a value");
+    assert_eq!(Referrers::of(&rebound).ports_on_node(img).count(), 1, "only mul/in1 reads img once in2 holds a value");
     let p = id(&rebound, port);
     assert!(rebound.rebind(p, &[], &[("name", "other")]).is_err(), "a rebinding never renames");
 }

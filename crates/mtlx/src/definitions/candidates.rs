@@ -12,7 +12,7 @@
 //! and on the data library, so the cache is stamped with the revisions of
 //! the document and of its library and emptied when either differs.
 
-use super::DefRef;
+use super::ElementRef;
 use crate::document::Document;
 use rustc_hash::FxHashMap;
 use std::hash::BuildHasher;
@@ -65,7 +65,7 @@ struct Entry {
     node_type: Box<str>,
     version: Box<str>,
     target: Box<str>,
-    survivors: Arc<[DefRef]>,
+    survivors: Arc<[ElementRef]>,
 }
 
 impl Entry {
@@ -136,8 +136,8 @@ impl CandidateCache {
         doc: &Document,
         key: &CandidateKey<'_>,
         target: &str,
-        compute: impl FnOnce() -> Vec<DefRef>,
-    ) -> Arc<[DefRef]> {
+        compute: impl FnOnce() -> Vec<ElementRef>,
+    ) -> Arc<[ElementRef]> {
         let stamp = Stamp::of(doc);
         let hash = hash_value(key, target);
         if let Ok(contents) = self.contents.read() {
@@ -148,7 +148,7 @@ impl CandidateCache {
                 }
             }
         }
-        let survivors: Arc<[DefRef]> = compute().into();
+        let survivors: Arc<[ElementRef]> = compute().into();
         // A poisoned lock only loses the caching, never the answer.
         if let Ok(mut contents) = self.contents.write() {
             if contents.stamp != stamp {

@@ -83,11 +83,6 @@ impl DefinitionIndex {
     pub fn implementation_naming_graph(&self, graph: &str) -> Option<ElementId> {
         self.implementation_by_graph.get(graph).copied()
     }
-
-    /// Every node category with at least one nodedef.
-    pub fn categories(&self) -> impl Iterator<Item = &str> {
-        self.nodedefs_by_node.keys().map(String::as_str)
-    }
 }
 
 /// The definition elements ([`Document::is_definition`]), in document

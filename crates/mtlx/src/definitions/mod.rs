@@ -18,7 +18,7 @@
 //! resolving every node of a document is linear.
 //!
 //! Definitions can live in the document or in its data library; a
-//! [`DefRef`] says which.
+//! [`ElementRef`] says which.
 
 mod candidates;
 mod index;
@@ -29,38 +29,8 @@ pub(crate) use candidates::CandidateKey;
 pub(crate) use candidates::same as same_str;
 use std::sync::Arc;
 
-use crate::document::{Document, Element, ElementId, ElementKind, Sym};
-
-/// An element of a document or of its data library.
-#[derive(Copy, Clone, PartialEq, Eq, Hash, Debug, PartialOrd, Ord)]
-pub struct DefRef {
-    /// Whether the element belongs to the data library.
-    pub in_library: bool,
-    /// The element's id in its document.
-    pub id: ElementId,
-}
-
-impl DefRef {
-    /// An element of the document itself.
-    pub fn local(id: ElementId) -> DefRef {
-        DefRef { in_library: false, id }
-    }
-
-    /// An element of the data library.
-    pub fn library(id: ElementId) -> DefRef {
-        DefRef { in_library: true, id }
-    }
-
-    /// The document the element lives in: `doc` or its library.
-    pub fn doc(self, doc: &Document) -> &Document {
-        if self.in_library { doc.library().unwrap_or(doc) } else { doc }
-    }
-
-    /// A view of the element.
-    pub fn element<'a>(self, doc: &'a Document) -> Element<'a> {
-        self.doc(doc).element(self.id)
-    }
-}
+pub(crate) use crate::document::ElementRef;
+use crate::document::{Document, ElementId, ElementKind, Sym};
 
 /// The definition layer of one document: look-ups through its own index and
 /// its library's.
@@ -89,7 +59,7 @@ pub(crate) struct NodeFacts<'k> {
 #[derive(Copy, Clone, PartialEq, Eq, Debug)]
 pub struct NodeDefMatch {
     /// The nodedef.
-    pub nodedef: DefRef,
+    pub nodedef: ElementRef,
     /// False when only a rough match was found (every check but the inputs).
     pub exact: bool,
 }
@@ -123,7 +93,7 @@ impl<'a> Definitions<'a> {
     /// A top-level element of kind `kind` called `name`, as MaterialX's
     /// `resolveNameReference` from `context`: the qualified name first, then
     /// the plain one; the data library before the document.
-    pub fn resolve_top_level(self, context: DefRef, name: &str, kind: ElementKind) -> Option<DefRef> {
+    pub fn resolve_top_level(self, context: ElementRef, name: &str, kind: ElementKind) -> Option<ElementRef> {
         if name.is_empty() {
             return None;
         }
@@ -132,38 +102,38 @@ impl<'a> Definitions<'a> {
         for n in names {
             if let Some(lib) = self.lib_doc() {
                 if let Some(id) = lib.child_of_kind(ElementId::ROOT, n, kind) {
-                    return Some(DefRef::library(id));
+                    return Some(ElementRef::library(id));
                 }
             }
             if let Some(id) = self.doc.child_of_kind(ElementId::ROOT, n, kind) {
-                return Some(DefRef::local(id));
+                return Some(ElementRef::local(id));
             }
         }
         None
     }
 
     /// The nodedef called `name` (qualified from `context`).
-    pub fn nodedef_named(self, context: DefRef, name: &str) -> Option<DefRef> {
+    pub fn nodedef_named(self, context: ElementRef, name: &str) -> Option<ElementRef> {
         self.resolve_top_level(context, name, ElementKind::NodeDef)
     }
 
     /// Every nodedef for node category `category` (an exact key: pass a
     /// qualified name for namespaced definitions), library first.
-    pub fn nodedefs_for(self, category: &str) -> impl Iterator<Item = DefRef> + 'a {
+    pub fn nodedefs_for(self, category: &str) -> impl Iterator<Item = ElementRef> + 'a {
         let lib = self.lib.map(|l| l.nodedefs_for(category)).unwrap_or(&[]);
         let own = self.own.nodedefs_for(category);
-        lib.iter().map(|&id| DefRef::library(id)).chain(own.iter().map(|&id| DefRef::local(id)))
+        lib.iter().map(|&id| ElementRef::library(id)).chain(own.iter().map(|&id| ElementRef::local(id)))
     }
 
     /// The nodedef of a node in the document, as `Node::getNodeDef()`.
-    pub fn nodedef(self, node: ElementId) -> Option<DefRef> {
-        self.nodedef_match(DefRef::local(node), "", false).map(|m| m.nodedef)
+    pub fn nodedef(self, node: ElementId) -> Option<ElementRef> {
+        self.nodedef_match(ElementRef::local(node), "", false).map(|m| m.nodedef)
     }
 
     /// The nodedef of a node (in the document or the library), for `target`
     /// ("" for any), accepting a rough match when `allow_rough` is set (as
     /// MaterialX's validation does).
-    pub fn nodedef_match(self, node: DefRef, target: &str, allow_rough: bool) -> Option<NodeDefMatch> {
+    pub fn nodedef_match(self, node: ElementRef, target: &str, allow_rough: bool) -> Option<NodeDefMatch> {
         let ndoc = node.doc(self.doc);
         let nodedef = ndoc.attribute(node.id, "nodedef").filter(|n| !n.is_empty());
         if let Some(name) = nodedef {
@@ -182,7 +152,7 @@ impl<'a> Definitions<'a> {
     /// caller has read already.
     pub(crate) fn nodedef_match_with(
         self,
-        node: DefRef,
+        node: ElementRef,
         facts: NodeFacts<'_>,
         target: &str,
         allow_rough: bool,
@@ -197,13 +167,13 @@ impl<'a> Definitions<'a> {
     /// The nodedefs that pass every check of [`Definitions::nodedef_match`]
     /// but the exact input match, for a node of `facts` (its `nodedef`
     /// attribute aside), in resolution order; cached in the index.
-    pub(crate) fn candidates(self, node: DefRef, facts: NodeFacts<'_>, target: &str) -> Arc<[DefRef]> {
+    pub(crate) fn candidates(self, node: ElementRef, facts: NodeFacts<'_>, target: &str) -> Arc<[ElementRef]> {
         self.candidates_for(&self.candidate_key(node, facts), target)
     }
 
     /// What [`Definitions::candidates`] depends on besides the target, for
     /// a node of `facts` (its `nodedef` attribute aside).
-    pub(crate) fn candidate_key<'k>(self, node: DefRef, facts: NodeFacts<'k>) -> CandidateKey<'k>
+    pub(crate) fn candidate_key<'k>(self, node: ElementRef, facts: NodeFacts<'k>) -> CandidateKey<'k>
     where
         'a: 'k,
     {
@@ -216,13 +186,13 @@ impl<'a> Definitions<'a> {
     }
 
     /// [`Definitions::candidates`] by key, for `target` ("" for any).
-    pub(crate) fn candidates_for(self, key: &CandidateKey<'_>, target: &str) -> Arc<[DefRef]> {
+    pub(crate) fn candidates_for(self, key: &CandidateKey<'_>, target: &str) -> Arc<[ElementRef]> {
         self.own.candidates.get_or_compute(self.doc, key, target, || self.node_independent_candidates(key, target))
     }
 
     /// The first of `candidates` whose inputs `node`'s match exactly, else
     /// (when `allow_rough`) the first one, as a rough match.
-    pub(crate) fn best_match(self, node: DefRef, candidates: &[DefRef], allow_rough: bool) -> Option<NodeDefMatch> {
+    pub(crate) fn best_match(self, node: ElementRef, candidates: &[ElementRef], allow_rough: bool) -> Option<NodeDefMatch> {
         let mut rough = None;
         for &nd in candidates {
             if !self.inputs_match_exactly(node, nd) {
@@ -252,10 +222,10 @@ impl<'a> Definitions<'a> {
     /// The candidate nodedefs for `key`, in resolution order (qualified
     /// category, then plain; library first), that pass every check but the
     /// exact input match: target, version and output type.
-    fn node_independent_candidates(self, key: &CandidateKey<'_>, target: &str) -> Vec<DefRef> {
+    fn node_independent_candidates(self, key: &CandidateKey<'_>, target: &str) -> Vec<ElementRef> {
         let qualified = key.namespace.map(|ns| format!("{ns}:{}", key.category));
         let plain = self.nodedefs_for(key.category);
-        let candidates: Box<dyn Iterator<Item = DefRef>> = match &qualified {
+        let candidates: Box<dyn Iterator<Item = ElementRef>> = match &qualified {
             Some(q) => Box::new(self.nodedefs_for(q).chain(plain)),
             None => Box::new(plain),
         };
@@ -271,7 +241,7 @@ impl<'a> Definitions<'a> {
 
     /// `NodeDef::isVersionCompatible`: the same version, or no version asked
     /// for and the nodedef is the default version.
-    fn version_compatible(self, nodedef: DefRef, version: &str) -> bool {
+    fn version_compatible(self, nodedef: ElementRef, version: &str) -> bool {
         let d = nodedef.doc(self.doc);
         let nd_version = d.attribute(nodedef.id, "version").unwrap_or("");
         if nd_version == version {
@@ -282,13 +252,13 @@ impl<'a> Definitions<'a> {
 
     /// `hasExactInputMatch`: every input of the node exists among the
     /// nodedef's active inputs with the same type.
-    pub fn inputs_match_exactly(self, node: DefRef, nodedef: DefRef) -> bool {
+    pub fn inputs_match_exactly(self, node: ElementRef, nodedef: ElementRef) -> bool {
         self.first_input_mismatch(node, nodedef).is_none()
     }
 
     /// The first input of `node` that its nodedef does not declare with the
     /// same type, if any.
-    pub fn first_input_mismatch(self, node: DefRef, nodedef: DefRef) -> Option<ElementId> {
+    pub fn first_input_mismatch(self, node: ElementRef, nodedef: ElementRef) -> Option<ElementId> {
         let ndoc = node.doc(self.doc);
         ndoc.children_of_kind(node.id, ElementKind::Input).find(|&input| {
             let name = ndoc.name(input);
@@ -301,7 +271,7 @@ impl<'a> Definitions<'a> {
 
     /// The chain of elements `interface` inherits from (`inherit`),
     /// starting with itself, stopping at a cycle or a missing target.
-    pub fn inheritance_chain(self, interface: DefRef) -> Vec<DefRef> {
+    pub fn inheritance_chain(self, interface: ElementRef) -> Vec<ElementRef> {
         let mut chain = vec![interface];
         let mut cur = interface;
         while let Some(name) = cur.doc(self.doc).attribute(cur.id, "inherit").filter(|n| !n.is_empty()) {
@@ -316,13 +286,13 @@ impl<'a> Definitions<'a> {
         chain
     }
 
-    fn active_children(self, interface: DefRef, kind: ElementKind) -> Vec<DefRef> {
+    fn active_children(self, interface: ElementRef, kind: ElementKind) -> Vec<ElementRef> {
         let chain = self.inheritance_chain(interface);
         if chain.len() == 1 {
             let d = interface.doc(self.doc);
             return d
                 .children_of_kind(interface.id, kind)
-                .map(|c| DefRef { in_library: interface.in_library, id: c })
+                .map(|c| ElementRef { in_library: interface.in_library, id: c })
                 .collect();
         }
         let mut seen = rustc_hash::FxHashSet::default();
@@ -331,7 +301,7 @@ impl<'a> Definitions<'a> {
             let d = link.doc(self.doc);
             for c in d.children_of_kind(link.id, kind) {
                 if seen.insert(d.name(c)) {
-                    out.push(DefRef { in_library: link.in_library, id: c });
+                    out.push(ElementRef { in_library: link.in_library, id: c });
                 }
             }
         }
@@ -339,42 +309,42 @@ impl<'a> Definitions<'a> {
     }
 
     /// The inputs of an interface element, inherited ones included, each name once.
-    pub fn active_inputs(self, interface: DefRef) -> Vec<DefRef> {
+    pub fn active_inputs(self, interface: ElementRef) -> Vec<ElementRef> {
         self.active_children(interface, ElementKind::Input)
     }
 
     /// The outputs of an interface element, inherited ones included.
-    pub fn active_outputs(self, interface: DefRef) -> Vec<DefRef> {
+    pub fn active_outputs(self, interface: ElementRef) -> Vec<ElementRef> {
         self.active_children(interface, ElementKind::Output)
     }
 
     /// The input `name` of an interface element or of what it inherits from.
-    pub fn active_input(self, interface: DefRef, name: &str) -> Option<DefRef> {
+    pub fn active_input(self, interface: ElementRef, name: &str) -> Option<ElementRef> {
         self.active_child(interface, name, ElementKind::Input)
     }
 
     /// The output `name` of an interface element or of what it inherits from.
-    pub fn active_output(self, interface: DefRef, name: &str) -> Option<DefRef> {
+    pub fn active_output(self, interface: ElementRef, name: &str) -> Option<ElementRef> {
         self.active_child(interface, name, ElementKind::Output)
     }
 
-    fn active_child(self, interface: DefRef, name: &str, kind: ElementKind) -> Option<DefRef> {
+    fn active_child(self, interface: ElementRef, name: &str, kind: ElementKind) -> Option<ElementRef> {
         let d = interface.doc(self.doc);
         if let Some(c) = d.child_of_kind(interface.id, name, kind) {
-            return Some(DefRef { in_library: interface.in_library, id: c });
+            return Some(ElementRef { in_library: interface.in_library, id: c });
         }
         if d.attribute(interface.id, "inherit").is_none_or(str::is_empty) {
             return None;
         }
         self.inheritance_chain(interface).into_iter().skip(1).find_map(|link| {
             let ld = link.doc(self.doc);
-            ld.child_of_kind(link.id, name, kind).map(|c| DefRef { in_library: link.in_library, id: c })
+            ld.child_of_kind(link.id, name, kind).map(|c| ElementRef { in_library: link.in_library, id: c })
         })
     }
 
     /// `NodeDef::getType`: the single output's type, `multioutput` for
     /// several, and MaterialX's default `color3` for none.
-    pub fn nodedef_type(self, nodedef: DefRef) -> &'a str {
+    pub fn nodedef_type(self, nodedef: ElementRef) -> &'a str {
         let d = nodedef.doc(self.doc);
         if d.attribute(nodedef.id, "inherit").is_none_or(str::is_empty) {
             // No inheritance: count the outputs without collecting them.
@@ -395,16 +365,16 @@ impl<'a> Definitions<'a> {
 
     /// Every implementation naming `nodedef` (qualified name first, then the
     /// plain name; library first), as `getMatchingImplementations`.
-    pub fn implementations_of(self, nodedef: DefRef) -> Vec<DefRef> {
+    pub fn implementations_of(self, nodedef: ElementRef) -> Vec<ElementRef> {
         let d = nodedef.doc(self.doc);
         let name = d.name(nodedef.id);
         let qualified = Self::qualified_name(d, nodedef.id, name);
         let mut out = Vec::new();
         let mut push_key = |key: &str| {
             if let Some(lib) = self.lib {
-                out.extend(lib.implementations_for(key).iter().map(|&id| DefRef::library(id)));
+                out.extend(lib.implementations_for(key).iter().map(|&id| ElementRef::library(id)));
             }
-            out.extend(self.own.implementations_for(key).iter().map(|&id| DefRef::local(id)));
+            out.extend(self.own.implementations_for(key).iter().map(|&id| ElementRef::local(id)));
         };
         push_key(&qualified);
         if qualified != name {
@@ -415,7 +385,7 @@ impl<'a> Definitions<'a> {
 
     /// `NodeDef::getImplementation(target)`, with `<implementation
     /// nodegraph=...>` resolved to its graph.
-    pub fn implementation(self, nodedef: DefRef, target: &str) -> Option<DefRef> {
+    pub fn implementation(self, nodedef: ElementRef, target: &str) -> Option<ElementRef> {
         let candidates = self.implementations_of(nodedef);
         let chosen = if target.is_empty() {
             candidates.first().copied()
@@ -441,7 +411,7 @@ impl<'a> Definitions<'a> {
 
     /// An `<implementation nodegraph="X">` stands for graph X; anything
     /// else stands for itself.
-    fn resolve_implementation_graph(self, implementation: DefRef) -> DefRef {
+    fn resolve_implementation_graph(self, implementation: ElementRef) -> ElementRef {
         let d = implementation.doc(self.doc);
         if d.kind(implementation.id) == ElementKind::Implementation {
             if let Some(g) = d.attribute(implementation.id, "nodegraph").filter(|g| !g.is_empty()) {
@@ -455,7 +425,7 @@ impl<'a> Definitions<'a> {
 
     /// The target and every target it inherits from (`TargetDef::getMatchingTargets`).
     pub fn matching_targets(self, target: &str) -> Vec<String> {
-        let context = DefRef::local(ElementId::ROOT);
+        let context = ElementRef::local(ElementId::ROOT);
         let Some(def) = self.resolve_top_level(context, target, ElementKind::TargetDef) else {
             // MaterialX finds no candidates without a targetdef.
             return Vec::new();
@@ -464,21 +434,21 @@ impl<'a> Definitions<'a> {
     }
 
     /// The implementation of a node: its nodedef's implementation for `target`.
-    pub fn node_implementation(self, node: DefRef, target: &str) -> Option<DefRef> {
+    pub fn node_implementation(self, node: ElementRef, target: &str) -> Option<ElementRef> {
         let nd = self.nodedef_match(node, target, false)?.nodedef;
         self.implementation(nd, target)
     }
 
     /// The functional graph implementing a node, if its implementation (with
     /// no target, as MaterialX's flattening asks) is a nodegraph.
-    pub fn node_graph_implementation(self, node: DefRef) -> Option<DefRef> {
+    pub fn node_graph_implementation(self, node: ElementRef) -> Option<ElementRef> {
         self.node_implementation(node, "").filter(|i| i.doc(self.doc).kind(i.id) == ElementKind::NodeGraph)
     }
 
     /// The nodedef a nodegraph implements: its `nodedef` attribute, or the
     /// nodedef of an `<implementation nodegraph=...>` naming it
     /// (`NodeGraph::getNodeDef`, through the index instead of a scan).
-    pub fn nodegraph_nodedef(self, graph: DefRef) -> Option<DefRef> {
+    pub fn nodegraph_nodedef(self, graph: ElementRef) -> Option<ElementRef> {
         let d = graph.doc(self.doc);
         if let Some(name) = d.attribute(graph.id, "nodedef").filter(|n| !n.is_empty()) {
             return self.nodedef_named(graph, name);
@@ -486,21 +456,21 @@ impl<'a> Definitions<'a> {
         let index = if graph.in_library { self.lib? } else { self.own };
         let key = Self::qualified_name(d, graph.id, d.name(graph.id));
         let implementation = index.implementation_naming_graph(&key)?;
-        let imp = DefRef { in_library: graph.in_library, id: implementation };
+        let imp = ElementRef { in_library: graph.in_library, id: implementation };
         let nd_name = imp.doc(self.doc).attribute(imp.id, "nodedef")?;
         self.nodedef_named(imp, nd_name)
     }
 
     /// Whether a nodegraph is functional (implements a nodedef) rather than
     /// compound. A `nodedef` attribute makes it functional even if dangling.
-    pub fn is_functional(self, graph: DefRef) -> bool {
+    pub fn is_functional(self, graph: ElementRef) -> bool {
         let d = graph.doc(self.doc);
         d.attribute(graph.id, "nodedef").is_some_and(|n| !n.is_empty()) || self.nodegraph_nodedef(graph).is_some()
     }
 
     /// `getDeclaration`: a node's nodedef; a nodegraph's nodedef, or the graph
     /// itself when it is compound; an implementation's nodedef.
-    pub fn declaration(self, element: DefRef) -> Option<DefRef> {
+    pub fn declaration(self, element: ElementRef) -> Option<ElementRef> {
         let d = element.doc(self.doc);
         match d.kind(element.id) {
             ElementKind::Node => self.nodedef_match(element, "", false).map(|m| m.nodedef),
@@ -521,13 +491,13 @@ impl<'a> Definitions<'a> {
     }
 
     /// The geompropdef called `name`.
-    pub fn geompropdef(self, name: &str) -> Option<DefRef> {
-        self.resolve_top_level(DefRef::local(ElementId::ROOT), name, ElementKind::GeomPropDef)
+    pub fn geompropdef(self, name: &str) -> Option<ElementRef> {
+        self.resolve_top_level(ElementRef::local(ElementId::ROOT), name, ElementKind::GeomPropDef)
     }
 
     /// The typedef called `name`.
-    pub fn typedef(self, name: &str) -> Option<DefRef> {
-        self.resolve_top_level(DefRef::local(ElementId::ROOT), name, ElementKind::TypeDef)
+    pub fn typedef(self, name: &str) -> Option<ElementRef> {
+        self.resolve_top_level(ElementRef::local(ElementId::ROOT), name, ElementKind::TypeDef)
     }
 }
 

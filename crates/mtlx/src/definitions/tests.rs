@@ -81,7 +81,7 @@ fn nodedefs_match_by_category_type_version_and_inputs() {
     assert_eq!(nodedef_name(&doc, "multi").as_deref(), Some("ND_split"));
 
     let defs = Definitions::of(&doc);
-    let wrong = DefRef::local(doc.find_path("wrong_input").unwrap());
+    let wrong = ElementRef::local(doc.find_path("wrong_input").unwrap());
     let rough = defs.nodedef_match(wrong, "", true).unwrap();
     assert!(!rough.exact);
     assert_eq!(rough.nodedef.element(&doc).name(), "ND_blend_float");
@@ -107,7 +107,7 @@ fn implementations_by_target_with_inheritance() {
 fn implementation_elements_naming_graphs_stand_for_them() {
     let doc = doc(r#"<materialx version="1.39"><shade name="s" type="surfaceshader" version="1.0" /></materialx>"#);
     let defs = Definitions::of(&doc);
-    let node = DefRef::local(doc.find_path("s").unwrap());
+    let node = ElementRef::local(doc.find_path("s").unwrap());
     let graph = defs.node_graph_implementation(node).unwrap();
     assert_eq!(graph.element(&doc).name(), "NG_shade");
     assert!(graph.in_library);
@@ -124,7 +124,7 @@ fn compound_and_functional_graphs() {
       <nodegraph name="functional" nodedef="ND_blend_float"><output name="out" type="float" /></nodegraph>
     </materialx>"#);
     let defs = Definitions::of(&doc);
-    let g = |p: &str| DefRef::local(doc.find_path(p).unwrap());
+    let g = |p: &str| ElementRef::local(doc.find_path(p).unwrap());
     assert!(!defs.is_functional(g("compound")));
     assert!(defs.is_functional(g("functional")));
     assert_eq!(defs.declaration(g("compound")), Some(g("compound")));
@@ -136,11 +136,11 @@ fn active_inputs_follow_inheritance_and_nodedef_types() {
     let doc = doc(r#"<materialx version="1.39" />"#);
     let defs = Definitions::of(&doc);
     let lib = doc.library().unwrap();
-    let v2 = DefRef::library(lib.find_path("ND_shade_v2").unwrap());
+    let v2 = ElementRef::library(lib.find_path("ND_shade_v2").unwrap());
     let names: Vec<&str> = defs.active_inputs(v2).iter().map(|i| i.element(&doc).name()).collect();
     assert_eq!(names, ["coat", "base"]);
     assert_eq!(defs.nodedef_type(v2), "surfaceshader");
-    let split = DefRef::library(lib.find_path("ND_split").unwrap());
+    let split = ElementRef::library(lib.find_path("ND_split").unwrap());
     assert_eq!(defs.nodedef_type(split), "multioutput");
 }
 

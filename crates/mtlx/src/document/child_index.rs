@@ -197,7 +197,7 @@ mod lookups {
     /// as a duplicate (there is at most one).
     fn expected(doc: &Document, parent: ElementId, name: &str) -> Option<ElementId> {
         let found: Vec<_> =
-            doc.child_elements(parent).filter(|&c| doc.name(c) == name && !doc.is_duplicate(c)).collect();
+            doc.children(parent).filter(|&c| doc.name(c) == name && !doc.is_duplicate(c)).collect();
         assert!(found.len() <= 1, "two unflagged children called {name}");
         found.first().copied()
     }
@@ -210,7 +210,7 @@ mod lookups {
                 assert_eq!(doc.child(scope, name), expected(doc, scope, name), "{name} in {}", doc.path(scope));
             }
             // Every name present is found, and duplicates only after the first.
-            for c in doc.child_elements(scope) {
+            for c in doc.children(scope) {
                 assert!(doc.child(scope, doc.name(c)).is_some());
             }
         }

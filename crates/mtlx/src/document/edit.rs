@@ -563,7 +563,7 @@ impl Document {
         self.unlink(id);
         let mut stack = vec![id];
         while let Some(cur) = stack.pop() {
-            stack.extend(self.children(cur));
+            stack.extend(self.children_with_trivia(cur));
             if cur != id {
                 // Descendants' own names are keyed by their (removed) parent;
                 // take them out of the index so look-ups never see them.
@@ -714,7 +714,7 @@ impl Document {
                     self.push_attr_raw(d, k, v, span);
                 }
             }
-            for child in from.children(s) {
+            for child in from.children_with_trivia(s) {
                 let kind = from.kind(child);
                 let text = if matches!(kind, ElementKind::Comment | ElementKind::Text) {
                     from.content(child)
@@ -807,7 +807,7 @@ impl Document {
             let parent_kind = self.parent(cur).map_or(ElementKind::Document, |p| self.kind(p));
             let kind = ElementKind::classify(self.category(cur), parent_kind);
             self.data_mut(cur).kind = kind;
-            stack.extend(self.children(cur).filter(|&c| !self.kind(c).is_trivia()));
+            stack.extend(self.children_with_trivia(cur).filter(|&c| !self.kind(c).is_trivia()));
         }
         self.update_connections(|ix, doc| ix.add_subtree(doc, id));
         changed
@@ -942,7 +942,7 @@ mod tests {
         doc.remove(a).unwrap();
         assert!(!doc.is_live(a));
         assert!(!doc.is_live(i));
-        assert_eq!(doc.children(g).collect::<Vec<_>>(), vec![b]);
+        assert_eq!(doc.children_with_trivia(g).collect::<Vec<_>>(), vec![b]);
         assert_eq!(doc.child(g, "a"), None);
         assert_eq!(doc.set_attribute(a, "x", "1"), Err(EditError::NoSuchElement(a)));
     }
@@ -954,9 +954,9 @@ mod tests {
         let c = doc.add_element(g, "add", "c", Position::Last).unwrap();
         let b = doc.add_element(g, "add", "b", Position::Before(c)).unwrap();
         let z = doc.add_element(g, "add", "z", Position::First).unwrap();
-        assert_eq!(doc.children(g).collect::<Vec<_>>(), vec![z, a, b, c]);
+        assert_eq!(doc.children_with_trivia(g).collect::<Vec<_>>(), vec![z, a, b, c]);
         doc.move_element(b, ElementId::ROOT, Position::Last).unwrap();
-        assert_eq!(doc.children(g).collect::<Vec<_>>(), vec![z, a, c]);
+        assert_eq!(doc.children_with_trivia(g).collect::<Vec<_>>(), vec![z, a, c]);
         assert_eq!(doc.child(ElementId::ROOT, "b"), Some(b));
         assert_eq!(doc.child(g, "b"), None);
         assert!(doc.move_element(g, g, Position::Last).is_err());

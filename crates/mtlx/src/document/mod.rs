@@ -31,6 +31,7 @@
 
 mod child_index;
 mod edit;
+mod element_ref;
 mod id;
 mod interner;
 mod kind;
@@ -41,6 +42,7 @@ mod views;
 
 pub(crate) use edit::{AttrNames, is_xml_name};
 pub use edit::{EditError, Position, increment_name};
+pub use element_ref::ElementRef;
 pub use id::ElementId;
 pub(crate) use interner::{NameCache, Sym};
 pub use kind::ElementKind;
@@ -315,8 +317,22 @@ impl Document {
     }
 
     /// A view of element `id`.
+    ///
+    /// # Panics
+    /// This and every other accessor that takes an [`ElementId`] panic for
+    /// an id outside this document's arena (one made by another document);
+    /// a removed element's id is still inside it. [`Document::get`] is the
+    /// checked form.
+    #[track_caller]
     pub fn element(&self, id: ElementId) -> Element<'_> {
+        assert!(id.index() < self.elements.len(), "element {id:?} is not of this document");
         Element::new(self, id)
+    }
+
+    /// A view of element `id`, if it is a live element of this document:
+    /// `None` for a removed element or an id of another document.
+    pub fn get(&self, id: ElementId) -> Option<Element<'_>> {
+        self.is_live(id).then(|| Element::new(self, id))
     }
 
     /// Whether `id` names a live element of this document (not removed, in range).
@@ -583,18 +599,18 @@ impl Document {
     // ----- tree navigation ----------------------------------------------
 
     /// Every child, trivia included, in order.
-    pub fn children(&self, id: ElementId) -> Children<'_> {
+    pub fn children_with_trivia(&self, id: ElementId) -> Children<'_> {
         Children { doc: self, next: self.data(id).first_child }
     }
 
     /// The children that are MaterialX elements (no trivia), in order.
-    pub fn child_elements(&self, id: ElementId) -> impl Iterator<Item = ElementId> + '_ {
-        self.children(id).filter(move |&c| !self.kind(c).is_trivia())
+    pub fn children(&self, id: ElementId) -> impl Iterator<Item = ElementId> + '_ {
+        self.children_with_trivia(id).filter(move |&c| !self.kind(c).is_trivia())
     }
 
     /// The children of one kind, in order.
     pub fn children_of_kind(&self, id: ElementId, kind: ElementKind) -> impl Iterator<Item = ElementId> + '_ {
-        self.children(id).filter(move |&c| self.kind(c) == kind)
+        self.children_with_trivia(id).filter(move |&c| self.kind(c) == kind)
     }
 
     /// The first child, trivia included.
@@ -658,9 +674,18 @@ impl Document {
         ElementId::ROOT
     }
 
+    /// Builds the connection index now, if it is not built yet: as
+    /// [`Document::index_names`], for the first question of
+    /// [`connections::Referrers`](crate::connections::Referrers) (or
+    /// anything that asks which ports refer to an element) to cost what
+    /// the later ones do.
+    pub fn index_connections(&self) {
+        self.connection_index();
+    }
+
     /// The document's connection index (built on first use, then kept
     /// right by every edit).
-    pub fn connection_index(&self) -> &crate::connections::ConnectionIndex {
+    pub(crate) fn connection_index(&self) -> &crate::connections::ConnectionIndex {
         self.derived.connections.get_or_init(|| crate::connections::ConnectionIndex::build(self))
     }
 

@@ -95,7 +95,7 @@ impl<'a> Element<'a> {
     /// Child elements (trivia excluded), in order.
     pub fn children(self) -> impl Iterator<Item = Element<'a>> + 'a {
         let doc = self.doc;
-        doc.child_elements(self.id).map(move |c| Element::new(doc, c))
+        doc.children(self.id).map(move |c| Element::new(doc, c))
     }
 
     /// Children of one kind, in order.

@@ -41,7 +41,7 @@
 //! `minimize(doc)`.
 
 use crate::connections::Bindings;
-use crate::definitions::{DefRef, Definitions};
+use crate::definitions::{ElementRef, Definitions};
 use crate::document::{Document, EditError, ElementId, ElementKind, Position};
 use crate::types::TypeRegistry;
 
@@ -67,7 +67,7 @@ pub struct CompleteSummary {
 
 /// Every node of the document, its own inputs and outputs aside, with its
 /// nodedef.
-fn nodes_with_definitions(doc: &Document) -> Vec<(ElementId, DefRef)> {
+fn nodes_with_definitions(doc: &Document) -> Vec<(ElementId, ElementRef)> {
     let defs = Definitions::of(doc);
     doc.all_elements()
         .filter(|&e| doc.kind(e) == ElementKind::Node)
@@ -84,7 +84,7 @@ struct NewPort {
 
 /// Whether `node` is a `multioutput` instance of a nodedef with several
 /// outputs: the nodes whose outputs are completed and minimised.
-fn has_several_outputs(doc: &Document, defs: Definitions<'_>, node: ElementId, nodedef: DefRef) -> bool {
+fn has_several_outputs(doc: &Document, defs: Definitions<'_>, node: ElementId, nodedef: ElementRef) -> bool {
     doc.attribute(node, "type") == Some("multioutput") && defs.nodedef_type(nodedef) == "multioutput"
 }
 
@@ -103,11 +103,11 @@ pub fn complete_node(doc: &mut Document, node: ElementId) -> Result<CompleteSumm
     if !doc.is_live(node) || doc.kind(node) != ElementKind::Node {
         return Err(EditError::Refused(format!("'{}' is not a node", doc.path(node))));
     }
-    let nodes: Vec<(ElementId, DefRef)> = Definitions::of(doc).nodedef(node).map(|nd| (node, nd)).into_iter().collect();
+    let nodes: Vec<(ElementId, ElementRef)> = Definitions::of(doc).nodedef(node).map(|nd| (node, nd)).into_iter().collect();
     complete_nodes(doc, nodes)
 }
 
-fn complete_nodes(doc: &mut Document, nodes: Vec<(ElementId, DefRef)>) -> Result<CompleteSummary, EditError> {
+fn complete_nodes(doc: &mut Document, nodes: Vec<(ElementId, ElementRef)>) -> Result<CompleteSummary, EditError> {
     let mut summary = CompleteSummary::default();
     let mut plan: Vec<(ElementId, Vec<NewPort>)> = Vec::new();
     {
@@ -203,7 +203,7 @@ pub fn minimize(doc: &mut Document) -> Result<CompleteSummary, EditError> {
 /// connection, the declaration's type, the same value as a value of that
 /// type, the same qualifiers, and a declaration whose default is a value
 /// (not a geometric property).
-fn is_default(doc: &Document, defs: Definitions<'_>, types: &TypeRegistry, nodedef: DefRef, input: ElementId) -> bool {
+fn is_default(doc: &Document, defs: Definitions<'_>, types: &TypeRegistry, nodedef: ElementRef, input: ElementId) -> bool {
     if Bindings::of(doc, input).is_connected() || doc.has_attribute(input, "defaultgeomprop") {
         return false;
     }
@@ -225,12 +225,12 @@ fn is_default(doc: &Document, defs: Definitions<'_>, types: &TypeRegistry, noded
 /// Whether node output `output` only repeats its declaration: the name and
 /// type of an output of `nodedef`, and no other attribute (no value, no
 /// connection, no layout), as [`complete`] writes it.
-fn is_declared_output(doc: &Document, defs: Definitions<'_>, nodedef: DefRef, output: ElementId) -> bool {
+fn is_declared_output(doc: &Document, defs: Definitions<'_>, nodedef: ElementRef, output: ElementId) -> bool {
     let Some(decl) = defs.active_output(nodedef, doc.name(output)) else { return false };
     let Some(ty) = doc.attribute(output, "type") else { return false };
     decl.element(doc).type_name() == Some(ty)
         && doc.attributes(output).all(|(k, _)| k == "type")
-        && doc.child_elements(output).next().is_none()
+        && doc.children(output).next().is_none()
 }
 
 fn nonempty(v: Option<&str>) -> Option<&str> {

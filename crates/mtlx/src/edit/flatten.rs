@@ -41,8 +41,8 @@
 
 use super::group;
 use super::namer::{self, Namer};
-use crate::connections::{self, Downstream, Source};
-use crate::definitions::{DefRef, Definitions};
+use crate::connections::{self, Referrers, Source};
+use crate::definitions::{ElementRef, Definitions};
 use crate::document::{Document, EditError, ElementId, ElementKind, Position, Sym};
 use rustc_hash::{FxHashMap, FxHashSet};
 use std::rc::Rc;
@@ -233,12 +233,12 @@ struct Template {
 #[derive(Default)]
 pub struct Flattener {
     namer: Namer,
-    templates: FxHashMap<DefRef, Rc<Template>>,
-    defaults: FxHashMap<DefRef, Rc<FxHashMap<String, Binding>>>,
+    templates: FxHashMap<ElementRef, Rc<Template>>,
+    defaults: FxHashMap<ElementRef, Rc<FxHashMap<String, Binding>>>,
     geom_nodes: FxHashMap<(ElementId, String, String), ElementId>,
     /// Nodes of the scope being flattened with their definition and
     /// graph implementation (or none), resolved before its first edit.
-    resolved: FxHashMap<ElementId, Option<(DefRef, DefRef)>>,
+    resolved: FxHashMap<ElementId, Option<(ElementRef, ElementRef)>>,
     /// Set once a copy has brought definitions into the document: from
     /// then on every node is resolved when it is expanded.
     resolved_stale: bool,
@@ -254,7 +254,7 @@ pub struct Flattener {
     /// a definition that instantiates itself.
     chain_of: FxHashMap<ElementId, usize>,
     /// Expansions: (graph expanded, the expansion it happened in).
-    chains: Vec<(DefRef, Option<usize>)>,
+    chains: Vec<(ElementRef, Option<usize>)>,
     /// The most element slots the document may reach: set by
     /// [`Flattener::with_element_limit`], else on first use from the
     /// document's size (see [`DEFAULT_GROWTH`]).
@@ -332,7 +332,7 @@ impl Flattener {
             // ports it reconnects) decides no other node's definition,
             // unless a copy brings definitions of its own (`resolved_stale`).
             self.resolved.clear();
-            for c in doc.children(scope) {
+            for c in doc.children_with_trivia(scope) {
                 match doc.kind(c) {
                     ElementKind::Node if !self.may_be_graph_implemented(doc, c) => {}
                     ElementKind::Node
@@ -346,7 +346,7 @@ impl Flattener {
                     // what it feeds gets a flattened copy of it.
                     ElementKind::Node if scope == ElementId::ROOT && is_material(doc, c) => kept.push(c),
                     ElementKind::Node => work.push(c),
-                    ElementKind::NodeGraph if !defs.is_functional(DefRef::local(c)) => inner.push(c),
+                    ElementKind::NodeGraph if !defs.is_functional(ElementRef::local(c)) => inner.push(c),
                     _ => {}
                 }
             }
@@ -355,7 +355,7 @@ impl Flattener {
             work.reverse();
             scopes.extend(inner.into_iter().rev());
             for &root in &kept {
-                if Downstream::of(doc).ports_on_node(root).next().is_some() {
+                if Referrers::of(doc).ports_on_node(root).next().is_some() {
                     if let Some(made) = self.expand(doc, root, Keep::Node)? {
                         work.extend(made.iter().rev().filter(|&&m| doc.kind(m) == ElementKind::Node));
                     }
@@ -390,7 +390,7 @@ impl Flattener {
     pub fn flatten_nodegraph(&mut self, doc: &mut Document, graph: ElementId) -> Result<FlattenSummary, FlattenError> {
         let compound = doc.is_live(graph)
             && doc.kind(graph) == ElementKind::NodeGraph
-            && !Definitions::of(doc).is_functional(DefRef::local(graph));
+            && !Definitions::of(doc).is_functional(ElementRef::local(graph));
         if !compound {
             return Err(FlattenError::NotCompound(doc_path(doc, graph)));
         }
@@ -464,7 +464,7 @@ impl Flattener {
         // Where each downstream port is to be reconnected, decided before
         // anything changes, so a bad request refuses the whole step.
         let mut downstream = Vec::new();
-        for port in Downstream::of(doc).ports_on_node(node).collect::<Vec<_>>() {
+        for port in Referrers::of(doc).ports_on_node(node).collect::<Vec<_>>() {
             let wanted = connections::connection(doc, port).ok().flatten().and_then(|c| c.output_name);
             let feed = match wanted {
                 Some(o) => template.feeds.get(o),
@@ -524,7 +524,7 @@ impl Flattener {
         }
         if !later.is_empty() {
             for (&item, &copy) in template.items.iter().zip(&made) {
-                let pairs: Vec<(ElementId, ElementId)> = tdoc.children(item).zip(doc.children(copy)).collect();
+                let pairs: Vec<(ElementId, ElementId)> = tdoc.children(item).zip(doc.children_with_trivia(copy)).collect();
                 for (source, port) in pairs {
                     if later.contains(&source) {
                         let wanted = tdoc.attribute(source, "interfacename").unwrap_or("");
@@ -565,7 +565,7 @@ impl Flattener {
     }
 
     /// The nodedef of `node` and its implementation, when that is a nodegraph.
-    fn resolve(&mut self, doc: &Document, node: ElementId) -> Option<(DefRef, DefRef)> {
+    fn resolve(&mut self, doc: &Document, node: ElementId) -> Option<(ElementRef, ElementRef)> {
         if !self.may_be_graph_implemented(doc, node) {
             return None;
         }
@@ -606,7 +606,7 @@ impl Flattener {
         any
     }
 
-    fn chain_contains(&self, mut chain: Option<usize>, graph: DefRef) -> bool {
+    fn chain_contains(&self, mut chain: Option<usize>, graph: ElementRef) -> bool {
         while let Some(c) = chain {
             let (g, parent) = self.chains[c];
             if g == graph {
@@ -621,7 +621,7 @@ impl Flattener {
     /// copied from the library itself; one of the document is first copied
     /// once into a document of its own, so copies can be taken from it
     /// while the document changes.
-    fn template(&mut self, doc: &Document, graph: DefRef) -> Result<Rc<Template>, FlattenError> {
+    fn template(&mut self, doc: &Document, graph: ElementRef) -> Result<Rc<Template>, FlattenError> {
         if let Some(t) = self.templates.get(&graph) {
             return Ok(Rc::clone(t));
         }
@@ -635,7 +635,7 @@ impl Flattener {
             }
         };
         let items: Vec<ElementId> = tdoc
-            .child_elements(id)
+            .children(id)
             .filter(|&c| matches!(tdoc.kind(c), ElementKind::Node | ElementKind::NodeGraph))
             .collect();
         let mut feeds = FxHashMap::default();
@@ -651,7 +651,7 @@ impl Flattener {
     }
 
     /// The default binding of every input of a nodedef (inherited ones included).
-    fn defaults(&mut self, doc: &Document, nodedef: DefRef) -> Rc<FxHashMap<String, Binding>> {
+    fn defaults(&mut self, doc: &Document, nodedef: ElementRef) -> Rc<FxHashMap<String, Binding>> {
         if let Some(d) = self.defaults.get(&nodedef) {
             return Rc::clone(d);
         }
@@ -767,7 +767,7 @@ impl Flattener {
     fn dissolve(&mut self, doc: &mut Document, graph: ElementId) -> Result<(), FlattenError> {
         let scope = doc.parent(graph).unwrap_or(ElementId::ROOT);
         let items: Vec<ElementId> = doc
-            .children(graph)
+            .children_with_trivia(graph)
             .filter(|&c| !matches!(doc.kind(c), ElementKind::Input | ElementKind::Output | ElementKind::Token))
             .collect();
         let inputs: Vec<ElementId> = doc.children_of_kind(graph, ElementKind::Input).collect();
@@ -775,7 +775,7 @@ impl Flattener {
 
         // Everything that is connected through the graph's boundary, found
         // before anything changes.
-        let ds = Downstream::of(doc);
+        let ds = Referrers::of(doc);
         let mut bound = Vec::new();
         for &i in &inputs {
             let binding = Binding::of(doc, i);
@@ -952,7 +952,7 @@ fn connect_to_feed(
                     // reads it gets the zero it now stands for (an input may
                     // not read an output that connects to no node).
                     ElementKind::Output if doc.parent(port) == Some(ElementId::ROOT) => {
-                        let readers: Vec<ElementId> = Downstream::of(doc).ports_on_document_output(port).collect();
+                        let readers: Vec<ElementId> = Referrers::of(doc).ports_on_document_output(port).collect();
                         for reader in readers {
                             doc.remove_attribute(reader, "output")?;
                             if doc.kind(reader) == ElementKind::Input {
@@ -973,11 +973,11 @@ fn connect_to_feed(
 /// the compound graphs inside it.
 fn compound_graphs_innermost_first(doc: &Document) -> Vec<ElementId> {
     let defs = Definitions::of(doc);
-    let compound = |g: ElementId| doc.kind(g) == ElementKind::NodeGraph && !defs.is_functional(DefRef::local(g));
+    let compound = |g: ElementId| doc.kind(g) == ElementKind::NodeGraph && !defs.is_functional(ElementRef::local(g));
     let mut out = Vec::new();
     // (graph, children done)
     let mut stack: Vec<(ElementId, bool)> =
-        doc.child_elements(ElementId::ROOT).filter(|&g| compound(g)).map(|g| (g, false)).collect();
+        doc.children(ElementId::ROOT).filter(|&g| compound(g)).map(|g| (g, false)).collect();
     stack.reverse();
     while let Some((g, done)) = stack.pop() {
         if done {
@@ -985,7 +985,7 @@ fn compound_graphs_innermost_first(doc: &Document) -> Vec<ElementId> {
             continue;
         }
         stack.push((g, true));
-        let inner: Vec<ElementId> = doc.child_elements(g).filter(|&c| compound(c)).collect();
+        let inner: Vec<ElementId> = doc.children(g).filter(|&c| compound(c)).collect();
         stack.extend(inner.into_iter().rev().map(|c| (c, false)));
     }
     out

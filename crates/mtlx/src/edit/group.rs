@@ -30,7 +30,7 @@
 //! `split_outr`).
 
 use super::namer::Namer;
-use crate::connections::{self, Broken, Downstream, RefKind, Source};
+use crate::connections::{self, Broken, Referrers, RefKind, Source};
 use crate::definitions::Definitions;
 use crate::document::{Document, EditError, ElementId, ElementKind, Position};
 use rustc_hash::{FxHashMap, FxHashSet};
@@ -266,7 +266,7 @@ fn check(doc: &Document, nodes: &[ElementId], name: &str) -> Result<(ElementId, 
         return Err(GroupError::NameTaken { name: name.to_owned(), scope: scope_path });
     }
     let set: FxHashSet<ElementId> = nodes.iter().copied().collect();
-    let members = doc.child_elements(scope).filter(|c| set.contains(c)).collect();
+    let members = doc.children(scope).filter(|c| set.contains(c)).collect();
     Ok((scope, members))
 }
 
@@ -348,7 +348,7 @@ fn copy_document_input(doc: &mut Document, source: ElementId, input: ElementId) 
 
 /// The connections going out of the group, one entry per node output.
 fn plan_outgoing(doc: &Document, members: &[ElementId], set: &FxHashSet<ElementId>) -> Vec<Outgoing> {
-    let ds = Downstream::of(doc);
+    let ds = Referrers::of(doc);
     let mut outgoing: Vec<Outgoing> = Vec::new();
     let mut by_output: FxHashMap<(ElementId, Option<String>), usize> = FxHashMap::default();
     for &m in members {
@@ -420,7 +420,7 @@ pub(crate) fn node_references_to_graph(doc: &Document, scope: ElementId, graph: 
     if doc.child_of_kind(scope, doc.name(graph), ElementKind::Node).is_some() {
         return Vec::new();
     }
-    Downstream::of(doc).referring(scope, RefKind::Node, doc.name(graph)).to_vec()
+    Referrers::of(doc).referring(scope, RefKind::Node, doc.name(graph)).to_vec()
 }
 
 /// Removes the `nodename` of `port`, with its `output`.

@@ -23,8 +23,8 @@
 //! refused: edit the nodedef.
 
 use super::group::is_valid_name;
-use crate::connections::{self, Bindings, Downstream};
-use crate::definitions::{DefRef, Definitions};
+use crate::connections::{self, Bindings, Referrers};
+use crate::definitions::{ElementRef, Definitions};
 use crate::document::{Document, EditError, ElementId, ElementKind, Position};
 
 /// Attributes that travel with a value.
@@ -77,7 +77,7 @@ pub enum InterfaceError {
 }
 
 fn is_compound_graph(doc: &Document, graph: ElementId) -> bool {
-    doc.kind(graph) == ElementKind::NodeGraph && !Definitions::of(doc).is_functional(DefRef::local(graph))
+    doc.kind(graph) == ElementKind::NodeGraph && !Definitions::of(doc).is_functional(ElementRef::local(graph))
 }
 
 fn check_new_name(doc: &Document, graph: ElementId, name: &str) -> Result<(), InterfaceError> {
@@ -174,7 +174,7 @@ pub fn unpublish_input(doc: &mut Document, iface: ElementId) -> Result<usize, In
     if Bindings::of(doc, iface).is_connected() {
         return Err(InterfaceError::ConnectedFromOutside(doc.path(iface)));
     }
-    let bound: Vec<ElementId> = Downstream::of(doc).ports_on_interface_input(iface).collect();
+    let bound: Vec<ElementId> = Referrers::of(doc).ports_on_interface_input(iface).collect();
     let mut carried: Vec<(&str, String)> = Vec::new();
     for k in ["value"].into_iter().chain(QUALIFIERS) {
         if let Some(v) = doc.attribute(iface, k) {
@@ -207,7 +207,7 @@ pub fn rename_port(doc: &mut Document, port: ElementId, new_name: &str) -> Resul
         return Ok(0);
     }
     check_new_name(doc, graph, new_name)?;
-    let ds = Downstream::of(doc);
+    let ds = Referrers::of(doc);
     let (refs, attr): (Vec<ElementId>, &str) = if kind == ElementKind::Input {
         (ds.ports_on_interface_input(port).collect(), "interfacename")
     } else {

@@ -22,12 +22,12 @@
 //! [`Document::move_element`]: crate::Document::move_element
 //! [`Document::copy_from`]: crate::Document::copy_from
 
-pub mod complete;
-pub mod flatten;
-pub mod group;
-pub mod interface;
+mod complete;
+mod flatten;
+mod group;
+mod interface;
 mod namer;
-pub mod publish;
+mod publish;
 
 pub use complete::{CompleteSummary, complete, complete_node, minimize};
 pub use flatten::{

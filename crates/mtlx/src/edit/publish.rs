@@ -23,8 +23,8 @@
 
 use super::group::{clear_connection, clear_node_reference, is_valid_name, node_references_to_graph};
 use super::namer::Namer;
-use crate::connections::{Bindings, Downstream};
-use crate::definitions::{DefRef, Definitions};
+use crate::connections::{Bindings, Referrers};
+use crate::definitions::{ElementRef, Definitions};
 use crate::document::{Document, EditError, ElementId, ElementKind, Position};
 
 /// Attributes of an interface port that are connections (or layout), not
@@ -90,7 +90,7 @@ pub struct Published {
 pub fn publish(doc: &mut Document, graph: ElementId, options: &PublishOptions) -> Result<Published, PublishError> {
     if !doc.is_live(graph)
         || doc.kind(graph) != ElementKind::NodeGraph
-        || Definitions::of(doc).is_functional(DefRef::local(graph))
+        || Definitions::of(doc).is_functional(ElementRef::local(graph))
     {
         let path = if doc.is_live(graph) { doc.path(graph) } else { format!("{graph:?}") };
         return Err(PublishError::NotCompound(path));
@@ -126,7 +126,7 @@ pub fn publish(doc: &mut Document, graph: ElementId, options: &PublishOptions) -
     }
     // Inputs first, then outputs, as MaterialX lays a nodedef out.
     let ports: Vec<ElementId> =
-        doc.children(graph).filter(|&c| matches!(doc.kind(c), ElementKind::Input | ElementKind::Output)).collect();
+        doc.children_with_trivia(graph).filter(|&c| matches!(doc.kind(c), ElementKind::Input | ElementKind::Output)).collect();
     let (port_inputs, port_outputs): (Vec<ElementId>, Vec<ElementId>) =
         ports.iter().partition(|&&p| doc.kind(p) == ElementKind::Input);
     for p in port_inputs.into_iter().chain(port_outputs) {
@@ -155,7 +155,7 @@ pub fn publish(doc: &mut Document, graph: ElementId, options: &PublishOptions) -
     let functional = doc.copy_from(&scratch, copy, ElementId::ROOT, &ng_name, Position::Last)?;
     drop(scratch);
     doc.set_attribute(functional, "nodedef", &nd_name)?;
-    let children: Vec<ElementId> = doc.child_elements(functional).collect();
+    let children: Vec<ElementId> = doc.children(functional).collect();
     for c in children {
         if doc.kind(c) == ElementKind::Input {
             doc.remove(c)?;
@@ -178,7 +178,7 @@ fn replace(
     category: &str,
     outputs: &[ElementId],
 ) -> Result<ElementId, PublishError> {
-    let ds = Downstream::of(doc);
+    let ds = Referrers::of(doc);
     let mut consumers: Vec<(ElementId, String)> = Vec::new();
     for &o in outputs {
         consumers.extend(ds.ports_on_graph_output(o).map(|p| (p, doc.name(o).to_owned())));
@@ -224,7 +224,7 @@ fn replace(
         }
     }
     // Another definition of the same category may match first: name ours.
-    if Definitions::of(doc).nodedef(node) != Some(DefRef::local(nodedef)) {
+    if Definitions::of(doc).nodedef(node) != Some(ElementRef::local(nodedef)) {
         let nd_name = doc.name(nodedef).to_owned();
         doc.set_attribute(node, "nodedef", &nd_name)?;
     }

@@ -26,9 +26,9 @@
 pub mod dot;
 pub mod html;
 pub mod json;
-pub mod layout;
+pub(crate) mod layout;
 pub mod mermaid;
-pub mod model;
+mod model;
 pub mod svg;
 
 pub use model::{Cluster, Diagram, DiagramEdge, DiagramNode, DiagramOptions, EdgeKind, NodeKind, PortInfo};

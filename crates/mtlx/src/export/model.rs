@@ -10,7 +10,7 @@
 //! each is drawn once.
 
 use crate::connections::{self, Source};
-use crate::definitions::DefRef;
+use crate::definitions::ElementRef;
 use crate::document::{Document, ElementId, ElementKind};
 use crate::traverse::{self, TraverseError, Upstream, UpstreamOptions};
 use rustc_hash::{FxHashMap, FxHashSet};
@@ -190,14 +190,14 @@ impl Diagram {
                 walk.restart(root);
                 clean = true;
             }
-            let (ix, new) = builder.node(DefRef::local(root), None);
+            let (ix, new) = builder.node(ElementRef::local(root), None);
             // The flag tells whether `ix` is in `roots` already.
             if !builder.diagram.nodes[ix].root {
                 builder.diagram.nodes[ix].root = true;
                 builder.diagram.roots.push(ix);
             }
             if new {
-                builder.interface_edges(DefRef::local(root), ix);
+                builder.interface_edges(ElementRef::local(root), ix);
             }
             for step in walk.by_ref() {
                 match step {
@@ -351,15 +351,15 @@ impl IdAllocator {
 struct Builder<'a> {
     doc: &'a Document,
     diagram: Diagram,
-    nodes: FxHashMap<DefRef, NodeIx>,
-    clusters: FxHashMap<DefRef, ClusterIx>,
+    nodes: FxHashMap<ElementRef, NodeIx>,
+    clusters: FxHashMap<ElementRef, ClusterIx>,
     edges: FxHashSet<DiagramEdge>,
 }
 
 impl Builder<'_> {
     /// The diagram node of `element`, and whether it is new. `cluster`
     /// overrides the cluster (for a nodedef's input, the graph's).
-    fn node(&mut self, element: DefRef, cluster: Option<DefRef>) -> (NodeIx, bool) {
+    fn node(&mut self, element: ElementRef, cluster: Option<ElementRef>) -> (NodeIx, bool) {
         if let Some(&ix) = self.nodes.get(&element) {
             return (ix, false);
         }
@@ -370,7 +370,7 @@ impl Builder<'_> {
             ElementKind::Input => NodeKind::InterfaceInput,
             _ => NodeKind::Node,
         };
-        let holder = cluster.or_else(|| d.parent(id).map(|p| DefRef { in_library: element.in_library, id: p }));
+        let holder = cluster.or_else(|| d.parent(id).map(|p| ElementRef { in_library: element.in_library, id: p }));
         let cluster = holder.and_then(|h| self.cluster(h));
         let inputs = if kind == NodeKind::Node {
             d.children_of_kind(id, ElementKind::Input).map(|i| port_info(d, i)).collect()
@@ -395,7 +395,7 @@ impl Builder<'_> {
 
     /// The cluster of nodegraph `graph` (created with its parents), or
     /// `None` when `graph` is not a nodegraph.
-    fn cluster(&mut self, graph: DefRef) -> Option<ClusterIx> {
+    fn cluster(&mut self, graph: ElementRef) -> Option<ClusterIx> {
         if let Some(&ix) = self.clusters.get(&graph) {
             return Some(ix);
         }
@@ -403,8 +403,8 @@ impl Builder<'_> {
         if d.kind(graph.id) != ElementKind::NodeGraph {
             return None;
         }
-        let parent = d.parent(graph.id).and_then(|p| self.cluster(DefRef { in_library: graph.in_library, id: p }));
-        let functional = crate::definitions::Definitions::of(d).is_functional(DefRef::local(graph.id));
+        let parent = d.parent(graph.id).and_then(|p| self.cluster(ElementRef { in_library: graph.in_library, id: p }));
+        let functional = crate::definitions::Definitions::of(d).is_functional(ElementRef::local(graph.id));
         let ix = self.diagram.clusters.len();
         self.diagram.clusters.push(Cluster { path: d.path(graph.id), parent, functional });
         self.clusters.insert(graph, ix);
@@ -436,7 +436,7 @@ impl Builder<'_> {
     /// to the enclosing graph's interface (a nested nodegraph), the edge
     /// from that one. Each interface input drawn is expanded in turn; each
     /// step climbs one nodegraph, so this ends.
-    fn interface_edges(&mut self, element: DefRef, ix: NodeIx) {
+    fn interface_edges(&mut self, element: ElementRef, ix: NodeIx) {
         let d = element.doc(self.doc);
         // A node's edges are labelled with its input; an interface input's
         // edge to the one it is bound to is not.
@@ -445,12 +445,12 @@ impl Builder<'_> {
             ElementKind::Input => (vec![element.id], false),
             _ => return,
         };
-        let wrap = |r: DefRef| DefRef { in_library: element.in_library || r.in_library, id: r.id };
+        let wrap = |r: ElementRef| ElementRef { in_library: element.in_library || r.in_library, id: r.id };
         for port in ports {
             let Ok(Some(conn)) = connections::connection(d, port) else { continue };
             let Source::Interface { graph, input: interface } = conn.source else { continue };
             let name = labelled.then(|| d.name(port).to_owned());
-            let graph = DefRef { in_library: element.in_library, id: graph };
+            let graph = ElementRef { in_library: element.in_library, id: graph };
             let interface = wrap(interface);
             let (from, new) = self.node(interface, Some(graph));
             self.push_edge(DiagramEdge { from, to: ix, input: name, kind: EdgeKind::Interface });

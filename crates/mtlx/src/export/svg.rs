@@ -84,7 +84,7 @@ fn sizes(diagram: &Diagram, direction: Direction) -> Vec<(f64, f64)> {
 }
 
 /// The layout the SVG is drawn from.
-pub fn layout_of(diagram: &Diagram, direction: Direction) -> Layout {
+pub(crate) fn layout_of(diagram: &Diagram, direction: Direction) -> Layout {
     layout::layout(diagram, &sizes(diagram, direction), direction, Spacing::default())
 }
 

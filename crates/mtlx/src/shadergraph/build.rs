@@ -11,10 +11,10 @@
 use super::publish::{is_editable, is_value_type};
 use super::{
     GraphOutput, MAX_DEPTH, MAX_NODES, PublicInput, PublicKind, ShaderGraph, ShaderGraphError, ShaderInput, ShaderNode,
-    ShaderOutput, TARGET, Upstream,
+    ShaderOutput, TARGET, ShaderConnection,
 };
 use crate::connections::{self, Connection, Source};
-use crate::definitions::{DefRef, Definitions};
+use crate::definitions::{ElementRef, Definitions};
 use crate::document::{Document, ElementId, ElementKind};
 use crate::types::StandardType;
 use rustc_hash::{FxHashMap, FxHashSet};
@@ -29,11 +29,11 @@ struct Expansion {
     /// The context the instance lives in.
     parent: Ctx,
     /// The node instance.
-    instance: DefRef,
+    instance: ElementRef,
     /// Its nodedef.
-    nodedef: DefRef,
+    nodedef: ElementRef,
     /// The nodegraph implementing it.
-    graph: DefRef,
+    graph: ElementRef,
     /// The instance's name in the graph: the prefix of its nodes' names.
     prefix: String,
     /// What the instance binds to each of its inputs, by name, once met.
@@ -57,7 +57,7 @@ enum Bound {
     Feed(Feed),
     /// An interface input with nothing behind it (a compound nodegraph's
     /// own input, not the root's): the input keeps the interface's value.
-    Unbound(DefRef),
+    Unbound(ElementRef),
     /// No connection.
     None,
 }
@@ -83,20 +83,20 @@ pub(super) struct Builder<'a> {
     public: Vec<PublicInput>,
     /// Index `c` holds context `c`; [`TOP`] has none.
     expansions: Vec<Option<Expansion>>,
-    states: FxHashMap<(Ctx, DefRef), State>,
+    states: FxHashMap<(Ctx, ElementRef), State>,
     /// The geometric node of each geometric property, per context.
     geom_nodes: FxHashMap<Ctx, FxHashMap<String, usize>>,
     sockets: FxHashMap<String, usize>,
     names: FxHashSet<String>,
-    root_node: Option<DefRef>,
-    root_graph: Option<DefRef>,
+    root_node: Option<ElementRef>,
+    root_graph: Option<ElementRef>,
     depth: usize,
     /// The nodegraph implementing each nodedef met, if any (the look-up
     /// resolves the target's inheritance each time).
-    graph_implementations: FxHashMap<DefRef, Option<DefRef>>,
+    graph_implementations: FxHashMap<ElementRef, Option<ElementRef>>,
     /// The nodedef of each node element met: a node of a functional graph
     /// is made again in every expansion of that graph.
-    nodedefs: FxHashMap<DefRef, Option<DefRef>>,
+    nodedefs: FxHashMap<ElementRef, Option<ElementRef>>,
 }
 
 type Result<T> = std::result::Result<T, ShaderGraphError>;
@@ -131,7 +131,7 @@ impl<'a> Builder<'a> {
 
     pub(super) fn build(mut self, element: ElementId) -> Result<ShaderGraph> {
         let doc = self.doc;
-        let root = DefRef::local(element);
+        let root = ElementRef::local(element);
         let mut outputs = Vec::new();
         match doc.kind(element) {
             ElementKind::Node => {
@@ -145,7 +145,7 @@ impl<'a> Builder<'a> {
             }
             ElementKind::Output => {
                 if let Some(parent) = doc.parent(element).filter(|&p| doc.kind(p) == ElementKind::NodeGraph) {
-                    self.root_graph = Some(DefRef::local(parent));
+                    self.root_graph = Some(ElementRef::local(parent));
                 }
                 let feed = self.port_feed(TOP, root)?;
                 let o = doc.element(element);
@@ -168,12 +168,12 @@ impl<'a> Builder<'a> {
         GraphOutput { name: name.to_owned(), type_name: type_name.to_owned(), path, connection, value }
     }
 
-    fn upstream(&self, node: usize, output: String) -> Upstream {
-        Upstream { node, node_name: self.nodes[node].name.clone(), output }
+    fn upstream(&self, node: usize, output: String) -> ShaderConnection {
+        ShaderConnection { node, node_name: self.nodes[node].name.clone(), output }
     }
 
     /// Whether context `ctx` or one it nests in is an expansion of `graph`.
-    fn expanding(&self, mut ctx: Ctx, graph: DefRef) -> bool {
+    fn expanding(&self, mut ctx: Ctx, graph: ElementRef) -> bool {
         while let Some(Some(e)) = self.expansions.get(ctx) {
             if e.graph == graph {
                 return true;
@@ -183,11 +183,11 @@ impl<'a> Builder<'a> {
         false
     }
 
-    fn path(&self, r: DefRef) -> String {
+    fn path(&self, r: ElementRef) -> String {
         r.doc(self.doc).path(r.id)
     }
 
-    fn nodedef(&mut self, node: DefRef) -> Result<DefRef> {
+    fn nodedef(&mut self, node: ElementRef) -> Result<ElementRef> {
         let defs = self.defs;
         let nodedef =
             *self.nodedefs.entry(node).or_insert_with(|| defs.nodedef_match(node, "", false).map(|m| m.nodedef));
@@ -208,7 +208,7 @@ impl<'a> Builder<'a> {
         }
     }
 
-    fn node_name(&mut self, ctx: Ctx, node: DefRef) -> String {
+    fn node_name(&mut self, ctx: Ctx, node: ElementRef) -> String {
         let wanted = match &self.expansions[ctx] {
             None => self.path(node),
             Some(e) => format!("{}/{}", e.prefix, node.doc(self.doc).name(node.id)),
@@ -217,7 +217,7 @@ impl<'a> Builder<'a> {
     }
 
     /// Creates (once per context) what node element `node` becomes.
-    fn make(&mut self, ctx: Ctx, node: DefRef) -> Result<Made> {
+    fn make(&mut self, ctx: Ctx, node: ElementRef) -> Result<Made> {
         match self.states.get(&(ctx, node)) {
             Some(State::Done(made)) => return Ok(made.clone()),
             Some(State::InProgress) => return Err(ShaderGraphError::Cycle(self.path(node))),
@@ -238,7 +238,7 @@ impl<'a> Builder<'a> {
         Ok(made)
     }
 
-    fn create(&mut self, ctx: Ctx, node: DefRef) -> Result<Made> {
+    fn create(&mut self, ctx: Ctx, node: ElementRef) -> Result<Made> {
         let doc = self.doc;
         let defs = self.defs;
         let nodedef = self.nodedef(node)?;
@@ -367,7 +367,7 @@ impl<'a> Builder<'a> {
     /// The path MaterialX gives an unconnected input of the root node: the
     /// input's own when authored; otherwise a shader node's
     /// `node/input`, any other node's nodedef input path.
-    fn root_input_path(&self, node: DefRef, decl: DefRef, fed: String) -> String {
+    fn root_input_path(&self, node: ElementRef, decl: ElementRef, fed: String) -> String {
         let d = node.doc(self.doc);
         let name = decl.element(self.doc).name();
         if d.child_of_kind(node.id, name, ElementKind::Input).is_some()
@@ -381,7 +381,7 @@ impl<'a> Builder<'a> {
 
     /// What input `decl` (of `node`'s definition) of node `node` reads in
     /// context `ctx`.
-    fn input_feed(&mut self, ctx: Ctx, node: DefRef, decl: DefRef) -> Result<Feed> {
+    fn input_feed(&mut self, ctx: Ctx, node: ElementRef, decl: ElementRef) -> Result<Feed> {
         let doc = self.doc;
         let d = node.doc(doc);
         let de = decl.element(doc);
@@ -396,7 +396,7 @@ impl<'a> Builder<'a> {
                 path: format!("{}/{}", d.path(node.id), name),
             });
         };
-        let port = DefRef { in_library: node.in_library, id: input };
+        let port = ElementRef { in_library: node.in_library, id: input };
         match self.bound(ctx, port)? {
             Bound::Feed(feed) => Ok(feed),
             // MaterialX gives an input not connected by `nodename` its
@@ -419,7 +419,7 @@ impl<'a> Builder<'a> {
     }
 
     /// What the connection of `port` (an input or output) leads to.
-    fn bound(&mut self, ctx: Ctx, port: DefRef) -> Result<Bound> {
+    fn bound(&mut self, ctx: Ctx, port: ElementRef) -> Result<Bound> {
         let d = port.doc(self.doc);
         let connection = connections::connection(d, port.id)
             .map_err(|problem| ShaderGraphError::Broken { port: d.path(port.id), problem })?;
@@ -431,11 +431,11 @@ impl<'a> Builder<'a> {
 
     fn source_feed(&mut self, ctx: Ctx, in_library: bool, c: &Connection<'_>) -> Result<Bound> {
         // Connections are resolved within the port's own document.
-        let frame = |id: ElementId| DefRef { in_library, id };
+        let frame = |id: ElementId| ElementRef { in_library, id };
         let output_name = c.output_name.map(str::to_owned);
         Ok(match c.source {
             Source::Interface { graph, input } => {
-                let input = if in_library { DefRef::library(input.id) } else { input };
+                let input = if in_library { ElementRef::library(input.id) } else { input };
                 self.interface_feed(ctx, frame(graph), input)?
             }
             Source::Node { node, .. } => Bound::Feed(self.node_output(ctx, frame(node), output_name.as_deref())?),
@@ -450,7 +450,7 @@ impl<'a> Builder<'a> {
     /// is connected to (through the interfaces of nested compound graphs);
     /// the root's interface socket; else the interface input itself,
     /// unbound.
-    fn interface_feed(&mut self, ctx: Ctx, graph: DefRef, iface: DefRef) -> Result<Bound> {
+    fn interface_feed(&mut self, ctx: Ctx, graph: ElementRef, iface: ElementRef) -> Result<Bound> {
         if self.expansions[ctx].as_ref().is_some_and(|e| e.graph == graph) {
             return self.instance_port(ctx, iface).map(Bound::Feed);
         }
@@ -487,7 +487,7 @@ impl<'a> Builder<'a> {
     /// What the instance expanded in context `c` binds to its input named
     /// like `decl`: resolved in the instance's own context, and public when
     /// that is the top level and nothing is connected.
-    fn instance_port(&mut self, c: Ctx, decl: DefRef) -> Result<Feed> {
+    fn instance_port(&mut self, c: Ctx, decl: ElementRef) -> Result<Feed> {
         let doc = self.doc;
         let name = decl.element(doc).name();
         let Some(e) = self.expansions[c].as_ref() else { unreachable_top() };
@@ -523,7 +523,7 @@ impl<'a> Builder<'a> {
     }
 
     /// What output `output_name` (default: the first) of node `node` carries.
-    fn node_output(&mut self, ctx: Ctx, node: DefRef, output_name: Option<&str>) -> Result<Feed> {
+    fn node_output(&mut self, ctx: Ctx, node: ElementRef, output_name: Option<&str>) -> Result<Feed> {
         match self.make(ctx, node)? {
             Made::Node(i) => {
                 let output = output_name.map_or_else(|| self.first_output(i), str::to_owned);
@@ -541,14 +541,14 @@ impl<'a> Builder<'a> {
                     graph: gd.path(graph.id),
                     output: output_name.unwrap_or("").to_owned(),
                 })?;
-                self.port_feed(c, DefRef { in_library: graph.in_library, id: output })
+                self.port_feed(c, ElementRef { in_library: graph.in_library, id: output })
             }
             Made::Elided(feed) => Ok(feed),
         }
     }
 
     /// What an output element carries.
-    fn port_feed(&mut self, ctx: Ctx, port: DefRef) -> Result<Feed> {
+    fn port_feed(&mut self, ctx: Ctx, port: ElementRef) -> Result<Feed> {
         match self.bound(ctx, port)? {
             Bound::Feed(feed) => Ok(feed),
             Bound::Unbound(iface) => Ok(Feed::Value {
@@ -564,7 +564,7 @@ impl<'a> Builder<'a> {
 
     /// The geometric node `geomprop_<NAME>` of context `ctx` (one per
     /// context, as MaterialX makes one per shader graph).
-    fn geom_feed(&mut self, ctx: Ctx, geomprop: &str, type_name: &str, node: DefRef, input: &str) -> Result<Feed> {
+    fn geom_feed(&mut self, ctx: Ctx, geomprop: &str, type_name: &str, node: ElementRef, input: &str) -> Result<Feed> {
         if let Some(&i) = self.geom_nodes.get(&ctx).and_then(|made| made.get(geomprop)) {
             return Ok(Feed::Out { node: i, output: self.first_output(i) });
         }
@@ -580,7 +580,7 @@ impl<'a> Builder<'a> {
         let nd_name = format!("ND_{category}_{type_name}");
         let nodedef = self
             .defs
-            .nodedef_named(DefRef::local(ElementId::ROOT), &nd_name)
+            .nodedef_named(ElementRef::local(ElementId::ROOT), &nd_name)
             .ok_or_else(|| problem(format!("no nodedef '{nd_name}'")))?;
         let gpd_path = gpd.path();
         let index = self.nodes.len();
@@ -631,7 +631,7 @@ impl<'a> Builder<'a> {
     }
 
     /// The outputs nodes of definition `nodedef` get.
-    fn shader_outputs(&self, nodedef: DefRef) -> Vec<ShaderOutput> {
+    fn shader_outputs(&self, nodedef: ElementRef) -> Vec<ShaderOutput> {
         let doc = self.doc;
         let outputs = self.defs.active_outputs(nodedef).into_iter().map(|o| {
             let o = o.element(doc);
@@ -671,7 +671,7 @@ fn prune(graph: &mut ShaderGraph) {
     }
     let nodes = std::mem::take(&mut graph.nodes);
     graph.nodes = nodes.into_iter().enumerate().filter(|(i, _)| used[*i]).map(|(_, n)| n).collect();
-    let fix = |c: &mut Option<Upstream>| {
+    let fix = |c: &mut Option<ShaderConnection>| {
         if let Some(u) = c {
             u.node = renumber[u.node];
         }

@@ -125,7 +125,7 @@ pub struct ShaderInput {
     pub value: Option<String>,
     /// The upstream output, `NODE.OUTPUT`.
     #[serde(serialize_with = "publish::serialize_connection")]
-    pub connection: Option<Upstream>,
+    pub connection: Option<ShaderConnection>,
     /// Whether it reads a public port.
     pub public: bool,
     /// The element path its binding comes from, when one does: the input
@@ -136,7 +136,7 @@ pub struct ShaderInput {
 
 /// An upstream connection: an output of a node of the graph.
 #[derive(Clone, Debug, PartialEq, Eq)]
-pub struct Upstream {
+pub struct ShaderConnection {
     /// The index of the node in [`ShaderGraph::nodes`].
     pub node: usize,
     /// The node's name.
@@ -206,7 +206,7 @@ pub struct GraphOutput {
     pub path: String,
     /// What it is connected to.
     #[serde(serialize_with = "publish::serialize_connection")]
-    pub connection: Option<Upstream>,
+    pub connection: Option<ShaderConnection>,
     /// Its value, when nothing feeds it.
     pub value: Option<String>,
 }
@@ -288,7 +288,7 @@ pub fn renderable_elements(doc: &Document) -> Vec<ElementId> {
         .filter(|&n| {
             doc.children_of_kind(n, ElementKind::Input)
                 .any(|i| matches!(crate::connections::connection(doc, i), Ok(Some(_))))
-                || defs.node_graph_implementation(crate::DefRef::local(n)).is_some()
+                || defs.node_graph_implementation(crate::ElementRef::local(n)).is_some()
         })
         .collect();
     if !materials.is_empty() {

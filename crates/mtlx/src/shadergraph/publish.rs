@@ -1,7 +1,7 @@
 //! Which inputs MaterialX's GLSL generator lets a user edit, and how the
 //! graph is written as JSON.
 
-use super::{PublicInput, Upstream};
+use super::{PublicInput, ShaderConnection};
 use crate::types::StandardType;
 use serde::Serializer;
 
@@ -37,7 +37,7 @@ pub(super) fn is_value_type(type_name: &str) -> bool {
     StandardType::from_name(type_name).is_none_or(|t| !(t.is_closure() || t.is_shader() || t.is_material()))
 }
 
-pub(super) fn serialize_connection<S: Serializer>(c: &Option<Upstream>, s: S) -> Result<S::Ok, S::Error> {
+pub(super) fn serialize_connection<S: Serializer>(c: &Option<ShaderConnection>, s: S) -> Result<S::Ok, S::Error> {
     match c {
         Some(u) => s.serialize_str(&format!("{}.{}", u.node_name, u.output)),
         None => s.serialize_none(),

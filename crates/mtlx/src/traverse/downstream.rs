@@ -1,10 +1,10 @@
 //! Downstream traversal, through the document's connection index.
 //!
 //! Connections are stored on the downstream port, so going downstream needs
-//! the reverse index [`crate::connections::Downstream`] keeps (built once per
+//! the reverse index [`crate::connections::Referrers`] keeps (built once per
 //! document, kept right by every edit). The ports a node feeds are exactly
 //! the connecting elements of the upstream edges whose upstream element is
-//! that node ([`Downstream::ports_fed_by_node`](crate::connections::Downstream::ports_fed_by_node)):
+//! that node ([`Downstream::ports_fed_by_node`](crate::connections::Referrers::ports_fed_by_node)):
 //! the downstream edges are the upstream edges read the other way.
 //!
 //! From each such port the walk takes the edge to the port's node and goes
@@ -18,7 +18,7 @@
 use super::marks::{Mark, Marks};
 use super::{Edge, TraverseError};
 use crate::connections::{self, connected_node};
-use crate::definitions::DefRef;
+use crate::definitions::ElementRef;
 use crate::document::{Document, ElementId, ElementKind};
 
 /// The ports `element` feeds directly: for a node, every input or output
@@ -28,7 +28,7 @@ use crate::document::{Document, ElementId, ElementKind};
 /// what those pass on through interface inputs. Ordered by element id
 /// (document order for a document as read). Empty for other elements.
 pub fn downstream_ports(doc: &Document, element: ElementId) -> Vec<ElementId> {
-    let index = connections::Downstream::of(doc);
+    let index = connections::Referrers::of(doc);
     match doc.kind(element) {
         ElementKind::Node => index.ports_fed_by_node(element),
         ElementKind::NodeGraph => index.ports_fed_by_graph(element),
@@ -68,7 +68,7 @@ impl<'a> Downstream<'a> {
         self.stack.clear();
         self.marks.reset();
         self.root_ports = downstream_ports(self.doc, root);
-        self.marks.set(DefRef::local(root), Mark::OnPath);
+        self.marks.set(ElementRef::local(root), Mark::OnPath);
         self.stack.push(Frame { element: root, ports: self.root_ports.clone(), next: 0 });
     }
 
@@ -87,7 +87,7 @@ impl Iterator for Downstream<'_> {
             let frame = self.stack.last_mut()?;
             let Some(&port) = frame.ports.get(frame.next) else {
                 let done = frame.element;
-                self.marks.set(DefRef::local(done), Mark::Done);
+                self.marks.set(ElementRef::local(done), Mark::Done);
                 self.stack.pop();
                 continue;
             };
@@ -105,25 +105,25 @@ impl Iterator for Downstream<'_> {
             let Some(owner) = doc.parent(port) else {
                 continue;
             };
-            let up = DefRef::local(upstream);
+            let up = ElementRef::local(upstream);
             match (doc.kind(port), doc.kind(owner)) {
                 (ElementKind::Output, _) => {
-                    return Some(Ok(Edge { upstream: up, connecting: None, downstream: DefRef::local(port) }));
+                    return Some(Ok(Edge { upstream: up, connecting: None, downstream: ElementRef::local(port) }));
                 }
                 (ElementKind::Input, ElementKind::Node) => {
                     let edge =
-                        Edge { upstream: up, connecting: Some(DefRef::local(port)), downstream: DefRef::local(owner) };
-                    match self.marks.get(DefRef::local(owner)) {
+                        Edge { upstream: up, connecting: Some(ElementRef::local(port)), downstream: ElementRef::local(owner) };
+                    match self.marks.get(ElementRef::local(owner)) {
                         Mark::Done => return Some(Ok(edge)),
                         Mark::Unseen => {
-                            self.marks.set(DefRef::local(owner), Mark::OnPath);
-                            let ports = connections::Downstream::of(doc).ports_fed_by_node(owner);
+                            self.marks.set(ElementRef::local(owner), Mark::OnPath);
+                            let ports = connections::Referrers::of(doc).ports_fed_by_node(owner);
                             self.stack.push(Frame { element: owner, ports, next: 0 });
                             return Some(Ok(edge));
                         }
                         Mark::OnPath => {
-                            let mut path: Vec<DefRef> = self.stack.iter().map(|f| DefRef::local(f.element)).collect();
-                            path.push(DefRef::local(owner));
+                            let mut path: Vec<ElementRef> = self.stack.iter().map(|f| ElementRef::local(f.element)).collect();
+                            path.push(ElementRef::local(owner));
                             self.stack.clear();
                             return Some(Err(TraverseError::cycle(doc, path)));
                         }

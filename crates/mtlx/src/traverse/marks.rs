@@ -4,7 +4,7 @@
 //! it, so starting a new walk is one increment, not a clear: walking from
 //! every root of a document stays linear in the edges walked.
 
-use crate::definitions::DefRef;
+use crate::definitions::ElementRef;
 
 /// Where an element stands in the current walk.
 #[derive(Copy, Clone, Debug, PartialEq, Eq)]
@@ -36,11 +36,11 @@ impl Marks {
         }
     }
 
-    fn table(&mut self, element: DefRef) -> &mut Vec<(u32, Mark)> {
+    fn table(&mut self, element: ElementRef) -> &mut Vec<(u32, Mark)> {
         if element.in_library { &mut self.library } else { &mut self.local }
     }
 
-    pub(crate) fn get(&self, element: DefRef) -> Mark {
+    pub(crate) fn get(&self, element: ElementRef) -> Mark {
         let table = if element.in_library { &self.library } else { &self.local };
         match table.get(element.id.index()) {
             Some(&(generation, mark)) if generation == self.generation => mark,
@@ -48,7 +48,7 @@ impl Marks {
         }
     }
 
-    pub(crate) fn set(&mut self, element: DefRef, mark: Mark) {
+    pub(crate) fn set(&mut self, element: ElementRef, mark: Mark) {
         let generation = self.generation;
         let index = element.id.index();
         let table = self.table(element);

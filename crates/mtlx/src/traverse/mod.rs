@@ -47,7 +47,7 @@ mod upstream;
 pub use downstream::{Downstream, downstream_ports};
 pub use upstream::{Upstream, UpstreamOptions, upstream_edges};
 
-use crate::definitions::{DefRef, Definitions};
+use crate::definitions::{ElementRef, Definitions};
 use crate::document::{Document, ElementId, ElementKind};
 
 /// One step of a traversal: `upstream` feeds `downstream` through
@@ -55,16 +55,16 @@ use crate::document::{Document, ElementId, ElementKind};
 /// output fed by `upstream`, or a node descending into the output of the
 /// functional graph that implements it).
 ///
-/// Elements are [`DefRef`]s because, when traversal descends into
+/// Elements are [`ElementRef`]s because, when traversal descends into
 /// definitions, they can belong to the data library.
 #[derive(Copy, Clone, Debug, PartialEq, Eq, Hash)]
 pub struct Edge {
     /// The element upstream (a node, or a functional graph's output).
-    pub upstream: DefRef,
+    pub upstream: ElementRef,
     /// The input of `downstream` that makes the connection, if any.
-    pub connecting: Option<DefRef>,
+    pub connecting: Option<ElementRef>,
     /// The element downstream (a node or an output).
-    pub downstream: DefRef,
+    pub downstream: ElementRef,
 }
 
 impl Edge {
@@ -76,7 +76,7 @@ impl Edge {
 }
 
 /// The name path of an element of `doc` or of its data library.
-pub fn path_of(doc: &Document, element: DefRef) -> String {
+pub fn path_of(doc: &Document, element: ElementRef) -> String {
     element.doc(doc).path(element.id)
 }
 
@@ -91,7 +91,7 @@ pub enum TraverseError {
     #[error("Encountered cycle at element: {element} (path: {})", .names.join(" > "))]
     Cycle {
         /// The elements of the cycle's path, first to last.
-        path: Vec<DefRef>,
+        path: Vec<ElementRef>,
         /// Their name paths.
         names: Vec<String>,
         /// The element met again, as MaterialX's `Element::asString`.
@@ -100,7 +100,7 @@ pub enum TraverseError {
 }
 
 impl TraverseError {
-    fn cycle(doc: &Document, path: Vec<DefRef>) -> TraverseError {
+    fn cycle(doc: &Document, path: Vec<ElementRef>) -> TraverseError {
         let names = path.iter().map(|&e| path_of(doc, e)).collect();
         let element = path.last().map(|&e| describe(doc, e)).unwrap_or_default();
         TraverseError::Cycle { path, names, element }
@@ -109,7 +109,7 @@ impl TraverseError {
 
 /// An element as MaterialX's `Element::asString` prints it: its tag, name
 /// and attributes in authored order.
-pub fn describe(doc: &Document, element: DefRef) -> String {
+pub fn describe(doc: &Document, element: ElementRef) -> String {
     let d = element.doc(doc);
     let mut out = format!("<{}", d.category(element.id));
     let name = d.name(element.id);
@@ -129,10 +129,10 @@ pub fn describe(doc: &Document, element: DefRef) -> String {
 /// document order.
 pub fn roots(doc: &Document) -> Vec<ElementId> {
     let defs = Definitions::of(doc);
-    let top: Vec<ElementId> = doc.child_elements(ElementId::ROOT).collect();
+    let top: Vec<ElementId> = doc.children(ElementId::ROOT).collect();
     let mut out: Vec<ElementId> = top.iter().copied().filter(|&e| doc.kind(e) == ElementKind::Output).collect();
     for &g in &top {
-        if doc.kind(g) == ElementKind::NodeGraph && !defs.is_functional(DefRef::local(g)) {
+        if doc.kind(g) == ElementKind::NodeGraph && !defs.is_functional(ElementRef::local(g)) {
             out.extend(doc.children_of_kind(g, ElementKind::Output));
         }
     }

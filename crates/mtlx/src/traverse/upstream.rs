@@ -17,7 +17,7 @@
 use super::marks::{Mark, Marks};
 use super::{Edge, TraverseError};
 use crate::connections::connected_node;
-use crate::definitions::{DefRef, Definitions};
+use crate::definitions::{ElementRef, Definitions};
 use crate::document::{Document, ElementId, ElementKind};
 
 /// How an upstream walk treats definitions.
@@ -41,14 +41,14 @@ enum Cursor {
     Inputs(Option<ElementId>),
     /// The outputs of the functional graph implementing a node, from this
     /// child on (the child is in the graph's document).
-    Definition { graph: DefRef, next: Option<ElementId> },
+    Definition { graph: ElementRef, next: Option<ElementId> },
     /// No edge left.
     Done,
 }
 
 #[derive(Copy, Clone, Debug)]
 struct Frame {
-    element: DefRef,
+    element: ElementRef,
     cursor: Cursor,
 }
 
@@ -78,7 +78,7 @@ impl<'a> Upstream<'a> {
     pub fn restart(&mut self, root: ElementId) {
         self.stack.clear();
         self.marks.reset();
-        let root = DefRef::local(root);
+        let root = ElementRef::local(root);
         self.marks.set(root, Mark::OnPath);
         let frame = self.frame(root);
         self.stack.push(frame);
@@ -91,7 +91,7 @@ impl<'a> Upstream<'a> {
     /// After a walk stopped by a cycle, use [`Upstream::restart`] instead.
     pub fn continue_from(&mut self, root: ElementId) {
         self.stack.clear();
-        let root = DefRef::local(root);
+        let root = ElementRef::local(root);
         if self.marks.get(root) == Mark::Done {
             return;
         }
@@ -105,7 +105,7 @@ impl<'a> Upstream<'a> {
         self.options
     }
 
-    fn frame(&self, element: DefRef) -> Frame {
+    fn frame(&self, element: ElementRef) -> Frame {
         let d = element.doc(self.doc);
         let cursor = match d.kind(element.id) {
             ElementKind::Output => Cursor::Output,
@@ -116,11 +116,11 @@ impl<'a> Upstream<'a> {
     }
 
     /// The functional graph implementing node `node`, when descending.
-    fn definition(&self, node: DefRef) -> Option<DefRef> {
+    fn definition(&self, node: ElementRef) -> Option<ElementRef> {
         let (own, lib) = self.defs?;
         if node.in_library {
-            let found = lib?.node_graph_implementation(DefRef::local(node.id))?;
-            Some(DefRef::library(found.id))
+            let found = lib?.node_graph_implementation(ElementRef::local(node.id))?;
+            Some(ElementRef::library(found.id))
         } else {
             own.node_graph_implementation(node)
         }
@@ -128,11 +128,11 @@ impl<'a> Upstream<'a> {
 
     /// The next edge of the top frame: (connecting, upstream), or `None`
     /// when the frame is exhausted.
-    fn next_edge(&mut self) -> Option<(Option<DefRef>, DefRef)> {
+    fn next_edge(&mut self) -> Option<(Option<ElementRef>, ElementRef)> {
         let frame = *self.stack.last()?;
         let element = frame.element;
         let d = element.doc(self.doc);
-        let wrap = |id: ElementId| DefRef { in_library: element.in_library, id };
+        let wrap = |id: ElementId| ElementRef { in_library: element.in_library, id };
         let mut cursor = frame.cursor;
         let found = loop {
             match cursor {
@@ -162,7 +162,7 @@ impl<'a> Upstream<'a> {
                     let gd = graph.doc(self.doc);
                     cursor = Cursor::Definition { graph, next: gd.next_sibling(child) };
                     if gd.kind(child) == ElementKind::Output {
-                        break Some((None, DefRef { in_library: graph.in_library, id: child }));
+                        break Some((None, ElementRef { in_library: graph.in_library, id: child }));
                     }
                 }
             }
@@ -196,7 +196,7 @@ impl Iterator for Upstream<'_> {
                 }
                 Mark::OnPath => {
                     // As MaterialX, the edge closing the cycle is not yielded.
-                    let mut path: Vec<DefRef> = self.stack.iter().map(|f| f.element).collect();
+                    let mut path: Vec<ElementRef> = self.stack.iter().map(|f| f.element).collect();
                     path.push(upstream);
                     self.stack.clear();
                     return Some(Err(TraverseError::cycle(self.doc, path)));

@@ -45,7 +45,7 @@
 
 mod enums;
 mod parse;
-pub mod value;
+mod value;
 
 pub use enums::{enum_index, enum_names, enum_value};
 pub use value::{Value, ValueError, ValueProblem};

@@ -5,7 +5,7 @@
 //! outputs at all is a warning: nothing in it can be evaluated.
 
 use super::{Checker, type_of};
-use crate::DefRef;
+use crate::ElementRef;
 use crate::diagnostic::Code;
 use crate::document::{Document, ElementId, ElementKind};
 
@@ -21,7 +21,7 @@ pub(super) fn check_nodegraph(c: &mut Checker<'_>, graph: ElementId) {
         );
     }
     let nodedef_attr = doc.attribute(graph, "nodedef").filter(|n| !n.is_empty());
-    let nodedef = c.defs.nodegraph_nodedef(DefRef::local(graph));
+    let nodedef = c.defs.nodegraph_nodedef(ElementRef::local(graph));
     if let (Some(nd_name), None) = (nodedef_attr, nodedef) {
         c.report_at(
             Code::NoSuchNodeDef,

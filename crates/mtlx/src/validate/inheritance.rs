@@ -8,7 +8,7 @@
 //! not followed (the library is not validated here).
 
 use super::Checker;
-use crate::DefRef;
+use crate::ElementRef;
 use crate::diagnostic::Code;
 use crate::document::ElementId;
 
@@ -24,7 +24,7 @@ pub(super) fn check(c: &mut Checker<'_>, elements: &[ElementId]) {
     for &id in elements {
         let Some(name) = doc.attribute(id, "inherit").filter(|n| !n.is_empty()) else { continue };
         any = true;
-        match c.defs.resolve_top_level(DefRef::local(id), name, doc.kind(id)) {
+        match c.defs.resolve_top_level(ElementRef::local(id), name, doc.kind(id)) {
             Some(target) if doc.category(id) == target.element(doc).category() => {
                 if !target.in_library {
                     next[id.index()] = Some(target.id);

@@ -4,7 +4,7 @@
 //! elements of its scope ("Invalid element in contains string").
 
 use super::Checker;
-use crate::DefRef;
+use crate::ElementRef;
 use crate::diagnostic::Code;
 use crate::document::{ElementId, ElementKind};
 
@@ -28,7 +28,7 @@ pub(super) fn check_collection_reference(c: &mut Checker<'_>, id: ElementId) {
         return;
     }
     let Some(name) = doc.attribute(id, "collection").filter(|n| !n.is_empty()) else { return };
-    if c.defs.resolve_top_level(DefRef::local(id), name, ElementKind::Collection).is_none() {
+    if c.defs.resolve_top_level(ElementRef::local(id), name, ElementKind::Collection).is_none() {
         c.report_at(
             Code::NoSuchCollection,
             id,

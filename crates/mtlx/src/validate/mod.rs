@@ -49,7 +49,7 @@ pub(crate) use resolve::OutputShape;
 /// library itself is not validated.
 ///
 /// ```
-/// use mtlx::{read_str, ReadOptions, validate::validate, diagnostic::Code};
+/// use mtlx::{read_str, ReadOptions, validate, diagnostic::Code};
 /// let text = r#"<materialx version="1.39">
 ///   <add name="a" type="float"><input name="in1" type="float" nodename="missing"/></add>
 /// </materialx>"#;

@@ -14,7 +14,7 @@
 
 use super::attrs::Attrs;
 use super::{Checker, OutputShape, type_of};
-use crate::DefRef;
+use crate::ElementRef;
 use crate::definitions::Definitions;
 use crate::diagnostic::Code;
 use crate::document::{ElementId, ElementKind};
@@ -100,7 +100,7 @@ pub(super) fn check_node(c: &mut Checker<'_>, node: ElementId, attrs: &Attrs<'_>
 }
 
 /// Every input of `node` is declared by `nodedef` with its type.
-fn check_inputs(c: &mut Checker<'_>, node: ElementId, nodedef: DefRef, nd_name: NameOf<'_>) {
+fn check_inputs(c: &mut Checker<'_>, node: ElementId, nodedef: ElementRef, nd_name: NameOf<'_>) {
     let doc = c.doc;
     for input in doc.children_of_kind(node, ElementKind::Input) {
         let name = doc.name(input);
@@ -138,7 +138,7 @@ fn check_inputs(c: &mut Checker<'_>, node: ElementId, nodedef: DefRef, nd_name: 
 /// the node's category. When it defines another, MaterialX takes it
 /// unchecked (and so do the other checks here), but by the project's rules
 /// the node's own category is then undefined: a warning.
-fn check_named_category(c: &mut Checker<'_>, node: ElementId, category: &str, name: &str, nodedef: DefRef) {
+fn check_named_category(c: &mut Checker<'_>, node: ElementId, category: &str, name: &str, nodedef: ElementRef) {
     let doc = c.doc;
     let nd_doc = nodedef.doc(doc);
     let defined = nd_doc.attribute(nodedef.id, "node").unwrap_or("");

@@ -19,7 +19,7 @@
 
 use super::attrs::Attrs;
 use super::{Checker, cycles, type_of};
-use crate::DefRef;
+use crate::ElementRef;
 use crate::connections::{
     Bindings, Broken, Connection, Source, connection, connection_in, interface_input, port_scope,
 };
@@ -188,7 +188,7 @@ fn check_connection(c: &mut Checker<'_>, port: ElementId, attrs: &Attrs<'_>, con
                         doc.path(graph)
                     ),
                 ),
-                Some(name) if count <= 1 && c.defs.is_functional(DefRef::local(graph)) => c.report_at(
+                Some(name) if count <= 1 && c.defs.is_functional(ElementRef::local(graph)) => c.report_at(
                     Code::OutputOnSingleOutput,
                     port,
                     "output",

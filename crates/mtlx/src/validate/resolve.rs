@@ -13,7 +13,7 @@
 //!   inputs up in the library.
 
 use super::attrs::Attrs;
-use crate::definitions::{CandidateKey, DefRef, Definitions, NodeDefMatch, NodeFacts, same_str};
+use crate::definitions::{CandidateKey, ElementRef, Definitions, NodeDefMatch, NodeFacts, same_str};
 use crate::document::{Document, ElementId, ElementKind};
 use rustc_hash::{FxHashMap, FxHashSet};
 
@@ -30,7 +30,7 @@ pub(crate) enum OutputShape<'a> {
 
 /// What the checks ask of one nodedef.
 pub(crate) struct NodeDefFacts<'a> {
-    nodedef: DefRef,
+    nodedef: ElementRef,
     pub(crate) outputs: OutputShape<'a>,
     /// Each name with an active input, and that input's `type`.
     inputs: Box<[(&'a str, Option<&'a str>)]>,
@@ -39,7 +39,7 @@ pub(crate) struct NodeDefFacts<'a> {
 }
 
 impl<'a> NodeDefFacts<'a> {
-    fn of(doc: &'a Document, defs: Definitions<'a>, nodedef: DefRef) -> NodeDefFacts<'a> {
+    fn of(doc: &'a Document, defs: Definitions<'a>, nodedef: ElementRef) -> NodeDefFacts<'a> {
         let outputs = match defs.active_outputs(nodedef).as_slice() {
             [] => OutputShape::None,
             [only] => OutputShape::One(only.element(doc).type_name().unwrap_or("")),
@@ -48,7 +48,7 @@ impl<'a> NodeDefFacts<'a> {
         // The inputs `active_input` finds: along the inheritance chain, each
         // link's inputs that its name finds there (named, and not a later
         // sibling of the same name), unless an earlier link had the name.
-        let mut active: Vec<DefRef> = Vec::new();
+        let mut active: Vec<ElementRef> = Vec::new();
         let mut seen: FxHashSet<&str> = FxHashSet::default();
         let chain = defs.inheritance_chain(nodedef);
         for link in &chain {
@@ -58,7 +58,7 @@ impl<'a> NodeDefFacts<'a> {
                 if d.is_duplicate(input) || name.is_empty() || (chain.len() > 1 && !seen.insert(name)) {
                     continue;
                 }
-                active.push(DefRef { in_library: link.in_library, id: input });
+                active.push(ElementRef { in_library: link.in_library, id: input });
             }
         }
         let inputs = active.iter().map(|i| (i.element(doc).name(), i.element(doc).type_name())).collect();
@@ -94,7 +94,7 @@ pub(crate) struct Resolver<'a> {
     /// Candidate lists: each nodedef with the index of its facts, or
     /// [`NO_FACTS`] until a node is matched against it (most nodes stop at
     /// the first candidate).
-    sets: Vec<Box<[(DefRef, u32)]>>,
+    sets: Vec<Box<[(ElementRef, u32)]>>,
     /// The candidate list of each key: the definition index's entry, with
     /// the facts indices beside it. The index's cache answers the same
     /// question, but behind a lock, a revision stamp and an `Arc` clone;
@@ -104,7 +104,7 @@ pub(crate) struct Resolver<'a> {
     /// By category symbol: the last key of that category and its list.
     by_category: Vec<Option<(CandidateKey<'a>, u32)>>,
     facts: Vec<NodeDefFacts<'a>>,
-    facts_of: FxHashMap<DefRef, u32>,
+    facts_of: FxHashMap<ElementRef, u32>,
     /// The nearest namespace of the last parent of a node resolved.
     parent_namespace: Option<(ElementId, Option<&'a str>)>,
 }
@@ -135,7 +135,7 @@ impl<'a> Resolver<'a> {
         (facts << 1) | u32::from(exact)
     }
 
-    fn facts_index(&mut self, doc: &'a Document, defs: Definitions<'a>, nodedef: DefRef) -> u32 {
+    fn facts_index(&mut self, doc: &'a Document, defs: Definitions<'a>, nodedef: ElementRef) -> u32 {
         if let Some(&index) = self.facts_of.get(&nodedef) {
             return index;
         }
@@ -155,7 +155,7 @@ impl<'a> Resolver<'a> {
         attrs: &Attrs<'a>,
     ) -> u32 {
         if let Some(name) = attrs.nodedef() {
-            return match defs.nodedef_named(DefRef::local(node), name) {
+            return match defs.nodedef_named(ElementRef::local(node), name) {
                 Some(nodedef) => Self::encode(self.facts_index(doc, defs, nodedef), true),
                 None => NO_NODEDEF,
             };
@@ -177,7 +177,7 @@ impl<'a> Resolver<'a> {
             node_type: attrs.type_name(),
             version: attrs.version().unwrap_or(""),
         };
-        let key = defs.candidate_key(DefRef::local(node), node_facts);
+        let key = defs.candidate_key(ElementRef::local(node), node_facts);
         let set = self.candidates(doc, defs, node, key) as usize;
         let mut rough = NO_NODEDEF;
         for k in 0..self.sets[set].len() {
@@ -208,7 +208,7 @@ impl<'a> Resolver<'a> {
             Some(&set) => set,
             None => {
                 let survivors = defs.candidates_for(&key, "");
-                let list: Box<[(DefRef, u32)]> = survivors.iter().map(|&nd| (nd, NO_FACTS)).collect();
+                let list: Box<[(ElementRef, u32)]> = survivors.iter().map(|&nd| (nd, NO_FACTS)).collect();
                 let set = self.sets.len() as u32;
                 self.sets.push(list);
                 self.by_key.insert(key, set);
@@ -252,7 +252,7 @@ mod tests {
         let doc = read_str(text, "t.mtlx", &ReadOptions::default()).unwrap();
         let defs = Definitions::of(&doc);
         for nd_name in ["ND_base", "ND_middle", "ND_derived"] {
-            let nodedef = DefRef::local(doc.child(doc.root(), nd_name).unwrap());
+            let nodedef = ElementRef::local(doc.child(doc.root(), nd_name).unwrap());
             let facts = NodeDefFacts::of(&doc, defs, nodedef);
             for name in ["a", "b", "c", "d", "out", ""] {
                 let declared = defs.active_input(nodedef, name);

@@ -29,7 +29,7 @@ impl UnitTable {
     fn build(doc: &Document) -> UnitTable {
         let mut table = UnitTable::default();
         for d in doc.library().into_iter().chain([doc]) {
-            for top in d.child_elements(d.root()) {
+            for top in d.children(d.root()) {
                 match d.kind(top) {
                     ElementKind::UnitTypeDef => {
                         table.types.insert(d.name(top).to_owned());

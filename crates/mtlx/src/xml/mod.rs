@@ -1,13 +1,13 @@
 //! Reading and writing `.mtlx` XML, and bringing old documents up to date.
 
-pub mod escape;
+pub(crate) mod escape;
 mod include;
 mod parallel;
-pub mod read;
+pub(crate) mod read;
 mod replace;
 mod scan;
-pub mod upgrade;
-pub mod write;
+pub(crate) mod upgrade;
+mod write;
 
 pub use read::{ReadError, ReadOptions, read_bytes, read_file, read_str};
 pub use replace::replace_file;

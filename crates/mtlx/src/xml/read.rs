@@ -156,6 +156,7 @@ pub fn read_bytes(bytes: Vec<u8>, path: &Path, options: &ReadOptions) -> Result<
 /// the document or the document has an error. For tests comparing the
 /// two read paths.
 #[doc(hidden)]
+#[cfg_attr(not(feature = "internals"), allow(dead_code))]
 pub fn read_bytes_fast(bytes: Vec<u8>, path: &Path, options: &ReadOptions) -> Option<Document> {
     read_with(SourceFile::from_bytes(path.to_path_buf(), bytes), options, Tokenizer::Fast).ok()
 }
@@ -163,6 +164,7 @@ pub fn read_bytes_fast(bytes: Vec<u8>, path: &Path, options: &ReadOptions) -> Op
 /// Reads a document with quick-xml only. For tests comparing the two read
 /// paths.
 #[doc(hidden)]
+#[cfg_attr(not(feature = "internals"), allow(dead_code))]
 pub fn read_bytes_quick_xml(bytes: Vec<u8>, path: &Path, options: &ReadOptions) -> Result<Document, ReadError> {
     read_with(SourceFile::from_bytes(path.to_path_buf(), bytes), options, Tokenizer::QuickXml)
         .map_err(|failed| failed.0.into_error())
@@ -1035,7 +1037,7 @@ fn resolve_include(
     result?;
     // parse_file appended the included elements after the directive; move
     // the directive after them so the document reads as the file did.
-    let last = doc.children(scope).last();
+    let last = doc.children_with_trivia(scope).last();
     if let Some(last) = last {
         if last != marker {
             doc.move_element(marker, scope, Position::After(last)).ok();
@@ -1056,6 +1058,7 @@ fn describe_xml_error(e: &quick_xml::Error) -> String {
 /// and attributes it finds, or `None` where it declines. For the read
 /// benchmark, which compares it with the whole reader.
 #[doc(hidden)]
+#[cfg_attr(not(feature = "internals"), allow(dead_code))]
 pub fn scan_fast_only(text: &str) -> Option<usize> {
     let mut scanner = Scanner::new(text, 0).ok()?;
     let mut attrs = Vec::new();

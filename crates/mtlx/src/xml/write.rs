@@ -119,7 +119,7 @@ fn write_into<E>(
         // vector for the whole document (a vector per element was a tenth
         // of writing a large document, in allocation alone).
         children.clear();
-        children.extend(doc.children(id).filter(|&c| written(doc, c, options)));
+        children.extend(doc.children_with_trivia(id).filter(|&c| written(doc, c, options)));
         if children.is_empty() {
             out.push_str(" />\n");
             continue;

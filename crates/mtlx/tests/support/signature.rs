@@ -21,7 +21,7 @@
 
 #![allow(dead_code)]
 
-use mtlx::{DefRef, Definitions, Document, ElementId, ElementKind};
+use mtlx::{ElementRef, Definitions, Document, ElementId, ElementKind};
 use std::collections::{BTreeMap, HashMap};
 
 /// The first 16 hex digits of the SHA-1 of `text`, as the oracle's `digest`.
@@ -43,7 +43,7 @@ thread_local! {
 /// in order: for comparing with the oracle's own (debugging a mismatch).
 pub fn trace(doc: &Document, path: &str, deep: bool) -> (String, Vec<String>) {
     TRACE.with(|t| *t.borrow_mut() = Some(Vec::new()));
-    let h = doc.find_path(path).map(|r| Signer::new(doc, deep).root(DefRef::local(r))).unwrap_or_default();
+    let h = doc.find_path(path).map(|r| Signer::new(doc, deep).root(ElementRef::local(r))).unwrap_or_default();
     let log = TRACE.with(|t| t.borrow_mut().take()).unwrap_or_default();
     (h, log)
 }
@@ -77,7 +77,7 @@ fn canon(ty: &str, value: &str) -> String {
 /// nodegraphs (no `nodedef` attribute) at document scope, and material
 /// nodes at document scope; as the oracle lists them.
 pub fn roots(doc: &Document) -> Vec<ElementId> {
-    let own: Vec<ElementId> = doc.child_elements(ElementId::ROOT).collect();
+    let own: Vec<ElementId> = doc.children(ElementId::ROOT).collect();
     let mut out: Vec<ElementId> = own.iter().copied().filter(|&e| doc.kind(e) == ElementKind::Output).collect();
     for &g in &own {
         if doc.kind(g) == ElementKind::NodeGraph && !doc.has_attribute(g, "nodedef") {
@@ -95,7 +95,7 @@ pub fn roots(doc: &Document) -> Vec<ElementId> {
 /// The signature of every root, by path (the oracle's `signatures`).
 pub fn signatures(doc: &Document, deep: bool) -> BTreeMap<String, String> {
     let mut signer = Signer::new(doc, deep);
-    roots(doc).into_iter().map(|r| (doc.path(r), signer.root(DefRef::local(r)))).collect()
+    roots(doc).into_iter().map(|r| (doc.path(r), signer.root(ElementRef::local(r)))).collect()
 }
 
 /// One pass of hashing over a document (memoised per element and binding
@@ -119,35 +119,35 @@ impl<'a> Signer<'a> {
     }
 
     /// The signature of one root.
-    pub fn root(&mut self, element: DefRef) -> String {
+    pub fn root(&mut self, element: ElementRef) -> String {
         self.element(element, 0)
     }
 
-    fn d(&self, e: DefRef) -> &'a Document {
+    fn d(&self, e: ElementRef) -> &'a Document {
         e.doc(self.doc)
     }
 
-    fn child_of(&self, parent: DefRef, name: &str, kind: ElementKind) -> Option<DefRef> {
-        self.d(parent).child_of_kind(parent.id, name, kind).map(|id| DefRef { in_library: parent.in_library, id })
+    fn child_of(&self, parent: ElementRef, name: &str, kind: ElementKind) -> Option<ElementRef> {
+        self.d(parent).child_of_kind(parent.id, name, kind).map(|id| ElementRef { in_library: parent.in_library, id })
     }
 
-    fn children_of(&self, parent: DefRef, kind: ElementKind) -> Vec<DefRef> {
+    fn children_of(&self, parent: ElementRef, kind: ElementKind) -> Vec<ElementRef> {
         self.d(parent)
             .children_of_kind(parent.id, kind)
-            .map(|id| DefRef { in_library: parent.in_library, id })
+            .map(|id| ElementRef { in_library: parent.in_library, id })
             .collect()
     }
 
-    fn attr(&self, e: DefRef, name: &str) -> Option<&'a str> {
+    fn attr(&self, e: ElementRef, name: &str) -> Option<&'a str> {
         self.d(e).attribute(e.id, name)
     }
 
-    fn attr_or_empty(&self, e: DefRef, name: &str) -> &'a str {
+    fn attr_or_empty(&self, e: ElementRef, name: &str) -> &'a str {
         self.attr(e, name).unwrap_or("")
     }
 
-    fn parent(&self, e: DefRef) -> Option<DefRef> {
-        self.d(e).parent(e.id).map(|id| DefRef { in_library: e.in_library, id })
+    fn parent(&self, e: ElementRef) -> Option<ElementRef> {
+        self.d(e).parent(e.id).map(|id| ElementRef { in_library: e.in_library, id })
     }
 
     fn intern(&mut self, ctx: Vec<(String, String)>) -> usize {
@@ -160,7 +160,7 @@ impl<'a> Signer<'a> {
         id
     }
 
-    fn element(&mut self, e: DefRef, ctx: usize) -> String {
+    fn element(&mut self, e: ElementRef, ctx: usize) -> String {
         let d = self.d(e);
         let key = (d.path(e.id), d.category(e.id).to_owned(), ctx);
         if let Some(h) = self.memo.get(&key) {
@@ -176,11 +176,11 @@ impl<'a> Signer<'a> {
         h
     }
 
-    fn nodedef(&self, node: DefRef) -> Option<DefRef> {
+    fn nodedef(&self, node: ElementRef) -> Option<ElementRef> {
         self.defs.nodedef_match(node, "", false).map(|m| m.nodedef)
     }
 
-    fn via_node(&mut self, node: DefRef, output: Option<&str>, ctx: usize) -> String {
+    fn via_node(&mut self, node: ElementRef, output: Option<&str>, ctx: usize) -> String {
         let nd = self.nodedef(node);
         let implementation = if self.deep { nd.and_then(|nd| self.defs.implementation(nd, "")) } else { None };
         if let (Some(nd), Some(graph)) = (nd, implementation) {
@@ -210,7 +210,7 @@ impl<'a> Signer<'a> {
         digest(&format!("node:{}", self.node(node, output, ctx)))
     }
 
-    fn node(&mut self, node: DefRef, output: Option<&str>, ctx: usize) -> String {
+    fn node(&mut self, node: ElementRef, output: Option<&str>, ctx: usize) -> String {
         let d = self.d(node);
         // A single-output node's one output hashes alike, named or not.
         let output = output.filter(|_| d.attribute(node.id, "type") == Some("multioutput"));
@@ -242,7 +242,7 @@ impl<'a> Signer<'a> {
         }
     }
 
-    fn default(&self, decl: DefRef) -> String {
+    fn default(&self, decl: ElementRef) -> String {
         let ty = self.attr_or_empty(decl, "type");
         if let Some(g) = self.attr(decl, "defaultgeomprop") {
             return self.geomprop(g, ty);
@@ -275,22 +275,22 @@ impl<'a> Signer<'a> {
     /// `Element::resolveNameReference<T>(name, scope)`: the qualified name,
     /// then the plain one, among `scope`'s children; with no scope, or
     /// nothing found there, among the children of the port's own parent.
-    fn resolve_reference(&self, port: DefRef, name: &str, scope: Option<DefRef>, kind: ElementKind) -> Option<DefRef> {
+    fn resolve_reference(&self, port: ElementRef, name: &str, scope: Option<ElementRef>, kind: ElementKind) -> Option<ElementRef> {
         let qualified = Definitions::qualified_name(self.d(port), port.id, name);
         let look =
-            |within: DefRef| self.child_of(within, &qualified, kind).or_else(|| self.child_of(within, name, kind));
+            |within: ElementRef| self.child_of(within, &qualified, kind).or_else(|| self.child_of(within, name, kind));
         scope.and_then(look).or_else(|| self.parent(port).and_then(look))
     }
 
-    fn document_output(&self, context: DefRef, name: &str) -> Option<DefRef> {
-        let root = DefRef { in_library: context.in_library, id: ElementId::ROOT };
+    fn document_output(&self, context: ElementRef, name: &str) -> Option<ElementRef> {
+        let root = ElementRef { in_library: context.in_library, id: ElementId::ROOT };
         self.child_of(root, name, ElementKind::Output)
     }
 
     /// `PortElement::getConnectedOutput` (MaterialX 1.39.5): a nodegraph's
     /// or node's output, looked up from the scope of the port's parent,
     /// else a document-scope output named by `output`.
-    fn connected_output(&self, port: DefRef) -> Option<DefRef> {
+    fn connected_output(&self, port: ElementRef) -> Option<ElementRef> {
         let output_string = self.attr_or_empty(port, "output");
         let scope = self.parent(port).and_then(|p| self.parent(p));
         let owner = match (self.attr(port, "nodegraph"), self.attr(port, "nodename")) {
@@ -312,7 +312,7 @@ impl<'a> Signer<'a> {
     }
 
     /// `getAncestorOfType<GraphElement>`: the nearest nodegraph or document.
-    fn graph_element(&self, e: DefRef) -> Option<DefRef> {
+    fn graph_element(&self, e: ElementRef) -> Option<ElementRef> {
         let mut cur = Some(e);
         while let Some(c) = cur {
             if self.d(c).kind(c.id).is_graph() {
@@ -327,13 +327,13 @@ impl<'a> Signer<'a> {
     /// of a nodegraph, a document-scope node first (`Input::getConnectedNode`);
     /// then the node of that name in the nearest graph element
     /// (`PortElement::getConnectedNode`).
-    fn connected_node(&self, port: DefRef) -> Option<DefRef> {
+    fn connected_node(&self, port: ElementRef) -> Option<ElementRef> {
         let nodename = self.attr_or_empty(port, "nodename");
         let d = self.d(port);
         if d.kind(port.id) == ElementKind::Input {
             let parent_is_graph = self.parent(port).is_some_and(|p| self.d(p).kind(p.id) == ElementKind::NodeGraph);
             if parent_is_graph {
-                let root = DefRef { in_library: port.in_library, id: ElementId::ROOT };
+                let root = ElementRef { in_library: port.in_library, id: ElementId::ROOT };
                 if let Some(n) = self.child_of(root, nodename, ElementKind::Node) {
                     return Some(n);
                 }
@@ -342,7 +342,7 @@ impl<'a> Signer<'a> {
         self.graph_element(port).and_then(|g| self.child_of(g, nodename, ElementKind::Node))
     }
 
-    fn port(&mut self, port: DefRef, ctx: usize) -> String {
+    fn port(&mut self, port: ElementRef, ctx: usize) -> String {
         let d = self.d(port);
         let is_input = d.kind(port.id) == ElementKind::Input;
         if is_input {

@@ -13,7 +13,7 @@
 use codespan_reporting::files::{Error, Files};
 use mtlx::Document;
 use mtlx::diagnostic::Location;
-use mtlx::source::FileId;
+use mtlx::FileId;
 use std::ops::Range;
 
 /// Characters shown before a line's first label.

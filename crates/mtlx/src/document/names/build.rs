@@ -291,15 +291,15 @@ mod tests {
         // earlier scope; a removal, which keeps the order. None of these
         // edits looks a name up, so no index is built before.
         let mut moved = nested();
-        let g0 = moved.child_elements(moved.root()).next().unwrap();
-        let last = moved.child_elements(g0).last().unwrap();
+        let g0 = moved.children(moved.root()).next().unwrap();
+        let last = moved.children(g0).last().unwrap();
         moved.move_element(last, g0, Position::First).unwrap();
         let mut appended = nested();
-        let g0 = appended.child_elements(appended.root()).next().unwrap();
+        let g0 = appended.children(appended.root()).next().unwrap();
         appended.add_comment(g0, "late", Position::Last).unwrap();
         let mut removed = nested();
-        let g1 = removed.child_elements(removed.root()).nth(1).unwrap();
-        let first = removed.child_elements(g1).next().unwrap();
+        let g1 = removed.children(removed.root()).nth(1).unwrap();
+        let first = removed.children(g1).next().unwrap();
         removed.remove(first).unwrap();
 
         for (doc, in_order) in [(&moved, false), (&appended, false), (&removed, true)] {

@@ -272,7 +272,7 @@ mod tests {
         }
         text.push_str("  </nodegraph>\n</materialx>\n");
         let doc = read_str(&text, "names.mtlx", &ReadOptions::default()).unwrap();
-        let g = doc.child_elements(doc.root()).next().unwrap();
+        let g = doc.children(doc.root()).next().unwrap();
         (doc, g)
     }
 
@@ -287,7 +287,7 @@ mod tests {
     #[test]
     fn threads_that_look_up_at_once_share_one_build() {
         let (doc, g) = read_graph();
-        let nodes: Vec<ElementId> = doc.child_elements(g).collect();
+        let nodes: Vec<ElementId> = doc.children(g).collect();
         std::thread::scope(|s| {
             for _ in 0..4 {
                 s.spawn(|| {
@@ -304,8 +304,8 @@ mod tests {
     #[test]
     fn duplicates_are_found_when_the_index_is_built() {
         let (doc, g) = read_graph();
-        let nodes: Vec<ElementId> = doc.child_elements(g).collect();
-        let inputs: Vec<ElementId> = doc.child_elements(nodes[0]).collect();
+        let nodes: Vec<ElementId> = doc.children(g).collect();
+        let inputs: Vec<ElementId> = doc.children(nodes[0]).collect();
         let flagged: Vec<bool> = nodes.iter().chain(&inputs).map(|&e| doc.is_duplicate(e)).collect();
         let mut expected = vec![false; nodes.len() + inputs.len()];
         // The second `n3` and the second `in1`.
@@ -319,8 +319,8 @@ mod tests {
     #[test]
     fn edits_before_the_first_look_up_are_what_it_sees() {
         let (mut doc, g) = read_graph();
-        let nodes: Vec<ElementId> = doc.child_elements(g).collect();
-        let inputs: Vec<ElementId> = doc.child_elements(nodes[0]).collect();
+        let nodes: Vec<ElementId> = doc.children(g).collect();
+        let inputs: Vec<ElementId> = doc.children(nodes[0]).collect();
         // No look-up by name happens in these edits.
         doc.remove(nodes[3]).unwrap();
         doc.remove(inputs[0]).unwrap();
@@ -342,7 +342,7 @@ mod tests {
     #[test]
     fn the_first_in_sibling_order_keeps_the_name_when_the_index_is_built() {
         let (mut doc, g) = read_graph();
-        let nodes: Vec<ElementId> = doc.child_elements(g).collect();
+        let nodes: Vec<ElementId> = doc.children(g).collect();
         // The second `n3` moves before the first, before any look-up.
         doc.move_element(nodes[4], g, Position::Before(nodes[3])).unwrap();
         assert_eq!(doc.child(g, "n3"), Some(nodes[4]));
@@ -359,7 +359,7 @@ mod tests {
     #[test]
     fn a_scope_that_grows_past_the_scan_limit_gets_a_table() {
         let (mut doc, g) = read_graph();
-        let node = doc.child_elements(g).next().unwrap();
+        let node = doc.children(g).next().unwrap();
         doc.name_index();
         assert_eq!(doc.data(node).names.get(), 2);
         for i in 2..12 {

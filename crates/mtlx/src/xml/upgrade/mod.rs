@@ -104,7 +104,7 @@ fn included_files(doc: &Document) -> Vec<(ElementId, Option<String>)> {
     let mut files = Vec::with_capacity(directives.len());
     for &directive in &directives {
         let version = doc
-            .children(ElementId::ROOT)
+            .children_with_trivia(ElementId::ROOT)
             .find(|&c| c != directive && doc.included_by(c) == Some(directive))
             .and_then(|c| doc.origin(c))
             .and_then(|o| doc.file(o.file).version().map(str::to_owned));

@@ -163,7 +163,7 @@ pub(super) fn active_children(
     let mut seen: FxHashSet<&str> = FxHashSet::default();
     let mut out = Vec::new();
     for element in inheritance(doc, scope, id) {
-        for child in doc.child_elements(element) {
+        for child in doc.children(element) {
             if keep(doc.kind(child)) && seen.insert(doc.name(child)) {
                 out.push(child);
             }

@@ -64,17 +64,17 @@ impl Scope {
 
     /// The children of `parent` the scope sees, trivia excluded.
     pub(super) fn children(self, doc: &Document, parent: ElementId) -> Vec<ElementId> {
-        doc.children(parent).filter(|&c| self.sees(doc, parent, c)).collect()
+        doc.children_with_trivia(parent).filter(|&c| self.sees(doc, parent, c)).collect()
     }
 
     /// The children of `parent` whose category is `category`.
     pub(super) fn children_of_category(self, doc: &Document, parent: ElementId, category: &str) -> Vec<ElementId> {
-        doc.children(parent).filter(|&c| self.sees(doc, parent, c) && doc.category(c) == category).collect()
+        doc.children_with_trivia(parent).filter(|&c| self.sees(doc, parent, c) && doc.category(c) == category).collect()
     }
 
     /// The children of `parent` of kind `kind`.
     pub(super) fn children_of_kind(self, doc: &Document, parent: ElementId, kind: ElementKind) -> Vec<ElementId> {
-        doc.children(parent).filter(|&c| doc.kind(c) == kind && self.sees(doc, parent, c)).collect()
+        doc.children_with_trivia(parent).filter(|&c| doc.kind(c) == kind && self.sees(doc, parent, c)).collect()
     }
 
     /// The child of `parent` called `name` (MaterialX's `getChild`).
@@ -297,7 +297,7 @@ pub(super) fn copy_content(doc: &mut Document, source: ElementId, dest: ElementI
         set(doc, dest, &k, &v);
     }
     // Children, iteratively: (source child, destination parent).
-    let mut work: Vec<(ElementId, ElementId)> = doc.children(source).map(|c| (c, dest)).collect();
+    let mut work: Vec<(ElementId, ElementId)> = doc.children_with_trivia(source).map(|c| (c, dest)).collect();
     work.reverse();
     while let Some((s, parent)) = work.pop() {
         let kind = doc.kind(s);
@@ -315,7 +315,7 @@ pub(super) fn copy_content(doc: &mut Document, source: ElementId, dest: ElementI
         for (k, v) in attrs {
             set(doc, copy, &k, &v);
         }
-        let mut grandchildren: Vec<(ElementId, ElementId)> = doc.children(s).map(|c| (c, copy)).collect();
+        let mut grandchildren: Vec<(ElementId, ElementId)> = doc.children_with_trivia(s).map(|c| (c, copy)).collect();
         grandchildren.reverse();
         work.extend(grandchildren);
     }

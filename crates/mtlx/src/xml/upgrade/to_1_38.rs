@@ -325,7 +325,7 @@ fn rename_nodes_named_like_interfaces(doc: &mut Document, scope: Scope) {
         unset(doc, graph, "version");
         let mut names: Vec<String> = Vec::new();
         for node in doc.children_of_kind(graph, ElementKind::Node) {
-            for v in doc.child_elements(node) {
+            for v in doc.children(node) {
                 if doc.kind(v).is_value_element() {
                     let name = attr(doc, v, "interfacename");
                     if !name.is_empty() {
