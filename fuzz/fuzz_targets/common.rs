@@ -25,7 +25,7 @@ pub fn library() -> Option<Arc<Document>> {
 /// Inputs up to 1 MiB; an `xi:include` not found beside the input is looked
 /// for in the library folders (so that includes of library files resolve).
 pub fn read_options() -> ReadOptions {
-    ReadOptions { max_file_size: 1 << 20, search_path: library_dirs().to_vec(), ..ReadOptions::default() }
+    ReadOptions::default().with_max_file_size(1 << 20, search_path: library_dirs().to_vec(), ..ReadOptions::default())
 }
 
 /// The fuzz input read as a document with the libraries attached.

@@ -19,7 +19,7 @@ fuzz_target!(|data: &[u8]| {
         return;
     }
     let _ = flatten_all_nodegraphs(&mut doc);
-    let text = write_string(&doc, &WriteOptions { inline_includes: true });
+    let text = write_string(&doc, &WriteOptions::default().with_inline_includes(true));
     let again = match read_bytes(text.clone().into_bytes(), Path::new("flat.mtlx"), &ReadOptions::default()) {
         Ok(d) => d,
         Err(e) => panic!("flattened text does not read back: {e}\n{text}"),

@@ -42,7 +42,7 @@ fn dump(doc: &Document) -> String {
 
 fuzz_target!(|data: &[u8]| {
     // Includes would read the disk; the fuzz input stands alone.
-    let options = ReadOptions { max_file_size: 1 << 20, ..ReadOptions::default() };
+    let options = ReadOptions::default().with_max_file_size(1 << 20, ..ReadOptions::default());
     let path = Path::new("fuzz.mtlx");
     let Some(fast) = read_bytes_fast(data.to_vec(), path, &options) else { return };
     match read_bytes_quick_xml(data.to_vec(), path, &options) {

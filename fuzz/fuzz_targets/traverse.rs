@@ -15,7 +15,7 @@ fuzz_target!(|data: &[u8]| {
     let Some(doc) = common::document(data) else { return };
     let nodes: Vec<_> = doc.all_elements().filter(|&e| doc.kind(e) == ElementKind::Node).collect();
     for into_definitions in [false, true] {
-        let options = UpstreamOptions { into_definitions };
+        let options = UpstreamOptions::default().with_into_definitions(into_definitions);
         for &start in roots(&doc).iter().chain(&nodes) {
             for edge in Upstream::new(&doc, start, options) {
                 if edge.is_err() {

@@ -78,14 +78,12 @@ pub type CliResult<T = Outcome> = Result<T, CliError>;
 
 impl ReadArgs {
     pub fn options(&self) -> ReadOptions {
-        ReadOptions {
-            search_path: self.search_path.clone(),
+        ReadOptions::default()
+            .with_search_path(self.search_path.clone())
             // Includes may read the library files too.
-            include_roots: self.library_dirs(),
-            upgrade: !self.no_upgrade,
-            allow_outside_includes: self.allow_outside_includes,
-            ..ReadOptions::default()
-        }
+            .with_include_roots(self.library_dirs())
+            .with_upgrade(!self.no_upgrade)
+            .with_allow_outside_includes(self.allow_outside_includes)
     }
 
     /// The library folders: `--library` if given, else the defaults.
@@ -127,20 +125,32 @@ impl ReadArgs {
     }
 }
 
-/// The element of kind `kind` at `path` (`what` names the kind in
-/// messages). A nodegraph may also be named alone, without its path: the
-/// first nodegraph of that name at any depth. Refused (exit 1) when there
-/// is none, so every path of a run is checked before anything changes.
-pub fn locate(doc: &Document, path: &str, kind: ElementKind, what: &str) -> CliResult<ElementId> {
-    let found = doc.find_path(path).filter(|&e| e != ElementId::ROOT).or_else(|| {
-        (kind == ElementKind::NodeGraph && !path.contains('/'))
-            .then(|| doc.all_elements().find(|&e| doc.kind(e) == kind && doc.name(e) == path))
+/// The element at `path` named on the command line, of one of `kinds`
+/// (any element when empty; `what` names them in messages: "node",
+/// "output or node"). A nodegraph
+/// may also be named alone, without its path: the first nodegraph of that
+/// name at any depth. Every command looks its paths up here, and all of
+/// them before anything changes.
+///
+/// A path that names no element, the document itself (`""`), or an element
+/// of another kind is a usage error (exit 2): the command was asked about
+/// something that is not there, which says nothing about the document.
+pub fn locate(doc: &Document, path: &str, kinds: &[ElementKind], what: &str) -> CliResult<ElementId> {
+    let by_name = || {
+        (kinds.contains(&ElementKind::NodeGraph) && !path.contains('/'))
+            .then(|| doc.nodegraphs().find(|g| g.name() == path).map(|g| g.id()))
             .flatten()
-    });
+    };
+    let found = doc.find_path(path).filter(|&e| e != ElementId::ROOT).or_else(by_name);
     match found {
-        Some(e) if doc.kind(e) == kind => Ok(e),
-        Some(_) => Err(CliError::Refused(format!("'{path}' is not a {what}"))),
-        None => Err(CliError::Refused(format!("no {what} '{path}' in the document"))),
+        Some(e) if kinds.is_empty() || kinds.contains(&doc.kind(e)) => Ok(e),
+        Some(e) => {
+            let article = |s: &str| if s.starts_with(['a', 'e', 'i', 'o', 'u']) { "an" } else { "a" };
+            let category = doc.category(e);
+            let message = format!("'{path}' is {} {category}, not {} {what}", article(category), article(what));
+            Err(CliError::Usage(message))
+        }
+        None => Err(CliError::Usage(format!("no {what} '{path}' in the document"))),
     }
 }
 
@@ -148,6 +158,6 @@ pub fn locate(doc: &Document, path: &str, kind: ElementKind, what: &str) -> CliR
 /// with included content in place of `xi:include` directives: an edit may
 /// have changed or moved what they brought in.
 pub fn write_edited(doc: &Document, output: Option<&Path>) -> CliResult {
-    crate::output::emit_document(output, doc, &mtlx::WriteOptions { inline_includes: true })?;
+    crate::output::emit_document(output, doc, &mtlx::WriteOptions::default().with_inline_includes(true))?;
     Ok(Outcome::Done)
 }

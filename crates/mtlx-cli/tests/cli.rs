@@ -392,8 +392,12 @@ fn flatten_writes_a_flattened_document_and_refuses_bad_selectors() {
     ]);
     assert!(out.status.success(), "{}", stderr(&out));
     assert!(!stdout(&out).contains("name=\"inner\"") && stdout(&out).contains("name=\"g\""));
+    // A node that is not there: a usage error.
+    let out = mtlx(&["flatten", "--library", lib, input.to_str().unwrap(), "--node", "missing"]);
+    assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
+    assert!(stderr(&out).contains("no node 'missing'"), "{}", stderr(&out));
     // Refusals: exit 1 with the reason.
-    for args in [vec!["--node", "missing"], vec!["--node", "red"], vec!["--nodegraph", "NG_tint"]] {
+    for args in [vec!["--node", "red"], vec!["--nodegraph", "NG_tint"]] {
         let mut all = vec!["flatten", "--library", lib, input.to_str().unwrap()];
         all.extend(args.iter().copied());
         let out = mtlx(&all);

@@ -43,12 +43,8 @@ fn group_refusals_exit_1_with_the_reason() {
         return;
     }
     let scene = fixture("scene.mtlx");
-    for (nodes, name, reason) in [
-        ("scaled,graph/dim", "g", "are not siblings"),
-        ("scaled,nonesuch", "g", "no node 'nonesuch'"),
-        ("scaled", "tinted", "already taken"),
-        ("tint_out", "g", "is not a node"),
-    ] {
+    for (nodes, name, reason) in [("scaled,graph/dim", "g", "are not siblings"), ("scaled", "tinted", "already taken")]
+    {
         let out = mtlx(&["group", &scene, "--nodes", nodes, "--name", name]);
         assert_eq!(out.status.code(), Some(1), "{nodes}: {}", stderr(&out));
         assert!(stderr(&out).contains(reason), "{nodes}: {}", stderr(&out));
@@ -56,6 +52,12 @@ fn group_refusals_exit_1_with_the_reason() {
     }
     let usage = mtlx(&["group", &scene, "--name", "g"]);
     assert_eq!(usage.status.code(), Some(2));
+    // Paths that name no node are usage errors, not refusals.
+    for (nodes, reason) in [("scaled,nonesuch", "no node 'nonesuch'"), ("tint_out", "is an output, not a node")] {
+        let out = mtlx(&["group", &scene, "--nodes", nodes, "--name", "g"]);
+        assert_eq!(out.status.code(), Some(2), "{nodes}: {}", stderr(&out));
+        assert!(stderr(&out).contains(reason), "{nodes}: {}", stderr(&out));
+    }
 }
 
 #[test]
@@ -91,7 +93,7 @@ fn publish_makes_a_definition_and_replace_an_instance() {
     assert_eq!(taken.status.code(), Some(1));
     assert!(stderr(&taken).contains("already taken"), "{}", stderr(&taken));
     let missing = mtlx(&["publish", &scene, "--nodegraph", "nonesuch", "--node", "x"]);
-    assert_eq!(missing.status.code(), Some(1));
+    assert_eq!(missing.status.code(), Some(2), "a path that names nothing is a usage error");
 }
 
 #[test]
@@ -158,4 +160,34 @@ fn interface_publishes_unpublishes_and_renames() {
     assert_eq!(connected.status.code(), Some(1));
     let usage = mtlx(&["interface", &scene, "--rename", "graph/gain"]);
     assert_eq!(usage.status.code(), Some(2));
+}
+
+/// Every command that takes an element's path looks it up the same way:
+/// a path that names nothing, the document itself (`""`), or an element of
+/// the wrong kind is a usage error (exit 2) saying so, and nothing is
+/// written.
+#[test]
+fn every_command_refuses_a_path_that_names_no_fitting_element_alike() {
+    let scene = fixture("scene.mtlx");
+    let cases: Vec<Vec<&str>> = vec![
+        vec!["group", &scene, "--nodes", "nonesuch", "--name", "g"],
+        vec!["group", &scene, "--nodes", "graph", "--name", "g"],
+        vec!["publish", &scene, "--nodegraph", "nonesuch", "--node", "x"],
+        vec!["publish", &scene, "--nodegraph", "", "--node", "x"],
+        vec!["flatten", &scene, "--node", "nonesuch"],
+        vec!["interface", &scene, "--unpublish", "nonesuch"],
+        vec!["traverse", &scene, "--upstream", "nonesuch"],
+        vec!["traverse", &scene, "--upstream", ""],
+        vec!["traverse", &scene, "--downstream", "graph/out"],
+        vec!["graph", &scene, "--root", "nonesuch"],
+        vec!["shadergraph", &scene, "--element", "nonesuch"],
+        vec!["shadergraph", &scene, "--element", ""],
+    ];
+    for args in cases {
+        let out = mtlx(&args);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {}", stderr(&out));
+        let err = stderr(&out);
+        assert!(err.contains("no ") || err.contains(", not "), "{args:?}: {err}");
+        assert!(stdout(&out).is_empty(), "{args:?} wrote a document: {}", stdout(&out));
+    }
 }

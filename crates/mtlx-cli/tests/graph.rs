@@ -56,7 +56,7 @@ fn bad_roots_and_cycles() {
     assert_eq!(missing.status.code(), Some(2));
     let input = graph(&[file.to_str().unwrap(), "--root", "outer/base"]);
     assert_eq!(input.status.code(), Some(2));
-    assert!(stderr(&input).contains("not an output or a node"));
+    assert!(stderr(&input).contains("not an output or node"));
     let cycle = graph(&[fixture("cycle.mtlx").to_str().unwrap()]);
     assert_eq!(cycle.status.code(), Some(1));
     assert!(stdout(&cycle).contains("b[b] --.in1--> a[a]"));

@@ -155,7 +155,7 @@ pub fn apply(model: &Model, edit: &GraphEdit) -> Result<WorkspaceEdit, String> {
     }
     // As the command line writes an edited document: an edit may have
     // changed what an include brought in.
-    let text = mtlx::write_string(&doc, &mtlx::WriteOptions { inline_includes: true });
+    let text = mtlx::write_string(&doc, &mtlx::WriteOptions::default().with_inline_includes(true));
     let edits: Vec<TextEdit> = replace_all(model, text).into_iter().collect();
     Ok(WorkspaceEdit { changes: Some(HashMap::from([(model.uri.clone(), edits)])), ..WorkspaceEdit::default() })
 }

@@ -16,7 +16,7 @@ use lsp_types::{
 };
 use mtlx::connections::{self, Source};
 use mtlx::types::{StandardType, can_connect};
-use mtlx::{ElementRef, Definitions, Document, ElementId, ElementKind};
+use mtlx::{Definitions, Document, ElementId, ElementKind, ElementRef};
 use std::collections::BTreeMap;
 
 /// `textDocument/completion`.

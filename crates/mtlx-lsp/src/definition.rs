@@ -9,7 +9,7 @@ use crate::model::{Model, foreign_location};
 use crate::requests::{Context, Failure};
 use lsp_types::{GotoDefinitionParams, GotoDefinitionResponse, Location};
 use mtlx::connections::{Source, connection};
-use mtlx::{ElementRef, Definitions, ElementId, ElementKind};
+use mtlx::{Definitions, ElementId, ElementKind, ElementRef};
 
 /// The nodedef of a node, as validation finds it: an exact match, or else
 /// the rough one (every check but the inputs), so that a node with a
@@ -29,9 +29,11 @@ pub fn referenced(model: &Model, element: ElementId, attribute: &str) -> Option<
             ElementKind::NodeGraph => defs.nodegraph_nodedef(ElementRef::local(element)),
             _ => defs.nodedef_named(ElementRef::local(element), doc.attribute(element, "nodedef")?),
         },
-        "nodegraph" if doc.kind(element) == ElementKind::Implementation => {
-            defs.resolve_top_level(ElementRef::local(element), doc.attribute(element, "nodegraph")?, ElementKind::NodeGraph)
-        }
+        "nodegraph" if doc.kind(element) == ElementKind::Implementation => defs.resolve_top_level(
+            ElementRef::local(element),
+            doc.attribute(element, "nodegraph")?,
+            ElementKind::NodeGraph,
+        ),
         "nodename" | "nodegraph" | "output" | "interfacename" => {
             let c = connection(doc, element).ok()??;
             match (attribute, c.source) {

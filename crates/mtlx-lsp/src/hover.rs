@@ -9,7 +9,7 @@ use crate::model::Model;
 use crate::requests::{Context, Failure};
 use lsp_types::{Hover, HoverContents, HoverParams, MarkupContent, MarkupKind};
 use mtlx::connections::{Source, connection};
-use mtlx::{ElementRef, Definitions, Document, ElementId, ElementKind};
+use mtlx::{Definitions, Document, ElementId, ElementKind, ElementRef};
 use std::fmt::Write;
 
 /// `textDocument/hover`.

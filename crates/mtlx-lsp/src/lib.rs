@@ -73,11 +73,9 @@ impl Config {
     /// The options documents are read with: includes may also read the
     /// library folders, as the command line lets them.
     pub fn read_options(&self) -> mtlx::ReadOptions {
-        mtlx::ReadOptions {
-            search_path: self.search_path.clone(),
-            include_roots: mtlx::library::dirs_or_default(&self.library),
-            ..mtlx::ReadOptions::default()
-        }
+        mtlx::ReadOptions::default()
+            .with_search_path(self.search_path.clone())
+            .with_include_roots(mtlx::library::dirs_or_default(&self.library))
     }
 }
 

@@ -96,7 +96,7 @@ impl PyDocument {
 
     fn text(state: &State, inline_includes: Option<bool>) -> String {
         let inline_includes = inline_includes.unwrap_or(state.edited);
-        mtlx::write_string(&state.doc, &WriteOptions { inline_includes })
+        mtlx::write_string(&state.doc, &WriteOptions::default().with_inline_includes(inline_includes))
     }
 }
 
@@ -261,7 +261,15 @@ impl PyDocument {
         let target = Target::of(slf, root)?;
         slf.get().reading(slf.py(), |state| {
             let root = find_kind(state, &target, &[ElementKind::Output, ElementKind::Node], "an output or a node")?;
-            walk(&state.doc, root, &mut Upstream::new(&state.doc, root, UpstreamOptions { into_definitions }))
+            walk(
+                &state.doc,
+                root,
+                &mut Upstream::new(
+                    &state.doc,
+                    root,
+                    UpstreamOptions::default().with_into_definitions(into_definitions),
+                ),
+            )
         })
     }
 
@@ -406,7 +414,12 @@ impl PyDocument {
         replace: bool,
     ) -> PyResult<Bound<'py, PyDict>> {
         let target = Target::of(slf, nodegraph)?;
-        let options = PublishOptions { category, nodedef, nodegroup, version, doc, replace };
+        let options = PublishOptions::new(category)
+            .with_nodedef(nodedef)
+            .with_nodegroup(nodegroup)
+            .with_version(version)
+            .with_doc(doc)
+            .with_replace(replace);
         let published = slf.get().editing(slf.py(), |state| {
             let graph = locate(state, &target, ElementKind::NodeGraph, "nodegraph")?;
             mtlx::edit::publish(state.touch(), graph, &options).map_err(|e| Failure::Edit(e.to_string()))
@@ -468,7 +481,7 @@ impl PyDocument {
     fn write(&self, py: Python<'_>, path: PathBuf, inline_includes: Option<bool>) -> PyResult<()> {
         self.reading(py, |state| {
             let inline_includes = inline_includes.unwrap_or(state.edited);
-            Ok(mtlx::write_file(&state.doc, &WriteOptions { inline_includes }, &path)?)
+            Ok(mtlx::write_file(&state.doc, &WriteOptions::default().with_inline_includes(inline_includes), &path)?)
         })
     }
 
@@ -501,7 +514,8 @@ impl PyDocument {
     ) -> PyResult<PyGraph> {
         let target = root.map(|r| Target::of(slf, r)).transpose()?;
         slf.get().reading(slf.py(), |state| {
-            let options = mtlx::export::DiagramOptions { into_definitions, values };
+            let options =
+                mtlx::export::DiagramOptions::default().with_into_definitions(into_definitions).with_values(values);
             let diagram = match &target {
                 Some(t) => {
                     let id = find_kind(state, t, &[ElementKind::Output, ElementKind::Node], "an output or a node")?;

@@ -10,7 +10,7 @@
 use crate::document::{PyDocument, State};
 use crate::errors::{Failure, Outcome};
 use mtlx::connections::{self, Source};
-use mtlx::{ElementRef, Definitions, Document, ElementId, ElementKind};
+use mtlx::{Definitions, Document, ElementId, ElementKind, ElementRef};
 use pyo3::exceptions::{PyKeyError, PyTypeError};
 use pyo3::prelude::*;
 use pyo3::types::PyString;

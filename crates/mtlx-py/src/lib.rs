@@ -38,7 +38,7 @@ fn read_file(
         let library = library_of(&library_dirs)?;
         // Includes may read the library folders, as the command line lets them.
         let options =
-            mtlx::ReadOptions { search_path, include_roots: library_dirs.clone(), ..mtlx::ReadOptions::default() };
+            mtlx::ReadOptions::default().with_search_path(search_path).with_include_roots(library_dirs.clone());
         let mut doc = mtlx::read_file(&path, &options)?;
         doc.set_library(library);
         Ok(doc)
@@ -77,7 +77,7 @@ fn validate_files(
         let library = library_of(&library_dirs)?;
         // Many files keep every core busy already: a second thread per large
         // file would only take turns with them.
-        let options = mtlx::ReadOptions { parallel: paths.len() == 1, ..mtlx::ReadOptions::default() };
+        let options = mtlx::ReadOptions::default().with_parallel(paths.len() == 1);
         let check = |path: &PathBuf| {
             let diagnostics = match mtlx::read_file(path, &options) {
                 Ok(mut doc) => {

@@ -22,7 +22,7 @@ fn bench_read(c: &mut Criterion) {
     let bytes: u64 = files.iter().map(|(_, b)| b.len() as u64).sum();
     // Includes are resolved from disk; documents that include others read
     // their includes as part of the work, as they would in use.
-    let options = ReadOptions { allow_outside_includes: true, ..ReadOptions::default() };
+    let options = ReadOptions::default().with_allow_outside_includes(true);
 
     let mut group = c.benchmark_group("read");
     group.throughput(Throughput::Bytes(bytes));
@@ -103,7 +103,7 @@ fn bench_read_large(c: &mut Criterion) {
     group.throughput(Throughput::Bytes(bytes));
     group.sample_size(20);
     for (name, parallel) in [("100k_nodes_one_thread", false), ("100k_nodes_two_threads", true)] {
-        let options = ReadOptions { parallel, ..ReadOptions::default() };
+        let options = ReadOptions::default().with_parallel(parallel);
         group.bench_function(name, |b| {
             b.iter(|| std::hint::black_box(mtlx::read_file(&path, &options).ok().inspect(mtlx::Document::index_names)))
         });

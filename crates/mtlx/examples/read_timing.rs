@@ -61,7 +61,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let repeats: usize = args.next().ok_or(USAGE)?.parse()?;
     let files: Vec<(PathBuf, Vec<u8>)> =
         args.map(|p| std::fs::read(&p).map(|b| (PathBuf::from(p), b))).collect::<Result<_, _>>()?;
-    let options = ReadOptions { allow_outside_includes: true, ..ReadOptions::default() };
+    let options = ReadOptions::default().with_allow_outside_includes(true);
     let mut best = f64::INFINITY;
     for _ in 0..repeats.max(1) {
         let start = Instant::now();

@@ -11,7 +11,7 @@ use std::time::Instant;
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut args = std::env::args().skip(1);
     let repeats: usize = args.next().ok_or("usage: write_timing REPEATS FILE...")?.parse()?;
-    let options = ReadOptions { allow_outside_includes: true, ..ReadOptions::default() };
+    let options = ReadOptions::default().with_allow_outside_includes(true);
     // Unreadable files are skipped, as MaterialX's side skips them.
     let docs: Vec<_> = args.filter_map(|p| read_file(&p, &options).ok()).collect();
     let mut best = f64::INFINITY;

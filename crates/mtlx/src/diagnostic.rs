@@ -4,7 +4,7 @@
 //! reads on its own, the element it is about (id and name path), and where
 //! that element (or the attribute at fault) is in its source: the byte span
 //! for rendering and the 1-based line and column (columns count characters,
-//! as [`crate::source`] does). Secondary [`Label`]s point at related elements
+//! as [`SourceFile`](crate::SourceFile) does). Secondary [`Label`]s point at related elements
 //! (the other members of a cycle, the upstream end of a mismatched
 //! connection); notes add explanation.
 //!

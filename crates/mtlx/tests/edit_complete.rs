@@ -9,7 +9,7 @@ use mtlx::edit::{complete, complete_node, minimize};
 use mtlx::{Document, ElementKind, WriteOptions};
 
 fn text(doc: &Document) -> String {
-    mtlx::write_string(doc, &WriteOptions { inline_includes: true })
+    mtlx::write_string(doc, &WriteOptions::default().with_inline_includes(true))
 }
 
 #[test]

@@ -8,8 +8,8 @@ use crate::support::{corpus_documents, parse_with_library, read_with_library, sh
 use mtlx::connections::Referrers;
 use mtlx::diagnostic::Code;
 use mtlx::edit::{GroupError, Grouped, flatten_all_nodegraphs, group};
+use mtlx::{Definitions, Document, ElementId, ElementKind, ElementRef, ReadOptions, WriteOptions};
 use mtlx::{is_valid, validate};
-use mtlx::{ElementRef, Definitions, Document, ElementId, ElementKind, ReadOptions, WriteOptions};
 use std::collections::BTreeMap;
 
 pub const FIXTURES: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/group");
@@ -22,7 +22,7 @@ pub fn fixture(name: &str) -> Document {
 
 /// Written out and read back, so a test sees the document as a file holds it.
 pub fn reread(doc: &Document) -> Document {
-    let text = mtlx::write_string(doc, &WriteOptions { inline_includes: true });
+    let text = mtlx::write_string(doc, &WriteOptions::default().with_inline_includes(true));
     let mut back = mtlx::read_str(&text, "edited.mtlx", &ReadOptions::default()).expect("the output reads back");
     back.set_library(doc.library_arc().cloned());
     back
@@ -92,10 +92,8 @@ fn is_material(doc: &Document, n: ElementId) -> bool {
 /// Sets of document-scope nodes to group: the shader nodes, and each half
 /// of the others in document order (materials are roots and stay out).
 pub(crate) fn document_scope_sets(doc: &Document) -> Vec<(&'static str, Vec<ElementId>)> {
-    let nodes: Vec<ElementId> = doc
-        .children(ElementId::ROOT)
-        .filter(|&e| doc.kind(e) == ElementKind::Node && !is_material(doc, e))
-        .collect();
+    let nodes: Vec<ElementId> =
+        doc.children(ElementId::ROOT).filter(|&e| doc.kind(e) == ElementKind::Node && !is_material(doc, e)).collect();
     let shaders: Vec<ElementId> =
         nodes.iter().copied().filter(|&n| doc.attribute(n, "type").is_some_and(|t| t.ends_with("shader"))).collect();
     let half = nodes.len().div_ceil(2);

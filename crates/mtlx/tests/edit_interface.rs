@@ -8,7 +8,7 @@ use crate::support::signature::signatures;
 use crate::support::{corpus_documents, read_with_library, short, standard_library};
 use mtlx::connections::Bindings;
 use mtlx::edit::{InterfaceError, publish_input, rename_port, unpublish_input};
-use mtlx::{ElementRef, Definitions, Document, ElementId, ElementKind};
+use mtlx::{Definitions, Document, ElementId, ElementKind, ElementRef};
 use std::collections::BTreeMap;
 
 fn compound_graphs(doc: &Document) -> Vec<ElementId> {

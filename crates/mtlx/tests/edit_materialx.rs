@@ -71,7 +71,7 @@ impl Outputs {
 
     fn add_against(&mut self, original: usize, edit: String, doc: &Document, baseline: Option<usize>) -> usize {
         let path = self.dir.path().join(format!("{:05}.mtlx", self.edited.len()));
-        let text = mtlx::write_string(doc, &WriteOptions { inline_includes: true });
+        let text = mtlx::write_string(doc, &WriteOptions::default().with_inline_includes(true));
         std::fs::write(&path, text).expect("the output is written");
         self.edited.push(Edited { original, edit, path, baseline });
         self.edited.len() - 1
@@ -99,8 +99,7 @@ fn edit_all(outputs: &mut Outputs, k: usize, original: &Document) {
     flatten_all_nodegraphs(&mut dissolved).expect("flatten --all-nodegraphs");
     let reference = outputs.add(k, "flatten --all-nodegraphs".to_owned(), &dissolved);
     for g in compound_graphs(original) {
-        let nodes: Vec<ElementId> =
-            original.children(g).filter(|&e| original.kind(e) == ElementKind::Node).collect();
+        let nodes: Vec<ElementId> = original.children(g).filter(|&e| original.kind(e) == ElementKind::Node).collect();
         if nodes.is_empty() {
             continue;
         }

@@ -9,7 +9,7 @@ use crate::edit_group::{attr, errors, fixture, reread, residue};
 use crate::support::signature::signatures;
 use crate::support::{corpus_documents, read_with_library, short, standard_library};
 use mtlx::edit::{PublishError, PublishOptions, flatten_all_nodes, publish};
-use mtlx::{ElementRef, Definitions, Document, ElementId, ElementKind, Position};
+use mtlx::{Definitions, Document, ElementId, ElementKind, ElementRef, Position};
 use serde_json::Value;
 use std::collections::BTreeMap;
 use std::path::PathBuf;
@@ -42,7 +42,7 @@ pub(crate) fn compound_graphs(doc: &Document) -> Vec<ElementId> {
 }
 
 pub(crate) fn options(category: &str, replace: bool) -> PublishOptions {
-    PublishOptions { category: category.to_owned(), replace, ..PublishOptions::default() }
+    PublishOptions::new(category.to_owned()).with_replace(replace)
 }
 
 #[test]
@@ -216,13 +216,10 @@ fn a_graph_becomes_a_nodedef_and_a_functional_graph() {
     }
     let mut doc = fixture("scene.mtlx");
     let g = doc.find_path("graph").unwrap();
-    let opts = PublishOptions {
-        category: "dimmer".to_owned(),
-        nodegroup: Some("texture2d".to_owned()),
-        version: Some("1.0".to_owned()),
-        doc: Some("A dimmed picture".to_owned()),
-        ..PublishOptions::default()
-    };
+    let opts = PublishOptions::new("dimmer".to_owned())
+        .with_nodegroup(Some("texture2d".to_owned()))
+        .with_version(Some("1.0".to_owned()))
+        .with_doc(Some("A dimmed picture".to_owned()));
     let result = publish(&mut doc, g, &opts).unwrap();
     assert_eq!(doc.path(result.nodedef), "ND_dimmer");
     assert_eq!(attr(&doc, "ND_dimmer", "node"), Some("dimmer"));
@@ -287,7 +284,7 @@ fn publications_that_cannot_be_made_are_refused() {
     let mut doc = fixture("scene.mtlx");
     let g = doc.find_path("graph").unwrap();
     // ND_image_color3 is a library nodedef.
-    let taken = PublishOptions { nodedef: Some("ND_image_color3".to_owned()), ..options("mine", false) };
+    let taken = options("mine", false).with_nodedef(Some("ND_image_color3".to_owned()));
     assert!(matches!(publish(&mut doc, g, &taken), Err(PublishError::NodeDefTaken(_))));
     assert!(matches!(publish(&mut doc, g, &options("", false)), Err(PublishError::NoCategory)));
     let node = doc.find_path("scaled").unwrap();

@@ -3,8 +3,8 @@
 //! browser (Mermaid's own renderer, and the HTML page).
 
 use crate::support;
-use mtlx::internals::Rect;
 use mtlx::export::{Diagram, DiagramOptions, Direction, EdgeKind, NodeKind, dot, html, json, mermaid, svg};
+use mtlx::internals::Rect;
 use mtlx::{Document, ElementId};
 use quick_xml::events::Event;
 use std::collections::{BTreeSet, HashMap, HashSet};
@@ -234,7 +234,7 @@ fn values_and_definitions() {
     let doc = read_fixture("functional.mtlx");
     let plain = Diagram::of_document(&doc, DiagramOptions::default());
     assert!(plain.nodes.iter().all(|n| !n.path.starts_with("NG_twice_float")));
-    let deep = Diagram::of_document(&doc, DiagramOptions { into_definitions: true, values: true });
+    let deep = Diagram::of_document(&doc, DiagramOptions::default().with_into_definitions(true).with_values(true));
     let text = mermaid::render(&deep, Direction::TD);
     let edges = mermaid_edges(&text);
     assert!(edges.contains(&("[NG_twice_float/out]".into(), "-.->".into(), "[t]".into())), "{text}");
@@ -502,7 +502,10 @@ fn svg_and_layout_of_the_fixtures() {
     for name in ["names.mtlx", "nested.mtlx", "functional.mtlx", "cycle.mtlx"] {
         let doc = read_fixture(name);
         for into_definitions in [false, true] {
-            let diagram = Diagram::of_document(&doc, DiagramOptions { into_definitions, values: true });
+            let diagram = Diagram::of_document(
+                &doc,
+                DiagramOptions::default().with_into_definitions(into_definitions).with_values(true),
+            );
             for direction in DIRECTIONS {
                 check_svg(&diagram, &svg::render(&diagram, direction), name);
                 check_geometry(&diagram, direction, name);
@@ -694,7 +697,8 @@ fn browser_renders_every_corpus_diagram_and_the_page() {
     for fixture_name in ["names.mtlx", "nested.mtlx", "functional.mtlx", "cycle.mtlx"] {
         let doc = read_fixture(fixture_name);
         for direction in DIRECTIONS {
-            let diagram = Diagram::of_document(&doc, DiagramOptions { into_definitions: true, values: true });
+            let diagram =
+                Diagram::of_document(&doc, DiagramOptions::default().with_into_definitions(true).with_values(true));
             add(format!("{fixture_name} {direction:?}"), &diagram, direction);
         }
     }
@@ -705,7 +709,7 @@ fn browser_renders_every_corpus_diagram_and_the_page() {
         .iter()
         .find(|(n, _)| n.ends_with("nodegraphs/cascade_nodegraphs.mtlx"))
         .expect("cascade_nodegraphs.mtlx in the corpus");
-    let page_diagram = Diagram::of_document(page_doc, DiagramOptions { values: true, ..DiagramOptions::default() });
+    let page_diagram = Diagram::of_document(page_doc, DiagramOptions::default().with_values(true));
     let page_path = dir.path().join("cascade_nodegraphs.html");
     std::fs::write(&page_path, html::render(&page_diagram, Direction::TD, "cascade_nodegraphs.mtlx")).unwrap();
     let shots = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("diagrams");

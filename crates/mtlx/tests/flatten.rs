@@ -5,7 +5,7 @@
 use crate::support::signature::{digest, roots, signatures};
 use crate::support::{corpus_documents, golden, parse_with_library, read_with_library, short, standard_library};
 use mtlx::edit::{FlattenError, Flattener, flatten_all_nodegraphs, flatten_all_nodes, flatten_node, flatten_nodegraph};
-use mtlx::{ElementRef, Definitions, Document, ElementId, ElementKind, ReadOptions, WriteOptions};
+use mtlx::{Definitions, Document, ElementId, ElementKind, ElementRef, ReadOptions, WriteOptions};
 use std::collections::BTreeMap;
 
 const FIXTURES: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/flatten");
@@ -18,7 +18,7 @@ fn fixture(name: &str) -> Document {
 
 /// Written out and read back, so a test sees the document as a file holds it.
 fn reread(doc: &Document) -> Document {
-    let text = mtlx::write_string(doc, &WriteOptions { inline_includes: true });
+    let text = mtlx::write_string(doc, &WriteOptions::default().with_inline_includes(true));
     let mut back = mtlx::read_str(&text, "flattened.mtlx", &ReadOptions::default()).expect("the output reads back");
     back.set_library(doc.library_arc().cloned());
     back
@@ -488,8 +488,7 @@ fn a_functional_graph_nested_in_a_definition_implements_its_nodedef_everywhere()
     assert_eq!(summary.nodes_flattened, 3, "{summary:?}");
     let doc = reread(&doc);
     assert_eq!(graph_implemented_nodes(&doc), Vec::<String>::new());
-    let multiplies: Vec<ElementId> =
-        doc.children(ElementId::ROOT).filter(|&c| doc.category(c) == "multiply").collect();
+    let multiplies: Vec<ElementId> = doc.children(ElementId::ROOT).filter(|&c| doc.category(c) == "multiply").collect();
     assert_eq!(multiplies.len(), 2);
     let last = doc.name(multiplies[1]);
     assert_eq!(attr(&doc, "result", "nodename"), Some(last));

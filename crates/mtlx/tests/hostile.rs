@@ -179,7 +179,8 @@ fn a_definition_that_instantiates_itself_is_a_cycle_everywhere() {
             Err(ShaderGraphError::Cycle(node)) => assert_eq!(node, again, "{file}"),
             other => panic!("{file}: {other:?}"),
         }
-        let walk: Vec<_> = Upstream::new(&doc, result, UpstreamOptions { into_definitions: true }).collect();
+        let walk: Vec<_> =
+            Upstream::new(&doc, result, UpstreamOptions::default().with_into_definitions(true)).collect();
         assert!(walk.last().is_some_and(|step| step.is_err()), "{file}: the walk into definitions ends with a cycle");
         let mut flat = doc.clone();
         let refused = mtlx::edit::flatten_all_nodes(&mut flat).expect_err("flattening never ends: refused");

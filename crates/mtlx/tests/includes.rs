@@ -132,7 +132,7 @@ fn a_file_read_once_writes_back_every_directive_as_written() {
         assert_eq!(write_string(&doc, &WriteOptions::default()), text, "{relative}");
         // Inlined, the shared file's elements are there once, and read
         // back as they were.
-        let inlined = write_string(&doc, &WriteOptions { inline_includes: true });
+        let inlined = write_string(&doc, &WriteOptions::default().with_inline_includes(true));
         assert_eq!(inlined.matches(shared).count(), 1, "{relative}: {inlined}");
         let reread = read_str(&inlined, fixture(relative).with_file_name("inlined.mtlx"), &ReadOptions::default())
             .unwrap_or_else(|e| panic!("{relative}: {e}"));
@@ -170,15 +170,15 @@ fn an_include_climbing_above_the_document_is_refused_unless_allowed() {
     assert!(message.contains("'../../outside/z.mtlx' reaches outside"), "{message}");
     assert!(message.contains("escape.mtlx:3:3"), "at the nested directive: {message}");
     assert!(message.contains("--allow-outside-includes"), "says how to allow it: {message}");
-    let allowed = ReadOptions { allow_outside_includes: true, ..ReadOptions::default() };
+    let allowed = ReadOptions::default().with_allow_outside_includes(true);
     let doc = read("tree/climb.mtlx", &allowed).unwrap_or_else(|e| panic!("{e}"));
     assert!(doc.find_path("from_z").is_some());
     // An include root lets it in too.
-    let rooted = ReadOptions { include_roots: vec![fixture("outside")], ..ReadOptions::default() };
+    let rooted = ReadOptions::default().with_include_roots(vec![fixture("outside")]);
     let doc = read("tree/climb.mtlx", &rooted).unwrap_or_else(|e| panic!("{e}"));
     assert!(doc.find_path("from_z").is_some());
     // A root beside the file's folder is not its folder's parent.
-    let beside = ReadOptions { include_roots: vec![fixture("outsid")], ..ReadOptions::default() };
+    let beside = ReadOptions::default().with_include_roots(vec![fixture("outsid")]);
     refusal("tree/climb.mtlx", &beside);
 }
 
@@ -196,7 +196,7 @@ fn an_absolute_include_is_read_only_inside_the_allowed_folders() {
     let elsewhere = including(&fixture("outside/z.mtlx"));
     let message = read_str(&elsewhere, &document, &ReadOptions::default()).map(|_| ()).unwrap_err().to_string();
     assert!(message.contains("outside/z.mtlx' reaches outside"), "{message}");
-    let allowed = ReadOptions { allow_outside_includes: true, ..ReadOptions::default() };
+    let allowed = ReadOptions::default().with_allow_outside_includes(true);
     assert!(read_str(&elsewhere, &document, &allowed).unwrap().find_path("from_z").is_some());
 }
 
@@ -215,11 +215,11 @@ fn an_include_may_reach_the_search_path_folders() {
     // which includes `../common.mtlx`: inside searchroot/.
     let message = refusal("searched/main.mtlx", &ReadOptions::default());
     assert!(message.contains("'defs/lib.mtlx' not found"), "{message}");
-    let options = ReadOptions { search_path: vec![fixture("searchroot")], ..ReadOptions::default() };
+    let options = ReadOptions::default().with_search_path(vec![fixture("searchroot")]);
     let doc = read("searched/main.mtlx", &options).unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(paths(&doc), ["from_common", "from_common/value", "from_lib", "from_lib/in1", "from_lib/in2", "out"]);
     // Searched from its own folder, lib.mtlx's include leaves it.
-    let narrow = ReadOptions { search_path: vec![fixture("searchroot/defs")], ..ReadOptions::default() };
+    let narrow = ReadOptions::default().with_search_path(vec![fixture("searchroot/defs")]);
     let text = "<materialx version=\"1.39\">\n  <xi:include href=\"lib.mtlx\" />\n</materialx>\n";
     let message = read_str(text, fixture("searched/narrow.mtlx"), &narrow).map(|_| ()).unwrap_err().to_string();
     assert!(message.contains("'../common.mtlx' reaches outside"), "{message}");

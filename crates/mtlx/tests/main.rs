@@ -2,6 +2,7 @@
 
 mod support;
 
+mod api;
 mod edit_complete;
 mod edit_group;
 mod edit_interface;

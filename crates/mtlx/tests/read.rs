@@ -233,7 +233,7 @@ fn includes_relative_and_nested() {
     let text = std::fs::read_to_string(fixture("include/main.mtlx")).unwrap();
     assert_eq!(write_string(&doc, &WriteOptions::default()), text);
     // Inlined, the content takes the directive's place.
-    let inlined = write_string(&doc, &WriteOptions { inline_includes: true });
+    let inlined = write_string(&doc, &WriteOptions::default().with_inline_includes(true));
     assert!(!inlined.contains("xi:include"));
     for name in ["ND_tint_color3", "from_outer", "from_inner"] {
         assert!(inlined.contains(&format!("name=\"{name}\"")), "{name} inlined");
@@ -268,7 +268,7 @@ fn missing_include_is_an_error_naming_the_file() {
 fn includes_outside_the_folder_are_refused_unless_allowed() {
     let err = read_file(fixture("include/outside.mtlx"), &ReadOptions::default()).unwrap_err();
     assert!(err.to_string().contains("../read/element_kinds.mtlx"), "{err}");
-    let allowed = ReadOptions { allow_outside_includes: true, ..ReadOptions::default() };
+    let allowed = ReadOptions::default().with_allow_outside_includes(true);
     let doc = read_file(fixture("include/outside.mtlx"), &allowed).unwrap_or_else(|e| panic!("{e}"));
     assert!(doc.find_path("ND_tint_color3").is_some());
 }
@@ -276,7 +276,7 @@ fn includes_outside_the_folder_are_refused_unless_allowed() {
 #[test]
 fn includes_are_found_along_the_search_path() {
     assert!(read_file(fixture("include/searched.mtlx"), &ReadOptions::default()).is_err());
-    let options = ReadOptions { search_path: vec![fixture("include/lib")], ..ReadOptions::default() };
+    let options = ReadOptions::default().with_search_path(vec![fixture("include/lib")]);
     let doc = read_file(fixture("include/searched.mtlx"), &options).unwrap_or_else(|e| panic!("{e}"));
     assert!(doc.find_path("ND_tint_color3").is_some());
 }

@@ -4,8 +4,8 @@
 //! with the same error.
 
 use crate::read_paths::{dump, options};
-use mtlx::synthetic::{SyntheticSpec, generate};
 use mtlx::internals::read_bytes_fast;
+use mtlx::synthetic::{SyntheticSpec, generate};
 use mtlx::{Document, ReadError, ReadOptions, read_file};
 use std::path::{Path, PathBuf};
 
@@ -43,7 +43,7 @@ fn large(dir: &Path, tail: &str) -> PathBuf {
 }
 
 fn one_thread() -> ReadOptions {
-    ReadOptions { parallel: false, ..options() }
+    options().with_parallel(false)
 }
 
 /// Reads `path` on two threads and on one, asserts that the two agree

@@ -45,12 +45,12 @@ pub(crate) fn dump(doc: &Document) -> String {
         }
     }
     out.push_str(&write_string(doc, &WriteOptions::default()));
-    out.push_str(&write_string(doc, &WriteOptions { inline_includes: true }));
+    out.push_str(&write_string(doc, &WriteOptions::default().with_inline_includes(true)));
     out
 }
 
 pub(crate) fn options() -> ReadOptions {
-    ReadOptions { allow_outside_includes: true, ..ReadOptions::default() }
+    ReadOptions::default().with_allow_outside_includes(true)
 }
 
 /// Reads `bytes` both ways. `Some(true)` when the fast path read it (and

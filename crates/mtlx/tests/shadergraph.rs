@@ -3,7 +3,7 @@
 
 use crate::support::{corpus_documents, golden, read_with_library, short, standard_library};
 use mtlx::shadergraph::{PublicKind, ShaderGraph, TARGET, renderable_elements, shader_graph};
-use mtlx::{ElementRef, Definitions, ElementKind};
+use mtlx::{Definitions, ElementKind, ElementRef};
 use std::collections::BTreeSet;
 
 fn materialx_view(graph: &ShaderGraph) -> BTreeSet<String> {

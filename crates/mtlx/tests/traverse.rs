@@ -233,7 +233,7 @@ fn functional_graphs_are_leaves_unless_asked() {
     };
     let doc = read_fixture("functional.mtlx");
     assert_eq!(up(&doc, "out"), vec![e("ctr", None, "out"), e("c", Some("ctr/in"), "ctr")]);
-    let (edges, err) = up_with(&doc, "out", UpstreamOptions { into_definitions: true });
+    let (edges, err) = up_with(&doc, "out", UpstreamOptions::default().with_into_definitions(true));
     assert!(err.is_none());
     assert_eq!(
         edges,
@@ -255,7 +255,7 @@ fn functional_graphs_are_leaves_unless_asked() {
         ]
     );
     // The definition's elements are the library's.
-    let walk = Upstream::new(&doc, id(&doc, "out"), UpstreamOptions { into_definitions: true });
+    let walk = Upstream::new(&doc, id(&doc, "out"), UpstreamOptions::default().with_into_definitions(true));
     let last = walk.last().expect("edges").expect("no cycle");
     assert!(last.upstream.in_library);
 }

@@ -13,7 +13,7 @@ fn fixtures() -> PathBuf {
 }
 
 fn read(path: &Path, upgrade: bool) -> Document {
-    let options = ReadOptions { upgrade, ..ReadOptions::default() };
+    let options = ReadOptions::default().with_upgrade(upgrade);
     mtlx::read_file(path, &options).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
 }
 

@@ -255,7 +255,7 @@ use mtlx::connections::{Source, connection};
 use mtlx::{ElementId, ElementKind, Position};
 
 fn written(doc: &mtlx::Document) -> String {
-    mtlx::write_string(doc, &mtlx::WriteOptions { inline_includes: true })
+    mtlx::write_string(doc, &mtlx::WriteOptions::default().with_inline_includes(true))
 }
 
 /// Node inputs of the document, in document order.
@@ -510,7 +510,9 @@ fn mutated_corpus_documents_are_rejected() {
                     errors.join("\n")
                 ));
             }
-            if mutation.materialx != MaterialX::Silent || mutation.expect.severity() == mtlx::diagnostic::Severity::Error {
+            if mutation.materialx != MaterialX::Silent
+                || mutation.expect.severity() == mtlx::diagnostic::Severity::Error
+            {
                 // Every mutation breaks a rule that is an error, whatever MaterialX says.
                 assert!(!is_valid(&diagnostics), "{} on {} validates", mutation.name, support::short(path));
             }

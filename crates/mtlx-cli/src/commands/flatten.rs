@@ -16,11 +16,12 @@ use mtlx::edit::Flattener;
 
 pub fn run(args: FlattenArgs) -> CliResult {
     let mut doc = args.read.read_with_library(&args.file)?;
-    let nodes = args.nodes.iter().map(|p| locate(&doc, p, ElementKind::Node, "node")).collect::<CliResult<Vec<_>>>()?;
+    let nodes =
+        args.nodes.iter().map(|p| locate(&doc, p, &[ElementKind::Node], "node")).collect::<CliResult<Vec<_>>>()?;
     let graphs = args
         .nodegraphs
         .iter()
-        .map(|p| locate(&doc, p, ElementKind::NodeGraph, "nodegraph"))
+        .map(|p| locate(&doc, p, &[ElementKind::NodeGraph], "nodegraph"))
         .collect::<CliResult<Vec<_>>>()?;
     let refused = |e: mtlx::edit::FlattenError| CliError::Refused(e.to_string());
     let mut flattener = Flattener::new();

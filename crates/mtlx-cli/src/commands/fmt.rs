@@ -7,7 +7,7 @@ use crate::common::{CliError, CliResult, Outcome};
 use crate::output::{emit_document, print};
 
 pub fn run(args: FmtArgs) -> CliResult {
-    let options = mtlx::WriteOptions { inline_includes: args.inline_includes };
+    let options = mtlx::WriteOptions::default().with_inline_includes(args.inline_includes);
     if args.check {
         return check(&args, &options);
     }
@@ -32,7 +32,7 @@ fn check(args: &FmtArgs, options: &mtlx::WriteOptions) -> CliResult {
         return Err(CliError::Usage("--check writes nothing; it cannot take -o".into()));
     }
     // As for `validate`: many files keep every core busy already.
-    let read_options = mtlx::ReadOptions { parallel: args.files.len() == 1, ..args.read.options() };
+    let read_options = args.read.options().with_parallel(args.files.len() == 1);
     let results = batch::run(&args.files, "fmt --check", |file| {
         let bytes = match std::fs::read(file) {
             Ok(b) => b,

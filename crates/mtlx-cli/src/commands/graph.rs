@@ -6,23 +6,17 @@
 //! reported and the run exits 1.
 
 use crate::args::{GraphArgs, GraphDirection, GraphFormat};
-use crate::common::{CliError, CliResult, Outcome};
+use crate::common::{CliResult, Outcome, locate};
 use crate::output::emit;
+use mtlx::ElementKind;
 use mtlx::export::{Diagram, DiagramOptions, Direction, dot, html, json, mermaid, svg};
-use mtlx::{ElementId, ElementKind};
 
 pub fn run(args: GraphArgs) -> CliResult {
     let doc = args.read.read_with_library(&args.file)?;
-    let options = DiagramOptions { into_definitions: args.into_definitions, values: args.values };
+    let options = DiagramOptions::default().with_into_definitions(args.into_definitions).with_values(args.values);
     let diagram = match &args.root {
         Some(path) => {
-            let root = doc
-                .find_path(path)
-                .filter(|&id| id != ElementId::ROOT)
-                .ok_or_else(|| CliError::Input(format!("no element '{path}' in the document")))?;
-            if !matches!(doc.kind(root), ElementKind::Output | ElementKind::Node) {
-                return Err(CliError::Input(format!("'{path}' is a {}, not an output or a node", doc.category(root))));
-            }
+            let root = locate(&doc, path, &[ElementKind::Output, ElementKind::Node], "output or node")?;
             Diagram::upstream(&doc, &[root], options)
         }
         None => Diagram::of_document(&doc, options),

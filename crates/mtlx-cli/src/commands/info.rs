@@ -3,7 +3,7 @@
 use crate::args::{InfoArgs, TextOrJson};
 use crate::common::{CliResult, Outcome};
 use crate::output::{print, print_json};
-use mtlx::{ElementRef, Definitions, Document, ElementKind};
+use mtlx::Document;
 use serde_json::{Value, json};
 
 pub fn run(args: InfoArgs) -> CliResult {
@@ -16,58 +16,38 @@ pub fn run(args: InfoArgs) -> CliResult {
     Ok(Outcome::Done)
 }
 
+/// The library's [`mtlx::Summary`], with paths, as `mtlx info` shows it.
 fn summarise(doc: &Document) -> Value {
+    let summary = doc.summary();
+    let path = |e| json!(doc.path(e));
     let elements: Vec<Value> = doc
         .all_elements()
         .map(|e| json!([doc.path(e), doc.category(e), doc.attribute(e, "type").unwrap_or("")]))
         .collect();
-    let mut counts = serde_json::Map::new();
-    for e in doc.all_elements() {
-        let key = match doc.kind(e) {
-            ElementKind::Node => "node",
-            _ => doc.category(e),
-        };
-        let n = counts.get(key).and_then(Value::as_u64).unwrap_or(0);
-        counts.insert(key.to_owned(), json!(n + 1));
-    }
-    let defs = Definitions::of(doc);
-    let mut nodedefs = serde_json::Map::new();
-    let mut graph_implemented = Vec::new();
-    let mut undefined = Vec::new();
-    let mut materials = Vec::new();
-    for e in doc.all_elements().filter(|&e| doc.kind(e) == ElementKind::Node) {
-        let path = doc.path(e);
-        let nd = defs.nodedef(e);
-        nodedefs.insert(path.clone(), nd.map_or(Value::Null, |nd| json!(nd.element(doc).name())));
-        match nd {
-            None => undefined.push(json!(path)),
-            Some(nd) => {
-                if defs.implementation(nd, "").is_some_and(|i| i.element(doc).kind() == ElementKind::NodeGraph) {
-                    graph_implemented.push(json!(path));
-                }
-            }
-        }
-        if doc.attribute(e, "type") == Some("material") {
-            materials.push(json!(doc.path(e)));
-        }
-    }
-    let mut nodegraphs = Vec::new();
-    for g in doc.all_elements().filter(|&e| doc.kind(e) == ElementKind::NodeGraph) {
-        let functional = defs.is_functional(ElementRef::local(g));
-        nodegraphs.push(json!({
-            "path": doc.path(g),
-            "kind": if functional { "functional" } else { "compound" },
-            "nodedef": defs.nodegraph_nodedef(ElementRef::local(g)).map(|nd| nd.element(doc).name()),
-        }));
-    }
+    let nodedefs: serde_json::Map<String, Value> = summary
+        .nodes
+        .iter()
+        .map(|&(node, nd)| (doc.path(node), nd.and_then(|nd| nd.get(doc)).map_or(Value::Null, |nd| json!(nd.name()))))
+        .collect();
+    let nodegraphs: Vec<Value> = summary
+        .nodegraphs
+        .iter()
+        .map(|g| {
+            json!({
+                "path": doc.path(g.graph),
+                "kind": if g.functional { "functional" } else { "compound" },
+                "nodedef": g.nodedef.and_then(|nd| nd.get(doc)).map(|nd| nd.name()),
+            })
+        })
+        .collect();
     json!({
         "file": doc.source_path().map(|p| p.display().to_string()),
         "version": doc.version(),
-        "counts": counts,
-        "materials": materials,
+        "counts": summary.counts,
+        "materials": summary.materials.iter().map(|&m| path(m)).collect::<Vec<_>>(),
         "nodegraphs": nodegraphs,
-        "undefined_nodes": undefined,
-        "graph_implemented_nodes": graph_implemented,
+        "undefined_nodes": summary.undefined_nodes().map(path).collect::<Vec<_>>(),
+        "graph_implemented_nodes": summary.graph_implemented_nodes.iter().map(|&n| path(n)).collect::<Vec<_>>(),
         "elements": elements,
         "nodedefs": nodedefs,
     })

@@ -4,8 +4,8 @@
 
 use crate::args::InterfaceArgs;
 use crate::common::{CliError, CliResult, locate, write_edited};
+use mtlx::ElementKind;
 use mtlx::edit::{publish_input, rename_port, unpublish_input};
-use mtlx::{ElementId, ElementKind};
 
 pub fn run(args: InterfaceArgs) -> CliResult {
     let mut doc = args.read.read_with_library(&args.file)?;
@@ -15,23 +15,19 @@ pub fn run(args: InterfaceArgs) -> CliResult {
         let (node_path, input) = path
             .rsplit_once('/')
             .ok_or_else(|| CliError::Refused(format!("'{path}' is not the path of a node's input")))?;
-        let node = locate(&doc, node_path, ElementKind::Node, "node")?;
+        let node = locate(&doc, node_path, &[ElementKind::Node], "node")?;
         let iface = publish_input(&mut doc, node, input, args.as_name.as_deref()).map_err(refused)?;
         eprintln!("mtlx: published '{path}' as '{}'", doc.path(iface));
     } else if let Some(path) = &args.unpublish {
-        let iface = port(&doc, path)?;
+        let iface = locate(&doc, path, &PORTS, "port")?;
         let n = unpublish_input(&mut doc, iface).map_err(refused)?;
         eprintln!("mtlx: unpublished '{path}'; {n} input(s) got its value back");
     } else if let (Some(path), Some(to)) = (&args.rename, &args.to) {
-        let p = port(&doc, path)?;
+        let p = locate(&doc, path, &PORTS, "port")?;
         let n = rename_port(&mut doc, p, to).map_err(refused)?;
         eprintln!("mtlx: renamed '{path}' to '{to}'; {n} reference(s) followed");
     }
     write_edited(&doc, args.output.as_deref())
 }
 
-fn port(doc: &mtlx::Document, path: &str) -> CliResult<ElementId> {
-    doc.find_path(path)
-        .filter(|&e| e != ElementId::ROOT)
-        .ok_or_else(|| CliError::Refused(format!("no port '{path}' in the document")))
-}
+const PORTS: [ElementKind; 2] = [ElementKind::Input, ElementKind::Output];

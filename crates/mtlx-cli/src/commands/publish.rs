@@ -9,15 +9,13 @@ use mtlx::edit::PublishOptions;
 
 pub fn run(args: PublishArgs) -> CliResult {
     let mut doc = args.read.read_with_library(&args.file)?;
-    let graph = locate(&doc, &args.nodegraph, ElementKind::NodeGraph, "nodegraph")?;
-    let options = PublishOptions {
-        category: args.category,
-        nodedef: args.nodedef,
-        nodegroup: args.nodegroup,
-        version: args.version,
-        doc: args.doc,
-        replace: args.replace,
-    };
+    let graph = locate(&doc, &args.nodegraph, &[ElementKind::NodeGraph], "nodegraph")?;
+    let options = PublishOptions::new(args.category)
+        .with_nodedef(args.nodedef)
+        .with_nodegroup(args.nodegroup)
+        .with_version(args.version)
+        .with_doc(args.doc)
+        .with_replace(args.replace);
     let published = mtlx::edit::publish(&mut doc, graph, &options).map_err(|e| CliError::Refused(e.to_string()))?;
     eprintln!(
         "mtlx: published nodedef '{}' implemented by '{}'{}",

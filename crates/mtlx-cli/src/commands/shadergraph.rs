@@ -10,7 +10,7 @@ pub fn run(args: ShadergraphArgs) -> CliResult {
     let doc = args.read.read_with_library(&args.file)?;
     let elements = match &args.element {
         Some(path) => {
-            vec![doc.find_path(path).ok_or_else(|| CliError::Input(format!("no element '{path}' in the document")))?]
+            vec![crate::common::locate(&doc, path, &[], "element")?]
         }
         None => renderable_elements(&doc),
     };

@@ -7,10 +7,11 @@
 //! exits 1. `--all-roots` / `--all-nodes` print an array of such objects.
 
 use crate::args::{TextOrJson, TraverseArgs};
-use crate::common::{CliError, CliResult, Outcome};
+use crate::common::{CliError, CliResult, Outcome, locate};
 use crate::output::print;
 use mtlx::traverse::{self, Downstream, Edge, TraverseError, Upstream, UpstreamOptions};
 use mtlx::{Document, ElementId, ElementKind};
+use serde::Serialize;
 use std::fmt::Write;
 
 /// One walk's result.
@@ -24,12 +25,12 @@ struct Walk {
 
 pub fn run(args: TraverseArgs) -> CliResult {
     let doc = args.read.read_with_library(&args.file)?;
-    let options = UpstreamOptions { into_definitions: args.into_definitions };
+    let options = UpstreamOptions::default().with_into_definitions(args.into_definitions);
     let walks: Vec<Walk> = if let Some(path) = &args.upstream {
-        let root = find(&doc, path, &[ElementKind::Output, ElementKind::Node], "an output or a node")?;
+        let root = locate(&doc, path, &[ElementKind::Output, ElementKind::Node], "output or node")?;
         vec![upstream(&mut Upstream::new(&doc, root, options), root)]
     } else if let Some(path) = &args.downstream {
-        let root = find(&doc, path, &[ElementKind::Node, ElementKind::NodeGraph], "a node or a nodegraph")?;
+        let root = locate(&doc, path, &[ElementKind::Node, ElementKind::NodeGraph], "node or nodegraph")?;
         vec![downstream(&mut Downstream::new(&doc, root), root)]
     } else if args.all_roots {
         let roots = traverse::roots(&doc);
@@ -62,17 +63,6 @@ pub fn run(args: TraverseArgs) -> CliResult {
     finish(&doc, &args, &walks, many)
 }
 
-fn find(doc: &Document, path: &str, kinds: &[ElementKind], what: &str) -> CliResult<ElementId> {
-    let id = doc
-        .find_path(path)
-        .filter(|&id| id != ElementId::ROOT)
-        .ok_or_else(|| CliError::Input(format!("no element '{path}' in the document")))?;
-    if !kinds.contains(&doc.kind(id)) {
-        return Err(CliError::Input(format!("'{path}' is a {}, not {what}", doc.category(id))));
-    }
-    Ok(id)
-}
-
 fn collect(steps: &mut dyn Iterator<Item = Result<Edge, TraverseError>>) -> (Vec<Edge>, Option<TraverseError>) {
     let mut edges = Vec::new();
     for step in steps {
@@ -98,16 +88,14 @@ fn downstream(walk: &mut Downstream<'_>, root: ElementId) -> Walk {
 fn finish(doc: &Document, args: &TraverseArgs, walks: &[Walk], many: bool) -> CliResult {
     let text = match args.format {
         TextOrJson::Json => {
-            let mut out = String::new();
-            if many {
-                out.push('[');
-                for (i, walk) in walks.iter().enumerate() {
-                    out.push_str(if i == 0 { "\n" } else { ",\n" });
-                    write_json(doc, walk, &mut out);
-                }
-                out.push_str(if walks.is_empty() { "]\n" } else { "\n]\n" });
-            } else if let Some(walk) = walks.first() {
-                write_json(doc, walk, &mut out);
+            let json: Vec<WalkJson<'_>> = walks.iter().map(|w| WalkJson::of(doc, w)).collect();
+            let mut out = if many {
+                serde_json::to_string(&json)
+            } else {
+                json.first().map_or(Ok(String::new()), serde_json::to_string)
+            }
+            .map_err(|e| CliError::Output(e.into()))?;
+            if !out.is_empty() {
                 out.push('\n');
             }
             out
@@ -131,59 +119,41 @@ fn finish(doc: &Document, args: &TraverseArgs, walks: &[Walk], many: bool) -> Cl
     Ok(if refused { Outcome::Refused } else { Outcome::Done })
 }
 
-fn json_string(out: &mut String, s: &str) {
-    // Writing a str to JSON cannot fail.
-    out.push_str(&serde_json::to_string(s).unwrap_or_default());
+/// One walk as `--format json` shows it: the root's path, the ports a
+/// downstream walk starts from, each edge as `[upstream, connecting or
+/// null, downstream]` paths, and the cycle that stopped it, if one did.
+#[derive(Serialize)]
+struct WalkJson<'w> {
+    root: String,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    ports: Option<Vec<String>>,
+    edges: Vec<(String, Option<String>, String)>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    error: Option<CycleJson<'w>>,
 }
 
-fn json_edge(doc: &Document, edge: &Edge, out: &mut String) {
-    let (up, connecting, down) = edge.paths(doc);
-    out.push('[');
-    json_string(out, &up);
-    out.push_str(", ");
-    match connecting {
-        Some(c) => json_string(out, &c),
-        None => out.push_str("null"),
-    }
-    out.push_str(", ");
-    json_string(out, &down);
-    out.push(']');
+#[derive(Serialize)]
+struct CycleJson<'w> {
+    kind: &'static str,
+    message: String,
+    path: &'w [String],
 }
 
-/// One walk as a JSON object, on a few lines (one per edge) so large
-/// results stay readable and diffable.
-fn write_json(doc: &Document, walk: &Walk, out: &mut String) {
-    out.push_str("{\"root\": ");
-    json_string(out, &doc.path(walk.root));
-    if let Some(ports) = &walk.ports {
-        out.push_str(", \"ports\": [");
-        for (i, &port) in ports.iter().enumerate() {
-            if i > 0 {
-                out.push_str(", ");
+impl<'w> WalkJson<'w> {
+    fn of(doc: &Document, walk: &'w Walk) -> WalkJson<'w> {
+        let error = match &walk.error {
+            Some(e @ TraverseError::Cycle { names, .. }) => {
+                Some(CycleJson { kind: "cycle", message: e.to_string(), path: names })
             }
-            json_string(out, &doc.path(port));
+            _ => None,
+        };
+        WalkJson {
+            root: doc.path(walk.root),
+            ports: walk.ports.as_ref().map(|ports| ports.iter().map(|&p| doc.path(p)).collect()),
+            edges: walk.edges.iter().map(|e| e.paths(doc)).collect(),
+            error,
         }
-        out.push(']');
     }
-    out.push_str(", \"edges\": [");
-    for (i, edge) in walk.edges.iter().enumerate() {
-        out.push_str(if i == 0 { "\n  " } else { ",\n  " });
-        json_edge(doc, edge, out);
-    }
-    out.push_str(if walk.edges.is_empty() { "]" } else { "\n]" });
-    if let Some(TraverseError::Cycle { names, .. }) = &walk.error {
-        out.push_str(", \"error\": {\"kind\": \"cycle\", \"message\": ");
-        json_string(out, &walk.error.as_ref().map(ToString::to_string).unwrap_or_default());
-        out.push_str(", \"path\": [");
-        for (i, name) in names.iter().enumerate() {
-            if i > 0 {
-                out.push_str(", ");
-            }
-            json_string(out, name);
-        }
-        out.push_str("]}");
-    }
-    out.push('}');
 }
 
 fn write_text(doc: &Document, walk: &Walk, out: &mut String) {

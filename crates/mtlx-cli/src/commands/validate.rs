@@ -67,7 +67,7 @@ pub fn run(args: ValidateArgs) -> CliResult {
     let library = args.read.load_library()?;
     // Many files keep every core busy already: a second thread per large
     // file would only take turns with them.
-    let options = mtlx::ReadOptions { parallel: args.files.len() == 1, ..args.read.options() };
+    let options = args.read.options().with_parallel(args.files.len() == 1);
     let check = |path: &_| match mtlx::read_file(path, &options) {
         Ok(mut doc) => {
             doc.set_library(library.clone());

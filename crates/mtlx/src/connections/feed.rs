@@ -26,7 +26,7 @@
 //! [`Referrers::ports_fed_by_node`] is the inverse: every port whose
 //! connected node is a given node, found through the connection index.
 
-use super::{Referrers, PortBinding, RefKind, port_scope};
+use super::{PortBinding, RefKind, Referrers, port_scope};
 use crate::document::{Document, ElementId, ElementKind};
 
 fn nonempty<'a>(doc: &'a Document, id: ElementId, key: &str) -> Option<&'a str> {

@@ -32,16 +32,24 @@
 //! [`Referrers`] is the reverse: the ports that refer to an element. Its
 //! index is built once per document and kept right by every edit (see
 //! `index`).
+//!
+//! Edits change connections through here too: [`connect`] a port to a
+//! [`Target`], [`disconnect`] it, [`retarget`] one reference after a
+//! rename, or [`rebind`] several attributes at once, each one update of
+//! the index.
 
 mod feed;
 mod index;
+mod write;
 
 pub use feed::connected_node;
+pub use index::RefKind;
 pub(crate) use index::is_binding_attribute;
 pub(crate) use index::{BINDING_ATTRIBUTES, ConnectionIndex};
-pub use index::RefKind;
+pub(crate) use write::VALUE_OR_CONNECTION;
+pub use write::{Target, connect, connect_instead_of_value, disconnect, disconnect_node, rebind, retarget};
 
-use crate::definitions::{ElementRef, Definitions};
+use crate::definitions::{Definitions, ElementRef};
 use crate::document::{Document, ElementId, ElementKind, Sym};
 
 /// What a port is connected to.
@@ -373,7 +381,8 @@ impl Bindings {
 }
 
 /// The ports that refer to elements of one document, through its
-/// [`ConnectionIndex`].
+/// connection index (built on first use, then kept right by every edit;
+/// [`Document::index_connections`] builds it ahead).
 #[derive(Copy, Clone)]
 pub struct Referrers<'a> {
     doc: &'a Document,

@@ -1,5 +1,5 @@
 use super::*;
-use crate::document::Position;
+use crate::document::{EditError, Position};
 use crate::{ReadOptions, read_str};
 
 const GRAPHS: &str = r#"<?xml version="1.0"?>
@@ -314,4 +314,64 @@ fn a_rebinding_is_the_sequence_of_edits_it_stands_for() {
     assert_eq!(Referrers::of(&rebound).ports_on_node(img).count(), 1, "only mul/in1 reads img once in2 holds a value");
     let p = id(&rebound, port);
     assert!(rebound.rebind(p, &[], &[("name", "other")]).is_err(), "a rebinding never renames");
+}
+
+#[test]
+fn the_write_side_replaces_bindings_and_keeps_the_index_right() {
+    let mut doc = parse(GRAPHS);
+    let _ = doc.connection_index();
+    let path = |doc: &Document, p: &str| doc.find_path(p).unwrap();
+    let attrs = |doc: &Document, p: ElementId| -> Vec<(String, String)> {
+        doc.attributes(p).map(|(k, v)| (k.to_owned(), v.to_owned())).collect()
+    };
+
+    // A connection replaces the one before; the value of the port stays.
+    let in2 = path(&doc, "outer/mul/in2");
+    doc.set_attribute(in2, "value", "0.5").unwrap();
+    connect(&mut doc, in2, Target::Node { node: "img", output: None }).unwrap();
+    assert_eq!(
+        attrs(&doc, in2),
+        [("type", "float"), ("value", "0.5"), ("nodename", "img")].map(|(k, v)| (k.into(), v.into()))
+    );
+    let c = connection(&doc, in2).unwrap().unwrap();
+    assert_eq!(c.source, Source::Node { node: path(&doc, "outer/img"), output: None });
+    assert_index_fresh(&doc);
+
+    // In place of the value: the value goes too.
+    connect_instead_of_value(&mut doc, in2, Target::GraphOutput { graph: "inner", output: "out" }).unwrap();
+    assert_eq!(
+        attrs(&doc, in2),
+        [("type", "float"), ("nodegraph", "inner"), ("output", "out")].map(|(k, v)| (k.into(), v.into()))
+    );
+    assert!(matches!(connection(&doc, in2), Ok(Some(Connection { source: Source::GraphOutput { .. }, .. }))));
+    assert_index_fresh(&doc);
+
+    // A rename followed by one reference; only binding attributes may be retargeted.
+    connect(&mut doc, in2, Target::Interface("scale")).unwrap();
+    let scale = path(&doc, "outer/scale");
+    doc.rename(scale, "gain").unwrap();
+    assert!(connection(&doc, in2).is_err(), "the old name no longer resolves");
+    retarget(&mut doc, in2, "interfacename", "gain").unwrap();
+    assert!(matches!(connection(&doc, in2), Ok(Some(_))));
+    assert!(matches!(retarget(&mut doc, in2, "value", "1"), Err(EditError::Refused(_))));
+    assert_index_fresh(&doc);
+
+    // Disconnecting says whether there was anything to remove.
+    assert!(disconnect(&mut doc, in2).unwrap());
+    assert!(!disconnect(&mut doc, in2).unwrap());
+    assert_eq!(connection(&doc, in2), Ok(None));
+    assert_index_fresh(&doc);
+
+    // A node reference goes with its output, any other binding stays.
+    let value = path(&doc, "c/value");
+    doc.set_attribute(value, "interfacename", "x").unwrap();
+    disconnect_node(&mut doc, value).unwrap();
+    assert_eq!(doc.attribute(value, "nodename"), None);
+    assert_eq!(doc.attribute(value, "output"), None);
+    assert_eq!(doc.attribute(value, "interfacename"), Some("x"));
+    assert_index_fresh(&doc);
+
+    // A removed port is refused, not panicked on.
+    doc.remove(value).unwrap();
+    assert!(matches!(connect(&mut doc, value, Target::DocumentOutput("top")), Err(EditError::NoSuchElement(_))));
 }

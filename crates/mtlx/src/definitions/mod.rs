@@ -22,8 +22,10 @@
 
 mod candidates;
 mod index;
+mod summary;
 
 pub use index::DefinitionIndex;
+pub use summary::{GraphSummary, Summary};
 
 pub(crate) use candidates::CandidateKey;
 pub(crate) use candidates::same as same_str;
@@ -192,7 +194,12 @@ impl<'a> Definitions<'a> {
 
     /// The first of `candidates` whose inputs `node`'s match exactly, else
     /// (when `allow_rough`) the first one, as a rough match.
-    pub(crate) fn best_match(self, node: ElementRef, candidates: &[ElementRef], allow_rough: bool) -> Option<NodeDefMatch> {
+    pub(crate) fn best_match(
+        self,
+        node: ElementRef,
+        candidates: &[ElementRef],
+        allow_rough: bool,
+    ) -> Option<NodeDefMatch> {
         let mut rough = None;
         for &nd in candidates {
             if !self.inputs_match_exactly(node, nd) {

@@ -196,8 +196,7 @@ mod lookups {
     /// What `child` must answer: the first child of that name not flagged
     /// as a duplicate (there is at most one).
     fn expected(doc: &Document, parent: ElementId, name: &str) -> Option<ElementId> {
-        let found: Vec<_> =
-            doc.children(parent).filter(|&c| doc.name(c) == name && !doc.is_duplicate(c)).collect();
+        let found: Vec<_> = doc.children(parent).filter(|&c| doc.name(c) == name && !doc.is_duplicate(c)).collect();
         assert!(found.len() <= 1, "two unflagged children called {name}");
         found.first().copied()
     }

@@ -69,7 +69,10 @@ impl ElementRef {
 
 #[cold]
 #[track_caller]
-#[allow(clippy::panic, reason = "the documented misuse of ElementRef::doc: reading the id in the document instead would give an unrelated element")]
+#[allow(
+    clippy::panic,
+    reason = "the documented misuse of ElementRef::doc: reading the id in the document instead would give an unrelated element"
+)]
 fn no_library(id: ElementId) -> ! {
     panic!("library element {id:?} looked up in a document with no data library")
 }

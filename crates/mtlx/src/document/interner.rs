@@ -259,6 +259,8 @@ impl Interner {
             return sym;
         }
         let index = WELL_KNOWN.len() + self.ends.len();
+        // A symbol per distinct name: 2^32 of them is 2^32 names of a byte at least.
+        #[allow(clippy::expect_used, reason = "fewer than 2^32 distinct names (above)")]
         let sym = Sym(u32::try_from(index).expect("interner overflow"));
         self.text.push_str(s);
         self.ends.push(self.text.len());

@@ -1,33 +1,5 @@
-//! The document model: every element of a MaterialX document in one arena.
-//!
-//! A [`Document`] owns a `Vec` of element records addressed by [`ElementId`],
-//! a flat `Vec` of attribute records, and its text: names, attribute values
-//! and comments read as they stand in a file refer into that file (which
-//! the document keeps); decoded text and text set by edits live in one text
-//! buffer. Each element knows its kind, category
-//! (the XML tag), name, attributes in source order, parent, children (a linked
-//! list of siblings, so insertion and removal are O(1)) and where it came from.
-//!
-//! Invariants:
-//! - [`ElementId::ROOT`] is the document element; every other live element
-//!   has a live parent.
-//! - Removal leaves a tombstone; slots are never reused, so ids stay stable
-//!   across every edit and a removed id is detectable with
-//!   [`Document::is_live`].
-//! - Names are looked up per scope through the name index: a scan of a
-//!   scope's few children, or a hash table for a wide one, so
-//!   [`Document::child`] is O(1). The index is derived data, built on the
-//!   first look-up and then kept right by every edit. When two siblings
-//!   share a name (MaterialX drops the second on reading; this model keeps
-//!   it), the first is the one found by name and the others are flagged
-//!   ([`Document::is_duplicate`]) for validation to report.
-//! - Comments, blank lines, text and `xi:include` directives are children
-//!   too (their kinds are "trivia", [`ElementKind::is_trivia`]); they have no
-//!   name and are never found by name.
-//!
-//! The data library a document is read against is held apart
-//! ([`Document::library`]), as MaterialX's `setDataLibrary` does: library
-//! elements are never children of the document and never written with it.
+//! The document model: every element of a MaterialX document in one arena
+//! (documented on [`Document`]).
 
 mod child_index;
 mod edit;
@@ -163,8 +135,37 @@ struct ElementData {
 
 /// A MaterialX document: elements in an arena, with their sources.
 ///
-/// See the [module documentation](self) for the invariants. Documents are
-/// made by [`crate::read_file`] and friends, or empty by [`Document::new`].
+/// Documents are made by [`crate::read_file`] and friends, or empty by
+/// [`Document::new`].
+///
+/// A [`Document`] owns a `Vec` of element records addressed by [`ElementId`],
+/// a flat `Vec` of attribute records, and its text: names, attribute values
+/// and comments read as they stand in a file refer into that file (which
+/// the document keeps); decoded text and text set by edits live in one text
+/// buffer. Each element knows its kind, category
+/// (the XML tag), name, attributes in source order, parent, children (a linked
+/// list of siblings, so insertion and removal are O(1)) and where it came from.
+///
+/// Invariants:
+/// - [`ElementId::ROOT`] is the document element; every other live element
+///   has a live parent.
+/// - Removal leaves a tombstone; slots are never reused, so ids stay stable
+///   across every edit and a removed id is detectable with
+///   [`Document::is_live`].
+/// - Names are looked up per scope through the name index: a scan of a
+///   scope's few children, or a hash table for a wide one, so
+///   [`Document::child`] is O(1). The index is derived data, built on the
+///   first look-up and then kept right by every edit. When two siblings
+///   share a name (MaterialX drops the second on reading; this model keeps
+///   it), the first is the one found by name and the others are flagged
+///   ([`Document::is_duplicate`]) for validation to report.
+/// - Comments, blank lines, text and `xi:include` directives are children
+///   too (their kinds are "trivia", [`ElementKind::is_trivia`]); they have no
+///   name and are never found by name.
+///
+/// The data library a document is read against is held apart
+/// ([`Document::library`]), as MaterialX's `setDataLibrary` does: library
+/// elements are never children of the document and never written with it.
 #[derive(Clone)]
 pub struct Document {
     elements: Vec<ElementData>,

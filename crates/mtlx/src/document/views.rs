@@ -4,11 +4,16 @@
 //! [`NodeGraph`], [`Input`], ...) add their kind's attributes and children and
 //! are made with `cast`, which checks the kind. Every typed view derefs to
 //! [`Element`]. Accessors return views, iterators or `Option`s and never
-//! panic: a missing attribute is `None`. Views only read the raw document;
-//! what a reference *resolves to* (a connection, a definition) is answered
-//! by [`crate::connections`] and [`crate::definitions`].
+//! panic: a missing attribute is `None`. What a reference *resolves to* is
+//! answered by the module that owns the rule, behind the view:
+//! [`Port::connection`] and [`Port::connected_node`] by
+//! [`crate::connections`], [`Node::nodedef`] by
+//! [`Definitions`](crate::Definitions), [`Node::upstream`] and
+//! [`Node::downstream`] by [`crate::traverse`].
 
 use super::{Document, ElementId, ElementKind};
+use crate::connections::{self, Broken, Connection};
+use crate::{Definitions, traverse};
 use std::fmt;
 
 /// Any element of a document.
@@ -406,5 +411,91 @@ impl<'a> Node<'a> {
     /// The `<token>` children, in order.
     pub fn tokens(self) -> impl Iterator<Item = Token<'a>> + 'a {
         self.interface().tokens()
+    }
+}
+
+macro_rules! port_resolution {
+    ($name:ident) => {
+        impl<'a> $name<'a> {
+            /// What the port is connected to, as [`connections::connection`]
+            /// answers it: `Ok(None)` when it binds nothing, an error when a
+            /// binding names nothing there.
+            pub fn connection(self) -> Result<Option<Connection<'a>>, Broken> {
+                connections::connection(self.doc(), self.id())
+            }
+
+            /// The node that feeds the port, followed through nodegraph
+            /// boundaries ([`connections::connected_node`]).
+            pub fn connected_node(self) -> Option<Node<'a>> {
+                let doc = self.doc();
+                connections::connected_node(doc, self.id()).and_then(|n| Node::from_id(doc, n))
+            }
+        }
+    };
+}
+
+port_resolution!(Input);
+port_resolution!(Output);
+port_resolution!(Port);
+
+impl<'a> Node<'a> {
+    /// The nodedef the node instantiates, in the document or its data
+    /// library, chosen as MaterialX's `Node::getNodeDef` chooses it
+    /// ([`Definitions::nodedef`]).
+    pub fn nodedef(self) -> Option<NodeDef<'a>> {
+        let doc = self.doc();
+        let found = Definitions::of(doc).nodedef(self.id())?;
+        NodeDef::from_id(found.document(doc)?, found.id)
+    }
+
+    /// The edges upstream of the node, walked as MaterialX's
+    /// `traverseGraph` does ([`traverse::Upstream`]); inside definitions
+    /// too with [`traverse::Upstream::new`]'s options.
+    pub fn upstream(self) -> traverse::Upstream<'a> {
+        traverse::Upstream::new(self.doc(), self.id(), traverse::UpstreamOptions::default())
+    }
+
+    /// The edges downstream of the node, to every port it feeds and on
+    /// ([`traverse::Downstream`]).
+    pub fn downstream(self) -> traverse::Downstream<'a> {
+        traverse::Downstream::new(self.doc(), self.id())
+    }
+}
+
+impl<'a> Output<'a> {
+    /// The edges upstream of the output ([`traverse::Upstream`]).
+    pub fn upstream(self) -> traverse::Upstream<'a> {
+        traverse::Upstream::new(self.doc(), self.id(), traverse::UpstreamOptions::default())
+    }
+}
+
+/// Typed views of the document's elements.
+impl Document {
+    /// The element at name path `path` (`graph/node/input`), if there is one.
+    pub fn find(&self, path: &str) -> Option<Element<'_>> {
+        self.find_path(path).map(|id| Element::new(self, id))
+    }
+
+    /// Every node instance, at every depth, in document order.
+    pub fn nodes(&self) -> impl Iterator<Item = Node<'_>> + '_ {
+        self.all_elements().filter_map(move |e| Node::from_id(self, e))
+    }
+
+    /// Every nodegraph, at every depth, in document order.
+    pub fn nodegraphs(&self) -> impl Iterator<Item = NodeGraph<'_>> + '_ {
+        self.all_elements().filter_map(move |e| NodeGraph::from_id(self, e))
+    }
+
+    /// The material nodes: the document-scope nodes of type `material`, as
+    /// MaterialX's `Document::getMaterialNodes`.
+    pub fn materials(&self) -> impl Iterator<Item = Node<'_>> + '_ {
+        self.children_of_kind(ElementId::ROOT, ElementKind::Node)
+            .filter(move |&n| self.attribute(n, "type") == Some("material"))
+            .map(move |n| Node(Element::new(self, n)))
+    }
+
+    /// The document's own nodedefs (not its library's), in order.
+    pub fn nodedefs(&self) -> impl Iterator<Item = NodeDef<'_>> + '_ {
+        self.children_of_kind(ElementId::ROOT, ElementKind::NodeDef).map(move |n| NodeDef(Element::new(self, n)))
     }
 }

@@ -1,47 +1,7 @@
 //! Completing and minimising node instances.
-//!
-//! **Completing** gives every node (at document scope, in compound
-//! nodegraphs and in the document's functional nodegraphs) every input its
-//! definition declares and the node leaves out, with the definition's type
-//! and default value (and its `colorspace`, `unit` and `unittype`, which
-//! travel with a value). Two kinds of input are left out, because no value
-//! written on the instance would mean what the definition means:
-//! - an input whose default is a `defaultgeomprop` (`UV0`, `Nworld`...): the
-//!   default is a geometric property computed per point, and only the
-//!   definition may say so (`defaultgeomprop` on an instance is invalid).
-//!   MaterialX's `addInputsFromNodeDef` gives these inputs an empty value,
-//!   which turns a texture lookup at the surface's coordinates into one at
-//!   (0, 0);
-//! - an input whose declaration has no value at all: an instance input must
-//!   bind something, and any value would be a new meaning.
-//!
-//! A node of type `multioutput` also gets every output its definition
-//! declares and it leaves out, as `<output name=... type=...>`: MaterialX
-//! 1.39 documents carry them on such instances (`separate3`, hair and
-//! conductor nodes of the corpus), and MaterialX looks an `output=` name up
-//! among the instance's own outputs as soon as it has one: completed, an
-//! instance resolves every output name on itself. A node with a single
-//! output gets none: no
-//! port may name it (`output=` on a node that is not `multioutput` is an
-//! error), and MaterialX would read a port naming no output as naming the
-//! instance's first one.
-//!
-//! Nodegraphs gain nothing: a compound nodegraph has no definition, and a
-//! functional one takes its interface from its nodedef. Inputs of its own
-//! would be a second, competing declaration, which validation rejects, and
-//! it already has every output of its nodedef, or both validations reject
-//! it; an output added there would connect to nothing inside.
-//!
-//! **Minimising** is the reverse: every unconnected input of a node whose
-//! value is its definition's default, compared as values of its type (`1`
-//! and `1.0` are the same float; `0.5,0.5` and `0.5, 0.5` the same vector),
-//! with the same `colorspace`, `unit` and `unittype`, is removed; so is
-//! every output of a `multioutput` node that only repeats its declaration
-//! (its name and type, nothing else). So `minimize(complete(doc))` is
-//! `minimize(doc)`.
 
 use crate::connections::Bindings;
-use crate::definitions::{ElementRef, Definitions};
+use crate::definitions::{Definitions, ElementRef};
 use crate::document::{Document, EditError, ElementId, ElementKind, Position};
 use crate::types::TypeRegistry;
 
@@ -90,7 +50,7 @@ fn has_several_outputs(doc: &Document, defs: Definitions<'_>, node: ElementId, n
 
 /// Adds to every node each input of its definition it leaves out, with the
 /// default value, and to every `multioutput` node each output it leaves
-/// out; see the [module docs](self).
+/// out; see the [module docs](crate::edit).
 pub fn complete(doc: &mut Document) -> Result<CompleteSummary, EditError> {
     let nodes = nodes_with_definitions(doc);
     complete_nodes(doc, nodes)
@@ -103,7 +63,8 @@ pub fn complete_node(doc: &mut Document, node: ElementId) -> Result<CompleteSumm
     if !doc.is_live(node) || doc.kind(node) != ElementKind::Node {
         return Err(EditError::Refused(format!("'{}' is not a node", doc.path(node))));
     }
-    let nodes: Vec<(ElementId, ElementRef)> = Definitions::of(doc).nodedef(node).map(|nd| (node, nd)).into_iter().collect();
+    let nodes: Vec<(ElementId, ElementRef)> =
+        Definitions::of(doc).nodedef(node).map(|nd| (node, nd)).into_iter().collect();
     complete_nodes(doc, nodes)
 }
 
@@ -164,7 +125,7 @@ fn complete_nodes(doc: &mut Document, nodes: Vec<(ElementId, ElementRef)>) -> Re
 
 /// Removes every unconnected node input whose value is its definition's
 /// default, and every output of a `multioutput` node that only repeats its
-/// declaration; see the [module docs](self).
+/// declaration; see the [module docs](crate::edit).
 pub fn minimize(doc: &mut Document) -> Result<CompleteSummary, EditError> {
     let mut summary = CompleteSummary::default();
     let mut plan: Vec<ElementId> = Vec::new();
@@ -203,7 +164,13 @@ pub fn minimize(doc: &mut Document) -> Result<CompleteSummary, EditError> {
 /// connection, the declaration's type, the same value as a value of that
 /// type, the same qualifiers, and a declaration whose default is a value
 /// (not a geometric property).
-fn is_default(doc: &Document, defs: Definitions<'_>, types: &TypeRegistry, nodedef: ElementRef, input: ElementId) -> bool {
+fn is_default(
+    doc: &Document,
+    defs: Definitions<'_>,
+    types: &TypeRegistry,
+    nodedef: ElementRef,
+    input: ElementId,
+) -> bool {
     if Bindings::of(doc, input).is_connected() || doc.has_attribute(input, "defaultgeomprop") {
         return false;
     }

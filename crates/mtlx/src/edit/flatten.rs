@@ -1,48 +1,9 @@
 //! Flattening: node instances into the contents of their functional
-//! nodegraphs, and compound nodegraphs into their parent scope.
-//!
-//! Both operations keep the meaning of every root that survives (what flows
-//! into it), and leave no residue: no `output=""`, no `interfacename=""`, no
-//! interface element of a dissolved graph.
-//!
-//! **Flattening a node instance** `N` in scope `S`, implemented by graph `G`:
-//! 1. Every node (and nested nodegraph) of `G` is copied into `S` just before
-//!    `N`, under its own name if `S` has it free, else a fresh one
-//!    ([`Namer`]); connections between the copies follow the renames.
-//! 2. Each copied input bound to `G`'s interface (`interfacename="x"`) takes
-//!    `N`'s binding for `x` (its value, or its connection, with its
-//!    `colorspace`, `unit` and `unittype`), or the definition's default for
-//!    `x` when `N` leaves it out. A `defaultgeomprop` becomes the
-//!    geometric-property node its `<geompropdef>` describes (`UV0` is a
-//!    `texcoord` with `index` 0, `Nworld` a `normal` with `space` world...),
-//!    one per scope, geometric property and type.
-//! 3. Every port connected to `N` is reconnected to what feeds the output of
-//!    `G` it asked for (`output=`, or `G`'s first output).
-//! 4. `N` is removed.
-//!
-//! [`Flattener::flatten_all_nodes`] repeats this at document scope and in
-//! every compound nodegraph, the copies included, until no node has a
-//! nodegraph implementation. Functional graphs themselves are definitions
-//! and are left alone.
-//!
-//! **Dissolving a compound nodegraph** `H` into its parent scope `S`: its
-//! nodes move to `S` (renamed where `S` has the name taken), every inner
-//! input bound to `H`'s interface takes that interface input's binding, and
-//! every port connected to an output of `H` is reconnected to what feeds it.
-//! At document scope each output of `H` is kept as a document-scope
-//! `<output>` named `H_output`, so that what `H` computed stays a root.
-//!
-//! Every look-up goes through [`crate::connections`] (what a port is
-//! connected to, who is connected to an element) and
-//! [`crate::definitions`] (nodedefs, implementations, geompropdefs); every
-//! change goes through the document's edit primitives, which keep the
-//! indexes right, so each step costs what it touches and flattening a whole
-//! document is linear in its size (plus what the copies add).
 
 use super::group;
 use super::namer::{self, Namer};
-use crate::connections::{self, Referrers, Source};
-use crate::definitions::{ElementRef, Definitions};
+use crate::connections::{self, Referrers, Source, Target};
+use crate::definitions::{Definitions, ElementRef};
 use crate::document::{Document, EditError, ElementId, ElementKind, Position, Sym};
 use rustc_hash::{FxHashMap, FxHashSet};
 use std::rc::Rc;
@@ -50,12 +11,16 @@ use std::sync::Arc;
 
 /// Attributes that bind a port: a value, or one connection (the
 /// connections module's binding attributes).
-const VALUE_OR_CONNECTION: [&str; 5] = [
-    "value",
-    connections::BINDING_ATTRIBUTES[0],
-    connections::BINDING_ATTRIBUTES[1],
-    connections::BINDING_ATTRIBUTES[2],
-    connections::BINDING_ATTRIBUTES[3],
+const VALUE_OR_CONNECTION: [&str; 5] = connections::VALUE_OR_CONNECTION;
+/// What a port's new binding replaces: a value, a connection, or a
+/// geometric property standing for one.
+const BINDING_OR_GEOMPROP: [&str; 6] = [
+    VALUE_OR_CONNECTION[0],
+    VALUE_OR_CONNECTION[1],
+    VALUE_OR_CONNECTION[2],
+    VALUE_OR_CONNECTION[3],
+    VALUE_OR_CONNECTION[4],
+    "defaultgeomprop",
 ];
 /// Attributes that travel with a binding.
 const QUALIFIERS: [&str; 3] = ["colorspace", "unit", "unittype"];
@@ -524,7 +489,8 @@ impl Flattener {
         }
         if !later.is_empty() {
             for (&item, &copy) in template.items.iter().zip(&made) {
-                let pairs: Vec<(ElementId, ElementId)> = tdoc.children(item).zip(doc.children_with_trivia(copy)).collect();
+                let pairs: Vec<(ElementId, ElementId)> =
+                    tdoc.children(item).zip(doc.children_with_trivia(copy)).collect();
                 for (source, port) in pairs {
                     if later.contains(&source) {
                         let wanted = tdoc.attribute(source, "interfacename").unwrap_or("");
@@ -634,10 +600,8 @@ impl Flattener {
                 (Arc::new(scratch), id)
             }
         };
-        let items: Vec<ElementId> = tdoc
-            .children(id)
-            .filter(|&c| matches!(tdoc.kind(c), ElementKind::Node | ElementKind::NodeGraph))
-            .collect();
+        let items: Vec<ElementId> =
+            tdoc.children(id).filter(|&c| matches!(tdoc.kind(c), ElementKind::Node | ElementKind::NodeGraph)).collect();
         let mut feeds = FxHashMap::default();
         let mut first_output = None;
         for o in tdoc.children_of_kind(id, ElementKind::Output) {
@@ -679,12 +643,8 @@ impl Flattener {
         scope: ElementId,
         before: ElementId,
     ) -> Result<(), FlattenError> {
-        for k in VALUE_OR_CONNECTION.into_iter().chain(["defaultgeomprop"]) {
-            doc.remove_attribute(port, k)?;
-        }
-        for (k, v) in &binding.attrs {
-            doc.set_attribute(port, k, v)?;
-        }
+        let set: Vec<(&str, &str)> = binding.attrs.iter().map(|(k, v)| (*k, v.as_str())).collect();
+        connections::rebind(doc, port, &BINDING_OR_GEOMPROP, &set)?;
         if let Some(geomprop) = &binding.geomprop {
             let ty = doc.attribute(port, "type").unwrap_or("").to_owned();
             // With no such geompropdef there is nothing to compute it with,
@@ -693,7 +653,7 @@ impl Flattener {
             // is left to get a zero value below.
             if let Some(node) = self.geom_node(doc, scope, geomprop, &ty, before)? {
                 let name = doc.name(node).to_owned();
-                doc.set_attribute(port, "nodename", &name)?;
+                connections::connect(doc, port, Target::Node { node: &name, output: None })?;
             }
         }
         // A node input must bind something ("Node input binds no value or
@@ -813,7 +773,7 @@ impl Flattener {
                 .fresh_where(doc, scope, doc.name(item), |n| doc.child(graph, n).is_none_or(|other| other == item));
             doc.rename(item, &new)?;
             for (port, attr) in refs {
-                doc.set_attribute(port, attr, &new)?;
+                connections::retarget(doc, port, attr, &new)?;
             }
         }
         let feeds: Vec<Feed> = outputs.iter().map(|&o| Feed::of(doc, o)).collect();
@@ -825,7 +785,7 @@ impl Flattener {
         }
         let none = FxHashMap::default();
         for port in dangling {
-            group::clear_node_reference(doc, port)?;
+            connections::disconnect_node(doc, port)?;
         }
         for (port, k) in outside {
             connect_to_feed(doc, port, &feeds[k], &none)?;
@@ -929,16 +889,15 @@ fn connect_to_feed(
     match feed {
         Feed::Node { name, output } => {
             let name = mapped(name);
-            let set = [("nodename", name.as_str()), ("output", output.as_deref().unwrap_or(""))];
-            doc.rebind(port, &VALUE_OR_CONNECTION, &set[..if output.is_some() { 2 } else { 1 }])?;
+            connections::connect_instead_of_value(doc, port, Target::Node { node: &name, output: output.as_deref() })?;
         }
         Feed::Graph { name, output } => {
             let name = mapped(name);
-            doc.rebind(port, &VALUE_OR_CONNECTION, &[("nodegraph", name.as_str()), ("output", output.as_str())])?;
+            connections::connect_instead_of_value(doc, port, Target::GraphOutput { graph: &name, output })?;
         }
         Feed::Value(binding) => {
             let set: Vec<(&str, &str)> = binding.attrs.iter().map(|(k, v)| (*k, v.as_str())).collect();
-            doc.rebind(port, &VALUE_OR_CONNECTION, &set)?;
+            connections::rebind(doc, port, &VALUE_OR_CONNECTION, &set)?;
             // A graph output fed by nothing delivers its type's zero (as
             // shader generation reads it); a node input must still bind
             // something, so it gets that zero.
@@ -954,7 +913,7 @@ fn connect_to_feed(
                     ElementKind::Output if doc.parent(port) == Some(ElementId::ROOT) => {
                         let readers: Vec<ElementId> = Referrers::of(doc).ports_on_document_output(port).collect();
                         for reader in readers {
-                            doc.remove_attribute(reader, "output")?;
+                            connections::rebind(doc, reader, &["output"], &[])?;
                             if doc.kind(reader) == ElementKind::Input {
                                 let zero = zero_value(doc.attribute(reader, "type").unwrap_or(""));
                                 doc.set_attribute(reader, "value", zero)?;

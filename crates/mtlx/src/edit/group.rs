@@ -1,36 +1,7 @@
 //! Grouping: sibling nodes into a new compound nodegraph, the reverse of
-//! dissolving one ([`super::flatten_nodegraph`]).
-//!
-//! The nodes move, names kept, into a nodegraph made in their scope just
-//! before the first of them. Every connection that crosses the new boundary
-//! goes through its interface:
-//! - **coming in**: an input of a grouped node connected to something left
-//!   outside (a sibling node or nodegraph output, or an interface input of
-//!   the enclosing nodegraph) is bound by `interfacename` to a new interface
-//!   input, which takes the connection. Inputs fed by the same source share
-//!   one interface input; an `interfacename="x"` binding to the enclosing
-//!   graph's interface becomes an interface input bound to `x` in turn. At
-//!   document scope, where `interfacename` names nothing by our rules but a
-//!   document-scope `<input>` for MaterialX, the interface input takes what
-//!   that `<input>` holds, so the binding still reads it, validly.
-//! - **going out**: every port outside that is connected to a grouped node
-//!   (a sibling's input, a document or enclosing-graph output, another
-//!   nodegraph's interface input) is reconnected by `nodegraph` + `output`
-//!   to a new output of the graph, one per node output, shared by all of
-//!   its consumers. An `<output>` of the scope may only connect to a node
-//!   (MaterialX's validation rejects `nodegraph=` on an output), so outputs
-//!   go through a `dot` node (the identity) made beside the graph, one per
-//!   graph output.
-//!
-//! Values stay on the inner inputs, so what each node computes is exactly
-//! what it computed before, and so is every root downstream. New port names
-//! come from the [`Namer`]: an interface input is named after the first
-//! input it feeds (or the enclosing interface input it passes on), an
-//! output `out` when the group has one, else after its node (`mix1_out`,
-//! `split_outr`).
 
 use super::namer::Namer;
-use crate::connections::{self, Broken, Referrers, RefKind, Source};
+use crate::connections::{self, Broken, RefKind, Referrers, Source, Target};
 use crate::definitions::Definitions;
 use crate::document::{Document, EditError, ElementId, ElementKind, Position};
 use rustc_hash::{FxHashMap, FxHashSet};
@@ -138,7 +109,7 @@ pub(crate) fn is_valid_name(name: &str) -> bool {
 }
 
 /// Moves sibling `nodes` into a new compound nodegraph `name` in their
-/// scope; see the [module docs](self).
+/// scope; see the [module docs](crate::edit).
 pub fn group(doc: &mut Document, nodes: &[ElementId], name: &str) -> Result<Grouped, GroupError> {
     group_with(doc, nodes, name, &mut Namer::new())
 }
@@ -175,22 +146,18 @@ pub fn group_with(
         match &inc.upstream {
             Upstream::Node(node, output) => {
                 let n = doc.name(*node).to_owned();
-                doc.set_attribute(input, "nodename", &n)?;
-                if let Some(o) = output {
-                    doc.set_attribute(input, "output", o)?;
-                }
+                let target = Target::Node { node: &n, output: output.as_deref() };
+                connections::connect(doc, input, target)?;
             }
             Upstream::GraphOutput(g, o) => {
                 let (g, o) = (doc.name(*g).to_owned(), doc.name(*o).to_owned());
-                doc.set_attribute(input, "nodegraph", &g)?;
-                doc.set_attribute(input, "output", &o)?;
+                connections::connect(doc, input, Target::GraphOutput { graph: &g, output: &o })?;
             }
-            Upstream::Interface(x) => doc.set_attribute(input, "interfacename", x)?,
+            Upstream::Interface(x) => connections::connect(doc, input, Target::Interface(x))?,
             Upstream::DocumentInput(source) => copy_document_input(doc, *source, input)?,
         }
         for &port in &inc.ports {
-            clear_connection(doc, port)?;
-            doc.set_attribute(port, "interfacename", &iname)?;
+            connections::connect(doc, port, Target::Interface(&iname))?;
         }
         inputs.push(input);
     }
@@ -208,16 +175,12 @@ pub fn group_with(
         let output = doc.add_element(graph, "output", &oname, Position::Last)?;
         doc.set_attribute(output, "type", &out.ty)?;
         let n = doc.name(out.node).to_owned();
-        doc.set_attribute(output, "nodename", &n)?;
-        if let Some(o) = &out.output {
-            doc.set_attribute(output, "output", o)?;
-        }
+        connections::connect(doc, output, Target::Node { node: &n, output: out.output.as_deref() })?;
         // An `<output>` connects to a node of its scope only (`nodegraph=`
         // on an output is invalid for MaterialX too): outputs reach the
         // graph through one `dot`, the identity node, beside it.
         let mut dot: Option<String> = None;
         for &port in &out.ports {
-            clear_connection(doc, port)?;
             if doc.kind(port) == ElementKind::Output {
                 let dot_name = match &dot {
                     Some(d) => d.clone(),
@@ -227,17 +190,15 @@ pub fn group_with(
                         doc.set_attribute(node, "type", &out.ty)?;
                         let input = doc.add_element(node, "input", "in", Position::Last)?;
                         doc.set_attribute(input, "type", &out.ty)?;
-                        doc.set_attribute(input, "nodegraph", name)?;
-                        doc.set_attribute(input, "output", &oname)?;
+                        connections::connect(doc, input, Target::GraphOutput { graph: name, output: &oname })?;
                         dots.push(node);
                         dot = Some(d.clone());
                         d
                     }
                 };
-                doc.set_attribute(port, "nodename", &dot_name)?;
+                connections::connect(doc, port, Target::Node { node: &dot_name, output: None })?;
             } else {
-                doc.set_attribute(port, "nodegraph", name)?;
-                doc.set_attribute(port, "output", &oname)?;
+                connections::connect(doc, port, Target::GraphOutput { graph: name, output: &oname })?;
             }
         }
         outputs.push(output);
@@ -340,10 +301,9 @@ fn copy_document_input(doc: &mut Document, source: ElementId, input: ElementId) 
         .filter(|(k, _)| !matches!(*k, "type" | "interfacename" | "xpos" | "ypos"))
         .map(|(k, v)| (k.to_owned(), v.to_owned()))
         .collect();
-    for (k, v) in &attrs {
-        doc.set_attribute(input, k, v)?;
-    }
-    Ok(())
+    // Whatever binding the document's input has comes along, as one update.
+    let attrs: Vec<(&str, &str)> = attrs.iter().map(|(k, v)| (k.as_str(), v.as_str())).collect();
+    connections::rebind(doc, input, &[], &attrs)
 }
 
 /// The connections going out of the group, one entry per node output.
@@ -415,25 +375,10 @@ fn output_type(doc: &Document, node: ElementId, output: Option<&str>, consumer: 
 /// the scope has that name: no connection (MaterialX finds no node by that
 /// name), but one once a node takes the name or the graph's contents move
 /// out, so a graph being dissolved or replaced drops them
-/// ([`clear_node_reference`]).
+/// ([`connections::disconnect_node`]).
 pub(crate) fn node_references_to_graph(doc: &Document, scope: ElementId, graph: ElementId) -> Vec<ElementId> {
     if doc.child_of_kind(scope, doc.name(graph), ElementKind::Node).is_some() {
         return Vec::new();
     }
     Referrers::of(doc).referring(scope, RefKind::Node, doc.name(graph)).to_vec()
-}
-
-/// Removes the `nodename` of `port`, with its `output`.
-pub(crate) fn clear_node_reference(doc: &mut Document, port: ElementId) -> Result<(), EditError> {
-    doc.remove_attribute(port, "nodename")?;
-    doc.remove_attribute(port, "output")?;
-    Ok(())
-}
-
-/// Removes every connection attribute of `port` (its value stays).
-pub(crate) fn clear_connection(doc: &mut Document, port: ElementId) -> Result<(), EditError> {
-    for k in connections::BINDING_ATTRIBUTES {
-        doc.remove_attribute(port, k)?;
-    }
-    Ok(())
 }

@@ -1,30 +1,8 @@
 //! Editing a compound nodegraph's interface: publishing an inner input,
-//! unpublishing an interface input, renaming an interface port.
-//!
-//! - [`publish_input`]: a new interface input takes the inner input's type
-//!   and value (with its `colorspace`, `unit` and `unittype`), and the inner
-//!   input is bound to it by `interfacename`. An input the node leaves out
-//!   is published with its definition's default. Only an unconnected input
-//!   can be published (MaterialX's `addInterfaceName` likewise acts only on
-//!   unconnected inputs); one whose default is a geometric property cannot
-//!   (no interface input may carry `defaultgeomprop`).
-//! - [`unpublish_input`]: every inner port bound to the interface input gets
-//!   its value back and loses its `interfacename` entirely; the interface
-//!   input goes. MaterialX's `removeInterfaceName` leaves
-//!   `interfacename=""`, which validation then rejects; nothing is left here.
-//!   An interface input connected from outside cannot be unpublished (the
-//!   connection has no meaning inside), nor one with no value to give back.
-//! - [`rename_port`]: an interface input or output is renamed, and every
-//!   reference to it follows: the `interfacename` of each inner port bound to
-//!   the input, the `output` of each port outside connected to the output.
-//!   MaterialX's `modifyInterfaceName` updates one inner input only.
-//!
-//! Functional nodegraphs take their interface from their nodedef and are
-//! refused: edit the nodedef.
 
 use super::group::is_valid_name;
-use crate::connections::{self, Bindings, Referrers};
-use crate::definitions::{ElementRef, Definitions};
+use crate::connections::{self, Bindings, Referrers, Target};
+use crate::definitions::{Definitions, ElementRef};
 use crate::document::{Document, EditError, ElementId, ElementKind, Position};
 
 /// Attributes that travel with a value.
@@ -147,9 +125,9 @@ pub fn publish_input(
     }
     let port = match own {
         Some(port) => {
-            for k in ["value"].into_iter().chain(QUALIFIERS) {
-                doc.remove_attribute(port, k)?;
-            }
+            // The value and its qualifiers moved to the interface input.
+            let moved: Vec<&str> = ["value"].into_iter().chain(QUALIFIERS).collect();
+            connections::rebind(doc, port, &moved, &[])?;
             port
         }
         None => {
@@ -159,7 +137,7 @@ pub fn publish_input(
             port
         }
     };
-    doc.set_attribute(port, "interfacename", name)?;
+    connections::connect(doc, port, Target::Interface(name))?;
     Ok(iface)
 }
 
@@ -184,11 +162,9 @@ pub fn unpublish_input(doc: &mut Document, iface: ElementId) -> Result<usize, In
     if !bound.is_empty() && !carried.iter().any(|(k, _)| *k == "value") {
         return Err(InterfaceError::NoValue(doc.path(iface)));
     }
+    let carried: Vec<(&str, &str)> = carried.iter().map(|(k, v)| (*k, v.as_str())).collect();
     for &port in &bound {
-        doc.remove_attribute(port, "interfacename")?;
-        for (k, v) in &carried {
-            doc.set_attribute(port, k, v)?;
-        }
+        connections::rebind(doc, port, &["interfacename"], &carried)?;
     }
     doc.remove(iface)?;
     Ok(bound.len())
@@ -219,7 +195,7 @@ pub fn rename_port(doc: &mut Document, port: ElementId, new_name: &str) -> Resul
     };
     doc.rename(port, new_name)?;
     for &r in &refs {
-        doc.set_attribute(r, attr, new_name)?;
+        connections::retarget(doc, r, attr, new_name)?;
     }
     Ok(refs.len())
 }

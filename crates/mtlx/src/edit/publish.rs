@@ -1,30 +1,9 @@
 //! Publishing a definition: a compound nodegraph becomes a nodedef and a
-//! functional nodegraph that implements it, as MaterialX's
-//! `Document::addNodeDefFromGraph` makes them, but valid.
-//!
-//! - The nodedef `ND` (`<nodedef node=CATEGORY>`, with `nodegroup`,
-//!   `version` and `doc` when asked for) goes at document scope. Its inputs
-//!   are the graph's interface inputs and its outputs the graph's outputs,
-//!   in order, each with its attributes (type, value, colorspace, uniform,
-//!   ui hints...) but none of its connections: `nodename`, `nodegraph`,
-//!   `output`, `interfacename`, `channels`, and no `xpos`/`ypos`. (MaterialX
-//!   keeps `output`, so an output connected to a node's named output leaves
-//!   `output="..."` on the nodedef, which its validation rejects.)
-//! - The functional graph (`NG_` + the nodedef's name without its `ND_`, or
-//!   a fresh variant) is a copy of the graph with `nodedef=ND`, its children
-//!   without `xpos`/`ypos`, and no interface inputs of its own: inner inputs
-//!   keep their `interfacename`, which now names the nodedef's inputs.
-//! - With `replace`, the original graph gives way to an instance of the new
-//!   node in its place, of the same name: each of its interface inputs that
-//!   was connected becomes an input of the instance carrying the connection
-//!   (the values are the nodedef's defaults, so the instance leaves them
-//!   out), and every port connected to one of its outputs is reconnected to
-//!   the instance (by `output` when it has several).
 
-use super::group::{clear_connection, clear_node_reference, is_valid_name, node_references_to_graph};
+use super::group::{is_valid_name, node_references_to_graph};
 use super::namer::Namer;
-use crate::connections::{Bindings, Referrers};
-use crate::definitions::{ElementRef, Definitions};
+use crate::connections::{self, Bindings, Referrers, Target};
+use crate::definitions::{Definitions, ElementRef};
 use crate::document::{Document, EditError, ElementId, ElementKind, Position};
 
 /// Attributes of an interface port that are connections (or layout), not
@@ -33,8 +12,10 @@ const NOT_DEFINITION: [&str; 7] = ["nodename", "nodegraph", "output", "interface
 /// Attributes that connect a port.
 const CONNECTION: [&str; 4] = crate::connections::BINDING_ATTRIBUTES;
 
-/// What to publish a graph as.
+/// What to publish a graph as: [`PublishOptions::new`] with the category,
+/// then `with_` methods for the rest.
 #[derive(Debug, Clone, Default, PartialEq, Eq)]
+#[non_exhaustive]
 pub struct PublishOptions {
     /// The node category the definition declares (`node=`).
     pub category: String,
@@ -49,6 +30,22 @@ pub struct PublishOptions {
     /// Replace the original graph by an instance of the new node.
     pub replace: bool,
 }
+
+impl PublishOptions {
+    /// Publishing as a definition of node category `category`, with the
+    /// defaults for everything else.
+    pub fn new(category: impl Into<String>) -> PublishOptions {
+        PublishOptions { category: category.into(), ..PublishOptions::default() }
+    }
+}
+
+option_setters!(PublishOptions {
+    with_nodedef => nodedef: Option<String>,
+    with_nodegroup => nodegroup: Option<String>,
+    with_version => version: Option<String>,
+    with_doc => doc: Option<String>,
+    with_replace => replace: bool,
+});
 
 /// Why a publication was refused.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
@@ -86,7 +83,7 @@ pub struct Published {
 }
 
 /// Publishes compound nodegraph `graph` as a definition; see the
-/// [module docs](self).
+/// [module docs](crate::edit).
 pub fn publish(doc: &mut Document, graph: ElementId, options: &PublishOptions) -> Result<Published, PublishError> {
     if !doc.is_live(graph)
         || doc.kind(graph) != ElementKind::NodeGraph
@@ -125,8 +122,10 @@ pub fn publish(doc: &mut Document, graph: ElementId, options: &PublishOptions) -
         }
     }
     // Inputs first, then outputs, as MaterialX lays a nodedef out.
-    let ports: Vec<ElementId> =
-        doc.children_with_trivia(graph).filter(|&c| matches!(doc.kind(c), ElementKind::Input | ElementKind::Output)).collect();
+    let ports: Vec<ElementId> = doc
+        .children_with_trivia(graph)
+        .filter(|&c| matches!(doc.kind(c), ElementKind::Input | ElementKind::Output))
+        .collect();
     let (port_inputs, port_outputs): (Vec<ElementId>, Vec<ElementId>) =
         ports.iter().partition(|&&p| doc.kind(p) == ElementKind::Input);
     for p in port_inputs.into_iter().chain(port_outputs) {
@@ -213,7 +212,7 @@ fn replace(
     let pos = doc.next_sibling(graph).map_or(Position::Last, Position::Before);
     doc.remove(graph)?;
     for port in dangling {
-        clear_node_reference(doc, port)?;
+        connections::disconnect_node(doc, port)?;
     }
     let node = doc.add_element(scope, category, &name, pos)?;
     doc.set_attribute(node, "type", &node_type)?;
@@ -230,11 +229,8 @@ fn replace(
     }
     let several = outputs.len() > 1;
     for (port, output) in consumers {
-        clear_connection(doc, port)?;
-        doc.set_attribute(port, "nodename", &name)?;
-        if several {
-            doc.set_attribute(port, "output", &output)?;
-        }
+        let output = several.then_some(output.as_str());
+        connections::connect(doc, port, Target::Node { node: &name, output })?;
     }
     Ok(node)
 }

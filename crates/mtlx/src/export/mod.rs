@@ -1,7 +1,7 @@
 //! Diagrams of a document's graphs: Mermaid, Graphviz DOT, SVG laid out
 //! here, a self-contained HTML page around that SVG, and JSON.
 //!
-//! Every format draws one [`Diagram`] ([`model`]): the nodes, nodegraph
+//! Every format draws one [`Diagram`] (see [the diagram model](#the-diagram-model)): the nodes, nodegraph
 //! clusters and edges of the upstream traversal from one root or from every
 //! root, plus the edges from interface inputs. Renderers never look at the
 //! document; building the model is the only place that does, and it goes
@@ -22,6 +22,18 @@
 //! assert!(text.contains("g_m[g/m] --> g_out[g/out]"));
 //! assert!(text.contains("g_i([g/i]) ==.in1==> g_m[g/m]"));
 //! ```
+//!
+//! ## The diagram model
+//! The diagram model every renderer draws: nodes, nodegraph clusters and
+//! edges, built once from a document's upstream traversal.
+//!
+//! The edges are those of [`Upstream`](crate::traverse::Upstream) (MaterialX's `traverseGraph`) from
+//! each root, plus the *interface edges*: for each node the walk reaches,
+//! an edge from every interface input one of its inputs is bound to
+//! (`interfacename`). Each interface edge comes right after the traversal
+//! edge that first reached its node, which is the order of the
+//! graph-handling document's diagrams. Several roots share nodes and edges:
+//! each is drawn once.
 
 pub mod dot;
 pub mod html;

@@ -1,13 +1,4 @@
 //! The diagram model every renderer draws: nodes, nodegraph clusters and
-//! edges, built once from a document's upstream traversal.
-//!
-//! The edges are those of [`Upstream`] (MaterialX's `traverseGraph`) from
-//! each root, plus the *interface edges*: for each node the walk reaches,
-//! an edge from every interface input one of its inputs is bound to
-//! (`interfacename`). Each interface edge comes right after the traversal
-//! edge that first reached its node, which is the order of the
-//! graph-handling document's diagrams. Several roots share nodes and edges:
-//! each is drawn once.
 
 use crate::connections::{self, Source};
 use crate::definitions::ElementRef;
@@ -129,12 +120,18 @@ pub struct Cluster {
 
 /// What to put in a diagram.
 #[derive(Copy, Clone, Debug, Default, PartialEq, Eq)]
+#[non_exhaustive]
 pub struct DiagramOptions {
     /// Descend into the functional nodegraphs that implement nodes.
     pub into_definitions: bool,
     /// Show the values of unconnected inputs.
     pub values: bool,
 }
+
+option_setters!(DiagramOptions {
+    with_into_definitions => into_definitions: bool,
+    with_values => values: bool,
+});
 
 /// A diagram of the graph upstream of some roots. See the module docs.
 #[derive(Clone, Debug, Default, PartialEq, Eq)]

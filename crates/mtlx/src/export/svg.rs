@@ -1,4 +1,4 @@
-//! SVG, laid out by [`layout`]: nodegraphs as boxes, each
+//! SVG, laid out in layers: nodegraphs as boxes, each
 //! node a box labelled with its path (and its category and type), ports on
 //! its upstream side labelled with the input each edge feeds, outputs and
 //! interface inputs coloured as in Mermaid.

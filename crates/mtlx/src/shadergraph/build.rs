@@ -10,11 +10,11 @@
 
 use super::publish::{is_editable, is_value_type};
 use super::{
-    GraphOutput, MAX_DEPTH, MAX_NODES, PublicInput, PublicKind, ShaderGraph, ShaderGraphError, ShaderInput, ShaderNode,
-    ShaderOutput, TARGET, ShaderConnection,
+    GraphOutput, MAX_DEPTH, MAX_NODES, PublicInput, PublicKind, ShaderConnection, ShaderGraph, ShaderGraphError,
+    ShaderInput, ShaderNode, ShaderOutput, TARGET,
 };
 use crate::connections::{self, Connection, Source};
-use crate::definitions::{ElementRef, Definitions};
+use crate::definitions::{Definitions, ElementRef};
 use crate::document::{Document, ElementId, ElementKind};
 use crate::types::StandardType;
 use rustc_hash::{FxHashMap, FxHashSet};

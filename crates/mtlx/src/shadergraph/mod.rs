@@ -29,7 +29,7 @@
 //! which the GLSL generator binds at any depth). See docs/shadergraph.md.
 //!
 //! Every connection is resolved through [`crate::connections`], every
-//! definition and implementation through [`crate::definitions`].
+//! definition and implementation through [`Definitions`](crate::Definitions).
 //!
 //! ```
 //! use mtlx::{read_str, ReadOptions};

@@ -111,8 +111,11 @@ impl Iterator for Downstream<'_> {
                     return Some(Ok(Edge { upstream: up, connecting: None, downstream: ElementRef::local(port) }));
                 }
                 (ElementKind::Input, ElementKind::Node) => {
-                    let edge =
-                        Edge { upstream: up, connecting: Some(ElementRef::local(port)), downstream: ElementRef::local(owner) };
+                    let edge = Edge {
+                        upstream: up,
+                        connecting: Some(ElementRef::local(port)),
+                        downstream: ElementRef::local(owner),
+                    };
                     match self.marks.get(ElementRef::local(owner)) {
                         Mark::Done => return Some(Ok(edge)),
                         Mark::Unseen => {
@@ -122,7 +125,8 @@ impl Iterator for Downstream<'_> {
                             return Some(Ok(edge));
                         }
                         Mark::OnPath => {
-                            let mut path: Vec<ElementRef> = self.stack.iter().map(|f| ElementRef::local(f.element)).collect();
+                            let mut path: Vec<ElementRef> =
+                                self.stack.iter().map(|f| ElementRef::local(f.element)).collect();
                             path.push(ElementRef::local(owner));
                             self.stack.clear();
                             return Some(Err(TraverseError::cycle(doc, path)));

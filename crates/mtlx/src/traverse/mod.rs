@@ -47,7 +47,7 @@ mod upstream;
 pub use downstream::{Downstream, downstream_ports};
 pub use upstream::{Upstream, UpstreamOptions, upstream_edges};
 
-use crate::definitions::{ElementRef, Definitions};
+use crate::definitions::{Definitions, ElementRef};
 use crate::document::{Document, ElementId, ElementKind};
 
 /// One step of a traversal: `upstream` feeds `downstream` through

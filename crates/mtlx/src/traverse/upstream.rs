@@ -17,11 +17,12 @@
 use super::marks::{Mark, Marks};
 use super::{Edge, TraverseError};
 use crate::connections::connected_node;
-use crate::definitions::{ElementRef, Definitions};
+use crate::definitions::{Definitions, ElementRef};
 use crate::document::{Document, ElementId, ElementKind};
 
 /// How an upstream walk treats definitions.
 #[derive(Copy, Clone, Debug, Default, PartialEq, Eq)]
+#[non_exhaustive]
 pub struct UpstreamOptions {
     /// Descend into the functional nodegraph implementing a node: after the
     /// node's own inputs, an edge (with no connecting element) to each
@@ -31,6 +32,8 @@ pub struct UpstreamOptions {
     /// library; their paths are then the library's.
     pub into_definitions: bool,
 }
+
+option_setters!(UpstreamOptions { with_into_definitions => into_definitions: bool });
 
 /// Which edge of an element comes next.
 #[derive(Copy, Clone, Debug)]

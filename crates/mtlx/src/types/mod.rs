@@ -12,7 +12,7 @@
 //! - [`Value`] is one parsed value; [`parse`] reads a value string exactly as
 //!   MaterialX's `Value::createValueFromStrings` does, and [`Value`]'s
 //!   [`Display`](std::fmt::Display) prints it back in MaterialX's format.
-//!   See the [`value` module](value) for the parsing rules and where mtlx
+//!   See [Values](#values) below for the parsing rules and where mtlx
 //!   departs from MaterialX.
 //! - [`enum_index`] and [`enum_value`] map the names of an input's `enum`
 //!   attribute to values.
@@ -42,13 +42,85 @@
 //! Nothing here reads or edits the document beyond building the registry; the
 //! registry copies what it needs, so it does not borrow the document, but it
 //! goes stale when typedefs are edited ([`TypeRegistry::is_current`]).
+//!
+//! ## Values
+//! Values: what a `value` attribute holds once parsed in its type.
+//!
+//! ## How MaterialX 1.39.5 reads values
+//! [`parse`] follows `Value::createValueFromStrings`
+//! (`MaterialXCore/Value.cpp`), which reads numbers with C++ streams:
+//!
+//! - **Numbers** (`float`, `integer`, and each component or item): leading
+//!   whitespace is skipped, then the longest number is read and *whatever
+//!   follows is ignored*: `1.5x` is 1.5, `1,2` as a float is 1, an integer
+//!   written `1.0` or `1e3` is 1, `0x10` is 0. A float has an optional sign,
+//!   digits with an optional `.`, and an optional exponent; `inf`, `nan` and
+//!   hexadecimal are not read. A float beyond the `f32` range (`1e40`) or an
+//!   integer beyond `i32` is rejected; a float too small for `f32` becomes a
+//!   subnormal or 0.
+//! - **`boolean`**: exactly `true` or `false`; no other spelling and no
+//!   surrounding space (`True`, `1`, `yes`, ` true` are rejected).
+//! - **Vectors, colors and matrices**: the text is split at every comma *and
+//!   every space*, empty pieces are dropped, and there must be exactly as many
+//!   pieces as components: `1,2,3`, `1, 2, 3`, `1 2 3`, `,1,,2,3,` are all
+//!   `1, 2, 3`, but `1, 2` and `1,2,3,4` are rejected for a `color3`. Tabs
+//!   and newlines are not separators (a number may start with them, so
+//!   `1,\n2,\n3` reads, but `1\t2\t3` does not). Matrices are row-major.
+//! - **`integerarray`, `floatarray`, `booleanarray`, `stringarray`**: split
+//!   at commas only, empty pieces dropped, each piece trimmed of spaces (only
+//!   `' '`: tabs stay). The empty text is the empty array. A piece of spaces
+//!   only is an empty string in a `stringarray` (`a, ,b` has three items) and
+//!   an error in the others.
+//! - **`string`, `filename`, `geomname`**, and every type MaterialX has no
+//!   value class for (`geomnamearray`, the closures and shaders, `material`,
+//!   opaque custom typedefs, unknown names): the text itself, untrimmed.
+//! - **Structs** (typedefs with members): `{a;b;...}` with exactly one
+//!   initializer per member; the first and last characters must be the
+//!   braces (no surrounding space), `;` splits only outside nested braces, a
+//!   trailing empty initializer is dropped (`{0.1;0.2;}` is two), and each
+//!   initializer is read in its member's type, recursively.
+//!
+//! ## How MaterialX prints values
+//! `getValueString` joins components and items with `", "`, prints booleans
+//! `true`/`false`, integers in decimal, structs as `{a;b}` (an empty struct as
+//! the empty string), and floats as C++'s `ostream << float` does with the
+//! default precision 6: `%g`, six significant digits, trailing zeros dropped,
+//! exponent form below 1e-4 or from 1e6 (`1`, `0.1`, `1e-07`, `1.23457e+06`,
+//! `-0`). [`Value::to_materialx_string`] prints exactly that.
+//!
+//! Six digits are not enough to give every `f32` back: `0.123456789` prints
+//! as `0.123457`, `16777216` as `1.67772e+07`. The [`Display`](fmt::Display)
+//! of [`Value`] is MaterialX's format with the fewest significant digits
+//! (six to nine) that read back to the same `f32`, so it equals
+//! `to_materialx_string` whenever MaterialX's own printing is exact, and
+//! reading what it prints always gives the value back. It differs in two
+//! more places, where MaterialX's printing cannot be read back: a
+//! `stringarray` whose first item is empty (MaterialX prints `, a` for
+//! `["", "a"]`, which reads as `["a"]`; Display prints ` , a`), and a struct
+//! whose last initializer prints empty (MaterialX prints `{a;}`, which has
+//! one initializer; Display prints `{a;;}`).
+//!
+//! ## Where mtlx departs from MaterialX
+//! - `color3array`, `color4array`, `vector2array`, `vector3array` and
+//!   `vector4array` have no value class in MaterialX 1.39.5, which keeps them
+//!   as text and accepts anything. mtlx reads them as flat lists of
+//!   components with the separators of vectors (`0.1,0.2,0.3, 0.4,0.5,0.6`),
+//!   whose count must be a multiple of the element's.
+//! - A struct initializer that does not parse in its member's type (`{0.1;x}`
+//!   for two floats) is an error here. MaterialX returns a struct holding a
+//!   null member, which crashes its own printing.
+//! - Nesting deeper than [`MAX_STRUCT_DEPTH`] is an error instead of a deep
+//!   recursion.
+//!
+//! [`parse_strict`] also rejects what MaterialX accepts
+//! by ignoring part of the text; see [`ValueProblem`] for its extra cases.
 
 mod enums;
 mod parse;
 mod value;
 
 pub use enums::{enum_index, enum_names, enum_value};
-pub use value::{Value, ValueError, ValueProblem};
+pub use value::{MAX_STRUCT_DEPTH, Value, ValueError, ValueProblem};
 
 use crate::document::{Document, ElementId, ElementKind};
 use rustc_hash::FxHashMap;
@@ -345,7 +417,7 @@ impl StandardType {
     }
 
     /// Parses `text` as a value of this type by MaterialX 1.39.5's rules
-    /// (see the [`value` module](value)).
+    /// (see [the module documentation](crate::types#values)).
     pub fn parse_value(self, text: &str) -> Result<Value, ValueError> {
         parse(TypeDesc::Standard(self), text)
     }
@@ -383,7 +455,7 @@ pub fn can_connect(upstream: &str, downstream: &str) -> bool {
 
 /// Parses `text` as a value of type `ty` by MaterialX 1.39.5's rules: what
 /// `Value::createValueFromStrings` accepts, this accepts, and to the same
-/// value (see the [`value` module](value) for the rules and the few
+/// value (see [the module documentation](crate::types#values) for the rules and the few
 /// deliberate differences).
 pub fn parse(ty: TypeDesc<'_>, text: &str) -> Result<Value, ValueError> {
     parse::parse_value(ty, text, false)

@@ -13,7 +13,7 @@
 //!   inputs up in the library.
 
 use super::attrs::Attrs;
-use crate::definitions::{CandidateKey, ElementRef, Definitions, NodeDefMatch, NodeFacts, same_str};
+use crate::definitions::{CandidateKey, Definitions, ElementRef, NodeDefMatch, NodeFacts, same_str};
 use crate::document::{Document, ElementId, ElementKind};
 use rustc_hash::{FxHashMap, FxHashSet};
 

@@ -36,8 +36,15 @@ use quick_xml::reader::Reader;
 use std::borrow::Cow;
 use std::path::{Path, PathBuf};
 
-/// How documents are read.
+/// How documents are read: [`ReadOptions::default`], then `with_` methods
+/// for what differs.
+///
+/// ```
+/// let options = mtlx::ReadOptions::default().with_upgrade(false).with_search_path(vec!["libraries".into()]);
+/// assert!(!options.upgrade);
+/// ```
 #[derive(Clone, Debug)]
+#[non_exhaustive]
 pub struct ReadOptions {
     /// Folders searched for `xi:include` hrefs not found beside the including
     /// file. Includes may read the files inside them.
@@ -65,6 +72,17 @@ pub struct ReadOptions {
     /// reading many files at once, may turn it off.
     pub parallel: bool,
 }
+
+option_setters!(ReadOptions {
+    with_search_path => search_path: Vec<PathBuf>,
+    with_include_roots => include_roots: Vec<PathBuf>,
+    with_max_depth => max_depth: usize,
+    with_max_include_depth => max_include_depth: usize,
+    with_upgrade => upgrade: bool,
+    with_allow_outside_includes => allow_outside_includes: bool,
+    with_max_file_size => max_file_size: u64,
+    with_parallel => parallel: bool,
+});
 
 impl Default for ReadOptions {
     fn default() -> Self {

@@ -15,12 +15,16 @@
 use super::escape::{escape_attribute_into, escape_text_into};
 use crate::document::{Document, ElementId, ElementKind};
 
-/// How documents are written.
+/// How documents are written: [`WriteOptions::default`] writes the
+/// document as it was read.
 #[derive(Clone, Debug, Default)]
+#[non_exhaustive]
 pub struct WriteOptions {
     /// Write the content of each `xi:include` in its place instead of the directive.
     pub inline_includes: bool,
 }
+
+option_setters!(WriteOptions { with_inline_includes => inline_includes: bool });
 
 /// The document as `.mtlx` text.
 pub fn write_string(doc: &Document, options: &WriteOptions) -> String {

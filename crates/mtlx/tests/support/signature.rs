@@ -21,7 +21,7 @@
 
 #![allow(dead_code)]
 
-use mtlx::{ElementRef, Definitions, Document, ElementId, ElementKind};
+use mtlx::{Definitions, Document, ElementId, ElementKind, ElementRef};
 use std::collections::{BTreeMap, HashMap};
 
 /// The first 16 hex digits of the SHA-1 of `text`, as the oracle's `digest`.
@@ -275,7 +275,13 @@ impl<'a> Signer<'a> {
     /// `Element::resolveNameReference<T>(name, scope)`: the qualified name,
     /// then the plain one, among `scope`'s children; with no scope, or
     /// nothing found there, among the children of the port's own parent.
-    fn resolve_reference(&self, port: ElementRef, name: &str, scope: Option<ElementRef>, kind: ElementKind) -> Option<ElementRef> {
+    fn resolve_reference(
+        &self,
+        port: ElementRef,
+        name: &str,
+        scope: Option<ElementRef>,
+        kind: ElementKind,
+    ) -> Option<ElementRef> {
         let qualified = Definitions::qualified_name(self.d(port), port.id, name);
         let look =
             |within: ElementRef| self.child_of(within, &qualified, kind).or_else(|| self.child_of(within, name, kind));

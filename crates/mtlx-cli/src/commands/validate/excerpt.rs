@@ -12,8 +12,8 @@
 
 use codespan_reporting::files::{Error, Files};
 use mtlx::Document;
-use mtlx::diagnostic::Location;
 use mtlx::FileId;
+use mtlx::diagnostic::Location;
 use std::ops::Range;
 
 /// Characters shown before a line's first label.
