@@ -126,32 +126,13 @@ impl ReadArgs {
 }
 
 /// The element at `path` named on the command line, of one of `kinds`
-/// (any element when empty; `what` names them in messages: "node",
-/// "output or node"). A nodegraph
-/// may also be named alone, without its path: the first nodegraph of that
-/// name at any depth. Every command looks its paths up here, and all of
-/// them before anything changes.
-///
-/// A path that names no element, the document itself (`""`), or an element
-/// of another kind is a usage error (exit 2): the command was asked about
-/// something that is not there, which says nothing about the document.
-pub fn locate(doc: &Document, path: &str, kinds: &[ElementKind], what: &str) -> CliResult<ElementId> {
-    let by_name = || {
-        (kinds.contains(&ElementKind::NodeGraph) && !path.contains('/'))
-            .then(|| doc.nodegraphs().find(|g| g.name() == path).map(|g| g.id()))
-            .flatten()
-    };
-    let found = doc.find_path(path).filter(|&e| e != ElementId::ROOT).or_else(by_name);
-    match found {
-        Some(e) if kinds.is_empty() || kinds.contains(&doc.kind(e)) => Ok(e),
-        Some(e) => {
-            let article = |s: &str| if s.starts_with(['a', 'e', 'i', 'o', 'u']) { "an" } else { "a" };
-            let category = doc.category(e);
-            let message = format!("'{path}' is {} {category}, not {} {what}", article(category), article(what));
-            Err(CliError::Usage(message))
-        }
-        None => Err(CliError::Usage(format!("no {what} '{path}' in the document"))),
-    }
+/// ([`Document::lookup`]). Every command looks its paths up here, all of
+/// them before anything changes. A path that names no element, the
+/// document itself (`""`), or an element of another kind is a usage error
+/// (exit 2): the command was asked about something that is not there,
+/// which says nothing about the document.
+pub fn locate(doc: &Document, path: &str, kinds: &[ElementKind]) -> CliResult<ElementId> {
+    doc.lookup(path, kinds).map_err(|e| CliError::Usage(e.to_string()))
 }
 
 /// Writes an edited document to `output` (atomically) or standard output,

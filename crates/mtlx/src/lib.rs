@@ -135,8 +135,8 @@ pub mod synthetic;
 pub use definitions::{Definitions, GraphSummary, NodeDefMatch, Summary};
 pub use document::{
     Children, Descendants, Document, EditError, Element, ElementId, ElementKind, ElementRef, GeomPropDef,
-    Implementation, Input, Interface, Node, NodeDef, NodeGraph, Output, Port, Position, Token, TypeDef, increment_name,
-    parse_version,
+    Implementation, Input, Interface, LookupError, Node, NodeDef, NodeGraph, Output, Port, Position, Token, TypeDef,
+    increment_name, parse_version,
 };
 pub use source::{FileId, LineCol, LineIndex, Origin, SourceFile, Span};
 pub use validate::{is_valid, validate};

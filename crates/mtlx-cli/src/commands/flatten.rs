@@ -16,13 +16,9 @@ use mtlx::edit::Flattener;
 
 pub fn run(args: FlattenArgs) -> CliResult {
     let mut doc = args.read.read_with_library(&args.file)?;
-    let nodes =
-        args.nodes.iter().map(|p| locate(&doc, p, &[ElementKind::Node], "node")).collect::<CliResult<Vec<_>>>()?;
-    let graphs = args
-        .nodegraphs
-        .iter()
-        .map(|p| locate(&doc, p, &[ElementKind::NodeGraph], "nodegraph"))
-        .collect::<CliResult<Vec<_>>>()?;
+    let nodes = args.nodes.iter().map(|p| locate(&doc, p, &[ElementKind::Node])).collect::<CliResult<Vec<_>>>()?;
+    let graphs =
+        args.nodegraphs.iter().map(|p| locate(&doc, p, &[ElementKind::NodeGraph])).collect::<CliResult<Vec<_>>>()?;
     let refused = |e: mtlx::edit::FlattenError| CliError::Refused(e.to_string());
     let mut flattener = Flattener::new();
     // Part of reading, for the timing below: MaterialX fills its child maps

@@ -16,7 +16,7 @@ pub fn run(args: GraphArgs) -> CliResult {
     let options = DiagramOptions::default().with_into_definitions(args.into_definitions).with_values(args.values);
     let diagram = match &args.root {
         Some(path) => {
-            let root = locate(&doc, path, &[ElementKind::Output, ElementKind::Node], "output or node")?;
+            let root = locate(&doc, path, &[ElementKind::Output, ElementKind::Node])?;
             Diagram::upstream(&doc, &[root], options)
         }
         None => Diagram::of_document(&doc, options),

@@ -16,7 +16,7 @@ pub fn run(args: GroupArgs) -> CliResult {
         .iter()
         .map(|p| p.trim())
         .filter(|p| !p.is_empty())
-        .map(|p| locate(&doc, p, &[ElementKind::Node], "node"))
+        .map(|p| locate(&doc, p, &[ElementKind::Node]))
         .collect::<CliResult<Vec<_>>>()?;
     let grouped = mtlx::edit::group(&mut doc, &nodes, &args.name).map_err(|e| CliError::Refused(e.to_string()))?;
     eprintln!(

@@ -15,15 +15,15 @@ pub fn run(args: InterfaceArgs) -> CliResult {
         let (node_path, input) = path
             .rsplit_once('/')
             .ok_or_else(|| CliError::Refused(format!("'{path}' is not the path of a node's input")))?;
-        let node = locate(&doc, node_path, &[ElementKind::Node], "node")?;
+        let node = locate(&doc, node_path, &[ElementKind::Node])?;
         let iface = publish_input(&mut doc, node, input, args.as_name.as_deref()).map_err(refused)?;
         eprintln!("mtlx: published '{path}' as '{}'", doc.path(iface));
     } else if let Some(path) = &args.unpublish {
-        let iface = locate(&doc, path, &PORTS, "port")?;
+        let iface = locate(&doc, path, &PORTS)?;
         let n = unpublish_input(&mut doc, iface).map_err(refused)?;
         eprintln!("mtlx: unpublished '{path}'; {n} input(s) got its value back");
     } else if let (Some(path), Some(to)) = (&args.rename, &args.to) {
-        let p = locate(&doc, path, &PORTS, "port")?;
+        let p = locate(&doc, path, &PORTS)?;
         let n = rename_port(&mut doc, p, to).map_err(refused)?;
         eprintln!("mtlx: renamed '{path}' to '{to}'; {n} reference(s) followed");
     }

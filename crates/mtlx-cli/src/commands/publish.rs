@@ -9,7 +9,7 @@ use mtlx::edit::PublishOptions;
 
 pub fn run(args: PublishArgs) -> CliResult {
     let mut doc = args.read.read_with_library(&args.file)?;
-    let graph = locate(&doc, &args.nodegraph, &[ElementKind::NodeGraph], "nodegraph")?;
+    let graph = locate(&doc, &args.nodegraph, &[ElementKind::NodeGraph])?;
     let options = PublishOptions::new(args.category)
         .with_nodedef(args.nodedef)
         .with_nodegroup(args.nodegroup)

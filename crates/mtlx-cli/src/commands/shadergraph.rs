@@ -10,7 +10,7 @@ pub fn run(args: ShadergraphArgs) -> CliResult {
     let doc = args.read.read_with_library(&args.file)?;
     let elements = match &args.element {
         Some(path) => {
-            vec![crate::common::locate(&doc, path, &[], "element")?]
+            vec![crate::common::locate(&doc, path, &[])?]
         }
         None => renderable_elements(&doc),
     };

@@ -27,10 +27,10 @@ pub fn run(args: TraverseArgs) -> CliResult {
     let doc = args.read.read_with_library(&args.file)?;
     let options = UpstreamOptions::default().with_into_definitions(args.into_definitions);
     let walks: Vec<Walk> = if let Some(path) = &args.upstream {
-        let root = locate(&doc, path, &[ElementKind::Output, ElementKind::Node], "output or node")?;
+        let root = locate(&doc, path, &[ElementKind::Output, ElementKind::Node])?;
         vec![upstream(&mut Upstream::new(&doc, root, options), root)]
     } else if let Some(path) = &args.downstream {
-        let root = locate(&doc, path, &[ElementKind::Node, ElementKind::NodeGraph], "node or nodegraph")?;
+        let root = locate(&doc, path, &[ElementKind::Node, ElementKind::NodeGraph])?;
         vec![downstream(&mut Downstream::new(&doc, root), root)]
     } else if args.all_roots {
         let roots = traverse::roots(&doc);

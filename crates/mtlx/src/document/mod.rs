@@ -9,6 +9,7 @@ mod interner;
 mod kind;
 mod names;
 mod path;
+pub use path::LookupError;
 mod spare;
 mod views;
 
