@@ -20,6 +20,16 @@ use reports::{PyDiagnostic, PyFileReport};
 use std::path::PathBuf;
 use std::sync::Arc;
 
+/// The package's own allocations come from mimalloc, not the process's
+/// malloc: in an interpreter that also runs other native code (MaterialX's
+/// bindings, numpy...), glibc's heap holds the small blocks those free,
+/// and the first large allocation after a burst of them (each document's
+/// arenas) pays to consolidate them all, which doubled the time of reading
+/// a corpus right after MaterialX freed its documents. The module's
+/// Python objects still come from Python's allocator.
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 /// The library of `dirs`, or none for an empty list.
 fn library_of(dirs: &[PathBuf]) -> Outcome<Option<Arc<mtlx::Document>>> {
     if dirs.is_empty() { Ok(None) } else { library::load(dirs).map(Some) }
