@@ -7,6 +7,7 @@
 //! moment and never across a release of it, so two Python threads cannot
 //! deadlock on it.
 
+use crate::edges::EdgePaths;
 use crate::element::{ElementIter, PyElement, Target};
 use crate::errors::{Failure, Outcome};
 use crate::graph::PyGraph;
@@ -15,12 +16,9 @@ use mtlx::edit::{Flattener, PublishOptions};
 use mtlx::traverse::{Downstream, Edge, TraverseError, Upstream, UpstreamOptions};
 use mtlx::{Document, ElementId, ElementKind, WriteOptions};
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
+use pyo3::types::{PyDict, PyList};
 use std::path::PathBuf;
 use std::sync::{RwLock, RwLockReadGuard, RwLockWriteGuard};
-
-/// An edge as paths: (upstream, connecting input or None, downstream).
-pub type PathEdge = (String, Option<String>, String);
 
 /// What the lock guards.
 pub struct State {
@@ -131,17 +129,18 @@ fn walk(
     doc: &Document,
     root: ElementId,
     steps: &mut dyn Iterator<Item = Result<Edge, TraverseError>>,
-) -> Outcome<Vec<PathEdge>> {
+) -> Outcome<EdgePaths> {
     let mut edges = Vec::new();
     for step in steps {
         match step {
-            Ok(edge) => edges.push(edge.paths(doc)),
+            Ok(edge) => edges.push(edge),
             Err(error) => {
-                return Err(Failure::Traverse { message: format!("{}: {error}", doc.path(root)), edges });
+                let message = format!("{}: {error}", doc.path(root));
+                return Err(Failure::Traverse { message, edges: EdgePaths::of(doc, &edges) });
             }
         }
     }
-    Ok(edges)
+    Ok(EdgePaths::of(doc, &edges))
 }
 
 fn summary<'py>(py: Python<'py>, fields: &[(&str, usize)]) -> PyResult<Bound<'py, PyDict>> {
@@ -257,9 +256,13 @@ impl PyDocument {
     /// (upstream, connecting input or None, downstream) paths. A cycle
     /// raises `TraverseError`, whose `edges` are those found before it.
     #[pyo3(signature = (root, *, into_definitions=false))]
-    fn upstream(slf: &Bound<'_, Self>, root: &Bound<'_, PyAny>, into_definitions: bool) -> PyResult<Vec<PathEdge>> {
+    fn upstream<'py>(
+        slf: &Bound<'py, Self>,
+        root: &Bound<'py, PyAny>,
+        into_definitions: bool,
+    ) -> PyResult<Bound<'py, PyList>> {
         let target = Target::of(slf, root)?;
-        slf.get().reading(slf.py(), |state| {
+        let edges = slf.get().reading(slf.py(), |state| {
             let root = find_kind(state, &target, &[ElementKind::Output, ElementKind::Node], "an output or a node")?;
             walk(
                 &state.doc,
@@ -270,18 +273,20 @@ impl PyDocument {
                     UpstreamOptions::default().with_into_definitions(into_definitions),
                 ),
             )
-        })
+        })?;
+        edges.to_list(slf.py())
     }
 
     /// The edges of `mtlx traverse --downstream` from the node or nodegraph
     /// `root`: on downstream from the ports that connect to it to the end.
-    fn downstream(slf: &Bound<'_, Self>, root: &Bound<'_, PyAny>) -> PyResult<Vec<PathEdge>> {
+    fn downstream<'py>(slf: &Bound<'py, Self>, root: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyList>> {
         let target = Target::of(slf, root)?;
-        slf.get().reading(slf.py(), |state| {
+        let edges = slf.get().reading(slf.py(), |state| {
             let root =
                 find_kind(state, &target, &[ElementKind::Node, ElementKind::NodeGraph], "a node or a nodegraph")?;
             walk(&state.doc, root, &mut Downstream::new(&state.doc, root))
-        })
+        })?;
+        edges.to_list(slf.py())
     }
 
     /// The `ports` of `mtlx traverse --downstream`: the paths of the inputs

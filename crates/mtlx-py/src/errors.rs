@@ -68,7 +68,7 @@ pub enum Failure {
     /// An edit refused.
     Edit(String),
     /// A walk stopped at a cycle, with the edges found before it.
-    Traverse { message: String, edges: Vec<crate::document::PathEdge> },
+    Traverse { message: String, edges: crate::edges::EdgePaths },
     /// No shader graph.
     ShaderGraph(String),
     /// A broken binding.
@@ -106,7 +106,9 @@ impl From<Failure> for PyErr {
             Failure::Traverse { message, edges } => {
                 let err = TraverseError::new_err(message);
                 Python::attach(|py| {
-                    let _ = err.value(py).setattr("edges", edges);
+                    if let Ok(edges) = edges.to_list(py) {
+                        let _ = err.value(py).setattr("edges", edges);
+                    }
                 });
                 err
             }

@@ -6,6 +6,7 @@
 #![forbid(unsafe_code)]
 
 mod document;
+mod edges;
 mod element;
 mod errors;
 mod graph;

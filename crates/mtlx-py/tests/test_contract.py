@@ -72,6 +72,44 @@ def test_upstream_is_mtlx_traverse_upstream(cli, libraries):
     assert doc.upstream("pattern/mask")[0] == ("pattern/noise", None, "pattern/mask")
 
 
+def test_upstream_into_definitions_is_mtlx_traverse_upstream(cli, libraries):
+    # Inside definitions the walk meets elements of the data library too,
+    # whose ids are those of another arena than the document's.
+    doc = mtlx.read(FIXTURES / "tinted.mtlx", library=libraries)
+    want = cli.json("traverse", FIXTURES / "tinted.mtlx", "--upstream", "tinted_material", "--into-definitions")
+    got = doc.upstream("tinted_material", into_definitions=True)
+    assert [list(e) for e in got] == want["edges"]
+    # the walk went into the library's implementation of standard_surface
+    assert len(got) > 2 * len(doc.upstream("tinted_material"))
+
+
+def test_short_walk_in_a_large_document_is_mtlx_traverse_upstream(cli, libraries, tmp_path):
+    # A walk of a few edges among many elements, and one over all of them:
+    # each path is right whether or not the walk shares it between edges.
+    chain = "\n".join(
+        f'  <add name="n{i}" type="float"><input name="in1" type="float" '
+        + (f'nodename="n{i - 1}"' if i else 'value="1"')
+        + ' /><input name="in2" type="float" value="2" /></add>'
+        for i in range(400)
+    )
+    text = f"""<?xml version="1.0"?>
+<materialx version="1.39">
+{chain}
+  <output name="short" type="float" nodename="n2" />
+  <output name="long" type="float" nodename="n399" />
+</materialx>
+"""
+    path = tmp_path / "chain.mtlx"
+    path.write_text(text)
+    doc = mtlx.read(path, library=libraries)
+    for root, count in (("short", 3), ("long", 400)):
+        want = cli.json("traverse", path, "--upstream", root)["edges"]
+        got = doc.upstream(root)
+        assert len(got) == count, root
+        assert [list(e) for e in got] == want, root
+    assert doc.upstream("short")[1] == ("n1", "n2/in1", "n2")
+
+
 def test_upstream_bad_roots():
     doc = mtlx.read(FIXTURES / "tinted.mtlx")
     with pytest.raises(KeyError, match="no element 'nothing' in the document"):
