@@ -12,14 +12,17 @@ use std::sync::{Arc, Mutex};
 static LOADED: Mutex<Vec<(Vec<PathBuf>, Arc<Document>)>> = Mutex::new(Vec::new());
 
 /// The library of `dirs`, from the cache or loaded now. Every folder must
-/// exist: the caller has already picked the defaults that do.
+/// exist when it is loaded: the caller has already picked the defaults
+/// that do. (Once loaded, a library is used as it was read, as
+/// [`clear`] says, so the folders are not looked at again: each read of a
+/// corpus would otherwise ask the file system about them.)
 pub fn load(dirs: &[PathBuf]) -> Outcome<Arc<Document>> {
+    if let Some(found) = cache().iter().find(|(key, _)| key.as_slice() == dirs).map(|(_, lib)| lib.clone()) {
+        return Ok(found);
+    }
     let missing: Vec<String> = dirs.iter().filter(|d| !d.is_dir()).map(|d| d.display().to_string()).collect();
     if !missing.is_empty() {
         return Err(Failure::Library(format!("library folder not found: {}", missing.join(", "))));
-    }
-    if let Some(found) = cache().iter().find(|(key, _)| key.as_slice() == dirs).map(|(_, lib)| lib.clone()) {
-        return Ok(found);
     }
     // Loaded without the cache's lock held: another thread may load the
     // same folders at once, and the first one stored wins.
