@@ -58,10 +58,12 @@ def settle():
     """Collects Python's garbage, and has glibc's malloc consolidate the
     small blocks freed so far: it does that at the next large allocation,
     for at most 10 000 blocks each, so the first side to allocate after the
-    other freed a corpus of documents would pay for it on its clock."""
+    other freed a corpus of documents would pay for it on its clock. (One
+    block of 64 KiB, allocated and freed again and again, so as not to
+    sweep the caches either.)"""
     gc.collect()
-    blocks = [bytearray(1 << 16) for _ in range(64)]
-    del blocks
+    for _ in range(64):
+        bytearray(1 << 16)
 
 
 def timed(prepare, run):

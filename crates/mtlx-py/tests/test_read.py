@@ -41,6 +41,18 @@ def test_library_replaces_the_defaults(tmp_path):
     assert doc["tinted"].nodedef.name == "ND_tint_color3"
 
 
+def test_library_is_one_folder_or_a_list_or_tuple_of_them(libraries, tmp_path):
+    # one folder, as a str or a path: an empty one, where nothing resolves
+    for one in (tmp_path, str(tmp_path)):
+        assert mtlx.read(FIXTURES / "tinted.mtlx", library=one)["surface"].nodedef is None
+    for many in (list(libraries), tuple(libraries), [pathlib.Path(d) for d in libraries]):
+        assert mtlx.read(FIXTURES / "tinted.mtlx", library=many)["surface"].nodedef.in_library
+    # includes looked up in one folder, or in a tuple of them
+    for search_path in (FIXTURES / "parts", (str(FIXTURES / "parts"),)):
+        doc = mtlx.read(FIXTURES / "including.mtlx", library=libraries, search_path=search_path)
+        assert doc["colour"].category == "constant"
+
+
 def test_missing_library_folder_is_a_read_error(tmp_path):
     with pytest.raises(mtlx.ReadError, match="library folder not found"):
         mtlx.read(FIXTURES / "tinted.mtlx", library=[tmp_path / "nowhere"])

@@ -115,7 +115,9 @@ def _library_dirs(library: Optional[Union[PathLike, Iterable[PathLike]]]) -> Lis
                 stacklevel=3,
             )
         return found
-    if isinstance(library, (str, bytes, os.PathLike)):
+    # A list first: telling it from an os.PathLike (an abstract class) takes
+    # longer than the rest of this, once per read.
+    if not isinstance(library, (list, tuple)) and isinstance(library, (str, bytes, os.PathLike)):
         return [os.fsdecode(library)]
     dirs = []
     for folder in library:
@@ -128,7 +130,7 @@ def _library_dirs(library: Optional[Union[PathLike, Iterable[PathLike]]]) -> Lis
 def _paths(values: Optional[Iterable[PathLike]], what: str) -> List[str]:
     if values is None:
         return []
-    if isinstance(values, (str, bytes, os.PathLike)):
+    if not isinstance(values, (list, tuple)) and isinstance(values, (str, bytes, os.PathLike)):
         return [os.fsdecode(values)]
     out = []
     for v in values:
