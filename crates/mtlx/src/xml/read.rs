@@ -266,8 +266,13 @@ fn unreachable_file(failure: Failure) -> Result<Document, Box<(Failure, SourceFi
 }
 
 fn read_bytes_from(path: &Path, options: &ReadOptions) -> Result<Vec<u8>, ReadError> {
+    use std::io::Read;
     let io = |source| ReadError::Io { path: path.to_path_buf(), source };
-    let meta = std::fs::metadata(path).map_err(io)?;
+    // One open, and the size from the open file: each path resolved once
+    // (reading a corpus of small files spent a third of its time in the
+    // file system calls, two per file).
+    let mut file = std::fs::File::open(path).map_err(io)?;
+    let meta = file.metadata().map_err(io)?;
     if meta.is_dir() {
         return Err(io(std::io::Error::other("is a directory")));
     }
@@ -286,7 +291,16 @@ fn read_bytes_from(path: &Path, options: &ReadOptions) -> Result<Vec<u8>, ReadEr
         }
         _ => {}
     }
-    std::fs::read(path).map_err(io)
+    let mut bytes = Vec::with_capacity(usize::try_from(meta.len()).unwrap_or(0).saturating_add(1));
+    // A file that grew since its size was taken still stops at the limit.
+    (&mut file).take(options.max_file_size.saturating_add(1)).read_to_end(&mut bytes).map_err(io)?;
+    if bytes.len() as u64 > options.max_file_size {
+        return Err(io(std::io::Error::other(format!(
+            "file is more than the limit of {} bytes",
+            options.max_file_size
+        ))));
+    }
+    Ok(bytes)
 }
 
 /// A syntax error at byte `offset` of `file`.
