@@ -88,9 +88,13 @@ pub fn load_libraries(dirs: &[PathBuf]) -> Result<Document, ReadError> {
 }
 
 /// Loads the libraries of `dirs` into a shared handle, ready for
-/// [`Document::set_library`].
+/// [`Document::set_library`]. The library never changes once shared, so
+/// the tables documents read of it (its name and definition indexes, its
+/// typedefs) are built here, once.
 pub fn load_shared(dirs: &[PathBuf]) -> Result<Arc<Document>, ReadError> {
-    load_libraries(dirs).map(Arc::new)
+    let library = load_libraries(dirs)?;
+    library.build_shared_tables();
+    Ok(Arc::new(library))
 }
 
 const INHERITED: [&str; 4] = ["fileprefix", "geomprefix", "colorspace", "namespace"];

@@ -26,7 +26,7 @@
 //! side table, by its first port and kind.
 
 use super::port_scope;
-use crate::document::{Document, ElementId, ElementKind};
+use crate::document::{Change, Document, ElementId, ElementKind, Phase};
 use hashbrown::HashTable;
 use rustc_hash::FxHashMap;
 use std::hash::{BuildHasher, Hash, Hasher};
@@ -247,8 +247,39 @@ impl ConnectionIndex {
         }
     }
 
+    /// Keeps the index right across `change` (see
+    /// [`crate::document::Document`]'s edits): a port is taken out before
+    /// an edit that may change what it refers to or where it looks (a
+    /// binding attribute set or removed, its subtree removed, moved to
+    /// another parent, or recategorised) and registered again after it.
+    /// Renames change nothing: keys are what ports say, not what they
+    /// resolve to.
+    pub(crate) fn apply(&mut self, doc: &Document, phase: Phase, change: Change<'_>) {
+        match change {
+            Change::Attribute { id, .. } | Change::Rebound { id, .. }
+                if change.attribute_names().any(is_binding_attribute) =>
+            {
+                match phase {
+                    Phase::Before => self.remove_port(doc, id),
+                    Phase::After => self.add_port(doc, id),
+                }
+            }
+            Change::Added(top) if phase == Phase::After => self.add_subtree(doc, top),
+            Change::Removed(top) if phase == Phase::Before => self.remove_subtree(doc, top),
+            Change::Moved { id, from, to } if from != to => match phase {
+                Phase::Before => self.remove_subtree(doc, id),
+                Phase::After => self.add_subtree(doc, id),
+            },
+            Change::Category(id) => match phase {
+                Phase::Before => self.remove_subtree(doc, id),
+                Phase::After => self.add_subtree(doc, id),
+            },
+            _ => {}
+        }
+    }
+
     /// Registers the references of `port` (a no-op for other elements).
-    pub(crate) fn add_port(&mut self, doc: &Document, port: ElementId) {
+    fn add_port(&mut self, doc: &Document, port: ElementId) {
         if !doc.kind(port).is_port() {
             return;
         }
@@ -264,7 +295,7 @@ impl ConnectionIndex {
 
     /// Unregisters the references of `port`, as the document is now (call
     /// before the edit that changes them).
-    pub(crate) fn remove_port(&mut self, doc: &Document, port: ElementId) {
+    fn remove_port(&mut self, doc: &Document, port: ElementId) {
         if !doc.kind(port).is_port() {
             return;
         }
@@ -273,14 +304,14 @@ impl ConnectionIndex {
     }
 
     /// Registers every port in the subtree of `top`.
-    pub(crate) fn add_subtree(&mut self, doc: &Document, top: ElementId) {
+    fn add_subtree(&mut self, doc: &Document, top: ElementId) {
         for id in doc.descendants(top) {
             self.add_port(doc, id);
         }
     }
 
     /// Unregisters every port in the subtree of `top`.
-    pub(crate) fn remove_subtree(&mut self, doc: &Document, top: ElementId) {
+    fn remove_subtree(&mut self, doc: &Document, top: ElementId) {
         for id in doc.descendants(top) {
             if matches!(doc.kind(id), ElementKind::Input | ElementKind::Output) {
                 self.remove_port(doc, id);

@@ -44,7 +44,6 @@ mod write;
 
 pub use feed::connected_node;
 pub use index::RefKind;
-pub(crate) use index::is_binding_attribute;
 pub(crate) use index::{BINDING_ATTRIBUTES, ConnectionIndex};
 pub(crate) use write::VALUE_OR_CONNECTION;
 pub use write::{Target, connect, connect_instead_of_value, disconnect, disconnect_node, rebind, retarget};

@@ -8,12 +8,12 @@
 //! kept, in order, in the document's definition index.
 //!
 //! The survivors depend on attributes and children that the index's own
-//! invalidation does not watch (a nodedef's `version`, its outputs' types)
-//! and on the data library, so the cache is stamped with the revisions of
-//! the document and of its library and emptied when either differs.
+//! keys do not (a nodedef's `version`, its outputs' types) and on the data
+//! library, so the index empties the cache when an edit touches a nodedef
+//! or its children, or the library changes
+//! ([`super::index::Staleness::Candidates`]).
 
 use super::ElementRef;
-use crate::document::Document;
 use rustc_hash::FxHashMap;
 use std::hash::BuildHasher;
 use std::sync::{Arc, RwLock};
@@ -91,27 +91,8 @@ pub(crate) fn same(a: &str, b: &str) -> bool {
     a.len() == b.len() && (a.is_empty() || a == b)
 }
 
-/// The revisions a cache's contents were computed at.
-#[derive(Copy, Clone, PartialEq, Eq, Debug, Default)]
-struct Stamp {
-    revision: u64,
-    /// The library's address (kept alive by the document while attached)
-    /// and revision; `set_library` also bumps the document's revision.
-    library: Option<(usize, u64)>,
-}
-
-impl Stamp {
-    fn of(doc: &Document) -> Stamp {
-        Stamp {
-            revision: doc.revision(),
-            library: doc.library().map(|l| (std::ptr::from_ref(l) as usize, l.revision())),
-        }
-    }
-}
-
 #[derive(Debug, Default)]
 struct Contents {
-    stamp: Stamp,
     entries: FxHashMap<u64, Vec<Entry>>,
 }
 
@@ -129,32 +110,23 @@ impl Clone for CandidateCache {
 }
 
 impl CandidateCache {
-    /// The survivors for `key` and `target` in `doc`, computed by `compute`
-    /// when not cached.
+    /// The survivors for `key` and `target`, computed by `compute` when
+    /// not cached.
     pub(super) fn get_or_compute(
         &self,
-        doc: &Document,
         key: &CandidateKey<'_>,
         target: &str,
         compute: impl FnOnce() -> Vec<ElementRef>,
     ) -> Arc<[ElementRef]> {
-        let stamp = Stamp::of(doc);
         let hash = hash_value(key, target);
         if let Ok(contents) = self.contents.read() {
-            if contents.stamp == stamp {
-                if let Some(entry) = contents.entries.get(&hash).and_then(|v| v.iter().find(|e| e.matches(key, target)))
-                {
-                    return entry.survivors.clone();
-                }
+            if let Some(entry) = contents.entries.get(&hash).and_then(|v| v.iter().find(|e| e.matches(key, target))) {
+                return entry.survivors.clone();
             }
         }
         let survivors: Arc<[ElementRef]> = compute().into();
         // A poisoned lock only loses the caching, never the answer.
         if let Ok(mut contents) = self.contents.write() {
-            if contents.stamp != stamp {
-                contents.entries.clear();
-                contents.stamp = stamp;
-            }
             let bucket = contents.entries.entry(hash).or_default();
             if !bucket.iter().any(|e| e.matches(key, target)) {
                 bucket.push(Entry {

@@ -2,8 +2,26 @@
 
 use super::Definitions;
 use super::candidates::CandidateCache;
-use crate::document::{Document, ElementId, ElementKind};
+use crate::document::{Change, Document, ElementId, ElementKind, Phase, Sym};
 use rustc_hash::FxHashMap;
+
+/// What an edit leaves of a document's definition index
+/// ([`DefinitionIndex::staleness`]).
+#[derive(Copy, Clone, Debug, PartialEq, Eq, PartialOrd, Ord)]
+pub(crate) enum Staleness {
+    /// All of it holds.
+    None,
+    /// What it records holds, but not its cache of the candidate nodedefs
+    /// of each kind of node (which reads nodedefs' versions, targets and
+    /// outputs, and the data library's nodedefs).
+    Candidates,
+    /// It must be built again.
+    All,
+}
+
+/// The attributes of a definition element that decide where the index
+/// records it (its keys, or whether it is recorded at all).
+const KEY_ATTRIBUTES: [&str; 7] = ["node", "nodedef", "nodegraph", "namespace", "name", "inherit", "target"];
 
 /// Nodedefs, implementations and implementation-named graphs of one
 /// document, keyed as MaterialX's `Document::Cache` keys them (by
@@ -28,6 +46,45 @@ impl DefinitionIndex {
             None => doc.all_elements().for_each(|id| index.add(doc, id)),
         }
         index
+    }
+
+    /// What `change` (told in `phase`, see [`crate::document::Change`])
+    /// leaves of the index of `doc`: the index reads definition elements
+    /// (and, for a nodegraph, whether it names a nodedef), and its
+    /// candidate cache reads nodedefs and their children. Ordinary graph
+    /// edits keep it whole: flattening copies compound graphs by the
+    /// thousand, and rebuilding the index after each would be quadratic.
+    pub(crate) fn staleness(doc: &Document, phase: Phase, change: Change<'_>) -> Staleness {
+        match (phase, change) {
+            (Phase::After, Change::Attribute { id, .. } | Change::Rebound { id, .. }) => {
+                change.attribute_names().map(|name| attribute_staleness(doc, id, name)).max().unwrap_or(Staleness::None)
+            }
+            // A subtree is looked at while it is in place: before it goes
+            // or moves (a move within a scope reorders definitions), after
+            // it is made.
+            (Phase::After, Change::Added(top))
+            | (Phase::Before, Change::Removed(top))
+            | (Phase::Before, Change::Moved { id: top, .. }) => subtree_staleness(doc, top),
+            (Phase::After, Change::Renamed(id)) => {
+                if is_definition_kind(doc.kind(id)) {
+                    Staleness::All
+                } else {
+                    under_nodedef(doc, id)
+                }
+            }
+            // Definitions are found by category (a nodedef's `node`, a
+            // node's category), and kinds may change with it.
+            (Phase::After, Change::Category(_)) => Staleness::All,
+            // The index records the document's own definitions; the
+            // candidates hold the library's too.
+            (Phase::After, Change::Library) => Staleness::Candidates,
+            _ => Staleness::None,
+        }
+    }
+
+    /// Empties the cache of candidate nodedefs ([`Staleness::Candidates`]).
+    pub(crate) fn forget_candidates(&mut self) {
+        self.candidates = CandidateCache::default();
     }
 
     /// Records `id` if it is a definition element.
@@ -82,6 +139,73 @@ impl DefinitionIndex {
     /// The implementation whose `nodegraph` names graph `graph`.
     pub fn implementation_naming_graph(&self, graph: &str) -> Option<ElementId> {
         self.implementation_by_graph.get(graph).copied()
+    }
+}
+
+/// Whether elements of `kind` are definitions whatever their attributes
+/// say (the document counts: its `namespace` qualifies every key).
+fn is_definition_kind(kind: ElementKind) -> bool {
+    matches!(
+        kind,
+        ElementKind::NodeDef
+            | ElementKind::Implementation
+            | ElementKind::TargetDef
+            | ElementKind::TypeDef
+            | ElementKind::Document
+    )
+}
+
+/// What setting or removing attribute `name` of `id` leaves of the index.
+fn attribute_staleness(doc: &Document, id: ElementId, name: &str) -> Staleness {
+    let kind = doc.kind(id);
+    if (is_definition_kind(kind) || kind == ElementKind::NodeGraph) && KEY_ATTRIBUTES.contains(&name) {
+        return Staleness::All;
+    }
+    if kind == ElementKind::NodeDef {
+        // Its version, default version, type...: what candidates check.
+        return Staleness::Candidates;
+    }
+    under_nodedef(doc, id)
+}
+
+/// What adding, removing or moving the subtree of `top` leaves of the index.
+fn subtree_staleness(doc: &Document, top: ElementId) -> Staleness {
+    match doc.kind(top) {
+        kind if is_definition_kind(kind) => Staleness::All,
+        // Nodes and ports hold no definition; anything else (a nodegraph,
+        // an element of a custom category) may.
+        kind if kind.is_trivia() => Staleness::None,
+        ElementKind::Node | ElementKind::Input | ElementKind::Output | ElementKind::Token => under_nodedef(doc, top),
+        _ if doc.holds_definitions(top) => Staleness::All,
+        _ => under_nodedef(doc, top),
+    }
+}
+
+/// [`Staleness::Candidates`] for a child of a nodedef (an output's type is
+/// the nodedef's type), else none.
+fn under_nodedef(doc: &Document, id: ElementId) -> Staleness {
+    match doc.parent(id) {
+        Some(p) if doc.kind(p) == ElementKind::NodeDef => Staleness::Candidates,
+        _ => Staleness::None,
+    }
+}
+
+impl Document {
+    /// Whether the subtree of `top` holds an element the definition index
+    /// records: a nodedef, an implementation (a nodegraph naming a nodedef
+    /// included), a targetdef or a typedef.
+    pub(crate) fn holds_definitions(&self, top: ElementId) -> bool {
+        self.descendants(top).any(|e| self.is_definition(e))
+    }
+
+    /// Whether `id` is an element the definition index records (see
+    /// [`Document::holds_definitions`]).
+    pub(crate) fn is_definition(&self, id: ElementId) -> bool {
+        match self.kind(id) {
+            ElementKind::NodeDef | ElementKind::Implementation | ElementKind::TargetDef | ElementKind::TypeDef => true,
+            ElementKind::NodeGraph => self.attribute_by_symbol(id, Sym::NODEDEF).is_some_and(|n| !n.is_empty()),
+            _ => false,
+        }
     }
 }
 

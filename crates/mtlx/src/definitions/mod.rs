@@ -26,6 +26,7 @@ mod summary;
 
 pub use index::DefinitionIndex;
 pub use summary::{GraphSummary, Summary};
+pub(crate) use index::Staleness;
 
 pub(crate) use candidates::CandidateKey;
 pub(crate) use candidates::same as same_str;
@@ -189,7 +190,7 @@ impl<'a> Definitions<'a> {
 
     /// [`Definitions::candidates`] by key, for `target` ("" for any).
     pub(crate) fn candidates_for(self, key: &CandidateKey<'_>, target: &str) -> Arc<[ElementRef]> {
-        self.own.candidates.get_or_compute(self.doc, key, target, || self.node_independent_candidates(key, target))
+        self.own.candidates.get_or_compute(key, target, || self.node_independent_candidates(key, target))
     }
 
     /// The first of `candidates` whose inputs `node`'s match exactly, else

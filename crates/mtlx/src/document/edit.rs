@@ -1,10 +1,10 @@
-//! Mutations of the arena: every change to a document goes through here, so
-//! the name index and the revision counter are always right.
+//! Mutations of the arena: every change to a document goes through here,
+//! described to the derived tables as one [`Change`] each (see
+//! [`super::change`]), so they and the revision counter are always right.
 
+use super::change::{Change, Phase};
 use super::interner::{NameCache, Sym};
-use super::names::{NameIndex, Tree};
 use super::{AttrData, AttrRange, Document, ElementData, ElementId, ElementKind, FLAG_REMOVED, NO_FILE, TextRef};
-use crate::connections::{ConnectionIndex, is_binding_attribute};
 use crate::source::{FileId, SourceFile, Span};
 
 /// An edit the document refused.
@@ -59,65 +59,6 @@ impl Document {
 
     fn check_live(&self, id: ElementId) -> Result<(), EditError> {
         if self.is_live(id) { Ok(()) } else { Err(EditError::NoSuchElement(id)) }
-    }
-
-    /// Records an edit of element `id` (of its attribute `attr`, or of its
-    /// place in the tree when `None`): bumps the revision and drops the
-    /// derived tables it may change. The definition index only depends on
-    /// definition elements and a few of their attributes, so ordinary graph
-    /// edits keep it.
-    pub(crate) fn touched(&mut self, id: ElementId, attr: Option<&str>) {
-        self.revision += 1;
-        self.derived.library_types = Default::default();
-        let definition_kind = match self.kind(id) {
-            ElementKind::NodeDef
-            | ElementKind::Implementation
-            | ElementKind::TargetDef
-            | ElementKind::TypeDef
-            | ElementKind::Document => true,
-            // A nodegraph added, copied, moved or removed changes the
-            // definitions only when it is one or holds one: flattening
-            // copies compound graphs by the thousand, and rebuilding the
-            // index after each would be quadratic.
-            ElementKind::NodeGraph if attr.is_none() => self.holds_definitions(id),
-            ElementKind::NodeGraph => true,
-            _ => false,
-        };
-        let definition_attr = attr.is_none_or(|a| {
-            matches!(a, "node" | "nodedef" | "nodegraph" | "namespace" | "name" | "inherit" | "target")
-        });
-        if definition_kind && definition_attr {
-            self.derived.definitions = Default::default();
-        }
-    }
-
-    /// Whether the subtree of `top` holds an element the definition index
-    /// records: a nodedef, an implementation (a nodegraph naming a nodedef
-    /// included), a targetdef or a typedef.
-    pub(crate) fn holds_definitions(&self, top: ElementId) -> bool {
-        self.descendants(top).any(|e| self.is_definition(e))
-    }
-
-    /// Whether `id` is an element the definition index records (see
-    /// [`Document::holds_definitions`]).
-    pub(crate) fn is_definition(&self, id: ElementId) -> bool {
-        match self.kind(id) {
-            ElementKind::NodeDef | ElementKind::Implementation | ElementKind::TargetDef | ElementKind::TypeDef => true,
-            ElementKind::NodeGraph => self.attribute_by_symbol(id, Sym::NODEDEF).is_some_and(|n| !n.is_empty()),
-            _ => false,
-        }
-    }
-
-    /// Runs `f` on the connection index, if it has been built.
-    fn update_connections(&mut self, f: impl FnOnce(&mut ConnectionIndex, &Document)) {
-        // The cell is moved out and back whole: `OnceLock::set` goes through
-        // its `Once` (atomics, a call), which every edit of a large
-        // flattening paid.
-        let mut cell = std::mem::take(&mut self.derived.connections);
-        if let Some(index) = cell.get_mut() {
-            f(index, self);
-        }
-        self.derived.connections = cell;
     }
 
     pub(crate) fn file_mut(&mut self, id: FileId) -> &mut SourceFile {
@@ -184,6 +125,24 @@ impl Document {
         origin: Option<(FileId, Span)>,
         attrs_start: usize,
     ) -> ElementId {
+        let id = self.push_unindexed(parent, kind, category, name_ref, origin, attrs_start);
+        // Reading is no edit (no revision), but a name index built before
+        // (a look-up while includes are read) must see the element.
+        self.tell_names(Phase::After, Change::Added(id));
+        id
+    }
+
+    /// Appends a new element last under `parent`, telling no derived
+    /// table: the caller tells them of the whole subtree it makes.
+    fn push_unindexed(
+        &mut self,
+        parent: ElementId,
+        kind: ElementKind,
+        category: Sym,
+        name_ref: TextRef,
+        origin: Option<(FileId, Span)>,
+        attrs_start: usize,
+    ) -> ElementId {
         let attrs = AttrRange { start: attrs_start as u32, len: (self.attrs.len() - attrs_start) as u32 };
         let (file, span) = origin.map_or((NO_FILE, Span::default()), |(f, s)| (f.0, s));
         let id = ElementId::from_index(self.elements.len());
@@ -211,10 +170,6 @@ impl Document {
             None => self.data_mut(parent).first_child = Some(id),
         }
         self.data_mut(parent).last_child = Some(id);
-        self.update_names(|names, doc| {
-            names.count_child(doc, parent, id);
-            names.add(doc, id);
-        });
         id
     }
 
@@ -276,28 +231,6 @@ impl Document {
         self.data_mut(id).attrs = AttrRange { start, len: r.len };
     }
 
-    /// Adds the element to the name index (when there is one), under its
-    /// name in its parent's scope.
-    fn index_name(&mut self, id: ElementId) {
-        self.update_names(|names, doc| names.add(doc, id));
-    }
-
-    /// Takes the element out of the name index; if a duplicate sibling of
-    /// the same name exists, the first of them takes its place.
-    fn unindex_name(&mut self, id: ElementId) {
-        self.update_names(|names, doc| names.remove(doc, id, true));
-    }
-
-    /// Runs `f` on the name index, if it has been built: until the first
-    /// look-up by name there is none to keep right (reading builds none).
-    #[inline]
-    fn update_names(&mut self, f: impl FnOnce(&mut NameIndex, Tree<'_>)) {
-        let Document { elements, text, files, derived, .. } = self;
-        if let Some(names) = derived.names.get_mut() {
-            f(names, Tree { elements, buffer: text.as_bytes(), files });
-        }
-    }
-
     fn link(&mut self, id: ElementId, parent: ElementId, pos: Position) {
         let (prev, next) = match pos {
             Position::Last => (self.data(parent).last_child, None),
@@ -319,7 +252,6 @@ impl Document {
             Some(n) => self.data_mut(n).prev = Some(id),
             None => self.data_mut(parent).last_child = Some(id),
         }
-        self.update_names(|names, doc| names.count_child(doc, parent, id));
     }
 
     fn unlink(&mut self, id: ElementId) {
@@ -339,7 +271,6 @@ impl Document {
         let d = self.data_mut(id);
         d.prev = None;
         d.next = None;
-        self.update_names(|names, doc| names.uncount_child(doc, parent, id));
     }
 
     fn check_position(&self, parent: ElementId, pos: Position) -> Result<(), EditError> {
@@ -373,6 +304,14 @@ impl Document {
         name: &str,
         pos: Position,
     ) -> Result<ElementId, EditError> {
+        let id = self.new_element(parent, category, name, pos)?;
+        self.changed(Change::Added(id));
+        Ok(id)
+    }
+
+    /// [`Document::add_element`] without telling the derived tables: the
+    /// caller tells them once the element's subtree is complete.
+    fn new_element(&mut self, parent: ElementId, category: &str, name: &str, pos: Position) -> Result<ElementId, EditError> {
         self.check_live(parent)?;
         self.check_position(parent, pos)?;
         if name.contains('/') {
@@ -395,13 +334,20 @@ impl Document {
             return Err(EditError::NameTaken { name: name.to_owned(), scope: self.path_or_document(parent) });
         }
         let kind = ElementKind::classify(category, self.kind(parent));
-        let id = self.push_raw(parent, kind, category, name, None);
+        Ok(self.push_new(parent, kind, category, name, pos))
+    }
+
+    /// A new element under `parent` at `pos`, told to no derived table.
+    fn push_new(&mut self, parent: ElementId, kind: ElementKind, category: &str, text: &str, pos: Position) -> ElementId {
+        let name_ref = self.store_text(text);
+        let category = self.symbols.intern(category);
+        let attrs_start = self.attrs.len();
+        let id = self.push_unindexed(parent, kind, category, name_ref, None, attrs_start);
         if pos != Position::Last {
             self.unlink(id);
             self.link(id, parent, pos);
         }
-        self.touched(id, None);
-        Ok(id)
+        id
     }
 
     /// Adds a comment (`<!--text-->`) under `parent` at `pos`.
@@ -417,15 +363,23 @@ impl Document {
         content: &str,
         pos: Position,
     ) -> Result<ElementId, EditError> {
+        let id = self.new_trivia(parent, kind, category, content, pos)?;
+        self.changed(Change::Added(id));
+        Ok(id)
+    }
+
+    /// [`Document::add_trivia`] without telling the derived tables.
+    fn new_trivia(
+        &mut self,
+        parent: ElementId,
+        kind: ElementKind,
+        category: &str,
+        content: &str,
+        pos: Position,
+    ) -> Result<ElementId, EditError> {
         self.check_live(parent)?;
         self.check_position(parent, pos)?;
-        let id = self.push_raw(parent, kind, category, content, None);
-        if pos != Position::Last {
-            self.unlink(id);
-            self.link(id, parent, pos);
-        }
-        self.touched(id, None);
-        Ok(id)
+        Ok(self.push_new(parent, kind, category, content, pos))
     }
 
     /// Sets attribute `name` to `value`, keeping its place if it exists,
@@ -436,15 +390,9 @@ impl Document {
         if name == "name" {
             return self.rename(id, value);
         }
-        let binding = is_binding_attribute(name);
-        if binding {
-            self.update_connections(|ix, doc| ix.remove_port(doc, id));
-        }
+        self.changing(Change::Attribute { id, name });
         self.put_attribute(id, name, value);
-        if binding {
-            self.update_connections(|ix, doc| ix.add_port(doc, id));
-        }
-        self.touched(id, Some(name));
+        self.changed(Change::Attribute { id, name });
         Ok(())
     }
 
@@ -482,29 +430,23 @@ impl Document {
     /// [`set_attribute`](Self::set_attribute) calls would (a removed and
     /// re-set attribute goes to the end), with the port unregistered from
     /// the connection index once and registered again once, however many
-    /// binding attributes change: reconnecting a port is one index update,
-    /// not one per attribute. `name` cannot be set this way.
+    /// binding attributes change (one [`Change::Rebound`]): reconnecting a
+    /// port is one index update, not one per attribute. `name` cannot be
+    /// set this way.
     pub(crate) fn rebind(&mut self, id: ElementId, remove: &[&str], set: &[(&str, &str)]) -> Result<(), EditError> {
         self.check_live(id)?;
         if set.iter().any(|(k, _)| *k == "name") {
             return Err(EditError::Refused("a rebinding does not rename: use rename".into()));
         }
-        let binding = remove.iter().chain(set.iter().map(|(k, _)| k)).any(|k| is_binding_attribute(k));
-        if binding {
-            self.update_connections(|ix, doc| ix.remove_port(doc, id));
-        }
+        let change = Change::Rebound { id, removed: remove, set };
+        self.changing(change);
         for name in remove {
-            if self.drop_attribute(id, name) {
-                self.touched(id, Some(name));
-            }
+            self.drop_attribute(id, name);
         }
         for (name, value) in set {
             self.put_attribute(id, name, value);
-            self.touched(id, Some(name));
         }
-        if binding {
-            self.update_connections(|ix, doc| ix.add_port(doc, id));
-        }
+        self.changed(change);
         Ok(())
     }
 
@@ -514,15 +456,9 @@ impl Document {
         if !self.has_attribute(id, name) {
             return Ok(false);
         }
-        let binding = is_binding_attribute(name);
-        if binding {
-            self.update_connections(|ix, doc| ix.remove_port(doc, id));
-        }
+        self.changing(Change::Attribute { id, name });
         self.drop_attribute(id, name);
-        if binding {
-            self.update_connections(|ix, doc| ix.add_port(doc, id));
-        }
-        self.touched(id, Some(name));
+        self.changed(Change::Attribute { id, name });
         Ok(true)
     }
 
@@ -544,11 +480,10 @@ impl Document {
         if self.child(parent, new_name).is_some() {
             return Err(EditError::NameTaken { name: new_name.to_owned(), scope: self.path_or_document(parent) });
         }
-        self.unindex_name(id);
+        self.changing(Change::Renamed(id));
         let r = self.store_text(new_name);
         self.data_mut(id).name = r;
-        self.index_name(id);
-        self.touched(id, Some("name"));
+        self.changed(Change::Renamed(id));
         Ok(())
     }
 
@@ -558,20 +493,14 @@ impl Document {
         if id == ElementId::ROOT {
             return Err(EditError::Refused("the document itself cannot be removed".into()));
         }
-        self.update_connections(|ix, doc| ix.remove_subtree(doc, id));
-        self.unindex_name(id);
+        self.changing(Change::Removed(id));
         self.unlink(id);
         let mut stack = vec![id];
         while let Some(cur) = stack.pop() {
             stack.extend(self.children_with_trivia(cur));
-            if cur != id {
-                // Descendants' own names are keyed by their (removed) parent;
-                // take them out of the index so look-ups never see them.
-                self.update_names(|names, doc| names.remove(doc, cur, false));
-            }
             self.data_mut(cur).flags |= FLAG_REMOVED;
         }
-        self.touched(id, None);
+        self.changed(Change::Removed(id));
         Ok(())
     }
 
@@ -603,17 +532,11 @@ impl Document {
                 return Err(EditError::NameTaken { name: name.to_owned(), scope: self.path_or_document(new_parent) });
             }
         }
-        if !same_scope {
-            self.update_connections(|ix, doc| ix.remove_subtree(doc, id));
-            self.unindex_name(id);
-        }
+        let change = Change::Moved { id, from: self.parent(id).unwrap_or(ElementId::ROOT), to: new_parent };
+        self.changing(change);
         self.unlink(id);
         self.link(id, new_parent, pos);
-        if !same_scope {
-            self.index_name(id);
-            self.update_connections(|ix, doc| ix.add_subtree(doc, id));
-        }
-        self.touched(id, None);
+        self.changed(change);
         Ok(())
     }
 
@@ -689,9 +612,9 @@ impl Document {
             return Err(EditError::NoSuchElement(src));
         }
         let top = if from.kind(src).is_trivia() {
-            self.add_trivia(parent, from.kind(src), from.category(src), from.content(src), pos)?
+            self.new_trivia(parent, from.kind(src), from.category(src), from.content(src), pos)?
         } else {
-            self.add_element(parent, from.category(src), name, pos)?
+            self.new_element(parent, from.category(src), name, pos)?
         };
         // Keep the source's kind: a copied node stays a node even if its
         // category would classify differently under the new parent.
@@ -721,12 +644,12 @@ impl Document {
                 } else {
                     from.name(child)
                 };
-                let c = self.push_raw(d, kind, from.category(child), text, None);
+                let c = self.push_new(d, kind, from.category(child), text, Position::Last);
                 work.push((child, c));
             }
         }
-        self.update_connections(|ix, doc| ix.add_subtree(doc, top));
-        self.touched(top, None);
+        // The derived tables are told once, of the whole copy.
+        self.changed(Change::Added(top));
         Ok(top)
     }
 
@@ -773,6 +696,21 @@ impl Document {
     /// class (a node whose category changes is still a node).
     pub fn set_category(&mut self, id: ElementId, category: &str) -> Result<(), EditError> {
         self.check_live(id)?;
+        self.check_category(id, category)?;
+        self.changing(Change::Category(id));
+        self.put_category(id, category);
+        self.changed(Change::Category(id));
+        Ok(())
+    }
+
+    /// Sets the element's category, told to no derived table.
+    fn put_category(&mut self, id: ElementId, category: &str) {
+        let sym = self.symbols.intern(category);
+        self.data_mut(id).category = sym;
+    }
+
+    /// Whether element `id` may take category `category`.
+    fn check_category(&self, id: ElementId, category: &str) -> Result<(), EditError> {
         if id == ElementId::ROOT || self.kind(id).is_trivia() {
             return Err(EditError::Refused(
                 "only MaterialX elements below the document have a category to change".into(),
@@ -781,12 +719,6 @@ impl Document {
         if !is_xml_name(category) {
             return Err(EditError::InvalidCategory(category.to_owned()));
         }
-        let sym = self.symbols.intern(category);
-        self.data_mut(id).category = sym;
-        // Definitions are found by category (a nodedef's `node`, a node's
-        // category), so any derived definition index is stale.
-        self.derived.definitions = Default::default();
-        self.touched(id, None);
         Ok(())
     }
 
@@ -797,20 +729,20 @@ impl Document {
     /// children, position, id and origin are kept.
     pub fn change_category(&mut self, id: ElementId, category: &str) -> Result<(), EditError> {
         self.check_live(id)?;
-        // Kinds decide which elements are ports: take the subtree out of the
-        // connection index while it changes.
-        self.update_connections(|ix, doc| ix.remove_subtree(doc, id));
-        let changed = self.set_category(id, category);
+        self.check_category(id, category)?;
+        // One change: the category and the kinds of the subtree, which the
+        // tables see before and after as a whole.
+        self.changing(Change::Category(id));
+        self.put_category(id, category);
         let mut stack = vec![id];
-        while changed.is_ok() {
-            let Some(cur) = stack.pop() else { break };
+        while let Some(cur) = stack.pop() {
             let parent_kind = self.parent(cur).map_or(ElementKind::Document, |p| self.kind(p));
             let kind = ElementKind::classify(self.category(cur), parent_kind);
             self.data_mut(cur).kind = kind;
             stack.extend(self.children_with_trivia(cur).filter(|&c| !self.kind(c).is_trivia()));
         }
-        self.update_connections(|ix, doc| ix.add_subtree(doc, id));
-        changed
+        self.changed(Change::Category(id));
+        Ok(())
     }
 
     /// Moves attribute `name` to position `index` among the element's
@@ -822,12 +754,14 @@ impl Document {
         let slice = &mut self.attrs[r.start as usize..(r.start + r.len) as usize];
         let Some(from) = slice.iter().position(|a| a.name == sym) else { return Ok(false) };
         let to = index.min(slice.len() - 1);
+        self.changing(Change::Attribute { id, name });
+        let slice = &mut self.attrs[r.start as usize..(r.start + r.len) as usize];
         if from > to {
             slice[to..=from].rotate_right(1);
         } else {
             slice[from..=to].rotate_left(1);
         }
-        self.touched(id, Some(name));
+        self.changed(Change::Attribute { id, name });
         Ok(true)
     }
 
@@ -837,9 +771,10 @@ impl Document {
         if !matches!(self.kind(id), ElementKind::Comment | ElementKind::Text) {
             return Err(EditError::Refused("only comments and text have content".into()));
         }
+        self.changing(Change::Content);
         let r: TextRef = self.store_text(content);
         self.data_mut(id).name = r;
-        self.touched(id, None);
+        self.changed(Change::Content);
         Ok(())
     }
 }

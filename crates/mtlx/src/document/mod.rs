@@ -1,6 +1,7 @@
 //! The document model: every element of a MaterialX document in one arena
 //! (documented on [`Document`]).
 
+mod change;
 mod child_index;
 mod edit;
 mod element_ref;
@@ -13,6 +14,7 @@ pub use path::LookupError;
 mod spare;
 mod views;
 
+pub(crate) use change::{Change, Phase};
 pub(crate) use edit::{AttrNames, is_xml_name};
 pub use edit::{EditError, Position, increment_name};
 pub use element_ref::ElementRef;
@@ -181,16 +183,18 @@ pub struct Document {
     pub(crate) derived: Derived,
 }
 
-/// Tables derived from a document's elements, each built on first use. The
-/// definition index is dropped by edits of definition elements; the name
-/// and connection indexes are kept right by every edit.
+/// Tables derived from a document's elements, each built on first use.
+/// Every edit is told to those built as one [`Change`], which each table's
+/// own module applies by its own rule (see [`change`]): the name and
+/// connection indexes keep themselves right, the definition index and the
+/// library part of the type registry say when they are stale (and are
+/// then dropped, to be built again on their next use).
 #[derive(Clone, Default)]
 pub(crate) struct Derived {
     names: std::sync::OnceLock<NameIndex>,
     pub(crate) definitions: std::sync::OnceLock<crate::definitions::DefinitionIndex>,
     pub(crate) connections: std::sync::OnceLock<crate::connections::ConnectionIndex>,
-    /// The registry of this document's own typedefs, as a data library
-    /// (dropped by every edit).
+    /// The registry of this document's own typedefs, as a data library.
     pub(crate) library_types: std::sync::OnceLock<crate::types::TypeRegistry>,
 }
 
@@ -704,9 +708,26 @@ impl Document {
     }
 
     /// Sets (or clears) the data library, as MaterialX's `setDataLibrary`.
+    ///
+    /// A library shared by documents is never edited (no one holds it
+    /// exclusively), so the tables documents read of it (its name and
+    /// definition indexes, its typedefs) are built here, once, if they are
+    /// not built yet, and hold for as long as it lives.
     pub fn set_library(&mut self, library: Option<Arc<Document>>) {
+        if let Some(library) = &library {
+            library.build_shared_tables();
+        }
+        self.changing(Change::Library);
         self.library = library;
-        self.touched(ElementId::ROOT, None);
+        self.changed(Change::Library);
+    }
+
+    /// Builds every table that documents read of this one as their data
+    /// library (see [`Document::set_library`]).
+    pub(crate) fn build_shared_tables(&self) {
+        self.index_names();
+        self.derived.definitions.get_or_init(|| crate::definitions::DefinitionIndex::build(self));
+        crate::types::TypeRegistry::library_part(self);
     }
 
     /// The document's `version` attribute.

@@ -122,7 +122,7 @@ mod value;
 pub use enums::{enum_index, enum_names, enum_value};
 pub use value::{MAX_STRUCT_DEPTH, Value, ValueError, ValueProblem};
 
-use crate::document::{Document, ElementId, ElementKind};
+use crate::document::{Change, Document, ElementId, ElementKind, Phase};
 use rustc_hash::FxHashMap;
 use std::fmt;
 
@@ -766,24 +766,41 @@ impl TypeRegistry {
     /// The registry of `doc`: the standard types, then the typedefs of
     /// `doc`'s data library, then `doc`'s own.
     pub fn new(doc: &Document) -> TypeRegistry {
-        // The library's part is made once per library (and edit of it):
-        // finding its typedefs means scanning its thousands of top-level
-        // elements, where a document has a few.
+        // The library's part is made once per library (attaching it makes
+        // it): finding its typedefs means scanning its thousands of
+        // top-level elements, where a document has a few.
         let mut registry = match doc.library() {
-            Some(library) => library
-                .derived
-                .library_types
-                .get_or_init(|| {
-                    let mut part = TypeRegistry::default();
-                    part.add_typedefs(library, TypeSource::Library);
-                    part
-                })
-                .clone(),
+            Some(library) => TypeRegistry::library_part(library).clone(),
             None => TypeRegistry::default(),
         };
         registry.add_typedefs(doc, TypeSource::Document);
         registry.revision = Some(doc.revision());
         registry
+    }
+
+    /// The registry of `library`'s own typedefs, as the data library of
+    /// other documents: built once, and kept in `library` until an edit of
+    /// it makes it stale ([`TypeRegistry::library_part_is_stale`]).
+    pub(crate) fn library_part(library: &Document) -> &TypeRegistry {
+        library.derived.library_types.get_or_init(|| {
+            let mut part = TypeRegistry::default();
+            part.add_typedefs(library, TypeSource::Library);
+            part
+        })
+    }
+
+    /// Whether `change` (told in `phase`, see [`crate::document::Change`])
+    /// makes [`TypeRegistry::library_part`] of `doc` stale: it reads the
+    /// document's top-level typedefs, in order, and their members.
+    pub(crate) fn library_part_is_stale(doc: &Document, phase: Phase, change: Change<'_>) -> bool {
+        let typed = |id: ElementId| matches!(doc.kind(id), ElementKind::TypeDef | ElementKind::Member);
+        match (phase, change) {
+            (Phase::After, Change::Attribute { id, .. } | Change::Rebound { id, .. })
+            | (Phase::After, Change::Added(id) | Change::Renamed(id))
+            | (Phase::Before, Change::Removed(id) | Change::Moved { id, .. }) => typed(id),
+            (Phase::After, Change::Category(_)) => true,
+            _ => false,
+        }
     }
 
     /// A registry of the standard types only.

@@ -52,6 +52,33 @@ impl NameIndex {
         index
     }
 
+    /// Indexes the scopes of the subtree of `top`, every element of which
+    /// is new (made or copied in one edit, none in the index yet): each
+    /// element's children are counted and checked for repeated names as a
+    /// build checks them. `top` itself is its parent's to index.
+    pub(super) fn add_fresh_scopes(&mut self, tree: Tree<'_>, top: ElementId) {
+        let names = FileNames::of(tree);
+        let mut stack = vec![top];
+        while let Some(id) = stack.pop() {
+            let d = tree.data(id);
+            if d.first_child.is_none() {
+                d.names.set(0);
+                continue;
+            }
+            let mut scope = ScopeBuild::new(id, d, true);
+            for c in tree.siblings_from(d.first_child) {
+                let cd = tree.data(c);
+                if named(cd) {
+                    scope.add(self, &names, c, cd);
+                }
+                if cd.first_child.is_some() {
+                    stack.push(c);
+                }
+            }
+            d.names.set(scope.word());
+        }
+    }
+
     /// The index in one pass over the records, if they are in document
     /// order: every element after its parent and its earlier siblings, as
     /// a document is read. `None` (with scope words partly set, which the

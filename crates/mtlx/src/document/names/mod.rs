@@ -19,6 +19,7 @@
 
 mod build;
 
+use super::change::{Change, Phase};
 use super::child_index::ChildIndex;
 use super::{Document, ElementData, ElementId, interner, name_bytes_in, name_hash};
 use crate::source::SourceFile;
@@ -112,6 +113,47 @@ fn named(d: &ElementData) -> bool {
 }
 
 impl NameIndex {
+    /// Keeps the index right across `change` (see
+    /// [`crate::document::change`]): only elements added, removed, moved to
+    /// another scope or renamed change what it records.
+    pub(crate) fn apply(&mut self, tree: Tree<'_>, phase: Phase, change: Change<'_>) {
+        match (phase, change) {
+            (Phase::After, Change::Added(top)) => {
+                // Every element of a new subtree is new: its scopes are
+                // indexed as a build indexes them, each child once.
+                self.add_fresh_scopes(tree, top);
+                if let Some(parent) = tree.data(top).parent {
+                    self.count_child(tree, parent, top);
+                    self.add(tree, top);
+                }
+            }
+            (Phase::Before, Change::Removed(top)) => {
+                self.remove(tree, top, true);
+                // Descendants' own names are keyed by their (removed)
+                // parent; take them out so look-ups never see them.
+                let mut stack: Vec<ElementId> = tree.children(top).collect();
+                while let Some(cur) = stack.pop() {
+                    stack.extend(tree.children(cur));
+                    self.remove(tree, cur, false);
+                }
+                if let Some(parent) = tree.data(top).parent {
+                    self.uncount_child(tree, parent, top);
+                }
+            }
+            (Phase::Before, Change::Moved { id, from, to }) if from != to => {
+                self.remove(tree, id, true);
+                self.uncount_child(tree, from, id);
+            }
+            (Phase::After, Change::Moved { id, from, to }) if from != to => {
+                self.count_child(tree, to, id);
+                self.add(tree, id);
+            }
+            (Phase::Before, Change::Renamed(id)) => self.remove(tree, id, true),
+            (Phase::After, Change::Renamed(id)) => self.add(tree, id),
+            _ => {}
+        }
+    }
+
     /// Whether an earlier sibling of `id` has its name.
     #[inline]
     pub(crate) fn is_duplicate(&self, id: ElementId) -> bool {
