@@ -172,6 +172,24 @@ impl ConnectionIndex {
         index
     }
 
+    /// Every key (scope, kind, name) with its ports, sorted: for tests
+    /// comparing an index kept through edits with one built fresh.
+    #[cfg(test)]
+    pub(crate) fn listing(&self, doc: &Document) -> Vec<(ElementId, RefKind, String, Vec<ElementId>)> {
+        let mut out: Vec<_> = self
+            .entries
+            .iter()
+            .map(|&e| {
+                let scope = port_scope(doc, e.first).unwrap_or(ElementId::ROOT);
+                let name = name_of(doc, e).to_owned();
+                let ports = self.ports(doc, scope, e.kind(), &name).to_vec();
+                (scope, e.kind(), name, ports)
+            })
+            .collect();
+        out.sort();
+        out
+    }
+
     /// The ports registered under (scope, kind, name) in `doc` (the
     /// document the index belongs to), in element-id order.
     pub fn ports(&self, doc: &Document, scope: ElementId, kind: RefKind, name: &str) -> &[ElementId] {

@@ -62,9 +62,12 @@ impl DefinitionIndex {
             // A subtree is looked at while it is in place: before it goes
             // or moves (a move within a scope reorders definitions), after
             // it is made.
-            (Phase::After, Change::Added(top))
-            | (Phase::Before, Change::Removed(top))
-            | (Phase::Before, Change::Moved { id: top, .. }) => subtree_staleness(doc, top),
+            (Phase::After, Change::Added(top)) | (Phase::Before, Change::Removed(top)) => subtree_staleness(doc, top),
+            (Phase::Before, Change::Moved { id, to, .. }) => {
+                let into_nodedef =
+                    if doc.kind(to) == ElementKind::NodeDef { Staleness::Candidates } else { Staleness::None };
+                subtree_staleness(doc, id).max(into_nodedef)
+            }
             (Phase::After, Change::Renamed(id)) => {
                 if is_definition_kind(doc.kind(id)) {
                     Staleness::All
@@ -114,7 +117,7 @@ impl DefinitionIndex {
 
     /// Every key with its elements, sorted: for tests comparing two builds.
     #[cfg(test)]
-    pub(super) fn listing(&self) -> Vec<(String, Vec<ElementId>)> {
+    pub(crate) fn listing(&self) -> Vec<(String, Vec<ElementId>)> {
         let mut out: Vec<(String, Vec<ElementId>)> = Vec::new();
         for (key, ids) in self.nodedefs_by_node.iter().chain(&self.implementations_by_nodedef) {
             out.push((key.clone(), ids.clone()));
@@ -172,10 +175,9 @@ fn attribute_staleness(doc: &Document, id: ElementId, name: &str) -> Staleness {
 fn subtree_staleness(doc: &Document, top: ElementId) -> Staleness {
     match doc.kind(top) {
         kind if is_definition_kind(kind) => Staleness::All,
-        // Nodes and ports hold no definition; anything else (a nodegraph,
-        // an element of a custom category) may.
         kind if kind.is_trivia() => Staleness::None,
-        ElementKind::Node | ElementKind::Input | ElementKind::Output | ElementKind::Token => under_nodedef(doc, top),
+        // Any element may hold one (edits can put a nodegraph in a node):
+        // the subtree is walked, which costs what the edit itself costs.
         _ if doc.holds_definitions(top) => Staleness::All,
         _ => under_nodedef(doc, top),
     }

@@ -151,3 +151,6 @@ impl Document {
         }
     }
 }
+
+#[cfg(test)]
+mod tests;
