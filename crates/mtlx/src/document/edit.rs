@@ -35,9 +35,10 @@ pub enum EditError {
     Refused(String),
 }
 
-/// For [`Document::copy_from_rewriting`]: the attributes a copy of a source
-/// element gets, or `None` for the source's own.
-pub(crate) type Rewrite<'r, 'a> = &'r mut dyn FnMut(ElementId) -> Option<Vec<(&'a str, &'a str)>>;
+/// For [`Document::copy_from_rewriting`]: puts the attributes a copy of a
+/// source element gets into the (empty) vector and returns `true`, or
+/// returns `false` for the source's own. One vector serves a whole copy.
+pub(crate) type Rewrite<'r, 'a> = &'r mut dyn FnMut(ElementId, &mut Vec<(&'a str, &'a str)>) -> bool;
 
 /// Where a new child goes among its siblings.
 #[derive(Copy, Clone, Debug, PartialEq, Eq)]
@@ -621,10 +622,12 @@ impl Document {
         self.data_mut(top).kind = from.kind(src);
         // Iterative copy: (source, destination) pairs still to fill.
         let mut work = vec![(src, top)];
+        let mut rewritten = Vec::new();
         while let Some((s, d)) = work.pop() {
             self.copy_origin(from, s, d, files);
-            if let Some(attrs) = rewrite.as_mut().and_then(|r| r(s)) {
-                for (k, v) in attrs {
+            rewritten.clear();
+            if rewrite.as_mut().is_some_and(|r| r(s, &mut rewritten)) {
+                for &(k, v) in &rewritten {
                     self.push_attr_raw(d, k, v, Span::default());
                 }
             } else {

@@ -28,6 +28,10 @@ impl Sym {
     /// The symbols of `nodedef` and `namespace` in every interner (what
     /// decides where a node's definition is looked for).
     pub(crate) const NODEDEF: Sym = Sym(9);
+    /// The symbols of the attributes that qualify a value, in every interner.
+    pub(crate) const COLORSPACE: Sym = Sym(11);
+    pub(crate) const UNIT: Sym = Sym(15);
+    pub(crate) const UNITTYPE: Sym = Sym(16);
     pub(crate) const NAMESPACE: Sym = Sym(27);
 }
 

@@ -24,6 +24,19 @@ const BINDING_OR_GEOMPROP: [&str; 6] = [
 ];
 /// Attributes that travel with a binding.
 const QUALIFIERS: [&str; 3] = ["colorspace", "unit", "unittype"];
+/// [`VALUE_OR_CONNECTION`] then [`QUALIFIERS`], by symbol, in that order.
+/// (The symbols are the same in every document; a test checks that each
+/// is its name's.)
+const CARRIED: [(Sym, &str); 8] = [
+    (Sym::NODENAME, VALUE_OR_CONNECTION[0]),
+    (Sym::NODEGRAPH, VALUE_OR_CONNECTION[1]),
+    (Sym::OUTPUT, VALUE_OR_CONNECTION[2]),
+    (Sym::INTERFACENAME, VALUE_OR_CONNECTION[3]),
+    (Sym::VALUE, VALUE_OR_CONNECTION[4]),
+    (Sym::COLORSPACE, QUALIFIERS[0]),
+    (Sym::UNIT, QUALIFIERS[1]),
+    (Sym::UNITTYPE, QUALIFIERS[2]),
+];
 
 /// Why a flattening was refused.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
@@ -101,21 +114,24 @@ struct Binding {
 
 impl Binding {
     fn of(doc: &Document, port: ElementId) -> Binding {
-        // One pass over the port's few attributes, each matched against the
-        // fixed list, rather than a look-up of every name on the list.
-        let carried = || VALUE_OR_CONNECTION.iter().chain(&QUALIFIERS);
-        let mut found: Vec<(usize, &'static str, String)> = Vec::new();
-        for (k, v) in doc.attributes(port) {
-            let Some((at, &fixed)) = carried().enumerate().find(|&(_, &fixed)| fixed == k) else { continue };
+        // One pass over the port's few attributes, each matched by symbol
+        // against the fixed list (whose symbols are the same in every
+        // document), rather than a look-up of every name on the list.
+        let mut found: [Option<&str>; CARRIED.len()] = [None; CARRIED.len()];
+        for (sym, v) in doc.attribute_symbols(port) {
+            let Some(at) = CARRIED.iter().position(|&(fixed, _)| fixed == sym) else { continue };
             // An empty reference binds nothing: never carry it along. A
             // repeated attribute counts once, as a look-up finds the first.
-            if (v.is_empty() && k != "value") || found.iter().any(|f| f.0 == at) {
+            if (v.is_empty() && sym != Sym::VALUE) || found[at].is_some() {
                 continue;
             }
-            found.push((at, fixed, v.to_owned()));
+            found[at] = Some(v);
         }
-        found.sort_by_key(|&(at, _, _)| at);
-        let mut attrs: Vec<(&'static str, String)> = found.into_iter().map(|(_, k, v)| (k, v)).collect();
+        let mut attrs: Vec<(&'static str, String)> = CARRIED
+            .iter()
+            .zip(found)
+            .filter_map(|(&(_, name), v)| Some((name, v?.to_owned())))
+            .collect();
         // A connection wins; then a geometric property (a nodedef input may
         // carry both `value` and `defaultgeomprop`: the property is what
         // MaterialX uses); then the value.
@@ -184,6 +200,9 @@ struct Template {
     graph: ElementId,
     /// Nodes and nested nodegraphs, in order.
     items: Vec<ElementId>,
+    /// Item name → its place in `items` (the last of a name, should two
+    /// share one), for the new names of an expansion ([`Renames`]).
+    item_index: FxHashMap<String, usize>,
     /// Output name → feed, and the first output's name.
     feeds: FxHashMap<String, Feed>,
     first_output: Option<String>,
@@ -421,10 +440,12 @@ impl Flattener {
         let template = self.template(doc, graph)?;
         let defaults = self.defaults(doc, nodedef);
         let scope = doc.parent(node).unwrap_or(ElementId::ROOT);
-        let bindings: FxHashMap<String, Binding> = doc
+        // The instance's bindings, by input name (a node has a few inputs).
+        let bindings: Vec<(String, Binding)> = doc
             .children_of_kind(node, ElementKind::Input)
             .map(|i| (doc.name(i).to_owned(), Binding::of(doc, i)))
             .collect();
+        let bound = Bound { own: &bindings, defaults: &defaults };
 
         // Where each downstream port is to be reconnected, decided before
         // anything changes, so a bad request refuses the whole step.
@@ -443,22 +464,20 @@ impl Flattener {
                     graph: template.doc.path(template.graph),
                 });
             };
-            downstream.push((port, feed.clone()));
+            downstream.push((port, feed));
         }
 
         // Fresh names for every copy first (free in the scope and among
         // themselves), so each copy is written once, its connections to the
         // others and to the interface already in their final form.
-        let mut renamed: FxHashMap<String, String> = FxHashMap::default();
         let mut names: Vec<String> = Vec::with_capacity(template.items.len());
-        let mut issued: FxHashSet<String> = FxHashSet::default();
         for &item in &template.items {
             let old = template.doc.name(item);
-            let name = self.namer.fresh_where(doc, scope, old, |n| !issued.contains(n));
-            issued.insert(name.clone());
-            renamed.insert(old.to_owned(), name.clone());
+            // A template has a few items: the names issued are scanned.
+            let name = self.namer.fresh_where(doc, scope, old, |n| !names.iter().any(|issued| issued == n));
             names.push(name);
         }
+        let renamed = Renames { items: Some(&template.item_index), names: &names };
         let tdoc: &Document = &template.doc;
         let mut made = Vec::with_capacity(template.items.len());
         // Ports bound to a geometric property: bound after the copies, as
@@ -467,18 +486,14 @@ impl Flattener {
         let mut filled = 0;
         for (&item, name) in template.items.iter().zip(&names) {
             let is_graph = tdoc.kind(item) == ElementKind::NodeGraph;
-            let mut rewrite = |port: ElementId| {
+            let copy = doc.copy_from_rewriting(tdoc, item, scope, name, Position::Before(node), &mut |port, out| {
                 // A node's ports and a nested graph's interface inputs live
                 // in the scope; a nested graph's outputs look inside it.
                 let kind = tdoc.kind(port);
                 let wired = tdoc.parent(port) == Some(item)
                     && (kind == ElementKind::Input || (kind == ElementKind::Output && !is_graph));
-                if !wired {
-                    return None;
-                }
-                rewired(tdoc, port, &renamed, &bindings, &defaults, &mut later, &mut filled)
-            };
-            let copy = doc.copy_from_rewriting(tdoc, item, scope, name, Position::Before(node), &mut rewrite)?;
+                wired && rewired(tdoc, port, renamed, bound, &mut later, &mut filled, out)
+            })?;
             made.push(copy);
         }
         self.summary.values_filled += filled;
@@ -494,7 +509,7 @@ impl Flattener {
                 for (source, port) in pairs {
                     if later.contains(&source) {
                         let wanted = tdoc.attribute(source, "interfacename").unwrap_or("");
-                        if let Some(binding) = bindings.get(wanted).or_else(|| defaults.get(wanted)) {
+                        if let Some(binding) = bound.get(wanted) {
                             self.bind(doc, port, binding, scope, node)?;
                         }
                     }
@@ -503,7 +518,7 @@ impl Flattener {
         }
 
         for (port, feed) in downstream {
-            connect_to_feed(doc, port, &feed, &renamed)?;
+            connect_to_feed(doc, port, feed, renamed)?;
         }
         if doc.arena_len() > limit {
             return Err(FlattenError::TooLarge { node: doc.path(node), limit });
@@ -609,7 +624,8 @@ impl Flattener {
             feeds.entry(tdoc.name(o).to_owned()).or_insert_with(|| Feed::of(&tdoc, o));
         }
         let defines = items.iter().any(|&item| tdoc.holds_definitions(item));
-        let t = Rc::new(Template { doc: tdoc, graph: id, items, feeds, first_output, defines });
+        let item_index = items.iter().enumerate().map(|(i, &item)| (tdoc.name(item).to_owned(), i)).collect();
+        let t = Rc::new(Template { doc: tdoc, graph: id, items, item_index, feeds, first_output, defines });
         self.templates.insert(graph, Rc::clone(&t));
         Ok(t)
     }
@@ -783,12 +799,12 @@ impl Flattener {
         for (port, binding) in bound {
             self.bind(doc, port, &binding, scope, graph)?;
         }
-        let none = FxHashMap::default();
+        let none = Renames::NONE;
         for port in dangling {
             connections::disconnect_node(doc, port)?;
         }
         for (port, k) in outside {
-            connect_to_feed(doc, port, &feeds[k], &none)?;
+            connect_to_feed(doc, port, &feeds[k], none)?;
         }
         if scope == ElementId::ROOT {
             // What the graph computed stays a root of the document.
@@ -800,7 +816,7 @@ impl Flattener {
                 if let Some(ty) = ty {
                     doc.set_attribute(out, "type", &ty)?;
                 }
-                connect_to_feed(doc, out, feed, &none)?;
+                connect_to_feed(doc, out, feed, none)?;
                 self.summary.elements_created += 1;
             }
         }
@@ -813,39 +829,37 @@ impl Flattener {
 /// The attributes the copy of template port `port` gets: its connections
 /// to other copies renamed, and a binding to the interface replaced by what
 /// the instance (or the definition's default) binds there, as
-/// [`Flattener::bind`] would leave it. `None` when the copy is the port as
-/// it is. A binding to a geometric property is left for `bind` (`later`).
+/// [`Flattener::bind`] would leave it, into `out` (empty on entry).
+/// `false` when the copy is the port as it is. A binding to a geometric
+/// property is left for `bind` (`later`).
 fn rewired<'a>(
     tdoc: &'a Document,
     port: ElementId,
-    renamed: &'a FxHashMap<String, String>,
-    bindings: &'a FxHashMap<String, Binding>,
-    defaults: &'a FxHashMap<String, Binding>,
+    renamed: Renames<'a>,
+    bound: Bound<'a>,
     later: &mut FxHashSet<ElementId>,
     filled: &mut usize,
-) -> Option<Vec<(&'a str, &'a str)>> {
+    out: &mut Vec<(&'a str, &'a str)>,
+) -> bool {
     let mut changed = false;
-    let mut out: Vec<(&'a str, &'a str)> = tdoc
-        .attributes(port)
-        .map(|(k, v)| match renamed.get(v).filter(|_| k == "nodename" || k == "nodegraph") {
-            Some(new) => {
-                changed = true;
-                (k, new.as_str())
-            }
-            None => (k, v),
-        })
-        .collect();
+    out.extend(tdoc.attributes(port).map(|(k, v)| match renamed.get(v).filter(|_| k == "nodename" || k == "nodegraph") {
+        Some(new) => {
+            changed = true;
+            (k, new)
+        }
+        None => (k, v),
+    }));
     let interface = if tdoc.kind(port) == ElementKind::Input { tdoc.attribute(port, "interfacename") } else { None };
     let Some(wanted) = interface else {
-        return changed.then_some(out);
+        return changed;
     };
-    match bindings.get(wanted).or_else(|| defaults.get(wanted)) {
+    match bound.get(wanted) {
         // Bound to nothing the definition declares: keep the port's own
         // value, drop the dangling reference.
         None => out.retain(|(k, _)| *k != "interfacename"),
         Some(binding) if binding.geomprop.is_some() => {
             later.insert(port);
-            return changed.then_some(out);
+            return changed;
         }
         Some(binding) => {
             out.retain(|(k, _)| !VALUE_OR_CONNECTION.contains(k) && *k != "defaultgeomprop");
@@ -865,7 +879,41 @@ fn rewired<'a>(
             }
         }
     }
-    Some(out)
+    true
+}
+
+/// What an instance binds to each input of its definition: its own
+/// bindings, else the definition's defaults.
+#[derive(Copy, Clone)]
+struct Bound<'b> {
+    /// The instance's inputs (a few), by name.
+    own: &'b [(String, Binding)],
+    defaults: &'b FxHashMap<String, Binding>,
+}
+
+impl<'b> Bound<'b> {
+    fn get(self, input: &str) -> Option<&'b Binding> {
+        self.own.iter().find(|(name, _)| name == input).map(|(_, b)| b).or_else(|| self.defaults.get(input))
+    }
+}
+
+/// The names the copies of one expansion got: a template item's name (as
+/// the template's index finds it) to its copy's.
+#[derive(Copy, Clone)]
+struct Renames<'r> {
+    items: Option<&'r FxHashMap<String, usize>>,
+    names: &'r [String],
+}
+
+impl<'r> Renames<'r> {
+    /// No renames (a dissolved graph's nodes keep their feeds' names).
+    const NONE: Renames<'static> = Renames { items: None, names: &[] };
+
+    /// The new name of the item called `old`, if it was copied.
+    fn get(self, old: &str) -> Option<&'r str> {
+        let i = *self.items?.get(old)?;
+        self.names.get(i).map(String::as_str)
+    }
 }
 
 /// Whether a nodedef for node category `category` (qualified or not) is
@@ -881,11 +929,11 @@ fn connect_to_feed(
     doc: &mut Document,
     port: ElementId,
     feed: &Feed,
-    renamed: &FxHashMap<String, String>,
+    renamed: Renames<'_>,
 ) -> Result<(), FlattenError> {
     // One rebinding per port: what fed it goes, what the feed delivers
     // comes, and the connection index is updated once.
-    let mapped = |n: &String| renamed.get(n).unwrap_or(n).clone();
+    let mapped = |n: &str| renamed.get(n).unwrap_or(n).to_owned();
     match feed {
         Feed::Node { name, output } => {
             let name = mapped(name);
@@ -991,4 +1039,20 @@ pub fn flatten_nodegraph(doc: &mut Document, graph: ElementId) -> Result<Flatten
 /// Dissolves every compound nodegraph (see [`Flattener::flatten_all_nodegraphs`]).
 pub fn flatten_all_nodegraphs(doc: &mut Document) -> Result<FlattenSummary, FlattenError> {
     Flattener::new().flatten_all_nodegraphs(doc)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn each_carried_attribute_has_its_names_symbol_in_its_lists_order() {
+        let doc = Document::new();
+        let names: Vec<&str> = CARRIED.iter().map(|&(_, name)| name).collect();
+        let listed: Vec<&str> = VALUE_OR_CONNECTION.iter().chain(&QUALIFIERS).copied().collect();
+        assert_eq!(names, listed);
+        for (sym, name) in CARRIED {
+            assert_eq!(doc.attribute_symbol(name), Some(sym), "{name}");
+        }
+    }
 }

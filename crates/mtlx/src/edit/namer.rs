@@ -9,15 +9,36 @@
 //! scope, the names of the data library's elements are taken too.
 
 use crate::document::{Document, ElementId, increment_name};
-use rustc_hash::FxHashMap;
+use hashbrown::{Equivalent, HashMap};
+use rustc_hash::FxBuildHasher;
 use std::borrow::Cow;
+use std::hash::{Hash, Hasher};
 
 /// Issues names that are free in a scope: a free name is kept, a taken one
 /// bumped as MaterialX bumps it, and the search for each (scope, base)
 /// resumes where the last one stopped.
 #[derive(Debug, Default, Clone)]
 pub struct Namer {
-    last: FxHashMap<(ElementId, String), String>,
+    /// The last name issued per (scope, base), looked up by a borrowed
+    /// base ([`Base`]): flattening asks for every copy it makes.
+    last: HashMap<(ElementId, String), String, FxBuildHasher>,
+}
+
+/// A borrowed (scope, base) key of [`Namer::last`], hashed as the owned one.
+struct Base<'b>(ElementId, &'b str);
+
+impl Hash for Base<'_> {
+    fn hash<H: Hasher>(&self, state: &mut H) {
+        // As the tuple `(ElementId, String)` hashes: its fields in order.
+        self.0.hash(state);
+        self.1.hash(state);
+    }
+}
+
+impl Equivalent<(ElementId, String)> for Base<'_> {
+    fn equivalent(&self, key: &(ElementId, String)) -> bool {
+        self.0 == key.0 && self.1 == key.1
+    }
 }
 
 impl Namer {
@@ -45,15 +66,19 @@ impl Namer {
         if free(&base) {
             return base.into_owned();
         }
-        let key = (scope, base.into_owned());
-        let mut candidate = match self.last.get(&key) {
+        let mut candidate = match self.last.get(&Base(scope, &base)) {
             Some(last) => increment_name(last),
-            None => increment_name(&key.1),
+            None => increment_name(&base),
         };
         while !free(&candidate) {
             candidate = increment_name(&candidate);
         }
-        self.last.insert(key, candidate.clone());
+        match self.last.get_mut(&Base(scope, &base)) {
+            Some(last) => last.clone_from(&candidate),
+            None => {
+                self.last.insert((scope, base.into_owned()), candidate.clone());
+            }
+        }
         candidate
     }
 }
