@@ -26,7 +26,7 @@
 //! side table, by its first port and kind.
 
 use super::port_scope;
-use crate::document::{Change, Document, ElementId, ElementKind, Phase};
+use crate::document::{Change, Document, ElementId, ElementKind, Phase, Sym};
 use hashbrown::HashTable;
 use rustc_hash::FxHashMap;
 use std::hash::{BuildHasher, Hash, Hasher};
@@ -45,13 +45,14 @@ pub enum RefKind {
 }
 
 impl RefKind {
-    /// The attribute that holds the name.
-    fn attribute(self) -> &'static str {
+    /// The symbol of the attribute that holds the name (the same in every
+    /// document): keys are compared by reading it from their first port.
+    fn attribute(self) -> Sym {
         match self {
-            RefKind::Node => "nodename",
-            RefKind::Graph => "nodegraph",
-            RefKind::Interface => "interfacename",
-            RefKind::DocumentOutput => "output",
+            RefKind::Node => Sym::NODENAME,
+            RefKind::Graph => Sym::NODEGRAPH,
+            RefKind::Interface => Sym::INTERFACENAME,
+            RefKind::DocumentOutput => Sym::OUTPUT,
         }
     }
 }
@@ -112,7 +113,7 @@ fn tag(hash: u64) -> u32 {
 
 /// The name of `entry`'s key: its first port's binding.
 fn name_of(doc: &Document, entry: Entry) -> &str {
-    doc.attribute(entry.first, entry.kind().attribute()).unwrap_or("")
+    doc.attribute_by_symbol(entry.first, entry.kind().attribute()).unwrap_or("")
 }
 
 /// The hash of `entry`'s key, recomputed (when the table grows).
@@ -170,6 +171,13 @@ impl ConnectionIndex {
             }
         }
         index
+    }
+
+    /// Makes room for `additional` more keys, so that an edit expected to
+    /// add many (flattening) does not grow the table step by step, each
+    /// step hashing every key again from the document.
+    pub(crate) fn reserve(&mut self, doc: &Document, additional: usize) {
+        self.entries.reserve(additional, |&e| entry_hash(doc, e));
     }
 
     /// Every key (scope, kind, name) with its ports, sorted: for tests

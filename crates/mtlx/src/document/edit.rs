@@ -784,15 +784,37 @@ impl Document {
 
 /// MaterialX's `incrementName`: bump the trailing digits, or append `2`.
 pub fn increment_name(name: &str) -> String {
+    // Built by hand, not with `format!`: flattening names every copy it
+    // makes through here, and the formatting machinery was most of it.
     let digits = name.len() - name.trim_end_matches(|c: char| c.is_ascii_digit()).len();
-    if digits == 0 {
-        return format!("{name}2");
-    }
     let (stem, number) = name.split_at(name.len() - digits);
-    match number.parse::<u64>() {
-        Ok(n) => format!("{stem}{}", n + 1),
-        Err(_) => format!("{name}2"),
+    let mut out = String::with_capacity(name.len() + 1);
+    match number.parse::<u64>().ok().and_then(|n| n.checked_add(1)) {
+        Some(next) if digits > 0 => {
+            out.push_str(stem);
+            push_decimal(&mut out, next);
+        }
+        _ => {
+            out.push_str(name);
+            out.push('2');
+        }
     }
+    out
+}
+
+/// Appends `n` in decimal.
+fn push_decimal(out: &mut String, mut n: u64) {
+    let mut digits = [0u8; 20];
+    let mut at = digits.len();
+    loop {
+        at -= 1;
+        digits[at] = b'0' + (n % 10) as u8;
+        n /= 10;
+        if n == 0 {
+            break;
+        }
+    }
+    out.extend(digits[at..].iter().map(|&d| char::from(d)));
 }
 
 /// Whether `s` can be written as an XML tag name: a letter, `_` or `:`
@@ -942,6 +964,9 @@ mod tests {
         assert_eq!(increment_name("add1"), "add2");
         assert_eq!(increment_name("add"), "add2");
         assert_eq!(increment_name("n09"), "n10");
+        assert_eq!(increment_name("n0"), "n1");
+        assert_eq!(increment_name("x18446744073709551615"), "x184467440737095516152");
+        assert_eq!(increment_name("99"), "100");
         let (mut doc, g) = doc_with_graph();
         doc.add_element(g, "add", "add1", Position::Last).unwrap();
         doc.add_element(g, "add", "add2", Position::Last).unwrap();

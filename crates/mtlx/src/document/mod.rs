@@ -695,6 +695,17 @@ impl Document {
         self.derived.connections.get_or_init(|| crate::connections::ConnectionIndex::build(self))
     }
 
+    /// Makes room in the connection index, if it is built, for about
+    /// `additional` more references: an edit that will add many (a large
+    /// flattening) says so first, and the table is sized once.
+    pub(crate) fn reserve_connections(&mut self, additional: usize) {
+        let mut cell = std::mem::take(&mut self.derived.connections);
+        if let Some(index) = cell.get_mut() {
+            index.reserve(self, additional);
+        }
+        self.derived.connections = cell;
+    }
+
     // ----- the data library ---------------------------------------------
 
     /// The data library this document is read against, if one is set.

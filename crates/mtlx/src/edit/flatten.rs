@@ -209,6 +209,9 @@ struct Template {
     /// Whether the items hold definitions (a nodedef, an implementation, a
     /// functional nodegraph...), which a copy adds to the document.
     defines: bool,
+    /// How many ports the items hold: what a copy may add to the
+    /// connection index.
+    ports: usize,
 }
 
 /// Flattens nodes and nodegraphs, remembering across calls the names it
@@ -335,6 +338,15 @@ impl Flattener {
                 }
             }
             let stale_before = self.resolved_stale;
+            // The copies' ports go into the connection index: sized for
+            // them once, not grown (and every key hashed again) step by step.
+            let mut ports = 0;
+            for n in &work {
+                if let Some(&Some((_, graph))) = self.resolved.get(n) {
+                    ports += self.template(doc, graph)?.ports;
+                }
+            }
+            doc.reserve_connections(ports);
             // Stacks: the first child is handled first.
             work.reverse();
             scopes.extend(inner.into_iter().rev());
@@ -625,7 +637,9 @@ impl Flattener {
         }
         let defines = items.iter().any(|&item| tdoc.holds_definitions(item));
         let item_index = items.iter().enumerate().map(|(i, &item)| (tdoc.name(item).to_owned(), i)).collect();
-        let t = Rc::new(Template { doc: tdoc, graph: id, items, item_index, feeds, first_output, defines });
+        let ports =
+            items.iter().flat_map(|&item| tdoc.descendants(item)).filter(|&e| tdoc.kind(e).is_port()).count();
+        let t = Rc::new(Template { doc: tdoc, graph: id, items, item_index, feeds, first_output, defines, ports });
         self.templates.insert(graph, Rc::clone(&t));
         Ok(t)
     }

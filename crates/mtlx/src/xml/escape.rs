@@ -104,11 +104,8 @@ fn expand_reference(name: &str) -> Option<char> {
 
 /// Appends `value` to `out` escaped for a double-quoted attribute, as pugixml does.
 pub fn escape_attribute_into(out: &mut String, value: &str) {
-    let special = |b: u8| b == b'&' || b == b'"' || (b < 32 && b != b'\t');
-    // Nearly every value needs no escape. A fold has no early exit, so the
-    // check is vectorised: about half the instructions of `any` on the
-    // short values documents hold.
-    if !value.bytes().fold(false, |found, b| found | special(b)) {
+    // Nearly every value needs no escape.
+    if !needs_attribute_escape(value.as_bytes()) {
         out.push_str(value);
         return;
     }
@@ -128,6 +125,47 @@ pub fn escape_attribute_into(out: &mut String, value: &str) {
     }
 }
 
+/// Whether an attribute byte is escaped: `&`, `"`, and control characters
+/// but the tab.
+const ATTRIBUTE_SPECIAL: [bool; 256] = {
+    let mut table = [false; 256];
+    let mut b = 0;
+    while b < 32 {
+        table[b] = b != b'\t' as usize;
+        b += 1;
+    }
+    table[b'&' as usize] = true;
+    table[b'"' as usize] = true;
+    table
+};
+
+/// Whether `value` holds a byte that [`escape_attribute_into`] escapes.
+/// Eight bytes at a time, as one word tested for a control byte, a `&` or a
+/// `"` (a word that may hold one is looked at byte by byte), and the tail
+/// through a table: values are short (names, types, a few numbers), so a
+/// vectorised check spent most of its time on its own set-up and tail.
+#[inline]
+fn needs_attribute_escape(value: &[u8]) -> bool {
+    const ONES: u64 = u64::from_ne_bytes([0x01; 8]);
+    const HIGHS: u64 = u64::from_ne_bytes([0x80; 8]);
+    // Whether some byte of `x` is zero (exact as to whether, not which).
+    let has_zero = |x: u64| x.wrapping_sub(ONES) & !x & HIGHS != 0;
+    let special = |b: &u8| ATTRIBUTE_SPECIAL[usize::from(*b)];
+    let mut words = value.chunks_exact(8);
+    for word in &mut words {
+        let Ok(bytes) = <[u8; 8]>::try_from(word) else { continue };
+        let x = u64::from_ne_bytes(bytes);
+        // A byte below 32 (the word less 32 in every byte borrows into
+        // a high bit that the byte itself did not have).
+        let control = x.wrapping_sub(ONES * 32) & !x & HIGHS != 0;
+        let quote_or_amp = has_zero(x ^ (ONES * u64::from(b'"'))) || has_zero(x ^ (ONES * u64::from(b'&')));
+        if (control || quote_or_amp) && word.iter().any(special) {
+            return true;
+        }
+    }
+    words.remainder().iter().any(special)
+}
+
 /// Appends `text` to `out` escaped as character data.
 pub fn escape_text_into(out: &mut String, text: &str) {
     for ch in text.chars() {
@@ -143,6 +181,27 @@ pub fn escape_text_into(out: &mut String, text: &str) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_escape_check_finds_every_special_byte_at_every_place() {
+        for len in 0..20 {
+            assert!(!needs_attribute_escape(&vec![b'a'; len]));
+            assert!(!needs_attribute_escape(&vec![b'\t'; len]));
+            for at in 0..len {
+                for special in [b'&', b'"', 0, 1, b'\n', b'\r', 31] {
+                    let mut value = vec![b'x'; len];
+                    value[at] = special;
+                    assert!(needs_attribute_escape(&value), "{special} at {at} of {len}");
+                }
+                // Bytes just above the special ones, and high bytes.
+                for plain in [b' ', b'!', b'#', b'%', b'\'', 0x7f, 0x80, 0xa2, 0xff] {
+                    let mut value = vec![b'x'; len];
+                    value[at] = plain;
+                    assert!(!needs_attribute_escape(&value), "{plain} at {at} of {len}");
+                }
+            }
+        }
+    }
 
     #[test]
     fn attribute_whitespace_is_normalised_before_references() {
