@@ -57,6 +57,11 @@ impl DefinitionIndex {
     pub(crate) fn staleness(doc: &Document, phase: Phase, change: Change<'_>) -> Staleness {
         match (phase, change) {
             (Phase::After, Change::Attribute { id, .. } | Change::Rebound { id, .. }) => {
+                let kind = doc.kind(id);
+                if !is_definition_kind(kind) && kind != ElementKind::NodeGraph {
+                    // Most edits: a port's attributes, whatever their names.
+                    return under_nodedef(doc, id);
+                }
                 change.attribute_names().map(|name| attribute_staleness(doc, id, name)).max().unwrap_or(Staleness::None)
             }
             // A subtree is looked at while it is in place: before it goes

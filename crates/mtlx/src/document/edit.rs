@@ -496,13 +496,32 @@ impl Document {
         }
         self.changing(Change::Removed(id));
         self.unlink(id);
-        let mut stack = vec![id];
-        while let Some(cur) = stack.pop() {
-            stack.extend(self.children_with_trivia(cur));
-            self.data_mut(cur).flags |= FLAG_REMOVED;
+        // Every element of the subtree, trivia included, along the links
+        // (which flagging leaves as they are).
+        let mut cur = Some(id);
+        while let Some(c) = cur {
+            cur = self.next_in_subtree(c, id);
+            self.data_mut(c).flags |= FLAG_REMOVED;
         }
         self.changed(Change::Removed(id));
         Ok(())
+    }
+
+    /// The element after `cur` in a pre-order walk of the subtree of
+    /// `top`, trivia included.
+    fn next_in_subtree(&self, cur: ElementId, top: ElementId) -> Option<ElementId> {
+        if let Some(child) = self.data(cur).first_child {
+            return Some(child);
+        }
+        let mut at = cur;
+        while at != top {
+            let d = self.data(at);
+            if let Some(next) = d.next {
+                return Some(next);
+            }
+            at = d.parent?;
+        }
+        None
     }
 
     /// Moves an element (with its subtree) under `new_parent` at `pos`,

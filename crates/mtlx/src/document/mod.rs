@@ -441,6 +441,11 @@ impl Document {
         self.symbols.get(name)
     }
 
+    /// The name a symbol of this document stands for.
+    pub(crate) fn symbol_name(&self, sym: Sym) -> &str {
+        self.symbols.resolve(sym)
+    }
+
     /// The element's attributes in source order, as (name symbol, value).
     pub(crate) fn attribute_symbols(&self, id: ElementId) -> impl Iterator<Item = (Sym, &str)> + '_ {
         let file = self.data(id).file;

@@ -74,6 +74,9 @@ fn write_into<E>(
     // (element, depth, whether its children are done)
     let mut stack: Vec<(ElementId, usize, bool)> = vec![(ElementId::ROOT, 0, false)];
     let mut children: Vec<ElementId> = Vec::new();
+    // ` name="` for each attribute name met, by symbol: written in one
+    // piece instead of three (a large document writes millions).
+    let mut openings: Vec<String> = Vec::new();
     while let Some((id, depth, closing)) = stack.pop() {
         hand_on(out)?;
         if closing {
@@ -112,10 +115,15 @@ fn write_into<E>(
             escape_attribute_into(out, name);
             out.push('"');
         }
-        for (key, value) in doc.attributes(id) {
-            out.push(' ');
-            out.push_str(key);
-            out.push_str("=\"");
+        for (key, value) in doc.attribute_symbols(id) {
+            let at = key.0 as usize;
+            if openings.len() <= at {
+                openings.resize(at + 1, String::new());
+            }
+            if openings[at].is_empty() {
+                openings[at] = format!(" {}=\"", doc.symbol_name(key));
+            }
+            out.push_str(&openings[at]);
             escape_attribute_into(out, value);
             out.push('"');
         }
@@ -137,13 +145,11 @@ fn write_into<E>(
 
 /// Whether child `id` appears in the output.
 fn written(doc: &Document, id: ElementId, options: &WriteOptions) -> bool {
-    let included = doc.included_by(id).is_some();
-    let is_directive = doc.kind(id) == ElementKind::Include;
     if options.inline_includes {
-        !is_directive
+        doc.kind(id) != ElementKind::Include
     } else {
         // A directive brought in by another include belongs to that file.
-        !included
+        doc.included_by(id).is_none()
     }
 }
 

@@ -58,8 +58,7 @@ impl NameIndex {
     /// build checks them. `top` itself is its parent's to index.
     pub(super) fn add_fresh_scopes(&mut self, tree: Tree<'_>, top: ElementId) {
         let names = FileNames::of(tree);
-        let mut stack = vec![top];
-        while let Some(id) = stack.pop() {
+        for id in tree.subtree(top) {
             let d = tree.data(id);
             if d.first_child.is_none() {
                 d.names.set(0);
@@ -70,9 +69,6 @@ impl NameIndex {
                 let cd = tree.data(c);
                 if named(cd) {
                     scope.add(self, &names, c, cd);
-                }
-                if cd.first_child.is_some() {
-                    stack.push(c);
                 }
             }
             d.names.set(scope.word());

@@ -93,6 +93,26 @@ impl<'d> Tree<'d> {
     fn children(self, parent: ElementId) -> impl Iterator<Item = ElementId> + Clone + 'd {
         self.siblings_from(self.data(parent).first_child)
     }
+
+    /// `top` and every element below it, trivia included, in pre-order,
+    /// following the tree's links (no stack to allocate).
+    pub(super) fn subtree(self, top: ElementId) -> impl Iterator<Item = ElementId> + 'd {
+        std::iter::successors(Some(top), move |&cur| {
+            let d = self.data(cur);
+            if let Some(child) = d.first_child {
+                return Some(child);
+            }
+            let mut at = cur;
+            while at != top {
+                let a = self.data(at);
+                if let Some(next) = a.next {
+                    return Some(next);
+                }
+                at = a.parent?;
+            }
+            None
+        })
+    }
 }
 
 /// See the [module docs](self).
@@ -131,9 +151,7 @@ impl NameIndex {
                 self.remove(tree, top, true);
                 // Descendants' own names are keyed by their (removed)
                 // parent; take them out so look-ups never see them.
-                let mut stack: Vec<ElementId> = tree.children(top).collect();
-                while let Some(cur) = stack.pop() {
-                    stack.extend(tree.children(cur));
+                for cur in tree.subtree(top).skip(1) {
                     self.remove(tree, cur, false);
                 }
                 if let Some(parent) = tree.data(top).parent {
