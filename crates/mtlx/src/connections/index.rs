@@ -18,7 +18,9 @@
 //! after), and an entry whose last port leaves is removed. So building the
 //! index allocates nothing per key, and the table of a document of 150 000
 //! elements is half a megabyte: it stays in cache as it fills, where
-//! twenty-four-byte entries made every insertion a miss.
+//! twenty-four-byte entries made every insertion a miss. Where an entry
+//! sits in the table is a function of its stored hash bits alone, so the
+//! table grows without reading any key back from the document.
 //!
 //! Each entry's ports are kept in element-id order (document order for a
 //! document as read), whether the index was built in one pass or kept up
@@ -71,8 +73,8 @@ const KIND_SHIFT: u32 = 1;
 const TAG_MASK: u32 = !7;
 
 impl Entry {
-    fn new(hash: u64, kind: RefKind, first: ElementId) -> Entry {
-        Entry { word: tag(hash) | (kind as u32) << KIND_SHIFT, first }
+    fn new(tag: u32, kind: RefKind, first: ElementId) -> Entry {
+        Entry { word: tag | (kind as u32) << KIND_SHIFT, first }
     }
 
     fn kind(self) -> RefKind {
@@ -99,16 +101,32 @@ pub struct ConnectionIndex {
     several: FxHashMap<(ElementId, RefKind), Vec<ElementId>>,
 }
 
-fn key_hash(scope: ElementId, kind: RefKind, name: &str) -> u64 {
+/// The tag of key (scope, kind, name): the upper bits of its hash, as
+/// entries keep them.
+fn key_tag(scope: ElementId, kind: RefKind, name: &str) -> u32 {
     let mut h = rustc_hash::FxBuildHasher.build_hasher();
     scope.hash(&mut h);
     kind.hash(&mut h);
     name.hash(&mut h);
-    h.finish()
+    (h.finish() >> 32) as u32 & TAG_MASK
 }
 
-fn tag(hash: u64) -> u32 {
-    (hash >> 32) as u32 & TAG_MASK
+/// Where the table places a key of tag `tag`: a function of the tag alone,
+/// so that growing the table re-places every entry from the entry itself,
+/// without reading its port's scope and name back from the document (one
+/// cache miss or more per entry, which made growth a tenth of a large
+/// flattening). The tag's 29 bits are mixed over all 64 (the table reads
+/// both ends of the hash).
+fn placement(tag: u32) -> u64 {
+    let mut x = u64::from(tag >> 3).wrapping_mul(0x9e37_79b9_7f4a_7c15);
+    x ^= x >> 29;
+    x = x.wrapping_mul(0xbf58_476d_1ce4_e5b9);
+    x ^ (x >> 32)
+}
+
+/// [`placement`] of an entry already in the table.
+fn entry_placement(entry: &Entry) -> u64 {
+    placement(entry.word & TAG_MASK)
 }
 
 /// The name of `entry`'s key: its first port's binding.
@@ -116,17 +134,11 @@ fn name_of(doc: &Document, entry: Entry) -> &str {
     doc.attribute_by_symbol(entry.first, entry.kind().attribute()).unwrap_or("")
 }
 
-/// The hash of `entry`'s key, recomputed (when the table grows).
-fn entry_hash(doc: &Document, entry: Entry) -> u64 {
-    let scope = port_scope(doc, entry.first).unwrap_or(ElementId::ROOT);
-    key_hash(scope, entry.kind(), name_of(doc, entry))
-}
-
-/// Whether `entry` is the key (scope, kind, name) of `doc`, whose hash is
-/// `hash`. The tag and kind are compared first, so the document is read
+/// Whether `entry` is the key (scope, kind, name) of `doc`, whose tag is
+/// `tag`. The tag and kind are compared first, so the document is read
 /// (for the scope and name) only when the key almost surely matches.
-fn is_key(doc: &Document, entry: Entry, hash: u64, scope: ElementId, kind: RefKind, name: &str) -> bool {
-    entry.word & TAG_MASK == tag(hash)
+fn is_key(doc: &Document, entry: Entry, tag: u32, scope: ElementId, kind: RefKind, name: &str) -> bool {
+    entry.word & TAG_MASK == tag
         && entry.kind() == kind
         && port_scope(doc, entry.first) == Some(scope)
         && name_of(doc, entry) == name
@@ -161,7 +173,7 @@ impl ConnectionIndex {
         // Room for a reference per three elements (a node and its two
         // inputs, one of them connected), so most documents are indexed
         // without the table growing.
-        index.entries.reserve(doc.arena_len() / 3, |&e| entry_hash(doc, e));
+        index.entries.reserve(doc.arena_len() / 3, entry_placement);
         // In arena order, which is id order: each entry's ports come out
         // sorted, and the walk reads the arena front to back.
         for i in 1..doc.arena_len() {
@@ -174,10 +186,9 @@ impl ConnectionIndex {
     }
 
     /// Makes room for `additional` more keys, so that an edit expected to
-    /// add many (flattening) does not grow the table step by step, each
-    /// step hashing every key again from the document.
-    pub(crate) fn reserve(&mut self, doc: &Document, additional: usize) {
-        self.entries.reserve(additional, |&e| entry_hash(doc, e));
+    /// add many (flattening) does not grow the table step by step.
+    pub(crate) fn reserve(&mut self, additional: usize) {
+        self.entries.reserve(additional, entry_placement);
     }
 
     /// Every key (scope, kind, name) with its ports, sorted: for tests
@@ -201,8 +212,8 @@ impl ConnectionIndex {
     /// The ports registered under (scope, kind, name) in `doc` (the
     /// document the index belongs to), in element-id order.
     pub fn ports(&self, doc: &Document, scope: ElementId, kind: RefKind, name: &str) -> &[ElementId] {
-        let hash = key_hash(scope, kind, name);
-        match self.entries.find(hash, |&e| is_key(doc, e, hash, scope, kind, name)) {
+        let tag = key_tag(scope, kind, name);
+        match self.entries.find(placement(tag), |&e| is_key(doc, e, tag, scope, kind, name)) {
             None => &[],
             Some(e) if e.is_multi() => self.several.get(&(e.first, kind)).map_or(&[], Vec::as_slice),
             Some(e) => std::slice::from_ref(&e.first),
@@ -210,12 +221,12 @@ impl ConnectionIndex {
     }
 
     fn insert(&mut self, doc: &Document, scope: ElementId, kind: RefKind, name: &str, port: ElementId) {
-        let hash = key_hash(scope, kind, name);
-        let found = self.entries.entry(hash, |&e| is_key(doc, e, hash, scope, kind, name), |&e| entry_hash(doc, e));
+        let tag = key_tag(scope, kind, name);
+        let found = self.entries.entry(placement(tag), |&e| is_key(doc, e, tag, scope, kind, name), entry_placement);
         let mut occupied = match found {
             hashbrown::hash_table::Entry::Occupied(o) => o,
             hashbrown::hash_table::Entry::Vacant(v) => {
-                v.insert(Entry::new(hash, kind, port));
+                v.insert(Entry::new(tag, kind, port));
                 return;
             }
         };
@@ -243,8 +254,8 @@ impl ConnectionIndex {
 
     /// Unregisters `port` from the key (scope, kind, name).
     fn remove(&mut self, doc: &Document, scope: ElementId, kind: RefKind, name: &str, port: ElementId) {
-        let hash = key_hash(scope, kind, name);
-        let Ok(mut o) = self.entries.find_entry(hash, |&e| is_key(doc, e, hash, scope, kind, name)) else {
+        let tag = key_tag(scope, kind, name);
+        let Ok(mut o) = self.entries.find_entry(placement(tag), |&e| is_key(doc, e, tag, scope, kind, name)) else {
             return;
         };
         let entry = o.get_mut();

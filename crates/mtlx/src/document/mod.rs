@@ -704,11 +704,9 @@ impl Document {
     /// `additional` more references: an edit that will add many (a large
     /// flattening) says so first, and the table is sized once.
     pub(crate) fn reserve_connections(&mut self, additional: usize) {
-        let mut cell = std::mem::take(&mut self.derived.connections);
-        if let Some(index) = cell.get_mut() {
-            index.reserve(self, additional);
+        if let Some(index) = self.derived.connections.get_mut() {
+            index.reserve(additional);
         }
-        self.derived.connections = cell;
     }
 
     // ----- the data library ---------------------------------------------
