@@ -25,8 +25,8 @@ mod index;
 mod summary;
 
 pub use index::DefinitionIndex;
-pub use summary::{GraphSummary, Summary};
 pub(crate) use index::Staleness;
+pub use summary::{GraphSummary, Summary};
 
 pub(crate) use candidates::CandidateKey;
 pub(crate) use candidates::same as same_str;

@@ -312,7 +312,13 @@ impl Document {
 
     /// [`Document::add_element`] without telling the derived tables: the
     /// caller tells them once the element's subtree is complete.
-    fn new_element(&mut self, parent: ElementId, category: &str, name: &str, pos: Position) -> Result<ElementId, EditError> {
+    fn new_element(
+        &mut self,
+        parent: ElementId,
+        category: &str,
+        name: &str,
+        pos: Position,
+    ) -> Result<ElementId, EditError> {
         self.check_live(parent)?;
         self.check_position(parent, pos)?;
         if name.contains('/') {
@@ -339,7 +345,14 @@ impl Document {
     }
 
     /// A new element under `parent` at `pos`, told to no derived table.
-    fn push_new(&mut self, parent: ElementId, kind: ElementKind, category: &str, text: &str, pos: Position) -> ElementId {
+    fn push_new(
+        &mut self,
+        parent: ElementId,
+        kind: ElementKind,
+        category: &str,
+        text: &str,
+        pos: Position,
+    ) -> ElementId {
         let name_ref = self.store_text(text);
         let category = self.symbols.intern(category);
         let attrs_start = self.attrs.len();

@@ -127,11 +127,8 @@ impl Binding {
             }
             found[at] = Some(v);
         }
-        let mut attrs: Vec<(&'static str, String)> = CARRIED
-            .iter()
-            .zip(found)
-            .filter_map(|(&(_, name), v)| Some((name, v?.to_owned())))
-            .collect();
+        let mut attrs: Vec<(&'static str, String)> =
+            CARRIED.iter().zip(found).filter_map(|(&(_, name), v)| Some((name, v?.to_owned()))).collect();
         // A connection wins; then a geometric property (a nodedef input may
         // carry both `value` and `defaultgeomprop`: the property is what
         // MaterialX uses); then the value.
@@ -637,8 +634,7 @@ impl Flattener {
         }
         let defines = items.iter().any(|&item| tdoc.holds_definitions(item));
         let item_index = items.iter().enumerate().map(|(i, &item)| (tdoc.name(item).to_owned(), i)).collect();
-        let ports =
-            items.iter().flat_map(|&item| tdoc.descendants(item)).filter(|&e| tdoc.kind(e).is_port()).count();
+        let ports = items.iter().flat_map(|&item| tdoc.descendants(item)).filter(|&e| tdoc.kind(e).is_port()).count();
         let t = Rc::new(Template { doc: tdoc, graph: id, items, item_index, feeds, first_output, defines, ports });
         self.templates.insert(graph, Rc::clone(&t));
         Ok(t)
@@ -856,13 +852,15 @@ fn rewired<'a>(
     out: &mut Vec<(&'a str, &'a str)>,
 ) -> bool {
     let mut changed = false;
-    out.extend(tdoc.attributes(port).map(|(k, v)| match renamed.get(v).filter(|_| k == "nodename" || k == "nodegraph") {
-        Some(new) => {
-            changed = true;
-            (k, new)
-        }
-        None => (k, v),
-    }));
+    out.extend(tdoc.attributes(port).map(
+        |(k, v)| match renamed.get(v).filter(|_| k == "nodename" || k == "nodegraph") {
+            Some(new) => {
+                changed = true;
+                (k, new)
+            }
+            None => (k, v),
+        },
+    ));
     let interface = if tdoc.kind(port) == ElementKind::Input { tdoc.attribute(port, "interfacename") } else { None };
     let Some(wanted) = interface else {
         return changed;
@@ -939,12 +937,7 @@ fn category_has_graph(doc: &Document, category: &str) -> bool {
 }
 
 /// Reconnects `port` to what `feed` delivers, names passed through `renamed`.
-fn connect_to_feed(
-    doc: &mut Document,
-    port: ElementId,
-    feed: &Feed,
-    renamed: Renames<'_>,
-) -> Result<(), FlattenError> {
+fn connect_to_feed(doc: &mut Document, port: ElementId, feed: &Feed, renamed: Renames<'_>) -> Result<(), FlattenError> {
     // One rebinding per port: what fed it goes, what the feed delivers
     // comes, and the connection index is updated once.
     let mapped = |n: &str| renamed.get(n).unwrap_or(n).to_owned();

@@ -129,8 +129,22 @@ const ATTRIBUTES: [&str; 14] = [
     "inherit",
     "semantic",
 ];
-const VALUES: [&str; 14] =
-    ["a1", "b1", "g", "out", "top", "boost", "ND_boost_float", "2", "true", "float", "color3", "ns", "", "NG_boost_float"];
+const VALUES: [&str; 14] = [
+    "a1",
+    "b1",
+    "g",
+    "out",
+    "top",
+    "boost",
+    "ND_boost_float",
+    "2",
+    "true",
+    "float",
+    "color3",
+    "ns",
+    "",
+    "NG_boost_float",
+];
 const NAMES: [&str; 8] = ["a1", "x", "y", "in", "out", "b1", "g", "z9"];
 const CATEGORIES: [&str; 10] =
     ["add", "boost", "input", "output", "nodegraph", "nodedef", "typedef", "member", "implementation", "multiply"];
@@ -221,7 +235,8 @@ fn each_kind_of_change_keeps_each_table() {
         }),
         ("a nodedef copied", |d, at| {
             let source = d.clone();
-            d.copy_from(&source, at(&source, "ND_boost_float"), ElementId::ROOT, "ND_boost_2", Position::First).unwrap();
+            d.copy_from(&source, at(&source, "ND_boost_float"), ElementId::ROOT, "ND_boost_2", Position::First)
+                .unwrap();
         }),
         ("a typedef's semantic", |d, at| d.set_attribute(at(d, "pair"), "semantic", "y").unwrap()),
         ("a member removed", |d, at| d.remove(at(d, "pair/b")).unwrap()),
