@@ -241,11 +241,20 @@ impl ConnectionIndex {
             self.several.insert((a, kind), vec![a, b]);
             return;
         }
+        // Ports registered in id order (a build, a copy) go last, in place:
+        // the key's first port, which keys the side table, stays.
+        if port > entry.first {
+            if let Some(all) = self.several.get_mut(&(entry.first, kind)) {
+                if all.last().is_some_and(|&l| l < port) {
+                    all.push(port);
+                } else if let Err(at) = all.binary_search(&port) {
+                    all.insert(at, port);
+                }
+            }
+            return;
+        }
         let Some(mut all) = self.several.remove(&(entry.first, kind)) else { return };
-        // Ports registered in id order (a build, a copy) go last.
-        if all.last().is_some_and(|&l| l < port) {
-            all.push(port);
-        } else if let Err(at) = all.binary_search(&port) {
+        if let Err(at) = all.binary_search(&port) {
             all.insert(at, port);
         }
         entry.first = all[0];
@@ -264,6 +273,17 @@ impl ConnectionIndex {
                 o.remove();
             }
             return;
+        }
+        // A port other than the first leaves in place while two or more
+        // stay (the side table's key, the first port, is the same).
+        if port != entry.first {
+            let Some(all) = self.several.get_mut(&(entry.first, kind)) else { return };
+            if let Ok(at) = all.binary_search(&port) {
+                all.remove(at);
+            }
+            if all.len() > 1 {
+                return;
+            }
         }
         let Some(mut all) = self.several.remove(&(entry.first, kind)) else { return };
         if let Ok(at) = all.binary_search(&port) {

@@ -13,7 +13,7 @@
 //! The writer walks the tree with an explicit stack: no recursion on depth.
 
 use super::escape::{escape_attribute_into, escape_text_into};
-use crate::document::{Document, ElementId, ElementKind};
+use crate::document::{Document, ElementId, ElementKind, Sym};
 
 /// How documents are written: [`WriteOptions::default`] writes the
 /// document as it was read.
@@ -74,16 +74,17 @@ fn write_into<E>(
     // (element, depth, whether its children are done)
     let mut stack: Vec<(ElementId, usize, bool)> = vec![(ElementId::ROOT, 0, false)];
     let mut children: Vec<ElementId> = Vec::new();
-    // ` name="` for each attribute name met, by symbol: written in one
-    // piece instead of three (a large document writes millions).
-    let mut openings: Vec<String> = Vec::new();
+    // The pieces of markup around each category and attribute name met,
+    // by symbol, each made once and written in one piece instead of three
+    // (a large document writes millions).
+    let mut tags = Pieces::default();
+    let mut end_tags = Pieces::default();
+    let mut openings = Pieces::default();
     while let Some((id, depth, closing)) = stack.pop() {
         hand_on(out)?;
         if closing {
             indent(out, depth);
-            out.push_str("</");
-            out.push_str(doc.category(id));
-            out.push_str(">\n");
+            out.push_str(end_tags.get(doc, doc.category_symbol(id), |c| format!("</{c}>\n")));
             continue;
         }
         match doc.kind(id) {
@@ -107,24 +108,23 @@ fn write_into<E>(
             _ => {}
         }
         indent(out, depth);
-        out.push('<');
-        out.push_str(doc.category(id));
+        out.push_str(tags.get(doc, doc.category_symbol(id), |c| format!("<{c}")));
+        // Whether a value was written whose closing quote is not: each
+        // attribute's opening (`" key="`) closes the value before it.
+        let mut open_value = false;
         let name = doc.name(id);
         if !name.is_empty() {
             out.push_str(" name=\"");
             escape_attribute_into(out, name);
-            out.push('"');
+            open_value = true;
         }
         for (key, value) in doc.attribute_symbols(id) {
-            let at = key.0 as usize;
-            if openings.len() <= at {
-                openings.resize(at + 1, String::new());
-            }
-            if openings[at].is_empty() {
-                openings[at] = format!(" {}=\"", doc.symbol_name(key));
-            }
-            out.push_str(&openings[at]);
+            let opening = openings.get(doc, key, |k| format!("\" {k}=\""));
+            out.push_str(if open_value { opening } else { opening.get(1..).unwrap_or_default() });
             escape_attribute_into(out, value);
+            open_value = true;
+        }
+        if open_value {
             out.push('"');
         }
         // The children go on the stack in reverse, through one scratch
@@ -141,6 +141,26 @@ fn write_into<E>(
         stack.extend(children.iter().rev().map(|&c| (c, depth + 1, false)));
     }
     Ok(())
+}
+
+/// Text made once per symbol (of a category or an attribute name) for the
+/// whole of one write.
+#[derive(Default)]
+struct Pieces(Vec<String>);
+
+impl Pieces {
+    /// The piece of `sym`, made by `make` from its name on first use.
+    fn get(&mut self, doc: &Document, sym: Sym, make: impl FnOnce(&str) -> String) -> &str {
+        let at = sym.0 as usize;
+        if self.0.len() <= at {
+            self.0.resize(at + 1, String::new());
+        }
+        let piece = &mut self.0[at];
+        if piece.is_empty() {
+            *piece = make(doc.symbol_name(sym));
+        }
+        piece
+    }
 }
 
 /// Whether child `id` appears in the output.
