@@ -9,6 +9,7 @@
 
 use crate::extent::extent;
 use crate::formatting::replace_all;
+use crate::lines::Utf16Lines;
 use crate::locate::element_at;
 use crate::model::Model;
 use crate::rename::current;

@@ -2,6 +2,7 @@
 //! diagnostics `mtlx validate` gives, grouped by the file they are in (the
 //! document's own and the files it includes).
 
+use crate::lines::Utf16Lines;
 use crate::lines::{LineIndex, character_column_to_utf16};
 use crate::model::Model;
 use lsp_types::{Diagnostic, DiagnosticRelatedInformation, DiagnosticSeverity, NumberOrString, Position, Range, Url};

@@ -8,6 +8,7 @@
 
 use crate::context::{At, CursorContext, context_at};
 use crate::lines::LineIndex;
+use crate::lines::Utf16Lines;
 use crate::model::Model;
 use crate::requests::{Context, Failure};
 use lsp_types::{

@@ -1,43 +1,47 @@
 //! Byte offsets and LSP positions: lines counted from 0, columns in UTF-16
-//! code units, as the protocol counts them by default.
+//! code units, as the protocol counts them by default, over the line index
+//! each source file already keeps ([`mtlx::SourceFile::lines`]).
 
 use lsp_types::{Position, Range};
 
-/// The byte offset of the start of each line of one text.
-#[derive(Clone, Debug, Default)]
-pub struct LineIndex {
-    starts: Vec<usize>,
-}
+pub use mtlx::LineIndex;
 
-impl LineIndex {
-    /// Scans `text` once for line breaks.
-    pub fn new(text: &[u8]) -> LineIndex {
-        let mut starts = Vec::with_capacity(text.len() / 40 + 1);
-        starts.push(0);
-        starts.extend(text.iter().enumerate().filter(|(_, b)| **b == b'\n').map(|(i, _)| i + 1));
-        LineIndex { starts }
-    }
-
+/// LSP positions from a [`LineIndex`] and the text it was built from.
+pub trait Utf16Lines {
     /// The position of byte `offset` of `text` (clamped to the text; an
     /// offset inside a character counts as that character's start).
-    pub fn position(&self, text: &[u8], offset: usize) -> Position {
-        let offset = offset.min(text.len());
-        let line = self.starts.partition_point(|&s| s <= offset).saturating_sub(1);
-        let start = self.starts.get(line).copied().unwrap_or(0);
-        let character = utf16_len(&text[start..offset]);
-        Position { line: line as u32, character: character as u32 }
-    }
+    fn position(&self, text: &[u8], offset: usize) -> Position;
 
     /// The range of bytes `start..end` of `text`.
-    pub fn range(&self, text: &[u8], start: usize, end: usize) -> Range {
+    fn range(&self, text: &[u8], start: usize, end: usize) -> Range {
         Range { start: self.position(text, start), end: self.position(text, end.max(start)) }
     }
 
     /// The byte offset of `position` in `text`: a column past the end of
     /// its line is the line's end, a line past the end the text's end.
-    pub fn offset(&self, text: &[u8], position: Position) -> usize {
-        let Some(&start) = self.starts.get(position.line as usize) else { return text.len() };
-        let end = self.starts.get(position.line as usize + 1).map_or(text.len(), |&e| e.saturating_sub(1));
+    fn offset(&self, text: &[u8], position: Position) -> usize;
+
+    /// The 0-based line of `offset`.
+    fn line_of(&self, offset: usize) -> usize;
+}
+
+/// The start of 0-based line `line`, if the text has it.
+fn start_of(index: &LineIndex, line: usize) -> Option<usize> {
+    index.line_starts().get(line).map(|&s| s as usize)
+}
+
+impl Utf16Lines for LineIndex {
+    fn position(&self, text: &[u8], offset: usize) -> Position {
+        let offset = offset.min(text.len());
+        let line = self.line_of(offset);
+        let start = start_of(self, line).unwrap_or(0).min(offset);
+        let character = utf16_len(&text[start..offset]);
+        Position { line: line as u32, character: character as u32 }
+    }
+
+    fn offset(&self, text: &[u8], position: Position) -> usize {
+        let Some(start) = start_of(self, position.line as usize) else { return text.len() };
+        let end = start_of(self, position.line as usize + 1).map_or(text.len(), |e| e.saturating_sub(1));
         let line = &text[start..end.max(start)];
         let mut units = 0usize;
         let mut at = 0usize;
@@ -58,9 +62,8 @@ impl LineIndex {
         start + at
     }
 
-    /// The 0-based line of `offset`.
-    pub fn line_of(&self, offset: usize) -> usize {
-        self.starts.partition_point(|&s| s <= offset).saturating_sub(1)
+    fn line_of(&self, offset: usize) -> usize {
+        self.line_starts().partition_point(|&s| s as usize <= offset).saturating_sub(1)
     }
 }
 
@@ -75,8 +78,8 @@ fn utf16_len(bytes: &[u8]) -> usize {
 /// The UTF-16 column of the 1-based character column `column` on 0-based
 /// line `line` of `text`: a reader's error positions count characters.
 pub fn character_column_to_utf16(index: &LineIndex, text: &[u8], line: usize, column: u32) -> u32 {
-    let Some(&start) = index.starts.get(line) else { return 0 };
-    let end = index.starts.get(line + 1).map_or(text.len(), |&e| e);
+    let Some(start) = start_of(index, line) else { return 0 };
+    let end = start_of(index, line + 1).unwrap_or(text.len());
     let line_text = String::from_utf8_lossy(&text[start..end]);
     line_text.chars().take(column.saturating_sub(1) as usize).map(char::len_utf16).sum::<usize>() as u32
 }

@@ -3,6 +3,7 @@
 //! positions and locations.
 
 use crate::lines::LineIndex;
+use crate::lines::Utf16Lines;
 use lsp_types::{Location, Position, Range, Url};
 use mtlx::{Document, ElementId, Origin};
 use std::sync::OnceLock;
@@ -15,15 +16,12 @@ pub struct Model {
     pub version: i32,
     /// The document, data libraries attached.
     pub doc: Document,
-    /// A line index per source file, built on first use.
-    lines: Vec<OnceLock<LineIndex>>,
 }
 
 impl Model {
     /// The model of `doc`, read from version `version` of `uri`.
     pub fn new(uri: Url, version: i32, doc: Document) -> Model {
-        let lines = doc.files().iter().map(|_| OnceLock::new()).collect();
-        Model { uri, version, doc, lines }
+        Model { uri, version, doc }
     }
 
     /// The text of the document's own file (its first).
@@ -31,12 +29,13 @@ impl Model {
         self.doc.files().first().map_or(&[][..], |f| f.text())
     }
 
-    /// The line index of file `index` of the document.
+    /// The line index of file `index` of the document: the one the file
+    /// keeps (built on first use).
     pub fn lines(&self, index: usize) -> &LineIndex {
         static EMPTY: OnceLock<LineIndex> = OnceLock::new();
-        match (self.lines.get(index), self.doc.files().get(index)) {
-            (Some(cell), Some(file)) => cell.get_or_init(|| LineIndex::new(file.text())),
-            _ => EMPTY.get_or_init(LineIndex::default),
+        match self.doc.files().get(index) {
+            Some(file) => file.lines(),
+            None => EMPTY.get_or_init(|| LineIndex::new(&[])),
         }
     }
 
@@ -88,13 +87,12 @@ impl Model {
 }
 
 /// The location of an element of `doc` that is not an open model's: a
-/// definition in a data library file, say. Its file's line index is built
-/// for this one answer.
+/// definition in a data library file, say.
 pub fn foreign_location(doc: &Document, id: ElementId) -> Option<Location> {
     let origin = doc.name_origin(id).or_else(|| doc.origin(id))?;
     let file = doc.files().get(origin.file.index())?;
     let uri = Url::from_file_path(std::path::absolute(file.path()).ok()?).ok()?;
-    let lines = LineIndex::new(file.text());
+    let lines = file.lines();
     let span = origin.span.range();
     Some(Location { uri, range: lines.range(file.text(), span.start, span.end) })
 }

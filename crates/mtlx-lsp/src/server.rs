@@ -3,6 +3,7 @@
 //! requests go to the request thread; `$/cancelRequest` marks a request
 //! not yet started; `shutdown` is answered here, and `exit` ends the loop.
 
+use crate::lines::Utf16Lines;
 use crate::requests::{self, ClientCaps};
 use crate::state::{Buffer, Shared};
 use crate::{Config, lines::LineIndex, notify, worker};

@@ -18,6 +18,7 @@ fn opened(text: &str) -> (Client, Url) {
 
 /// `edits` applied to `text`, last first, as an editor applies them.
 fn apply(text: &str, edits: &[TextEdit]) -> String {
+    use mtlx_lsp::lines::Utf16Lines;
     let index = mtlx_lsp::lines::LineIndex::new(text.as_bytes());
     let mut spans: Vec<(usize, usize, &str)> = edits
         .iter()

@@ -134,6 +134,13 @@ impl LineIndex {
             .as_deref()
     }
 
+    /// The byte offset where each line starts, the first line's (0) first:
+    /// what a front end counting columns its own way (the language
+    /// server, in UTF-16 units) needs of the index the file already has.
+    pub fn line_starts(&self) -> &[u32] {
+        &self.starts
+    }
+
     /// The byte range of 1-based line `line`, without its line break.
     pub fn line_range(&self, text: &[u8], line: u32) -> Option<std::ops::Range<usize>> {
         let i = (line as usize).checked_sub(1)?;

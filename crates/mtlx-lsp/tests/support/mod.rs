@@ -2,6 +2,9 @@
 //! in-memory pipes (the same `serve` that `mtlx lsp` runs over stdio), and
 //! every message is a `lsp-types` value sent and received as JSON.
 
+mod large;
+pub use large::large_document;
+
 use lsp_server::{Connection, Message, Notification, Request, RequestId, Response, ResponseError};
 use lsp_types::notification::{
     DidChangeTextDocument, DidOpenTextDocument, Exit, Initialized, Notification as LspNotification, PublishDiagnostics,
