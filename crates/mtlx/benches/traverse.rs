@@ -5,7 +5,7 @@
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use mtlx::synthetic::{SyntheticSpec, generate_document};
 use mtlx::traverse::{Downstream, Upstream, UpstreamOptions, downstream_ports, roots};
-use mtlx::{Document, ElementId, ElementKind};
+use mtlx::{Document, ElementId};
 use std::hint::black_box;
 
 fn document(nesting: usize) -> Document {
@@ -37,7 +37,7 @@ fn bench(c: &mut Criterion) {
     for nesting in [0, 2] {
         let doc = document(nesting);
         let roots = roots(&doc);
-        let nodes: Vec<ElementId> = doc.all_elements().filter(|&e| doc.kind(e) == ElementKind::Node).collect();
+        let nodes: Vec<ElementId> = doc.nodes().map(|n| n.id()).collect();
         // Build the connection index outside the timings (it is built once per document).
         let _ = downstream_ports(&doc, nodes[0]);
 

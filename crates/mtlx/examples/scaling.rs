@@ -266,7 +266,7 @@ fn measure(library: &Path, file: &Path, phases: Phases) -> Result<Measurement> {
     }
     let traverse = clock.elapsed();
     let peak = status_kib("VmHWM:").unwrap_or(0).saturating_sub(baseline) * 1024;
-    let nodes = doc.all_elements().filter(|&e| doc.kind(e) == mtlx::ElementKind::Node).count();
+    let nodes = doc.nodes().count();
     let elements = doc.element_count();
     let mut m = Measurement {
         nodes,

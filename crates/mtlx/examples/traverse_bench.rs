@@ -6,9 +6,9 @@
 //! every node, and the transitive downstream walk from every node, printing
 //! one JSON object of seconds and counts.
 
+use mtlx::ReadOptions;
 use mtlx::synthetic::{SyntheticSpec, generate};
 use mtlx::traverse::{Downstream, Upstream, UpstreamOptions, downstream_ports, roots};
-use mtlx::{ElementKind, ReadOptions};
 use std::time::Instant;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -51,7 +51,7 @@ fn time(file: &str) -> Result<(), Box<dyn std::error::Error>> {
     }
     let upstream = start.elapsed().as_secs_f64();
 
-    let nodes: Vec<_> = doc.all_elements().filter(|&e| doc.kind(e) == ElementKind::Node).collect();
+    let nodes: Vec<_> = doc.nodes().map(|n| n.id()).collect();
     let start = Instant::now();
     let ports: usize = nodes.iter().map(|&n| downstream_ports(&doc, n).len()).sum();
     let ports_time = start.elapsed().as_secs_f64();

@@ -226,13 +226,12 @@ fn level(spec: &SyntheticSpec, depth: usize, indent: usize, out: &mut String) {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::document::ElementKind;
 
     #[test]
     fn sizes_follow_the_spec() {
         let spec = SyntheticSpec { nodes: 1000, ..SyntheticSpec::default() };
         let doc = generate_document(&spec).unwrap();
-        let nodes = doc.all_elements().filter(|&e| doc.kind(e) == ElementKind::Node).count();
+        let nodes = doc.nodes().count();
         assert_eq!(nodes, spec.node_count());
         assert!(nodes <= 1000 && nodes > 1000 - spec.nodes_per_group());
         // Nesting puts the chain in level1.

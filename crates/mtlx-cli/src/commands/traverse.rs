@@ -46,7 +46,7 @@ pub fn run(args: TraverseArgs) -> CliResult {
             })
             .collect()
     } else {
-        let nodes: Vec<ElementId> = doc.all_elements().filter(|&e| doc.kind(e) == ElementKind::Node).collect();
+        let nodes: Vec<ElementId> = doc.nodes().map(|n| n.id()).collect();
         let Some(&first) = nodes.first() else {
             return finish(&doc, &args, &[], true);
         };

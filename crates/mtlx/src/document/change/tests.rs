@@ -3,7 +3,7 @@
 //! document as it now is.
 
 use crate::definitions::{DefinitionIndex, Definitions};
-use crate::document::{Derived, Document, ElementId, ElementKind, Position};
+use crate::document::{Derived, Document, ElementId, Position};
 use crate::types::TypeRegistry;
 use crate::{ReadOptions, read_str};
 use proptest::prelude::*;
@@ -73,7 +73,7 @@ fn build_tables(doc: &Document) {
 }
 
 fn nodes(doc: &Document) -> Vec<ElementId> {
-    doc.all_elements().filter(|&e| doc.kind(e) == ElementKind::Node).collect()
+    doc.nodes().map(|n| n.id()).collect()
 }
 
 /// A copy of `doc` with no derived table: what it has is built fresh.
